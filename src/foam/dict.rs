@@ -1,0 +1,429 @@
+//! The FoamFile dictionary format: data model, typed accessors and the (nom) parser.
+//!
+//! A file parses into a [`Dict`]: an ordered list of [`Entry`]s. An entry is a keyword with either a
+//! sub-dictionary or a primitive value, a stream of [`Value`]s (`blocks ( hex (0 1 2 3 4 5 6 7) (10 10
+//! 1) simpleGrading (1 1 1) );` is one entry whose value holds one list). Every value keeps its
+//! [`Loc`] so that physics configuration errors can name the file, line and key.
+//!
+//! Directives (`#include`, `#includeEtc`, `#inputMode`, `#remove`) and `$macro` substitution are
+//! expanded while parsing, so the resulting tree is the expanded dictionary, as OpenFOAM's
+//! `foamDictionary -expand` shows it. `#calc`, `#eval`, `#codeStream` are refused with an error.
+
+use super::error::{FoamError, Loc, Result};
+use std::path::Path;
+
+/// One value token (or a bracketed group) of a primitive entry.
+#[derive(Clone, Debug)]
+pub struct Value {
+    pub kind: ValueKind,
+    pub loc: Loc,
+}
+
+#[derive(Clone, Debug)]
+pub enum ValueKind {
+    /// An unquoted word: `wall`, `List<scalar>`, `nonuniform`, `uniform`, `-`...
+    Word(String),
+    /// A double-quoted string, without the quotes (escapes resolved).
+    Str(String),
+    /// A number written without `.`, `e` or `E` (an OpenFOAM label).
+    Int(i64),
+    /// Any other number.
+    Float(f64),
+    /// `( ... )`, `N( ... )`, `N{v}`: the elements in order. A list element may be a `Dict`
+    /// (`boundary ( name { ... } )`).
+    List(Vec<Value>),
+    /// `{ ... }` appearing inside a list (a dictionary entry is an [`EntryKind::Dict`] instead).
+    Dict(Dict),
+    /// A dimension set `[0 1 -1 0 0 0 0]` (5 or 7 exponents; named forms `[m/s]` as written).
+    Dimensions(Vec<f64>),
+    /// Compact numeric list (from binary files, or a large ascii list of plain numbers).
+    Scalars(Vec<f64>),
+    /// Compact integer list.
+    Labels(Vec<i64>),
+    /// Compact list of 3-vectors (`( (x y z) ... )`, or binary `List<vector>`).
+    Vectors(Vec<[f64; 3]>),
+    /// Compact list of integer lists (`faceList`, `faceCompactList`, `labelListList`).
+    LabelLists(LabelLists),
+}
+
+/// A list of integer lists stored compactly (faces of a mesh).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LabelLists {
+    /// `offsets.len() == n + 1`, `offsets[0] == 0`; list `i` is `labels[offsets[i]..offsets[i+1]]`.
+    pub offsets: Vec<usize>,
+    pub labels: Vec<i64>,
+}
+
+impl LabelLists {
+    pub fn len(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    pub fn get(&self, i: usize) -> &[i64] {
+        &self.labels[self.offsets[i]..self.offsets[i + 1]]
+    }
+}
+
+/// A keyword entry.
+#[derive(Clone, Debug)]
+pub struct Entry {
+    pub key: String,
+    pub key_loc: Loc,
+    pub kind: EntryKind,
+}
+
+#[derive(Clone, Debug)]
+pub enum EntryKind {
+    Dict(Dict),
+    /// The value tokens between the keyword and the `;`.
+    Value(Vec<Value>),
+}
+
+/// An ordered dictionary. Later entries with the same keyword replace earlier ones (default
+/// `#inputMode merge` semantics: a sub-dictionary given twice is merged).
+#[derive(Clone, Debug)]
+pub struct Dict {
+    pub entries: Vec<Entry>,
+    /// Where the dictionary starts (the file's start for a top-level dictionary).
+    pub loc: Loc,
+}
+
+impl Dict {
+    pub fn new(loc: Loc) -> Self {
+        Dict {
+            entries: Vec::new(),
+            loc,
+        }
+    }
+
+    /// Read and parse a file (`.gz` read transparently; if `path` does not exist but `path.gz` does,
+    /// that one is read). `#include` paths are relative to the including file's directory.
+    pub fn read(path: &Path) -> Result<Dict> {
+        super::dict_parse::read_file(path)
+    }
+
+    /// Parse text; `name` is used as the file name in locations and for relative `#include`s.
+    pub fn parse_str(text: &str, name: &Path) -> Result<Dict> {
+        super::dict_parse::parse_text(text.to_string(), name)
+    }
+
+    pub fn get(&self, key: &str) -> Option<&Entry> {
+        self.entries.iter().rev().find(|e| e.key == key)
+    }
+
+    pub fn contains(&self, key: &str) -> bool {
+        self.get(key).is_some()
+    }
+
+    pub fn keys(&self) -> impl Iterator<Item = &str> {
+        self.entries.iter().map(|e| e.key.as_str())
+    }
+
+    /// The entry, or an error naming the dictionary's file and the missing keyword.
+    pub fn entry(&self, key: &str) -> Result<&Entry> {
+        self.get(key).ok_or_else(|| {
+            FoamError::at_key(
+                &self.loc,
+                key,
+                format!("required keyword '{key}' is missing from this dictionary"),
+            )
+        })
+    }
+
+    /// A required sub-dictionary.
+    pub fn sub_dict(&self, key: &str) -> Result<&Dict> {
+        let e = self.entry(key)?;
+        match &e.kind {
+            EntryKind::Dict(d) => Ok(d),
+            EntryKind::Value(_) => Err(FoamError::at_key(
+                &e.key_loc,
+                key,
+                "expected a sub-dictionary { ... }, found a value",
+            )),
+        }
+    }
+
+    /// An optional sub-dictionary (error if the keyword exists but holds a value).
+    pub fn opt_sub_dict(&self, key: &str) -> Result<Option<&Dict>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(_) => self.sub_dict(key).map(Some),
+        }
+    }
+
+    /// The value tokens of a required primitive entry.
+    pub fn values(&self, key: &str) -> Result<&[Value]> {
+        let e = self.entry(key)?;
+        match &e.kind {
+            EntryKind::Value(v) => Ok(v),
+            EntryKind::Dict(_) => Err(FoamError::at_key(
+                &e.key_loc,
+                key,
+                "expected a value, found a sub-dictionary",
+            )),
+        }
+    }
+
+    /// The single value of a required primitive entry (error if it has none or several tokens).
+    pub fn value(&self, key: &str) -> Result<&Value> {
+        let e = self.entry(key)?;
+        let v = self.values(key)?;
+        match v {
+            [one] => Ok(one),
+            [] => Err(FoamError::at_key(
+                &e.key_loc,
+                key,
+                "expected a value before ';'",
+            )),
+            [_, second, ..] => Err(FoamError::at_key(
+                &second.loc,
+                key,
+                "expected a single value; found more tokens before ';'",
+            )),
+        }
+    }
+
+    /// Required typed lookup: `d.lookup::<f64>("deltaT")`.
+    pub fn lookup<T: FromValue>(&self, key: &str) -> Result<T> {
+        let v = self.value(key)?;
+        T::from_value(v).map_err(|e| e.with_key(key))
+    }
+
+    /// Optional typed lookup; for non-physical settings only (physical parameters have no defaults).
+    pub fn lookup_opt<T: FromValue>(&self, key: &str) -> Result<Option<T>> {
+        if self.contains(key) {
+            self.lookup(key).map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// A word entry that must be one of `choices`; the error lists the valid choices.
+    pub fn lookup_choice<'a>(&self, key: &str, choices: &[&'a str]) -> Result<&'a str> {
+        let v = self.value(key)?;
+        let w = v.as_word().map_err(|e| e.with_key(key))?;
+        choices.iter().copied().find(|c| *c == w).ok_or_else(|| {
+            FoamError::at_key(
+                &v.loc,
+                key,
+                format!(
+                    "unknown choice '{w}'; valid choices: {}",
+                    choices.join(", ")
+                ),
+            )
+        })
+    }
+}
+
+impl FoamError {
+    /// Attach a keyword to a located error that has none yet.
+    pub fn with_key(self, key: &str) -> Self {
+        match self {
+            FoamError::At {
+                loc,
+                key: None,
+                message,
+            } => FoamError::At {
+                loc,
+                key: Some(key.to_string()),
+                message,
+            },
+            other => other,
+        }
+    }
+}
+
+impl Value {
+    pub fn new(kind: ValueKind, loc: Loc) -> Self {
+        Value { kind, loc }
+    }
+
+    /// A short description of what this value is, for "expected X, found Y" messages.
+    pub fn describe(&self) -> String {
+        match &self.kind {
+            ValueKind::Word(w) => format!("word '{w}'"),
+            ValueKind::Str(s) => format!("string \"{s}\""),
+            ValueKind::Int(i) => format!("integer {i}"),
+            ValueKind::Float(x) => format!("number {x}"),
+            ValueKind::List(l) => format!("list of {} elements", l.len()),
+            ValueKind::Dict(_) => "dictionary".to_string(),
+            ValueKind::Dimensions(_) => "dimension set".to_string(),
+            ValueKind::Scalars(l) => format!("list of {} numbers", l.len()),
+            ValueKind::Labels(l) => format!("list of {} integers", l.len()),
+            ValueKind::Vectors(l) => format!("list of {} vectors", l.len()),
+            ValueKind::LabelLists(l) => format!("list of {} integer lists", l.len()),
+        }
+    }
+
+    fn expected(&self, what: &str) -> FoamError {
+        FoamError::at(
+            &self.loc,
+            format!("expected {what}, found {}", self.describe()),
+        )
+    }
+
+    pub fn as_word(&self) -> Result<&str> {
+        match &self.kind {
+            ValueKind::Word(w) => Ok(w),
+            _ => Err(self.expected("a word")),
+        }
+    }
+
+    /// A word or a quoted string.
+    pub fn as_text(&self) -> Result<&str> {
+        match &self.kind {
+            ValueKind::Word(w) | ValueKind::Str(w) => Ok(w),
+            _ => Err(self.expected("a word or string")),
+        }
+    }
+
+    pub fn as_f64(&self) -> Result<f64> {
+        match self.kind {
+            ValueKind::Int(i) => Ok(i as f64),
+            ValueKind::Float(x) => Ok(x),
+            _ => Err(self.expected("a number")),
+        }
+    }
+
+    pub fn as_i64(&self) -> Result<i64> {
+        match self.kind {
+            ValueKind::Int(i) => Ok(i),
+            _ => Err(self.expected("an integer")),
+        }
+    }
+
+    /// A bracketed list's elements (compact numeric lists are expanded into values).
+    pub fn as_list(&self) -> Result<std::borrow::Cow<'_, [Value]>> {
+        use std::borrow::Cow;
+        let loc = &self.loc;
+        let mk = |k: ValueKind| Value::new(k, loc.clone());
+        match &self.kind {
+            ValueKind::List(l) => Ok(Cow::Borrowed(l)),
+            ValueKind::Scalars(s) => Ok(Cow::Owned(
+                s.iter().map(|x| mk(ValueKind::Float(*x))).collect(),
+            )),
+            ValueKind::Labels(s) => Ok(Cow::Owned(
+                s.iter().map(|x| mk(ValueKind::Int(*x))).collect(),
+            )),
+            ValueKind::Vectors(s) => Ok(Cow::Owned(
+                s.iter()
+                    .map(|v| {
+                        mk(ValueKind::List(
+                            v.iter().map(|x| mk(ValueKind::Float(*x))).collect(),
+                        ))
+                    })
+                    .collect(),
+            )),
+            ValueKind::LabelLists(s) => Ok(Cow::Owned(
+                (0..s.len())
+                    .map(|i| {
+                        mk(ValueKind::List(
+                            s.get(i).iter().map(|x| mk(ValueKind::Int(*x))).collect(),
+                        ))
+                    })
+                    .collect(),
+            )),
+            _ => Err(self.expected("a list ( ... )")),
+        }
+    }
+
+    pub fn as_vector(&self) -> Result<[f64; 3]> {
+        let l = self.as_list()?;
+        if l.len() != 3 {
+            return Err(self.expected("a vector (x y z)"));
+        }
+        Ok([l[0].as_f64()?, l[1].as_f64()?, l[2].as_f64()?])
+    }
+
+    pub fn as_scalar_list(&self) -> Result<Vec<f64>> {
+        match &self.kind {
+            ValueKind::Scalars(s) => Ok(s.clone()),
+            ValueKind::Labels(s) => Ok(s.iter().map(|x| *x as f64).collect()),
+            _ => self.as_list()?.iter().map(|v| v.as_f64()).collect(),
+        }
+    }
+
+    pub fn as_label_list(&self) -> Result<Vec<i64>> {
+        match &self.kind {
+            ValueKind::Labels(s) => Ok(s.clone()),
+            _ => self.as_list()?.iter().map(|v| v.as_i64()).collect(),
+        }
+    }
+
+    pub fn as_vector_list(&self) -> Result<Vec<[f64; 3]>> {
+        match &self.kind {
+            ValueKind::Vectors(s) => Ok(s.clone()),
+            _ => self.as_list()?.iter().map(|v| v.as_vector()).collect(),
+        }
+    }
+
+    pub fn as_label_lists(&self) -> Result<LabelLists> {
+        match &self.kind {
+            ValueKind::LabelLists(s) => Ok(s.clone()),
+            _ => {
+                let mut out = LabelLists {
+                    offsets: vec![0],
+                    labels: Vec::new(),
+                };
+                for v in self.as_list()?.iter() {
+                    out.labels.extend(v.as_label_list()?);
+                    out.offsets.push(out.labels.len());
+                }
+                Ok(out)
+            }
+        }
+    }
+}
+
+/// Conversion of a single value to a Rust type, with a located error.
+pub trait FromValue: Sized {
+    fn from_value(v: &Value) -> Result<Self>;
+}
+
+impl FromValue for f64 {
+    fn from_value(v: &Value) -> Result<Self> {
+        v.as_f64()
+    }
+}
+impl FromValue for i64 {
+    fn from_value(v: &Value) -> Result<Self> {
+        v.as_i64()
+    }
+}
+impl FromValue for usize {
+    fn from_value(v: &Value) -> Result<Self> {
+        let i = v.as_i64()?;
+        usize::try_from(i).map_err(|_| {
+            FoamError::at(
+                &v.loc,
+                format!("expected a non-negative integer, found {i}"),
+            )
+        })
+    }
+}
+impl FromValue for String {
+    fn from_value(v: &Value) -> Result<Self> {
+        v.as_text().map(str::to_string)
+    }
+}
+impl FromValue for bool {
+    /// OpenFOAM's Switch: true/false, on/off, yes/no, y/n, t/f, none.
+    fn from_value(v: &Value) -> Result<Self> {
+        let w = v.as_text()?;
+        match w {
+            "true" | "on" | "yes" | "y" | "t" => Ok(true),
+            "false" | "off" | "no" | "n" | "f" | "none" => Ok(false),
+            _ => Err(FoamError::at(
+                &v.loc,
+                format!("expected a switch (true/false, on/off, yes/no), found '{w}'"),
+            )),
+        }
+    }
+}
+impl FromValue for [f64; 3] {
+    fn from_value(v: &Value) -> Result<Self> {
+        v.as_vector()
+    }
+}

@@ -1,0 +1,1 @@
+//! Writing dictionaries and FoamFile headers in OpenFOAM's layout (owned by the parser work).

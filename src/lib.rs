@@ -1,0 +1,5 @@
+//! rarefoam: rarefied multiphase flow (DSMC gas, Lagrangian regolith parcels, MPPIC) in OpenFOAM
+//! case directories. See `docs/architecture.md`.
+
+pub mod foam;
+pub mod mesh;

@@ -1,0 +1,191 @@
+//! The `rarefoam` command line: a thin clap front end, no physics and no parsing here.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "rarefoam",
+    version,
+    about = "Rarefied multiphase flow (DSMC gas, regolith parcels, MPPIC) in OpenFOAM case directories",
+    long_about = "Rarefied multiphase flow in OpenFOAM case directories.\n\
+                  OpenFOAM-style single-dash options work too: `-case DIR` is `--case DIR`."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(clap::Args, Debug, Clone)]
+struct CaseArg {
+    /// The case directory (default: the current directory).
+    #[arg(long = "case", value_name = "DIR", default_value = ".")]
+    case: PathBuf,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Mesh the case from system/blockMeshDict (identical to Debian's OpenFOAM blockMesh).
+    #[command(name = "blockMesh")]
+    BlockMesh {
+        #[command(flatten)]
+        case: CaseArg,
+        /// Use this blockMeshDict instead of system/blockMeshDict.
+        #[arg(long)]
+        dict: Option<PathBuf>,
+    },
+    /// Mesh statistics and quality, as OpenFOAM's checkMesh reports them.
+    #[command(name = "checkMesh")]
+    CheckMesh {
+        #[command(flatten)]
+        case: CaseArg,
+    },
+    /// Print a dictionary (expanded) or one entry of it, like OpenFOAM's foamDictionary.
+    #[command(name = "foamDictionary")]
+    FoamDictionary {
+        /// The dictionary file.
+        file: PathBuf,
+        /// Print only this entry (scoped: `a/b/c` or `a.b.c`).
+        #[arg(long)]
+        entry: Option<String>,
+        /// Print only the value of the entry, without its keyword.
+        #[arg(long)]
+        value: bool,
+        /// Print the keywords of the dictionary (or of the entry's sub-dictionary).
+        #[arg(long)]
+        keywords: bool,
+        /// Accepted for compatibility: the output is always expanded.
+        #[arg(long)]
+        expand: bool,
+    },
+    /// Check a case before a run: engines switched on, dictionaries, mesh and physics quality.
+    Check {
+        #[command(flatten)]
+        case: CaseArg,
+    },
+    /// Run the solver as system/controlDict says.
+    Run {
+        #[command(flatten)]
+        case: CaseArg,
+        /// Number of threads (default: all cores; RAYON_NUM_THREADS is honoured).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Convert the case's time directories to VTK (Debian's foamToVTK works too).
+    #[command(name = "toVTK")]
+    ToVtk {
+        #[command(flatten)]
+        case: CaseArg,
+    },
+    /// Run the verification suite: error against run time for each case.
+    Verify {
+        /// Names of the verification cases (default: all).
+        names: Vec<String>,
+    },
+}
+
+/// OpenFOAM users write `-case DIR`, `-entry KEY`, `-value`: turn a single-dash word option into the
+/// double-dash form clap knows. Single letters (`-h`, `-V`) and negative numbers are left alone.
+fn openfoam_style_args(args: impl Iterator<Item = String>) -> Vec<String> {
+    args.enumerate()
+        .map(|(i, a)| {
+            let is_word_opt = i > 0
+                && a.len() > 2
+                && a.starts_with('-')
+                && !a.starts_with("--")
+                && a[1..]
+                    .chars()
+                    .next()
+                    .is_some_and(|c| c.is_ascii_alphabetic());
+            if is_word_opt {
+                format!("-{a}")
+            } else {
+                a
+            }
+        })
+        .collect()
+}
+
+fn not_yet(what: &str, issue: u32) -> ExitCode {
+    eprintln!(
+        "rarefoam {what}: not available in this version: its engine is planned in issue {issue}; nothing was run"
+    );
+    ExitCode::from(2)
+}
+
+/// Print an error and exit non-zero; never a panic on user input.
+fn report<T>(r: Result<T, rarefoam::foam::FoamError>) -> ExitCode {
+    match r {
+        Ok(_) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("rarefoam: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn print_report(r: Result<String, rarefoam::foam::FoamError>) -> ExitCode {
+    report(r.map(|text| print!("{text}")))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse_from(openfoam_style_args(std::env::args()));
+    match cli.command {
+        Command::BlockMesh { case, dict } => report(rarefoam::foam::block_mesh::command(
+            &case.case,
+            dict.as_deref(),
+        )),
+        Command::CheckMesh { case } => print_report(rarefoam::mesh::check::command(&case.case)),
+        Command::FoamDictionary {
+            file,
+            entry,
+            value,
+            keywords,
+            expand: _,
+        } => {
+            let opts = rarefoam::foam::foam_dictionary::Options {
+                entry,
+                value,
+                keywords,
+            };
+            print_report(rarefoam::foam::foam_dictionary::command(&file, &opts))
+        }
+        Command::Check { .. } => not_yet("check", 4),
+        Command::Run { .. } => not_yet("run", 4),
+        Command::ToVtk { .. } => not_yet("toVTK", 2),
+        Command::Verify { .. } => not_yet("verify", 4),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::openfoam_style_args;
+
+    #[test]
+    fn single_dash_word_options_become_double_dash() {
+        let a = [
+            "rarefoam",
+            "blockMesh",
+            "-case",
+            "x",
+            "-h",
+            "--case",
+            "-1.5",
+        ]
+        .map(String::from);
+        let b = openfoam_style_args(a.into_iter());
+        assert_eq!(
+            b,
+            [
+                "rarefoam",
+                "blockMesh",
+                "--case",
+                "x",
+                "-h",
+                "--case",
+                "-1.5"
+            ]
+        );
+    }
+}

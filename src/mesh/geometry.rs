@@ -1,0 +1,1 @@
+//! Face and cell geometry as OpenFOAM computes it (triangle and pyramid decomposition).

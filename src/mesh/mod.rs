@@ -1,0 +1,5 @@
+//! Geometry and topology of a polyMesh: face and cell centres, volumes, quality, point location and
+//! particle tracking.
+
+pub mod check;
+pub mod geometry;
