@@ -61,3 +61,52 @@ mod tests {
         }
     }
 }
+
+/// The banner and `FoamFile` header that OpenFOAM v1912 writes at the top of every file, followed by
+/// the separator line and one blank line. `location` is written quoted when given; a binary file
+/// gets the `arch` entry (`"LSB;label=32;scalar=64"`); `note` is written before `location` as
+/// OpenFOAM does for `owner`/`neighbour`.
+pub fn foam_header(
+    class: &str,
+    location: Option<&str>,
+    object: &str,
+    binary: bool,
+    note: Option<&str>,
+) -> String {
+    let mut s = String::from(BANNER);
+    s.push_str("FoamFile\n{\n    version     2.0;\n");
+    s.push_str(&format!(
+        "    format      {};\n",
+        if binary { "binary" } else { "ascii" }
+    ));
+    if binary {
+        s.push_str("    arch        \"LSB;label=32;scalar=64\";\n");
+    }
+    s.push_str(&format!("    class       {class};\n"));
+    if let Some(n) = note {
+        s.push_str(&format!("    note        \"{n}\";\n"));
+    }
+    if let Some(l) = location {
+        s.push_str(&format!("    location    \"{l}\";\n"));
+    }
+    s.push_str(&format!("    object      {object};\n}}\n"));
+    s.push_str(SEPARATOR);
+    s.push_str("\n\n");
+    s
+}
+
+/// The closing line OpenFOAM writes at the end of a file (after one blank line).
+pub const FOOTER: &str =
+    "\n\n// ************************************************************************* //\n";
+
+const BANNER: &str = r"/*--------------------------------*- C++ -*----------------------------------*\
+| =========                 |                                                 |
+| \\      /  F ield         | OpenFOAM: The Open Source CFD Toolbox           |
+|  \\    /   O peration     | Version:                                        |
+|   \\  /    A nd           | Website:  www.openfoam.com                      |
+|    \\/     M anipulation  |                                                 |
+\*---------------------------------------------------------------------------*/
+";
+
+const SEPARATOR: &str =
+    "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //";
