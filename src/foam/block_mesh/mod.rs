@@ -1,10 +1,264 @@
 //! Built-in blockMesh: blockMeshDict -> polyMesh, identical to Debian's OpenFOAM v1912 blockMesh.
+//!
+//! The steps are OpenFOAM's: the blocks form a topology mesh (one cell per block, the patches
+//! as given, the undefined block faces in the default patch); each block creates its points
+//! with its grading and curved edges; points on faces shared by two blocks are merged
+//! geometrically (`blockMesh::calcMergeInfo`); the cells are collapsed to the shape they
+//! degenerate to (wedges become prisms); and the polyMesh is built from the cell shapes and the
+//! patch faces with OpenFOAM's face ordering. Cyclic patches get their faces ordered like
+//! `polyTopoChange` does, and zoned blocks become cellZones.
 
+mod block;
+mod cyclic;
+mod edges;
+mod grading;
+mod patches;
+mod poly;
+mod shapes;
+mod spec;
+mod topology;
+
+pub use spec::BlockMeshSpec;
+
+use crate::foam::dict::Dict;
 use crate::foam::error::{FoamError, Result};
+use crate::foam::mesh_io::{Faces, Patch, PolyMesh, Vec3, Zone};
+use block::Block;
+use poly::{from_shapes, ShapeMeshError};
+use rayon::prelude::*;
+use shapes::CellShape;
 use std::path::Path;
+
+/// Settings that change what is generated (not the mesh itself).
+#[derive(Clone, Debug)]
+pub struct GenerateOptions {
+    /// Significant digits for numbers written into patch entries (`offset`, `rotationAxis` ...),
+    /// as Debian's blockMesh writes them: `max(10, writePrecision)`.
+    pub precision: usize,
+}
+
+impl Default for GenerateOptions {
+    fn default() -> Self {
+        GenerateOptions { precision: 10 }
+    }
+}
+
+/// Mesh a blockMeshDict (default options).
+pub fn generate(dict: &Dict) -> Result<PolyMesh> {
+    generate_with(dict, &GenerateOptions::default())
+}
+
+/// Mesh a blockMeshDict.
+pub fn generate_with(dict: &Dict, opts: &GenerateOptions) -> Result<PolyMesh> {
+    let spec = BlockMeshSpec::from_dict(dict)?;
+    generate_spec(&spec, opts)
+}
+
+/// Mesh a typed specification.
+pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<PolyMesh> {
+    if spec.blocks.is_empty() {
+        return Err(FoamError::at_key(&spec.loc, "blocks", "no blocks defined"));
+    }
+    let topo = topology::topology(spec)?;
+    let blocks: Vec<Block> = spec
+        .blocks
+        .par_iter()
+        .map(|b| Block::create(b, &spec.vertices, &spec.edges))
+        .collect();
+    let mut offsets = Vec::with_capacity(blocks.len());
+    let mut n_total = 0;
+    for b in &blocks {
+        offsets.push(n_total);
+        n_total += b.n_points();
+    }
+    let (merge, n_points) = topology::merge_points(spec, &topo, &blocks, &offsets)?;
+
+    // points: later blocks overwrite merged points, as in OpenFOAM
+    let mut points = vec![Vec3::zeros(); n_points];
+    for (bi, b) in blocks.iter().enumerate() {
+        let off = offsets[bi];
+        for (i, p) in b.points.iter().enumerate() {
+            points[merge[off + i] as usize] = spec.scale * p;
+        }
+    }
+
+    // cells, collapsed to the shape they degenerate to
+    let mut cells: Vec<CellShape> = Vec::with_capacity(blocks.iter().map(|b| b.n_cells()).sum());
+    for (bi, b) in blocks.iter().enumerate() {
+        let off = offsets[bi];
+        let block_cells: Result<Vec<CellShape>> = (0..b.nk)
+            .into_par_iter()
+            .flat_map_iter(|k| {
+                let merge = &merge;
+                (0..b.nj).flat_map(move |j| {
+                    (0..b.ni).map(move |i| {
+                        let c = b.cell(i, j, k).map(|l| merge[off + l]);
+                        CellShape::collapse_hex(c).ok_or_else(|| {
+                            FoamError::at_key(
+                                &spec.blocks[bi].loc,
+                                "blocks",
+                                format!(
+                                    "block {bi}: cell ({i} {j} {k}) collapses to a shape that is neither hex, prism, wedge, pyramid nor tet (points {c:?})"
+                                ),
+                            )
+                        })
+                    })
+                })
+            })
+            .collect();
+        cells.extend(block_cells?);
+    }
+
+    let patch_faces = topology::patch_faces(spec, &topo, &blocks, &offsets, &merge);
+    drop(blocks);
+    let sm = from_shapes(n_points, &cells, &patch_faces).map_err(|e| {
+        let (ShapeMeshError::NotOnCell { patch, face } | ShapeMeshError::AlreadyUsed { patch, face, .. }) = e;
+        FoamError::at(
+            &spec.loc,
+            format!(
+                "internal error: face {face} of patch '{}' does not match the cells of the mesh",
+                topo.patches[patch].name
+            ),
+        )
+    })?;
+
+    // the patches: the topology's, plus a default patch if faces remain
+    let mut patches: Vec<Patch> = Vec::new();
+    let mut starts = sm.patch_starts.clone();
+    let mut sizes = sm.patch_sizes.clone();
+    let mut names: Vec<(String, String, Option<usize>)> = topo
+        .patches
+        .iter()
+        .map(|p| (p.name.clone(), p.patch_type.clone(), p.spec_index))
+        .collect();
+    let n_default = sm.n_faces() - sm.default_start;
+    if n_default > 0 {
+        if let Some(pi) = names.iter().position(|p| p.0 == spec.default_patch_name) {
+            if pi != names.len() - 1 || sizes[pi] != 0 {
+                return Err(FoamError::at_key(
+                    &spec.loc,
+                    "defaultPatch",
+                    format!(
+                        "default patch '{}' already has faces in it or is not last in the list of patches",
+                        spec.default_patch_name
+                    ),
+                ));
+            }
+            names[pi].2 = None;
+            starts[pi] = sm.default_start;
+            sizes[pi] = n_default;
+        } else {
+            names.push((
+                spec.default_patch_name.clone(),
+                spec.default_patch_type.clone(),
+                None,
+            ));
+            starts.push(sm.default_start);
+            sizes.push(n_default);
+        }
+    }
+    for (pi, (name, ty, si)) in names.iter().enumerate() {
+        let (dict, nbr, loc) = match si {
+            Some(i) => {
+                let ps = &spec.patches[*i];
+                (ps.dict.as_ref(), ps.neighbour_patch.as_deref(), ps.loc.clone())
+            }
+            None => (None, None, spec.loc.clone()),
+        };
+        patches.push(patches::make_patch(
+            name,
+            ty,
+            dict,
+            nbr,
+            sizes[pi],
+            starts[pi],
+            opts.precision,
+            &loc,
+        )?);
+    }
+
+    let n_internal = sm.neighbour.len();
+    let mut mesh = PolyMesh {
+        points,
+        faces: sm.faces,
+        owner: sm.owner,
+        neighbour: sm.neighbour,
+        patches,
+        cell_zones: Vec::new(),
+        face_zones: Vec::new(),
+        point_zones: Vec::new(),
+    };
+    debug_assert_eq!(mesh.neighbour.len(), n_internal);
+
+    if mesh.patches.iter().any(|p| patches::is_cyclic(&p.patch_type)) {
+        cyclic::order_cyclic_faces(&mut mesh, spec)?;
+    }
+
+    // cellZones from the zone names of the blocks, in order of first appearance
+    let mut zones: Vec<Zone> = Vec::new();
+    let mut celli = 0u32;
+    for b in &spec.blocks {
+        let n = (b.density[0] * b.density[1] * b.density[2]) as u32;
+        if let Some(z) = &b.zone {
+            let zi = match zones.iter().position(|x| &x.name == z) {
+                Some(i) => i,
+                None => {
+                    zones.push(Zone {
+                        name: z.clone(),
+                        labels: Vec::new(),
+                        flip_map: None,
+                    });
+                    zones.len() - 1
+                }
+            };
+            zones[zi].labels.extend(celli..celli + n);
+        }
+        celli += n;
+    }
+    mesh.cell_zones = zones;
+    Ok(mesh)
+}
+
+/// Compact faces helper for tests and callers that need owned face lists.
+pub fn faces_to_vec(f: &Faces) -> Vec<Vec<u32>> {
+    f.iter().map(|x| x.to_vec()).collect()
+}
 
 /// `rarefoam blockMesh`: read `dict` (default `<case>/system/blockMeshDict`), write
 /// `<case>/constant/polyMesh`.
-pub fn command(case: &Path, _dict: Option<&Path>) -> Result<()> {
-    Err(FoamError::file(case, "blockMesh is not built yet"))
+pub fn command(case: &Path, dict: Option<&Path>) -> Result<()> {
+    let dict_path = match dict {
+        Some(d) if d.is_absolute() => d.to_path_buf(),
+        Some(d) => {
+            let in_case = case.join(d);
+            if in_case.exists() || in_case.with_extension("gz").exists() {
+                in_case
+            } else {
+                d.to_path_buf()
+            }
+        }
+        None => case.join("system").join("blockMeshDict"),
+    };
+    let d = Dict::read(&dict_path)?;
+    let precision = write_precision(case)?;
+    let mesh = generate_with(&d, &GenerateOptions { precision: precision.max(10) })?;
+    Err(FoamError::file(
+        case.join("constant/polyMesh"),
+        format!(
+            "generated {} points, {} faces, {} cells, but the polyMesh writer is not available yet",
+            mesh.n_points(),
+            mesh.n_faces(),
+            mesh.n_cells()
+        ),
+    ))
+}
+
+/// `writePrecision` of the case's controlDict (6 if absent, as OpenFOAM's default).
+fn write_precision(case: &Path) -> Result<usize> {
+    let cd = case.join("system").join("controlDict");
+    if !cd.exists() {
+        return Ok(6);
+    }
+    let d = Dict::read(&cd)?;
+    Ok(d.lookup_opt::<usize>("writePrecision")?.unwrap_or(6))
 }
