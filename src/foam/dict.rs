@@ -427,3 +427,273 @@ impl FromValue for [f64; 3] {
         v.as_vector()
     }
 }
+
+impl Entry {
+    /// A quoted keyword (`"(inlet|outlet)"`) is a pattern, matched as a POSIX extended regular
+    /// expression against the whole name; the key is stored with its quotes.
+    pub fn is_pattern(&self) -> bool {
+        self.key.len() >= 2 && self.key.starts_with('"') && self.key.ends_with('"')
+    }
+
+    /// The keyword without quotes (the pattern text for a pattern keyword).
+    pub fn key_text(&self) -> &str {
+        if self.is_pattern() {
+            &self.key[1..self.key.len() - 1]
+        } else {
+            &self.key
+        }
+    }
+
+    /// Does this entry's keyword match `name` (exactly, or as a pattern)?
+    pub fn matches(&self, name: &str) -> bool {
+        if self.is_pattern() {
+            regex_match(self.key_text(), name)
+        } else {
+            self.key == name
+        }
+    }
+
+    pub fn as_dict(&self) -> Option<&Dict> {
+        match &self.kind {
+            EntryKind::Dict(d) => Some(d),
+            EntryKind::Value(_) => None,
+        }
+    }
+
+    pub fn as_values(&self) -> Option<&[Value]> {
+        match &self.kind {
+            EntryKind::Value(v) => Some(v),
+            EntryKind::Dict(_) => None,
+        }
+    }
+}
+
+impl Dict {
+    /// OpenFOAM's lookup with patterns: an exact keyword first, then pattern keywords
+    /// (`"(inlet|outlet)"`, `".*Wall"`), the last one given winning (as in boundaryField).
+    pub fn get_matching(&self, name: &str) -> Option<&Entry> {
+        self.get(name).or_else(|| {
+            self.entries
+                .iter()
+                .rev()
+                .find(|e| e.is_pattern() && e.matches(name))
+        })
+    }
+
+    /// Scoped lookup as foamDictionary's `-entry` takes it: `a/b/c` (or `a.b.c` when no entry
+    /// has that dotted name); patterns are matched.
+    pub fn get_scoped(&self, path: &str) -> Option<&Entry> {
+        if let Some(e) = self.get_matching(path) {
+            return Some(e);
+        }
+        let sep = if path.contains('/') { '/' } else { '.' };
+        let (head, rest) = path.split_once(sep)?;
+        if head.is_empty() {
+            return self.get_scoped(rest);
+        }
+        // Longest dotted head that names a sub-dictionary.
+        if let Some(d) = self.get_matching(head).and_then(Entry::as_dict) {
+            if let Some(e) = d.get_scoped(rest) {
+                return Some(e);
+            }
+        }
+        if sep == '.' {
+            let mut idx = head.len() + 1;
+            while let Some(k) = path[idx..].find('.') {
+                let h = &path[..idx + k];
+                if let Some(d) = self.get_matching(h).and_then(Entry::as_dict) {
+                    if let Some(e) = d.get_scoped(&path[idx + k + 1..]) {
+                        return Some(e);
+                    }
+                }
+                idx += k + 1;
+            }
+        }
+        None
+    }
+
+    /// Write the dictionary's entries in OpenFOAM's layout (see [`super::dict_write`]).
+    pub fn to_foam_string(&self) -> String {
+        super::dict_write::write_entries(self, 0)
+    }
+}
+
+/// Full match of `text` by the POSIX extended regular expression `pattern` (the subset OpenFOAM
+/// dictionaries use: literals, `.`, `[...]` classes, `*`, `+`, `?`, `{m,n}`, `|`, groups, `\`
+/// escapes). An invalid pattern matches only itself literally.
+pub fn regex_match(pattern: &str, text: &str) -> bool {
+    match regex::parse(pattern) {
+        Some(re) => {
+            let t: Vec<char> = text.chars().collect();
+            regex::match_alt(&re, &t, 0, &mut |p| p == t.len())
+        }
+        None => pattern == text,
+    }
+}
+
+mod regex {
+    pub enum Node {
+        Char(char),
+        Any,
+        Class(Vec<(char, char)>, bool),
+        Group(Vec<Vec<Node>>),
+        Repeat(Box<Node>, usize, usize),
+        Start,
+        End,
+    }
+
+    pub fn parse(p: &str) -> Option<Vec<Vec<Node>>> {
+        let c: Vec<char> = p.chars().collect();
+        let mut i = 0;
+        let r = alt(&c, &mut i)?;
+        (i == c.len()).then_some(r)
+    }
+
+    fn alt(c: &[char], i: &mut usize) -> Option<Vec<Vec<Node>>> {
+        let mut alts = vec![Vec::new()];
+        while *i < c.len() {
+            match c[*i] {
+                '|' => {
+                    *i += 1;
+                    alts.push(Vec::new());
+                }
+                ')' => break,
+                _ => {
+                    let atom = atom(c, i)?;
+                    let atom = repeat(c, i, atom)?;
+                    alts.last_mut()?.push(atom);
+                }
+            }
+        }
+        Some(alts)
+    }
+
+    fn atom(c: &[char], i: &mut usize) -> Option<Node> {
+        let ch = c[*i];
+        *i += 1;
+        Some(match ch {
+            '.' => Node::Any,
+            '^' => Node::Start,
+            '$' => Node::End,
+            '(' => {
+                let g = alt(c, i)?;
+                if c.get(*i) != Some(&')') {
+                    return None;
+                }
+                *i += 1;
+                Node::Group(g)
+            }
+            '[' => {
+                let mut neg = false;
+                if c.get(*i) == Some(&'^') {
+                    neg = true;
+                    *i += 1;
+                }
+                let mut ranges = Vec::new();
+                let mut first = true;
+                loop {
+                    let a = *c.get(*i)?;
+                    if a == ']' && !first {
+                        *i += 1;
+                        break;
+                    }
+                    first = false;
+                    *i += 1;
+                    if c.get(*i) == Some(&'-') && c.get(*i + 1).is_some_and(|&b| b != ']') {
+                        let b = c[*i + 1];
+                        *i += 2;
+                        ranges.push((a, b));
+                    } else {
+                        ranges.push((a, a));
+                    }
+                }
+                Node::Class(ranges, neg)
+            }
+            '\\' => {
+                let e = *c.get(*i)?;
+                *i += 1;
+                match e {
+                    'd' => Node::Class(vec![('0', '9')], false),
+                    'w' => Node::Class(vec![('a', 'z'), ('A', 'Z'), ('0', '9'), ('_', '_')], false),
+                    's' => Node::Class(vec![(' ', ' '), ('\t', '\t'), ('\n', '\n')], false),
+                    _ => Node::Char(e),
+                }
+            }
+            '*' | '+' | '?' => return None,
+            _ => Node::Char(ch),
+        })
+    }
+
+    fn repeat(c: &[char], i: &mut usize, mut a: Node) -> Option<Node> {
+        loop {
+            let (lo, hi) = match c.get(*i) {
+                Some('*') => (0, usize::MAX),
+                Some('+') => (1, usize::MAX),
+                Some('?') => (0, 1),
+                Some('{') => {
+                    let close = c[*i..].iter().position(|&x| x == '}')? + *i;
+                    let body: String = c[*i + 1..close].iter().collect();
+                    let (lo, hi) = match body.split_once(',') {
+                        Some((a, "")) => (a.trim().parse().ok()?, usize::MAX),
+                        Some((a, b)) => (a.trim().parse().ok()?, b.trim().parse().ok()?),
+                        None => {
+                            let n = body.trim().parse().ok()?;
+                            (n, n)
+                        }
+                    };
+                    *i = close;
+                    (lo, hi)
+                }
+                _ => return Some(a),
+            };
+            *i += 1;
+            a = Node::Repeat(Box::new(a), lo, hi);
+        }
+    }
+
+    pub fn match_alt(
+        alts: &[Vec<Node>],
+        t: &[char],
+        p: usize,
+        k: &mut dyn FnMut(usize) -> bool,
+    ) -> bool {
+        alts.iter().any(|seq| match_seq(seq, t, p, k))
+    }
+
+    fn match_seq(seq: &[Node], t: &[char], p: usize, k: &mut dyn FnMut(usize) -> bool) -> bool {
+        match seq.split_first() {
+            None => k(p),
+            Some((n, rest)) => match_node(n, t, p, &mut |q| match_seq(rest, t, q, k)),
+        }
+    }
+
+    fn match_node(n: &Node, t: &[char], p: usize, k: &mut dyn FnMut(usize) -> bool) -> bool {
+        match n {
+            Node::Char(c) => p < t.len() && t[p] == *c && k(p + 1),
+            Node::Any => p < t.len() && k(p + 1),
+            Node::Class(r, neg) => {
+                p < t.len() && (r.iter().any(|&(a, b)| a <= t[p] && t[p] <= b) != *neg) && k(p + 1)
+            }
+            Node::Group(g) => match_alt(g, t, p, k),
+            Node::Start => p == 0 && k(p),
+            Node::End => p == t.len() && k(p),
+            Node::Repeat(a, lo, hi) => rep(a, *lo, *hi, t, p, 0, k),
+        }
+    }
+
+    fn rep(
+        a: &Node,
+        lo: usize,
+        hi: usize,
+        t: &[char],
+        p: usize,
+        n: usize,
+        k: &mut dyn FnMut(usize) -> bool,
+    ) -> bool {
+        // Greedy: try one more repetition first (guarding against empty loops).
+        if n < hi && match_node(a, t, p, &mut |q| q > p && rep(a, lo, hi, t, q, n + 1, k)) {
+            return true;
+        }
+        n >= lo && k(p)
+    }
+}

@@ -1,19 +1,1937 @@
-//! nom parser for the FoamFile syntax (owned by the parser work; see dict.rs for the data model).
+//! The FoamFile parser (nom for the lexemes, a recursive-descent driver for the structure).
+//!
+//! Design:
+//! - The input is bytes: ascii files and binary files (`format binary;`) go through the same code;
+//!   count-prefixed lists `N(...)` hold raw bytes in a binary file when the element type is known from
+//!   the context (the header `class` for a bare top-level list, a preceding `List<scalar>` word).
+//! - Directives and `$macro`s are expanded while parsing: the dictionaries under construction are
+//!   kept on a stack, so a `$var` sees what was read before it, in its dictionary and the enclosing
+//!   ones, like OpenFOAM's dictionary reader.
+//! - Lists of plain numbers go straight into the compact variants (`Scalars`, `Labels`), lists of
+//!   numeric lists into `Vectors` / `LabelLists`, without a [`Value`] per number.
+//! - Locations are computed lazily from byte offsets (lines counted incrementally).
+//!
+//! `#includeEtc` resolves against `$WM_PROJECT_DIR/etc` (or Debian's `/usr/share/openfoam/etc` when
+//! `WM_PROJECT_DIR` is unset and that directory exists); OpenFOAM's user and site etc directories are
+//! not searched.
 
-use super::dict::Dict;
-use super::error::{FoamError, Result};
-use std::path::Path;
+use super::dict::{Dict, Entry, EntryKind, LabelLists, Value, ValueKind};
+use super::error::{FoamError, Loc, Result, SourceFile};
+use nom::bytes::complete::{tag, take_until, take_while};
+use nom::IResult;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
+/// Read a file (`.gz` transparently; `path.gz` if `path` is absent) and parse it.
 pub(crate) fn read_file(path: &Path) -> Result<Dict> {
-    Err(FoamError::file(
-        path,
-        "the dictionary parser is not built yet",
-    ))
+    let (real, bytes) = read_bytes(path)?;
+    parse_bytes(bytes, &real)
 }
 
-pub(crate) fn parse_text(_text: String, name: &Path) -> Result<Dict> {
-    Err(FoamError::file(
-        name,
-        "the dictionary parser is not built yet",
-    ))
+/// Parse text; `name` is the file name used in locations and for relative includes.
+pub(crate) fn parse_text(text: String, name: &Path) -> Result<Dict> {
+    let file = SourceFile::new(name, text);
+    let mut ctx = Ctx::new(Loc::new(file.clone(), 1, 1));
+    {
+        let mut p = Parser::new(file.text.as_bytes(), file.clone(), name, true);
+        p.parse_entries(&mut ctx, None)?;
+    }
+    Ok(ctx.finish())
+}
+
+/// Read the bytes of a file, trying `path.gz` if `path` does not exist; gunzip `*.gz`.
+pub(crate) fn read_bytes(path: &Path) -> Result<(PathBuf, Vec<u8>)> {
+    let real = if path.exists() {
+        path.to_path_buf()
+    } else {
+        let mut gz = path.as_os_str().to_owned();
+        gz.push(".gz");
+        let gz = PathBuf::from(gz);
+        if gz.exists() {
+            gz
+        } else {
+            return Err(FoamError::file(
+                path,
+                "file not found (nor a gzipped version with .gz)",
+            ));
+        }
+    };
+    let raw = std::fs::read(&real).map_err(|e| FoamError::io(&real, e))?;
+    if real.extension().is_some_and(|e| e == "gz") || raw.starts_with(&[0x1f, 0x8b]) {
+        let mut out = Vec::with_capacity(raw.len() * 4);
+        flate2::read::MultiGzDecoder::new(&raw[..])
+            .read_to_end(&mut out)
+            .map_err(|e| FoamError::file(&real, format!("cannot gunzip: {e}")))?;
+        Ok((real, out))
+    } else {
+        Ok((real, raw))
+    }
+}
+
+fn parse_bytes(bytes: Vec<u8>, path: &Path) -> Result<Dict> {
+    match String::from_utf8(bytes) {
+        Ok(text) => parse_text(text, path),
+        Err(e) => {
+            // Binary content: the parser reads the raw bytes; the source text kept for error
+            // messages has every non-ascii byte replaced by '?', so offsets stay the same.
+            let bytes = e.into_bytes();
+            let text: String = bytes
+                .iter()
+                .map(|&b| if b < 128 { b as char } else { '?' })
+                .collect();
+            let file = SourceFile::new(path, text);
+            let mut ctx = Ctx::new(Loc::new(file.clone(), 1, 1));
+            {
+                let mut p = Parser::new(&bytes, file.clone(), path, true);
+                p.parse_entries(&mut ctx, None)?;
+            }
+            Ok(ctx.finish())
+        }
+    }
+}
+
+/// What a list's elements are, when the context says it.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Hint {
+    None,
+    Scalar,
+    Label,
+    Bool,
+    Vector,
+    /// A tensor-like type with this many scalar components (binary: stored flattened as Scalars).
+    Components(usize),
+    /// A list of integer lists (faceList, labelListList, cellList).
+    LabelList,
+    /// Two consecutive label lists: offsets and labels (faceCompactList).
+    Compact,
+}
+
+impl Hint {
+    fn from_list_word(w: &str) -> Hint {
+        match w {
+            "List<scalar>" => Hint::Scalar,
+            "List<label>" => Hint::Label,
+            "List<bool>" => Hint::Bool,
+            "List<vector>" => Hint::Vector,
+            "List<sphericalTensor>" => Hint::Components(1),
+            "List<symmTensor>" => Hint::Components(6),
+            "List<tensor>" => Hint::Components(9),
+            _ => Hint::None,
+        }
+    }
+
+    fn from_class(c: &str) -> Hint {
+        match c {
+            "labelList" | "labelField" => Hint::Label,
+            "boolList" | "boolField" => Hint::Bool,
+            "scalarList" | "scalarField" => Hint::Scalar,
+            "vectorList" | "vectorField" | "pointField" | "vectorIOField" | "vectorIOList" => {
+                Hint::Vector
+            }
+            "faceList" | "cellList" | "labelListList" => Hint::LabelList,
+            "faceCompactList"
+            | "cellCompactList"
+            | "labelListListCompact"
+            | "faceCompactIOList" => Hint::Compact,
+            _ => Hint::None,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Arch {
+    label_bytes: usize,
+    scalar_bytes: usize,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum InputMode {
+    Merge,
+    Overwrite,
+    Protect,
+    Warn,
+    Error,
+}
+
+/// Parsing state shared across included files: the dictionaries under construction.
+struct Ctx {
+    stack: Vec<Dict>,
+    mode: InputMode,
+    include_depth: usize,
+}
+
+impl Ctx {
+    fn new(loc: Loc) -> Self {
+        Ctx {
+            stack: vec![Dict::new(loc)],
+            mode: InputMode::Merge,
+            include_depth: 0,
+        }
+    }
+
+    fn finish(mut self) -> Dict {
+        self.stack.pop().expect("top dictionary")
+    }
+
+    fn cur(&mut self) -> &mut Dict {
+        self.stack.last_mut().expect("current dictionary")
+    }
+
+    /// Add an entry to the current dictionary under the current `#inputMode`.
+    fn add(&mut self, e: Entry) -> Result<()> {
+        let mode = self.mode;
+        let d = self.cur();
+        add_entry(d, e, mode)
+    }
+}
+
+/// OpenFOAM's `dictionary::add` semantics (merge: a sub-dictionary given twice is merged, any other
+/// repeated keyword replaces the earlier entry in place).
+fn add_entry(d: &mut Dict, e: Entry, mode: InputMode) -> Result<()> {
+    let Some(i) = d.entries.iter().position(|x| x.key == e.key) else {
+        d.entries.push(e);
+        return Ok(());
+    };
+    match mode {
+        InputMode::Merge => {
+            if let (EntryKind::Dict(old), EntryKind::Dict(_)) = (&d.entries[i].kind, &e.kind) {
+                let _ = old;
+                let EntryKind::Dict(new) = e.kind else {
+                    unreachable!()
+                };
+                let EntryKind::Dict(old) = &mut d.entries[i].kind else {
+                    unreachable!()
+                };
+                merge_dict(old, new);
+            } else {
+                d.entries[i] = e;
+            }
+        }
+        InputMode::Overwrite => d.entries[i] = e,
+        InputMode::Protect => {}
+        InputMode::Warn => {
+            eprintln!(
+                "warning: {}: keyword '{}' is already defined at {}; the new entry is ignored \
+                 (#inputMode warn)",
+                e.key_loc, e.key, d.entries[i].key_loc
+            );
+        }
+        InputMode::Error => {
+            return Err(FoamError::at_key(
+                &e.key_loc,
+                &e.key,
+                format!(
+                    "keyword '{}' is already defined at {} (#inputMode error)",
+                    e.key, d.entries[i].key_loc
+                ),
+            ))
+        }
+    }
+    Ok(())
+}
+
+/// Merge `new` into `old` (OpenFOAM's `dictionary::merge`).
+pub(crate) fn merge_dict(old: &mut Dict, new: Dict) {
+    for e in new.entries {
+        // Merging never fails in Merge mode.
+        let _ = add_entry(old, e, InputMode::Merge);
+    }
+}
+
+/// Result of scanning a number.
+enum Num {
+    Int(i64),
+    Float(f64),
+}
+
+/// Delimiters that end a number or a word.
+#[inline]
+fn is_delim(b: u8) -> bool {
+    matches!(
+        b,
+        b' ' | b'\t'
+            | b'\n'
+            | b'\r'
+            | b'\x0c'
+            | b'\x0b'
+            | b'('
+            | b')'
+            | b'{'
+            | b'}'
+            | b'['
+            | b']'
+            | b';'
+            | b'"'
+    )
+}
+
+#[inline]
+fn is_ws(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\n' | b'\r' | b'\x0c' | b'\x0b')
+}
+
+/// Does a number start at `p`? (`[+-]?(digit|.digit)`)
+#[inline]
+fn number_starts(s: &[u8], p: usize) -> bool {
+    let mut i = p;
+    if i < s.len() && (s[i] == b'+' || s[i] == b'-') {
+        i += 1;
+    }
+    if i < s.len() && s[i] == b'.' {
+        i += 1;
+    }
+    i < s.len() && s[i].is_ascii_digit()
+}
+
+/// nom: a line comment (`// ...` up to, not including, the end of line).
+fn line_comment(i: &[u8]) -> IResult<&[u8], &[u8]> {
+    let (i, _) = tag("//")(i)?;
+    take_while(|b| b != b'\n')(i)
+}
+
+/// nom: a block comment `/* ... */`.
+fn block_comment(i: &[u8]) -> IResult<&[u8], &[u8]> {
+    let (i, _) = tag("/*")(i)?;
+    let (i, body) = take_until("*/")(i)?;
+    let (i, _) = tag("*/")(i)?;
+    Ok((i, body))
+}
+
+/// nom: a verbatim block `#{ ... #}` (the body, without the markers).
+fn verbatim(i: &[u8]) -> IResult<&[u8], &[u8]> {
+    let (i, _) = tag("#{")(i)?;
+    let (i, body) = take_until("#}")(i)?;
+    let (i, _) = tag("#}")(i)?;
+    Ok((i, body))
+}
+
+struct Parser<'a> {
+    s: &'a [u8],
+    pos: usize,
+    file: Arc<SourceFile>,
+    dir: PathBuf,
+    /// Lazy line tracking: the line number at byte `lpos`, and where that line starts.
+    lpos: usize,
+    lline: u32,
+    lstart: usize,
+    binary: Option<Arch>,
+    class: Option<String>,
+    /// The top-level file (its FoamFile header is kept; an included file's is dropped).
+    is_top: bool,
+}
+
+impl<'a> Parser<'a> {
+    fn new(s: &'a [u8], file: Arc<SourceFile>, path: &Path, is_top: bool) -> Self {
+        let dir = path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
+        Parser {
+            s,
+            pos: 0,
+            file,
+            dir,
+            lpos: 0,
+            lline: 1,
+            lstart: 0,
+            binary: None,
+            class: None,
+            is_top,
+        }
+    }
+
+    fn loc_at(&mut self, p: usize) -> Loc {
+        let p = p.min(self.s.len());
+        if p < self.lpos {
+            self.lpos = 0;
+            self.lline = 1;
+            self.lstart = 0;
+        }
+        let seg = &self.s[self.lpos..p];
+        let n = seg.iter().filter(|&&b| b == b'\n').count();
+        if n > 0 {
+            let last = seg.iter().rposition(|&b| b == b'\n').unwrap_or(0);
+            self.lstart = self.lpos + last + 1;
+        }
+        self.lline += n as u32;
+        self.lpos = p;
+        Loc::new(self.file.clone(), self.lline, (p - self.lstart + 1) as u32)
+    }
+
+    fn loc(&mut self) -> Loc {
+        self.loc_at(self.pos)
+    }
+
+    fn err_at(&mut self, p: usize, msg: impl Into<String>) -> FoamError {
+        let l = self.loc_at(p);
+        FoamError::at(&l, msg)
+    }
+
+    #[inline]
+    fn peek(&self) -> Option<u8> {
+        self.s.get(self.pos).copied()
+    }
+
+    /// Skip whitespace and comments.
+    fn skip_ws(&mut self) -> Result<()> {
+        let s = self.s;
+        let mut p = self.pos;
+        loop {
+            while p < s.len() && is_ws(s[p]) {
+                p += 1;
+            }
+            if p + 1 < s.len() && s[p] == b'/' {
+                if s[p + 1] == b'/' {
+                    let (rest, _) =
+                        line_comment(&s[p..]).map_err(|_| self.err_at(p, "bad comment"))?;
+                    p = s.len() - rest.len();
+                    continue;
+                }
+                if s[p + 1] == b'*' {
+                    match block_comment(&s[p..]) {
+                        Ok((rest, _)) => {
+                            p = s.len() - rest.len();
+                            continue;
+                        }
+                        Err(_) => {
+                            return Err(self
+                                .err_at(p, "unterminated comment: this '/*' has no closing '*/'"))
+                        }
+                    }
+                }
+            }
+            break;
+        }
+        self.pos = p;
+        Ok(())
+    }
+
+    /// Scan a number at `pos` (which must satisfy `number_starts`). Returns `None` if the token
+    /// continues with word characters (then it is a word, like `1a`), an error if it is number-like
+    /// but malformed (`1.2.3`, `1e`).
+    #[inline]
+    fn scan_number(&mut self) -> Result<Option<Num>> {
+        let s = self.s;
+        let start = self.pos;
+        let mut i = start;
+        let neg = s[i] == b'-';
+        if s[i] == b'-' || s[i] == b'+' {
+            i += 1;
+        }
+        let dstart = i;
+        let mut v: u64 = 0;
+        while i < s.len() && s[i].is_ascii_digit() {
+            v = v.wrapping_mul(10).wrapping_add((s[i] - b'0') as u64);
+            i += 1;
+        }
+        let ndig = i - dstart;
+        let ends = i >= s.len()
+            || is_delim(s[i])
+            || (s[i] == b'/' && i + 1 < s.len() && matches!(s[i + 1], b'/' | b'*'));
+        if ends && ndig > 0 && ndig <= 18 {
+            self.pos = i;
+            let v = v as i64;
+            return Ok(Some(Num::Int(if neg { -v } else { v })));
+        }
+        // General case: the run of number characters.
+        let mut j = i;
+        while j < s.len() && matches!(s[j], b'0'..=b'9' | b'.' | b'e' | b'E' | b'+' | b'-') {
+            j += 1;
+        }
+        if j < s.len() && !is_delim(s[j]) && s[j] != b'/' && s[j] != b',' {
+            // `1a`, `2D`, `0x1`: a word.
+            return Ok(None);
+        }
+        let txt = std::str::from_utf8(&s[start..j]).unwrap_or("");
+        let is_int = s[dstart..j].iter().all(|b| b.is_ascii_digit());
+        if is_int {
+            if let Ok(v) = txt.parse::<i64>() {
+                self.pos = j;
+                return Ok(Some(Num::Int(v)));
+            }
+        }
+        match txt.parse::<f64>() {
+            Ok(x) => {
+                self.pos = j;
+                Ok(Some(Num::Float(x)))
+            }
+            Err(_) => Err(self.err_at(start, format!("bad number '{txt}'"))),
+        }
+    }
+
+    /// A word token at `pos` (may contain balanced parentheses: `div(phi,U)`).
+    fn scan_word(&mut self) -> &'a str {
+        let s = self.s;
+        let start = self.pos;
+        let mut i = start;
+        let mut depth = 0usize;
+        while i < s.len() {
+            let b = s[i];
+            if is_ws(b) || matches!(b, b'"' | b';' | b'{' | b'}') {
+                break;
+            }
+            if b == b'/' && i + 1 < s.len() && matches!(s[i + 1], b'/' | b'*') {
+                break;
+            }
+            if b == b'(' {
+                depth += 1;
+            } else if b == b')' {
+                if depth == 0 {
+                    break;
+                }
+                depth -= 1;
+            }
+            i += 1;
+        }
+        self.pos = i;
+        // Non-utf8 bytes (only possible in a binary file) are replaced.
+        std::str::from_utf8(&s[start..i]).unwrap_or("?")
+    }
+
+    /// A double-quoted string at `pos`; OpenFOAM's rules: `\"` is a quote, a backslash before a
+    /// newline continues the line, other backslashes are kept.
+    fn scan_string(&mut self) -> Result<String> {
+        let s = self.s;
+        let start = self.pos;
+        let mut i = start + 1;
+        let mut out = Vec::new();
+        while i < s.len() {
+            match s[i] {
+                b'"' => {
+                    self.pos = i + 1;
+                    return Ok(String::from_utf8_lossy(&out).into_owned());
+                }
+                b'\\' if i + 1 < s.len() && s[i + 1] == b'"' => {
+                    out.push(b'"');
+                    i += 2;
+                }
+                b'\\' if i + 1 < s.len() && s[i + 1] == b'\n' => {
+                    i += 2;
+                }
+                b'\\' if i + 2 < s.len() && s[i + 1] == b'\r' && s[i + 2] == b'\n' => {
+                    i += 3;
+                }
+                b'\n' => {
+                    return Err(self.err_at(
+                        start,
+                        "unterminated string: this '\"' has no closing '\"' on its line \
+                         (end a line with '\\' to continue a string)",
+                    ))
+                }
+                b => {
+                    out.push(b);
+                    i += 1;
+                }
+            }
+        }
+        Err(self.err_at(
+            start,
+            "unterminated string: this '\"' has no closing '\"' before the end of the file",
+        ))
+    }
+
+    /// Parse entries into the current dictionary (`ctx.stack.last()`) until `}` (when `open` is
+    /// the position of the `{`) or the end of the input.
+    fn parse_entries(&mut self, ctx: &mut Ctx, open: Option<usize>) -> Result<()> {
+        loop {
+            self.skip_ws()?;
+            let Some(c) = self.peek() else {
+                if let Some(o) = open {
+                    return Err(self.err_at(
+                        o,
+                        "unclosed '{': this sub-dictionary is not closed by a '}' before the end \
+                         of the file",
+                    ));
+                }
+                return Ok(());
+            };
+            match c {
+                b'}' => {
+                    if open.is_some() {
+                        self.pos += 1;
+                        return Ok(());
+                    }
+                    return Err(
+                        self.err_at(self.pos, "unexpected '}': no sub-dictionary is open here")
+                    );
+                }
+                b';' => {
+                    // A lone ';' is ignored, as OpenFOAM does.
+                    self.pos += 1;
+                }
+                b'#' => self.directive(ctx)?,
+                b'$' => self.key_variable(ctx)?,
+                b')' => return Err(self.err_at(self.pos, "unexpected ')': no list is open here")),
+                b'{' => {
+                    return Err(self.err_at(
+                        self.pos,
+                        "unexpected '{': expected a keyword before a sub-dictionary",
+                    ))
+                }
+                b'(' | b'0'..=b'9' | b'-' | b'+' | b'.'
+                    if ctx.stack.len() == 1 && (c == b'(' || number_starts(self.s, self.pos)) =>
+                {
+                    self.bare_list(ctx)?
+                }
+                b'"' => {
+                    let kpos = self.pos;
+                    let kl = self.loc();
+                    let s = self.scan_string()?;
+                    let _ = kpos;
+                    self.entry_body(ctx, format!("\"{s}\""), kl)?;
+                }
+                b'[' | b'(' => {
+                    return Err(self.err_at(
+                        self.pos,
+                        format!("expected a keyword, found '{}'", c as char),
+                    ))
+                }
+                _ => {
+                    if number_starts(self.s, self.pos) {
+                        let p = self.pos;
+                        let save = self.pos;
+                        if self.scan_number()?.is_some() {
+                            self.pos = save;
+                            return Err(self.err_at(p, "expected a keyword, found a number"));
+                        }
+                    }
+                    let kl = self.loc();
+                    let w = self.scan_word().to_string();
+                    self.entry_body(ctx, w, kl)?;
+                }
+            }
+        }
+    }
+
+    /// After a keyword: a sub-dictionary `{ ... }` or values up to `;`.
+    fn entry_body(&mut self, ctx: &mut Ctx, key: String, key_loc: Loc) -> Result<()> {
+        self.skip_ws()?;
+        if self.peek() == Some(b'{') {
+            let open = self.pos;
+            self.pos += 1;
+            let dl = self.loc_at(open);
+            ctx.stack.push(Dict::new(dl));
+            let r = self.parse_entries(ctx, Some(open));
+            let d = ctx.stack.pop().expect("pushed dictionary");
+            r?;
+            return self.finish_entry(ctx, key, key_loc, EntryKind::Dict(d));
+        }
+        let (vals, from_dict_var) = self.parse_values(ctx, &key, &key_loc)?;
+        if from_dict_var && vals.len() == 1 {
+            if let ValueKind::Dict(_) = &vals[0].kind {
+                let v = vals.into_iter().next().expect("one value");
+                let ValueKind::Dict(d) = v.kind else {
+                    unreachable!()
+                };
+                return self.finish_entry(ctx, key, key_loc, EntryKind::Dict(d));
+            }
+        }
+        self.finish_entry(ctx, key, key_loc, EntryKind::Value(vals))
+    }
+
+    fn finish_entry(
+        &mut self,
+        ctx: &mut Ctx,
+        key: String,
+        key_loc: Loc,
+        kind: EntryKind,
+    ) -> Result<()> {
+        if key == "FoamFile" && ctx.stack.len() == 1 {
+            if let EntryKind::Dict(h) = &kind {
+                self.read_header(h)?;
+            }
+            if !self.is_top {
+                return Ok(());
+            }
+        }
+        ctx.add(Entry { key, key_loc, kind })
+    }
+
+    fn read_header(&mut self, h: &Dict) -> Result<()> {
+        if let Some(c) = h.get("class") {
+            if let EntryKind::Value(v) = &c.kind {
+                if let Some(Ok(w)) = v.first().map(|x| x.as_text()) {
+                    self.class = Some(w.to_string());
+                }
+            }
+        }
+        let fmt = h.get("format").and_then(|e| match &e.kind {
+            EntryKind::Value(v) => v.first().and_then(|x| x.as_text().ok()).map(str::to_string),
+            _ => None,
+        });
+        if fmt.as_deref() == Some("binary") {
+            let mut arch = Arch {
+                label_bytes: 4,
+                scalar_bytes: 8,
+            };
+            if let Some(e) = h.get("arch") {
+                if let EntryKind::Value(v) = &e.kind {
+                    if let Some(Ok(a)) = v.first().map(|x| x.as_text()) {
+                        let aloc = v[0].loc.clone();
+                        for part in a.split(';') {
+                            let part = part.trim();
+                            if let Some(n) = part.strip_prefix("label=") {
+                                arch.label_bytes = match n {
+                                    "32" => 4,
+                                    "64" => 8,
+                                    _ => {
+                                        return Err(FoamError::at_key(
+                                            &aloc,
+                                            "arch",
+                                            format!("unsupported label size '{n}'; valid: 32, 64"),
+                                        ))
+                                    }
+                                };
+                            } else if let Some(n) = part.strip_prefix("scalar=") {
+                                arch.scalar_bytes = match n {
+                                    "32" => 4,
+                                    "64" => 8,
+                                    _ => {
+                                        return Err(FoamError::at_key(
+                                            &aloc,
+                                            "arch",
+                                            format!("unsupported scalar size '{n}'; valid: 32, 64"),
+                                        ))
+                                    }
+                                };
+                            } else if part == "MSB" {
+                                return Err(FoamError::at_key(
+                                    &aloc,
+                                    "arch",
+                                    "big-endian (MSB) binary files are not supported; valid: LSB",
+                                ));
+                            }
+                        }
+                    }
+                }
+            }
+            self.binary = Some(arch);
+        }
+        Ok(())
+    }
+
+    /// Values up to the `;` ending an entry. The flag tells whether the values came from one `$var`
+    /// (so that `key $dict;` becomes a dictionary entry).
+    fn parse_values(
+        &mut self,
+        ctx: &mut Ctx,
+        key: &str,
+        key_loc: &Loc,
+    ) -> Result<(Vec<Value>, bool)> {
+        let mut vals: Vec<Value> = Vec::new();
+        let mut hint = Hint::None;
+        let mut last_end = self.pos;
+        let mut only_var = true;
+        let mut n_tokens = 0usize;
+        loop {
+            self.skip_ws()?;
+            let Some(c) = self.peek() else {
+                return Err(self.missing_semicolon(key, key_loc, last_end, "the end of the file"));
+            };
+            match c {
+                b';' => {
+                    self.pos += 1;
+                    return Ok((vals, only_var && n_tokens == 1));
+                }
+                b'}' => {
+                    return Err(self.missing_semicolon(key, key_loc, last_end, "'}'"));
+                }
+                b')' => {
+                    return Err(self.err_at(
+                        self.pos,
+                        format!("unexpected ')' in entry '{key}': no list is open here"),
+                    ))
+                }
+                _ => {
+                    n_tokens += 1;
+                    if c != b'$' {
+                        only_var = false;
+                    }
+                    self.parse_value(ctx, &mut hint, &mut vals, false)?;
+                    last_end = self.pos;
+                }
+            }
+        }
+    }
+
+    fn missing_semicolon(&mut self, key: &str, key_loc: &Loc, at: usize, found: &str) -> FoamError {
+        let l = self.loc_at(at);
+        FoamError::at_key(
+            &l,
+            key,
+            format!(
+                "missing ';' at the end of entry '{key}' (keyword at line {}), found {found}",
+                key_loc.line
+            ),
+        )
+    }
+
+    /// One value token (or bracketed group) appended to `out` (a `$var` may append several).
+    fn parse_value(
+        &mut self,
+        ctx: &mut Ctx,
+        hint: &mut Hint,
+        out: &mut Vec<Value>,
+        in_list: bool,
+    ) -> Result<()> {
+        let c = self.peek().expect("caller checked");
+        let start = self.pos;
+        match c {
+            b'(' => {
+                let h = std::mem::replace(hint, Hint::None);
+                let v = self.list(ctx, None, h, start)?;
+                out.push(v);
+            }
+            b'[' => out.push(self.dimensions()?),
+            b'"' => {
+                let l = self.loc();
+                let s = self.scan_string()?;
+                out.push(Value::new(ValueKind::Str(s), l));
+            }
+            b'{' => {
+                let l = self.loc();
+                self.pos += 1;
+                ctx.stack.push(Dict::new(l.clone()));
+                let r = self.parse_entries(ctx, Some(start));
+                let d = ctx.stack.pop().expect("pushed dictionary");
+                r?;
+                out.push(Value::new(ValueKind::Dict(d), l));
+            }
+            b'$' => {
+                let l = self.loc();
+                let name = self.scan_variable()?;
+                self.expand_variable(ctx, &name, &l, out, in_list)?;
+            }
+            b'#' => {
+                if self.s[start..].starts_with(b"#{") {
+                    let l = self.loc();
+                    match verbatim(&self.s[start..]) {
+                        Ok((rest, body)) => {
+                            self.pos = self.s.len() - rest.len();
+                            out.push(Value::new(
+                                ValueKind::Str(String::from_utf8_lossy(body).into_owned()),
+                                l,
+                            ));
+                        }
+                        Err(_) => {
+                            return Err(self.err_at(
+                                start,
+                                "unterminated verbatim block: this '#{' has no closing '#}'",
+                            ))
+                        }
+                    }
+                } else {
+                    self.pos += 1;
+                    let w = self.scan_word().to_string();
+                    return Err(self.refuse_directive(start, &w, true));
+                }
+            }
+            _ if number_starts(self.s, self.pos) => {
+                let l = self.loc();
+                match self.scan_number()? {
+                    Some(n) => {
+                        // A count: `N(...)`, `N{v}`, `N (...)`.
+                        if let Num::Int(count) = n {
+                            if count >= 0 {
+                                let after = self.pos;
+                                self.skip_ws()?;
+                                let adjacent = self.pos == after;
+                                match self.peek() {
+                                    Some(b'(') => {
+                                        let h = std::mem::replace(hint, Hint::None);
+                                        let lp = self.pos;
+                                        if adjacent || self.binary.is_some() {
+                                            let v = self.list(ctx, Some(count as usize), h, lp)?;
+                                            out.push(Value { loc: l, ..v });
+                                            return Ok(());
+                                        }
+                                        // `N (` with white space: a count when it matches.
+                                        let v = self.list(ctx, None, h, lp)?;
+                                        if list_len(&v.kind) == Some(count as usize) {
+                                            out.push(Value { loc: l, ..v });
+                                        } else {
+                                            out.push(Value::new(ValueKind::Int(count), l));
+                                            out.push(v);
+                                        }
+                                        return Ok(());
+                                    }
+                                    Some(b'{') if adjacent => {
+                                        let h = std::mem::replace(hint, Hint::None);
+                                        let v = self.uniform_list(ctx, count as usize, h, l)?;
+                                        out.push(v);
+                                        return Ok(());
+                                    }
+                                    _ => {
+                                        self.pos = after;
+                                    }
+                                }
+                            }
+                            out.push(Value::new(ValueKind::Int(count), l));
+                        } else if let Num::Float(x) = n {
+                            out.push(Value::new(ValueKind::Float(x), l));
+                        }
+                        *hint = Hint::None;
+                    }
+                    None => {
+                        let w = self.scan_word().to_string();
+                        out.push(Value::new(ValueKind::Word(w), l));
+                    }
+                }
+            }
+            _ => {
+                let l = self.loc();
+                let w = self.scan_word();
+                if w.is_empty() {
+                    return Err(self.err_at(start, format!("unexpected '{}'", c as char)));
+                }
+                *hint = Hint::from_list_word(w);
+                out.push(Value::new(ValueKind::Word(w.to_string()), l));
+            }
+        }
+        Ok(())
+    }
+
+    /// `N{value}`: N copies (compact for numbers and vectors).
+    fn uniform_list(&mut self, ctx: &mut Ctx, n: usize, hint: Hint, l: Loc) -> Result<Value> {
+        let open = self.pos;
+        self.pos += 1;
+        self.skip_ws()?;
+        let mut one = Vec::new();
+        let mut h = Hint::None;
+        match self.peek() {
+            None => {
+                return Err(self.err_at(
+                    open,
+                    "unclosed '{': this uniform list N{value} is not closed",
+                ))
+            }
+            Some(b'}') => {
+                return Err(self.err_at(self.pos, "expected a value in N{value}, found '}'"))
+            }
+            _ => self.parse_value(ctx, &mut h, &mut one, true)?,
+        }
+        self.skip_ws()?;
+        if self.peek() != Some(b'}') {
+            return Err(self.err_at(
+                open,
+                "expected '}' after the value of this uniform list N{value}",
+            ));
+        }
+        self.pos += 1;
+        if one.len() != 1 {
+            return Err(self.err_at(open, "expected a single value in N{value}"));
+        }
+        let v = one.pop().expect("one value");
+        let kind = match (&v.kind, hint) {
+            (ValueKind::Int(i), Hint::Scalar) => ValueKind::Scalars(vec![*i as f64; n]),
+            (ValueKind::Int(i), _) => ValueKind::Labels(vec![*i; n]),
+            (ValueKind::Float(x), _) => ValueKind::Scalars(vec![*x; n]),
+            (ValueKind::Scalars(_), _) | (ValueKind::Labels(_), _) if s_len3(&v.kind) => {
+                let a = v.as_vector()?;
+                ValueKind::Vectors(vec![a; n])
+            }
+            _ => ValueKind::List(vec![v.clone(); n]),
+        };
+        Ok(Value::new(kind, l))
+    }
+
+    /// `[0 1 -1 0 0 0 0]`
+    fn dimensions(&mut self) -> Result<Value> {
+        let open = self.pos;
+        let l = self.loc();
+        self.pos += 1;
+        let mut dims = Vec::new();
+        loop {
+            self.skip_ws()?;
+            match self.peek() {
+                None => {
+                    return Err(
+                        self.err_at(open, "unclosed '[': this dimension set has no closing ']'")
+                    )
+                }
+                Some(b']') => {
+                    self.pos += 1;
+                    break;
+                }
+                Some(_) if number_starts(self.s, self.pos) => match self.scan_number()? {
+                    Some(Num::Int(i)) => dims.push(i as f64),
+                    Some(Num::Float(x)) => dims.push(x),
+                    None => return self.named_dimensions(open, l),
+                },
+                Some(_) => return self.named_dimensions(open, l),
+            }
+        }
+        if dims.len() != 5 && dims.len() != 7 {
+            return Err(FoamError::at(
+                &l,
+                format!(
+                    "a dimension set has 5 or 7 exponents, found {} (valid: [kg m s K mol] or \
+                     [kg m s K mol A cd])",
+                    dims.len()
+                ),
+            ));
+        }
+        Ok(Value::new(ValueKind::Dimensions(dims), l))
+    }
+
+    /// A named dimension set `[m^2 s^-1]`, `[kg/m^3]`: converted to the 7 exponents.
+    fn named_dimensions(&mut self, open: usize, l: Loc) -> Result<Value> {
+        let s = self.s;
+        let Some(k) = s[open..].iter().position(|&b| b == b']' || b == b'\n') else {
+            return Err(self.err_at(open, "unclosed '[': this dimension set has no closing ']'"));
+        };
+        if s[open + k] != b']' {
+            return Err(self.err_at(
+                open,
+                "unclosed '[': this dimension set has no closing ']' on its line",
+            ));
+        }
+        let body = String::from_utf8_lossy(&s[open + 1..open + k]).into_owned();
+        self.pos = open + k + 1;
+        let dims = named_units(&body).map_err(|m| FoamError::at(&l, m))?;
+        Ok(Value::new(ValueKind::Dimensions(dims.to_vec()), l))
+    }
+
+    /// A list starting at `(` (at `open`), with an optional count prefix.
+    fn list(
+        &mut self,
+        ctx: &mut Ctx,
+        count: Option<usize>,
+        hint: Hint,
+        open: usize,
+    ) -> Result<Value> {
+        let l = self.loc_at(open);
+        self.pos = open + 1;
+        if let (Some(arch), Some(n)) = (self.binary, count) {
+            if hint != Hint::None && hint != Hint::LabelList && hint != Hint::Compact {
+                let kind = self.binary_list(arch, n, hint, open)?;
+                return Ok(Value::new(kind, l));
+            }
+        }
+        let body = self.pos;
+        if let Some(kind) = self.try_numeric_list(hint, open)? {
+            self.check_count(count, &kind, open)?;
+            return Ok(Value::new(kind, l));
+        }
+        self.pos = body;
+        if let Some(kind) = self.try_tuple_list(hint, open)? {
+            self.check_count(count, &kind, open)?;
+            return Ok(Value::new(kind, l));
+        }
+        self.pos = body;
+        // Generic list.
+        let mut items = Vec::with_capacity(count.unwrap_or(0).min(1 << 16));
+        let mut h = Hint::None;
+        loop {
+            self.skip_ws()?;
+            match self.peek() {
+                None => {
+                    return Err(self.err_at(
+                        open,
+                        "unclosed '(': this list has no closing ')' before the end of the file",
+                    ))
+                }
+                Some(b')') => {
+                    self.pos += 1;
+                    break;
+                }
+                Some(b';') => {
+                    let ol = self.loc_at(open);
+                    return Err(self.err_at(
+                        self.pos,
+                        format!(
+                            "unexpected ';' inside the list opened at line {}, column {} \
+                             (missing ')'?)",
+                            ol.line, ol.col
+                        ),
+                    ));
+                }
+                Some(b'}') => {
+                    let ol = self.loc_at(open);
+                    return Err(self.err_at(
+                        self.pos,
+                        format!(
+                            "unexpected '}}' inside the list opened at line {}, column {} \
+                             (missing ')'?)",
+                            ol.line, ol.col
+                        ),
+                    ));
+                }
+                Some(_) => self.parse_value(ctx, &mut h, &mut items, true)?,
+            }
+        }
+        let kind = if items.is_empty() {
+            match hint {
+                Hint::Scalar | Hint::Components(_) => ValueKind::Scalars(Vec::new()),
+                Hint::Label | Hint::Bool => ValueKind::Labels(Vec::new()),
+                Hint::Vector => ValueKind::Vectors(Vec::new()),
+                Hint::LabelList => ValueKind::LabelLists(LabelLists {
+                    offsets: vec![0],
+                    labels: Vec::new(),
+                }),
+                _ => ValueKind::List(items),
+            }
+        } else {
+            ValueKind::List(items)
+        };
+        self.check_count(count, &kind, open)?;
+        Ok(Value::new(kind, l))
+    }
+
+    fn check_count(&mut self, count: Option<usize>, kind: &ValueKind, open: usize) -> Result<()> {
+        if let (Some(n), Some(len)) = (count, list_len(kind)) {
+            if n != len {
+                return Err(self.err_at(
+                    open,
+                    format!("the list's count says {n} elements but it holds {len}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// A list of plain numbers (at `pos`, just after the `(`), or `None` if something else is in
+    /// it (then the caller rewinds).
+    fn try_numeric_list(&mut self, hint: Hint, open: usize) -> Result<Option<ValueKind>> {
+        self.skip_ws()?;
+        if !number_starts(self.s, self.pos) {
+            return Ok(None);
+        }
+        let mut ints: Vec<i64> = Vec::new();
+        let mut floats: Vec<f64> = Vec::new();
+        let mut float_mode = matches!(hint, Hint::Scalar | Hint::Components(_));
+        loop {
+            self.skip_ws()?;
+            match self.peek() {
+                Some(b')') => {
+                    self.pos += 1;
+                    break;
+                }
+                None => {
+                    return Err(self.err_at(
+                        open,
+                        "unclosed '(': this list has no closing ')' before the end of the file",
+                    ))
+                }
+                Some(_) if number_starts(self.s, self.pos) => match self.scan_number()? {
+                    Some(Num::Int(i)) => {
+                        if float_mode {
+                            floats.push(i as f64)
+                        } else {
+                            ints.push(i)
+                        }
+                    }
+                    Some(Num::Float(x)) => {
+                        if !float_mode {
+                            float_mode = true;
+                            floats = ints.iter().map(|&i| i as f64).collect();
+                            ints = Vec::new();
+                        }
+                        floats.push(x)
+                    }
+                    None => return Ok(None),
+                },
+                Some(_) => return Ok(None),
+            }
+        }
+        Ok(Some(if float_mode {
+            ValueKind::Scalars(floats)
+        } else {
+            ValueKind::Labels(ints)
+        }))
+    }
+
+    /// A list whose elements are all numeric lists `(a b c)` / `N(a b ...)`: `LabelLists` (all
+    /// integers) or `Vectors` (all of length 3); `None` otherwise.
+    fn try_tuple_list(&mut self, hint: Hint, open: usize) -> Result<Option<ValueKind>> {
+        let s = self.s;
+        self.skip_ws()?;
+        match self.peek() {
+            Some(b'(') => {}
+            Some(_) if number_starts(s, self.pos) => {}
+            _ => return Ok(None),
+        }
+        let mut offsets: Vec<usize> = vec![0];
+        let mut ints: Vec<i64> = Vec::new();
+        let mut floats: Vec<f64> = Vec::new();
+        let mut float_mode = hint == Hint::Vector;
+        let mut all3 = true;
+        loop {
+            self.skip_ws()?;
+            let Some(c) = self.peek() else {
+                return Err(self.err_at(
+                    open,
+                    "unclosed '(': this list has no closing ')' before the end of the file",
+                ));
+            };
+            if c == b')' {
+                self.pos += 1;
+                break;
+            }
+            // Optional count.
+            let mut cnt = None;
+            if c != b'(' {
+                if !number_starts(s, self.pos) {
+                    return Ok(None);
+                }
+                match self.scan_number()? {
+                    Some(Num::Int(n)) if n >= 0 => cnt = Some(n as usize),
+                    _ => return Ok(None),
+                }
+                if self.peek() != Some(b'(') {
+                    return Ok(None);
+                }
+            }
+            let sub_open = self.pos;
+            self.pos += 1;
+            let before = if float_mode { floats.len() } else { ints.len() };
+            loop {
+                // Inner loop: numbers up to ')'.
+                while self.pos < s.len() && is_ws(s[self.pos]) {
+                    self.pos += 1;
+                }
+                match self.peek() {
+                    Some(b')') => {
+                        self.pos += 1;
+                        break;
+                    }
+                    Some(b'/') => {
+                        self.skip_ws()?;
+                        if self.peek() == Some(b'/') {
+                            return Ok(None);
+                        }
+                    }
+                    None => {
+                        return Err(self.err_at(
+                            sub_open,
+                            "unclosed '(': this list has no closing ')' before the end of the file",
+                        ))
+                    }
+                    Some(_) if number_starts(s, self.pos) => match self.scan_number()? {
+                        Some(Num::Int(i)) => {
+                            if float_mode {
+                                floats.push(i as f64)
+                            } else {
+                                ints.push(i)
+                            }
+                        }
+                        Some(Num::Float(x)) => {
+                            if !float_mode {
+                                float_mode = true;
+                                floats = ints.iter().map(|&i| i as f64).collect();
+                                ints = Vec::new();
+                            }
+                            floats.push(x)
+                        }
+                        None => return Ok(None),
+                    },
+                    Some(_) => return Ok(None),
+                }
+            }
+            let now = if float_mode { floats.len() } else { ints.len() };
+            let len = now - before;
+            if let Some(n) = cnt {
+                if n != len {
+                    return Err(self.err_at(
+                        sub_open,
+                        format!("the list's count says {n} elements but it holds {len}"),
+                    ));
+                }
+            }
+            if len != 3 {
+                all3 = false;
+            }
+            offsets.push(now);
+        }
+        if !float_mode && hint != Hint::Vector {
+            return Ok(Some(ValueKind::LabelLists(LabelLists {
+                offsets,
+                labels: ints,
+            })));
+        }
+        if all3 {
+            let v: Vec<[f64; 3]> = floats.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+            return Ok(Some(ValueKind::Vectors(v)));
+        }
+        Ok(None)
+    }
+
+    /// Raw bytes of a binary list of `n` elements (at `pos`, just after the `(`).
+    fn binary_list(&mut self, arch: Arch, n: usize, hint: Hint, open: usize) -> Result<ValueKind> {
+        let (elem, ncomp) = match hint {
+            Hint::Label => (arch.label_bytes, 1),
+            Hint::Bool => (1, 1),
+            Hint::Scalar => (arch.scalar_bytes, 1),
+            Hint::Vector => (arch.scalar_bytes, 3),
+            Hint::Components(k) => (arch.scalar_bytes, k),
+            _ => unreachable!("binary_list called with a non-contiguous hint"),
+        };
+        let nbytes = n
+            .checked_mul(elem * ncomp)
+            .ok_or_else(|| self.err_at(open, "binary list too long"))?;
+        let start = self.pos;
+        if start + nbytes >= self.s.len() + usize::from(nbytes == 0)
+            && start + nbytes > self.s.len()
+        {
+            return Err(self.err_at(
+                open,
+                format!(
+                    "binary list of {n} elements ({nbytes} bytes) runs past the end of the file"
+                ),
+            ));
+        }
+        let data = &self.s[start..start + nbytes];
+        if self.s.get(start + nbytes) != Some(&b')') {
+            return Err(self.err_at(
+                open,
+                format!(
+                    "expected ')' after the {nbytes} bytes of this binary list of {n} elements \
+                     (wrong element type or arch label/scalar size?)"
+                ),
+            ));
+        }
+        self.pos = start + nbytes + 1;
+        let scal = |c: &[u8]| -> f64 {
+            if c.len() == 8 {
+                f64::from_le_bytes(c.try_into().expect("8 bytes"))
+            } else {
+                f32::from_le_bytes(c.try_into().expect("4 bytes")) as f64
+            }
+        };
+        Ok(match hint {
+            Hint::Label => {
+                if elem == 4 {
+                    ValueKind::Labels(
+                        data.chunks_exact(4)
+                            .map(|c| i32::from_le_bytes(c.try_into().expect("4 bytes")) as i64)
+                            .collect(),
+                    )
+                } else {
+                    ValueKind::Labels(
+                        data.chunks_exact(8)
+                            .map(|c| i64::from_le_bytes(c.try_into().expect("8 bytes")))
+                            .collect(),
+                    )
+                }
+            }
+            Hint::Bool => ValueKind::Labels(data.iter().map(|&b| (b != 0) as i64).collect()),
+            Hint::Vector => ValueKind::Vectors(
+                data.chunks_exact(3 * elem)
+                    .map(|c| {
+                        [
+                            scal(&c[..elem]),
+                            scal(&c[elem..2 * elem]),
+                            scal(&c[2 * elem..]),
+                        ]
+                    })
+                    .collect(),
+            ),
+            _ => ValueKind::Scalars(data.chunks_exact(elem).map(scal).collect()),
+        })
+    }
+
+    /// A bare top-level list (`N ( ... )` without a keyword): polyMesh files.
+    fn bare_list(&mut self, ctx: &mut Ctx) -> Result<()> {
+        let l = self.loc();
+        let hint = self
+            .class
+            .as_deref()
+            .map(Hint::from_class)
+            .unwrap_or(Hint::None);
+        let elem_hint = if hint == Hint::Compact {
+            Hint::Label
+        } else {
+            hint
+        };
+        let mut vals = Vec::new();
+        let mut h = elem_hint;
+        self.parse_value(ctx, &mut h, &mut vals, true)?;
+        if hint == Hint::Compact {
+            // faceCompactList: offsets list, then labels list.
+            self.skip_ws()?;
+            if self.peek().is_some() && number_starts(self.s, self.pos) || self.peek() == Some(b'(')
+            {
+                let mut h = Hint::Label;
+                self.parse_value(ctx, &mut h, &mut vals, true)?;
+            }
+            if vals.len() == 2 {
+                let offs = vals[0].as_label_list()?;
+                let labels = vals[1].as_label_list()?;
+                let ok = offs.first() == Some(&0)
+                    && offs.windows(2).all(|w| w[0] <= w[1])
+                    && offs.last().is_some_and(|&x| x as usize == labels.len());
+                if !ok {
+                    return Err(FoamError::at(
+                        &vals[0].loc,
+                        format!(
+                            "inconsistent compact list: the {} offsets must start at 0, not \
+                             decrease and end at the number of labels ({})",
+                            offs.len(),
+                            labels.len()
+                        ),
+                    ));
+                }
+                let ll = LabelLists {
+                    offsets: offs.iter().map(|&x| x as usize).collect(),
+                    labels,
+                };
+                vals = vec![Value::new(ValueKind::LabelLists(ll), l.clone())];
+            }
+        }
+        let d = ctx.cur();
+        if let Some(e) = d.entries.iter_mut().find(|e| e.key.is_empty()) {
+            if let EntryKind::Value(v) = &mut e.kind {
+                v.extend(vals);
+                return Ok(());
+            }
+        }
+        d.entries.push(Entry {
+            key: String::new(),
+            key_loc: l,
+            kind: EntryKind::Value(vals),
+        });
+        Ok(())
+    }
+
+    /// `$name` or `${name}` at `pos`; returns the name (scoping characters kept).
+    fn scan_variable(&mut self) -> Result<String> {
+        let start = self.pos;
+        self.pos += 1;
+        if self.peek() == Some(b'{') {
+            let s = self.s;
+            match s[self.pos..].iter().position(|&b| b == b'}') {
+                Some(k) => {
+                    let name = String::from_utf8_lossy(&s[self.pos + 1..self.pos + k]).into_owned();
+                    self.pos += k + 1;
+                    return Ok(name);
+                }
+                None => return Err(self.err_at(start, "unclosed '${': no closing '}'")),
+            }
+        }
+        let w = self.scan_word();
+        if w.is_empty() {
+            return Err(self.err_at(start, "expected a variable name after '$'"));
+        }
+        Ok(w.to_string())
+    }
+
+    /// `$var` in a value: the referenced entry's tokens (or a copy of the dictionary).
+    fn expand_variable(
+        &mut self,
+        ctx: &mut Ctx,
+        name: &str,
+        l: &Loc,
+        out: &mut Vec<Value>,
+        _in_list: bool,
+    ) -> Result<()> {
+        match lookup_scoped(&ctx.stack, name) {
+            Some(e) => match &e.kind {
+                EntryKind::Value(v) => out.extend(v.iter().cloned()),
+                EntryKind::Dict(d) => out.push(Value::new(ValueKind::Dict(d.clone()), l.clone())),
+            },
+            None => match std::env::var(name.trim_start_matches(':')) {
+                Ok(v) if !v.is_empty() => out.push(Value::new(ValueKind::Word(v), l.clone())),
+                _ => {
+                    return Err(FoamError::at(
+                        l,
+                        format!(
+                            "undefined variable '${name}': no such entry in this dictionary or \
+                             the enclosing ones, and no such environment variable"
+                        ),
+                    ))
+                }
+            },
+        }
+        Ok(())
+    }
+
+    /// `$dict` at keyword position: merge a copy of the dictionary's entries into the current one.
+    fn key_variable(&mut self, ctx: &mut Ctx) -> Result<()> {
+        let l = self.loc();
+        let name = self.scan_variable()?;
+        let Some(e) = lookup_scoped(&ctx.stack, &name) else {
+            return Err(FoamError::at(
+                &l,
+                format!("undefined variable '${name}': no such entry in this dictionary or the enclosing ones"),
+            ));
+        };
+        let EntryKind::Dict(d) = &e.kind else {
+            return Err(FoamError::at(
+                &l,
+                format!(
+                    "'${name}' at keyword position must name a sub-dictionary (its entries are \
+                     inserted here); it names a value"
+                ),
+            ));
+        };
+        let d = d.clone();
+        for e in d.entries {
+            ctx.add(e)?;
+        }
+        self.skip_ws()?;
+        if self.peek() == Some(b';') {
+            self.pos += 1;
+        }
+        Ok(())
+    }
+
+    fn refuse_directive(&mut self, at: usize, name: &str, in_value: bool) -> FoamError {
+        match name {
+            "calc" | "eval" | "codeStream" | "code" | "codeInclude" | "codeOptions"
+            | "codeLibs" => self.err_at(
+                at,
+                format!(
+                    "#{name} needs a C++ compiler (OpenFOAM compiles it at run time); it is \
+                         not supported: write the value out"
+                ),
+            ),
+            _ => self.err_at(
+                at,
+                format!(
+                    "unknown directive '#{name}'{}; valid directives: #include, \
+                     #includeIfPresent, #sinclude, #includeEtc, #includeFunc, #inputMode, #remove",
+                    if in_value { " in a value" } else { "" }
+                ),
+            ),
+        }
+    }
+
+    /// A `#directive` at keyword position.
+    fn directive(&mut self, ctx: &mut Ctx) -> Result<()> {
+        let start = self.pos;
+        if self.s[start..].starts_with(b"#{") {
+            return Err(self.err_at(start, "unexpected verbatim block '#{' at keyword position"));
+        }
+        self.pos += 1;
+        let name = self.scan_word().to_string();
+        match name.as_str() {
+            "include"
+            | "includeIfPresent"
+            | "sinclude"
+            | "includeEtc"
+            | "includeEtcIfPresent"
+            | "sincludeEtc" => {
+                self.skip_ws()?;
+                let fl = self.loc();
+                let fname = match self.peek() {
+                    Some(b'"') => self.scan_string()?,
+                    Some(_) => self.scan_word().to_string(),
+                    None => String::new(),
+                };
+                if fname.is_empty() {
+                    return Err(self.err_at(start, format!("#{name}: expected a file name")));
+                }
+                let optional = matches!(
+                    name.as_str(),
+                    "includeIfPresent" | "sinclude" | "includeEtcIfPresent" | "sincludeEtc"
+                );
+                let path = if name.contains("Etc") {
+                    match etc_dir() {
+                        Some(etc) => etc.join(&fname),
+                        None => {
+                            return Err(FoamError::at(
+                                &fl,
+                                format!(
+                                    "#{name} \"{fname}\": the OpenFOAM etc directory is not \
+                                     known; set WM_PROJECT_DIR (e.g. \
+                                     WM_PROJECT_DIR=/usr/share/openfoam)"
+                                ),
+                            ))
+                        }
+                    }
+                } else {
+                    self.include_path(&fname, &fl)?
+                };
+                self.include_file(ctx, &path, optional, &fl, &name)?;
+            }
+            "includeFunc" => {
+                return Err(self.err_at(
+                    start,
+                    "#includeFunc is not supported (it needs OpenFOAM's caseDicts/postProcessing \
+                     templates); write the function object dictionary out",
+                ));
+            }
+            "inputMode" => {
+                self.skip_ws()?;
+                let ml = self.pos;
+                let w = self.scan_word();
+                ctx.mode = match w {
+                    "merge" | "default" => InputMode::Merge,
+                    "overwrite" => InputMode::Overwrite,
+                    "protect" => InputMode::Protect,
+                    "warn" => InputMode::Warn,
+                    "error" => InputMode::Error,
+                    _ => {
+                        return Err(self.err_at(
+                            ml,
+                            format!(
+                                "#inputMode: unknown mode '{w}'; valid modes: merge, overwrite, \
+                                 protect, warn, error, default"
+                            ),
+                        ))
+                    }
+                };
+            }
+            "remove" => {
+                self.skip_ws()?;
+                let mut vals = Vec::new();
+                let mut h = Hint::None;
+                if self.peek().is_none() {
+                    return Err(
+                        self.err_at(start, "#remove: expected a keyword or a list of keywords")
+                    );
+                }
+                self.parse_value(ctx, &mut h, &mut vals, true)?;
+                let mut keys = Vec::new();
+                for v in &vals {
+                    match &v.kind {
+                        ValueKind::Word(w) => keys.push((w.clone(), false)),
+                        ValueKind::Str(w) => keys.push((w.clone(), true)),
+                        ValueKind::List(l) => {
+                            for x in l {
+                                match &x.kind {
+                                    ValueKind::Word(w) => keys.push((w.clone(), false)),
+                                    ValueKind::Str(w) => keys.push((w.clone(), true)),
+                                    _ => {
+                                        return Err(FoamError::at(
+                                            &x.loc,
+                                            format!(
+                                                "#remove: expected a keyword, found {}",
+                                                x.describe()
+                                            ),
+                                        ))
+                                    }
+                                }
+                            }
+                        }
+                        _ => {
+                            return Err(FoamError::at(
+                                &v.loc,
+                                format!("#remove: expected a keyword, found {}", v.describe()),
+                            ))
+                        }
+                    }
+                }
+                let d = ctx.cur();
+                d.entries.retain(|e| {
+                    !keys.iter().any(|(k, pat)| {
+                        if *pat {
+                            super::dict::regex_match(k, &e.key)
+                        } else {
+                            e.key == *k
+                        }
+                    })
+                });
+            }
+            _ => return Err(self.refuse_directive(start, &name, false)),
+        }
+        self.skip_ws()?;
+        if self.peek() == Some(b';') {
+            self.pos += 1;
+        }
+        Ok(())
+    }
+
+    /// Expand `$VAR`, `<case>`, `<system>`, `<constant>`, `~` in an include file name and make it
+    /// relative to the including file's directory.
+    fn include_path(&self, fname: &str, fl: &Loc) -> Result<PathBuf> {
+        let case_dir = guess_case_dir(&self.dir);
+        let mut s = fname.to_string();
+        for (tag, sub) in [
+            ("<case>", ""),
+            ("<system>", "system"),
+            ("<constant>", "constant"),
+        ] {
+            if let Some(rest) = s.strip_prefix(tag) {
+                let p = case_dir.join(sub);
+                s = format!("{}{}", p.display(), rest);
+            }
+        }
+        if let Some(rest) = s.strip_prefix("~/") {
+            if let Ok(h) = std::env::var("HOME") {
+                s = format!("{h}/{rest}");
+            }
+        }
+        let s = expand_env(&s, &case_dir).map_err(|v| {
+            FoamError::at(
+                fl,
+                format!("include file name '{fname}': unknown environment variable '${v}'"),
+            )
+        })?;
+        let p = PathBuf::from(&s);
+        Ok(if p.is_absolute() { p } else { self.dir.join(p) })
+    }
+
+    fn include_file(
+        &mut self,
+        ctx: &mut Ctx,
+        path: &Path,
+        optional: bool,
+        fl: &Loc,
+        directive: &str,
+    ) -> Result<()> {
+        let gz = {
+            let mut g = path.as_os_str().to_owned();
+            g.push(".gz");
+            PathBuf::from(g)
+        };
+        if !path.exists() && !gz.exists() {
+            if optional {
+                return Ok(());
+            }
+            return Err(FoamError::at(
+                fl,
+                format!("#{directive}: cannot open include file {}", path.display()),
+            ));
+        }
+        if ctx.include_depth >= 64 {
+            return Err(FoamError::at(
+                fl,
+                "#include nested more than 64 deep (a file including itself?)",
+            ));
+        }
+        let (real, bytes) = read_bytes(path)?;
+        let text = String::from_utf8(bytes)
+            .map_err(|_| FoamError::file(&real, "included file is not text (binary content)"))?;
+        let file = SourceFile::new(&real, text);
+        ctx.include_depth += 1;
+        let mut p = Parser::new(file.text.as_bytes(), file.clone(), &real, false);
+        let r = p.parse_entries(ctx, None);
+        ctx.include_depth -= 1;
+        r
+    }
+}
+
+fn s_len3(k: &ValueKind) -> bool {
+    match k {
+        ValueKind::Scalars(s) => s.len() == 3,
+        ValueKind::Labels(s) => s.len() == 3,
+        _ => false,
+    }
+}
+
+fn list_len(k: &ValueKind) -> Option<usize> {
+    Some(match k {
+        // `( name { ... } name { ... } )`: a keyword and its dictionary count as one element.
+        ValueKind::List(l) => {
+            l.len()
+                - l.windows(2)
+                    .filter(|w| {
+                        matches!(w[1].kind, ValueKind::Dict(_))
+                            && matches!(w[0].kind, ValueKind::Word(_) | ValueKind::Str(_))
+                    })
+                    .count()
+        }
+        ValueKind::Scalars(l) => l.len(),
+        ValueKind::Labels(l) => l.len(),
+        ValueKind::Vectors(l) => l.len(),
+        ValueKind::LabelLists(l) => l.len(),
+        _ => return None,
+    })
+}
+
+/// The OpenFOAM etc directory for `#includeEtc`.
+fn etc_dir() -> Option<PathBuf> {
+    if let Ok(d) = std::env::var("WM_PROJECT_DIR") {
+        if !d.is_empty() {
+            return Some(PathBuf::from(d).join("etc"));
+        }
+    }
+    let deb = PathBuf::from("/usr/share/openfoam/etc");
+    deb.is_dir().then_some(deb)
+}
+
+/// The case directory for `<case>` and `$FOAM_CASE`: the parent of `system`/`constant`/a time dir.
+fn guess_case_dir(dir: &Path) -> PathBuf {
+    let mut d = dir.to_path_buf();
+    for _ in 0..4 {
+        if d.join("system").is_dir() || d.join("constant").is_dir() {
+            return d;
+        }
+        match d.parent() {
+            Some(p) if !p.as_os_str().is_empty() => d = p.to_path_buf(),
+            _ => break,
+        }
+    }
+    dir.parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| dir.to_path_buf())
+}
+
+/// Expand `$VAR` and `${VAR}` from the environment (`FOAM_CASE` defaults to the case directory).
+fn expand_env(s: &str, case_dir: &Path) -> std::result::Result<String, String> {
+    let mut out = String::new();
+    let mut rest = s;
+    while let Some(i) = rest.find('$') {
+        out.push_str(&rest[..i]);
+        let r = &rest[i + 1..];
+        let (name, after) = if let Some(r2) = r.strip_prefix('{') {
+            match r2.find('}') {
+                Some(j) => (&r2[..j], &r2[j + 1..]),
+                None => return Err(r.to_string()),
+            }
+        } else {
+            let j = r
+                .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .unwrap_or(r.len());
+            (&r[..j], &r[j..])
+        };
+        match std::env::var(name) {
+            Ok(v) => out.push_str(&v),
+            Err(_) if name == "FOAM_CASE" => out.push_str(&case_dir.display().to_string()),
+            Err(_) => return Err(name.to_string()),
+        }
+        rest = after;
+    }
+    out.push_str(rest);
+    Ok(out)
+}
+
+/// Where a scoped lookup currently is: a level of the stack under construction, or a finished
+/// sub-dictionary below it.
+fn lookup_scoped<'d>(stack: &'d [Dict], name: &str) -> Option<&'d Entry> {
+    // The chain of dictionaries from the top to the current one.
+    let mut chain: Vec<&'d Dict> = stack.iter().collect();
+    if name.contains('/') {
+        let mut parts: Vec<&str> = name.split('/').collect();
+        if name.starts_with('/') {
+            chain.truncate(1);
+            parts.remove(0);
+        }
+        let last = parts.pop()?;
+        let mut first = true;
+        for p in parts {
+            match p {
+                "" | "." => {}
+                ".." => {
+                    if chain.len() <= 1 {
+                        return None;
+                    }
+                    chain.pop();
+                }
+                _ => {
+                    let cur = *chain.last()?;
+                    let e = if first {
+                        find_up(&chain, p)?
+                    } else {
+                        cur.get_matching(p)?
+                    };
+                    match &e.kind {
+                        EntryKind::Dict(d) => chain.push(d),
+                        EntryKind::Value(_) => return None,
+                    }
+                }
+            }
+            first = false;
+        }
+        if first {
+            return find_up(&chain, last);
+        }
+        return chain.last()?.get_matching(last);
+    }
+    let mut n = name;
+    if let Some(r) = n.strip_prefix(':').or_else(|| n.strip_prefix('^')) {
+        chain.truncate(1);
+        n = r;
+        return dot_scoped(&chain, n, false);
+    }
+    dot_scoped(&chain, n, true)
+}
+
+fn find_up<'d>(chain: &[&'d Dict], key: &str) -> Option<&'d Entry> {
+    chain.iter().rev().find_map(|d| d.get_matching(key))
+}
+
+/// OpenFOAM's dot-scoped search: `a.b.c`, `..a` (parent), `.a` (this dictionary only); a keyword
+/// that itself contains dots (`a.b` as one keyword) is found too.
+fn dot_scoped<'d>(chain: &[&'d Dict], name: &str, recursive: bool) -> Option<&'d Entry> {
+    let mut chain: Vec<&'d Dict> = chain.to_vec();
+    let mut n = name;
+    let mut recursive = recursive;
+    if let Some(r) = n.strip_prefix('.') {
+        recursive = false;
+        n = r;
+        while let Some(r2) = n.strip_prefix('.') {
+            if chain.len() <= 1 {
+                return None;
+            }
+            chain.pop();
+            n = r2;
+        }
+    }
+    let find = |chain: &[&'d Dict], k: &str| {
+        if recursive {
+            find_up(chain, k)
+        } else {
+            chain.last().and_then(|d| d.get_matching(k))
+        }
+    };
+    if !n.contains('.') {
+        return find(&chain, n);
+    }
+    // Whole keyword first, then the longest prefixes that are sub-dictionaries.
+    if let Some(e) = find(&chain, n) {
+        return Some(e);
+    }
+    let mut idx = 0;
+    while let Some(k) = n[idx..].find('.') {
+        let split = idx + k;
+        let head = &n[..split];
+        if let Some(e) = find(&chain, head) {
+            if let EntryKind::Dict(d) = &e.kind {
+                return dot_scoped(&[d], &n[split..], false);
+            }
+        }
+        idx = split + 1;
+    }
+    None
+}
+
+/// Exponents [kg m s K mol A cd] of a named unit expression: `m^2 s^-1`, `kg/m^3`, `N`, `Pa`.
+fn named_units(body: &str) -> std::result::Result<[f64; 7], String> {
+    let mut total = [0.0; 7];
+    let mut sign = 1.0;
+    // `/` divides by the rest (OpenFOAM: everything after '/' is in the denominator).
+    let spaced = body.replace('/', " / ").replace('*', " ");
+    for tok in spaced.split_whitespace() {
+        if tok == "/" {
+            sign = -1.0;
+            continue;
+        }
+        let (name, pow) = match tok.split_once('^') {
+            Some((n, p)) => (
+                n,
+                p.parse::<f64>()
+                    .map_err(|_| format!("bad exponent '{p}' in dimension set [{body}]"))?,
+            ),
+            None => (tok, 1.0),
+        };
+        let u: [f64; 7] = match name {
+            "kg" => [1., 0., 0., 0., 0., 0., 0.],
+            "m" => [0., 1., 0., 0., 0., 0., 0.],
+            "s" => [0., 0., 1., 0., 0., 0., 0.],
+            "K" => [0., 0., 0., 1., 0., 0., 0.],
+            "mol" => [0., 0., 0., 0., 1., 0., 0.],
+            "A" => [0., 0., 0., 0., 0., 1., 0.],
+            "cd" => [0., 0., 0., 0., 0., 0., 1.],
+            "N" => [1., 1., -2., 0., 0., 0., 0.],
+            "Pa" => [1., -1., -2., 0., 0., 0., 0.],
+            "J" => [1., 2., -2., 0., 0., 0., 0.],
+            "W" => [1., 2., -3., 0., 0., 0., 0.],
+            "Hz" => [0., 0., -1., 0., 0., 0., 0.],
+            "kmol" => [0., 0., 0., 0., 1., 0., 0.],
+            _ => {
+                return Err(format!(
+                    "unknown unit '{name}' in dimension set [{body}]; valid units: kg m s K mol A \
+                     cd N Pa J W Hz (or write the exponents [0 2 -1 0 0 0 0])"
+                ))
+            }
+        };
+        for i in 0..7 {
+            total[i] += sign * pow * u[i];
+        }
+    }
+    Ok(total)
 }

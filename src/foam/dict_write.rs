@@ -1,1 +1,7 @@
-//! Writing dictionaries and FoamFile headers in OpenFOAM's layout (owned by the parser work).
+//! Writing dictionaries in OpenFOAM's layout (owned by the parser work).
+
+use super::dict::Dict;
+
+pub fn write_entries(_d: &Dict, _indent: usize) -> String {
+    String::new()
+}

@@ -1,0 +1,252 @@
+//! Unit tests of the FoamFile parser: one per feature and per error.
+
+#[path = "common/parser.rs"]
+mod parser_common;
+use parser_common::*;
+use rarefoam::foam::{Dict, EntryKind, ValueKind};
+use std::path::Path;
+
+const HEADER: &str = "/*--- banner ---*\\\n\\*---*/\nFoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object test;\n}\n// * * * //\n";
+
+#[test]
+fn comments_header_and_nested_dicts() {
+    let d = parse(&format!(
+        "{HEADER}a 1; // line comment\n/* block\ncomment */ b  2.5 ;\nsub {{ c word; d {{ e \"str\"; }} }}\n"
+    ));
+    let keys: Vec<&str> = d.keys().collect();
+    assert_eq!(keys, ["FoamFile", "a", "b", "sub"]);
+    assert_eq!(d.lookup::<i64>("a").unwrap(), 1);
+    assert_eq!(d.lookup::<f64>("b").unwrap(), 2.5);
+    let sub = d.sub_dict("sub").unwrap();
+    assert_eq!(sub.value("c").unwrap().as_word().unwrap(), "word");
+    let e = sub.sub_dict("d").unwrap().value("e").unwrap();
+    assert!(matches!(&e.kind, ValueKind::Str(s) if s == "str"));
+    assert_eq!(
+        d.sub_dict("FoamFile")
+            .unwrap()
+            .value("class")
+            .unwrap()
+            .as_word()
+            .unwrap(),
+        "dictionary"
+    );
+}
+
+#[test]
+fn locations_are_line_and_column() {
+    let d = parse("a 1;\n  b   (1 2 3);\nc { d  x; }\n");
+    let b = d.value("b").unwrap();
+    assert_eq!((b.loc.line, b.loc.col), (2, 7));
+    let e = d.get("b").unwrap();
+    assert_eq!((e.key_loc.line, e.key_loc.col), (2, 3));
+    let x = d.sub_dict("c").unwrap().value("d").unwrap();
+    assert_eq!((x.loc.line, x.loc.col), (3, 8));
+    assert_eq!(x.loc.path(), Path::new("test/dict"));
+}
+
+#[test]
+fn multi_token_values_numbers_words() {
+    let d = parse("nu nu [0 2 -1 0 0 0 0] 1e-05;\nx -3 +4 .5 5. 1E3 word;\n");
+    let v = vals(&d, "nu");
+    assert_eq!(v.len(), 3);
+    assert!(
+        matches!(&v[1].kind, ValueKind::Dimensions(x) if x == &[0.0, 2.0, -1.0, 0.0, 0.0, 0.0, 0.0])
+    );
+    assert!(matches!(v[2].kind, ValueKind::Float(x) if x == 1e-5));
+    let v = vals(&d, "x");
+    assert!(matches!(v[0].kind, ValueKind::Int(-3)));
+    assert!(matches!(v[1].kind, ValueKind::Int(4)));
+    assert!(matches!(v[2].kind, ValueKind::Float(x) if x == 0.5));
+    assert!(matches!(v[3].kind, ValueKind::Float(x) if x == 5.0));
+    assert!(matches!(v[4].kind, ValueKind::Float(x) if x == 1000.0));
+    assert!(matches!(&v[5].kind, ValueKind::Word(w) if w == "word"));
+}
+
+#[test]
+fn named_dimensions() {
+    let d = parse("a [m^2 s^-1];\nb [kg/m^3];\n");
+    assert!(
+        matches!(&d.value("a").unwrap().kind, ValueKind::Dimensions(x) if x == &[0.0, 2.0, -1.0, 0.0, 0.0, 0.0, 0.0])
+    );
+    assert!(
+        matches!(&d.value("b").unwrap().kind, ValueKind::Dimensions(x) if x == &[1.0, -3.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    );
+}
+
+#[test]
+fn lists_counted_and_uniform() {
+    let d = parse("a (1 2 3);\nb 3(1 2.5 3);\nc 4{7};\nd 2{(1 0 0)};\ne ();\nf (a (1 2) b);\ng 2{wall};\nh 2{1.5};\n");
+    assert!(matches!(&d.value("a").unwrap().kind, ValueKind::Labels(x) if x == &[1, 2, 3]));
+    assert!(matches!(&d.value("b").unwrap().kind, ValueKind::Scalars(x) if x == &[1.0, 2.5, 3.0]));
+    assert!(matches!(&d.value("c").unwrap().kind, ValueKind::Labels(x) if x == &[7, 7, 7, 7]));
+    assert!(
+        matches!(&d.value("d").unwrap().kind, ValueKind::Vectors(x) if x == &[[1.0, 0.0, 0.0]; 2])
+    );
+    assert!(matches!(&d.value("e").unwrap().kind, ValueKind::List(x) if x.is_empty()));
+    let f = d.value("f").unwrap().as_list().unwrap();
+    assert_eq!(f.len(), 3);
+    assert!(matches!(&f[1].kind, ValueKind::Labels(x) if x == &[1, 2]));
+    let g = d.value("g").unwrap().as_list().unwrap();
+    assert_eq!(g.len(), 2);
+    assert_eq!(g[1].as_word().unwrap(), "wall");
+    assert!(matches!(&d.value("h").unwrap().kind, ValueKind::Scalars(x) if x == &[1.5, 1.5]));
+}
+
+#[test]
+fn compact_vectors_and_label_lists() {
+    let d = parse("v ((0 0 0) (1 0.5 0) (1e-3 -2 3));\nf (4(0 1 2 3) 3(4 5 6) (7 8 9 10));\ni ((0 1 2) (3 4 5));\n");
+    match &d.value("v").unwrap().kind {
+        ValueKind::Vectors(v) => {
+            assert_eq!(v, &[[0.0, 0.0, 0.0], [1.0, 0.5, 0.0], [1e-3, -2.0, 3.0]])
+        }
+        k => panic!("{k:?}"),
+    }
+    match &d.value("f").unwrap().kind {
+        ValueKind::LabelLists(l) => {
+            assert_eq!(l.len(), 3);
+            assert_eq!(l.get(0), &[0, 1, 2, 3]);
+            assert_eq!(l.get(1), &[4, 5, 6]);
+            assert_eq!(l.get(2), &[7, 8, 9, 10]);
+        }
+        k => panic!("{k:?}"),
+    }
+    // Integer triples are label lists, and still readable as vectors.
+    let i = d.value("i").unwrap();
+    assert!(matches!(&i.kind, ValueKind::LabelLists(_)));
+    assert_eq!(
+        i.as_vector_list().unwrap(),
+        vec![[0.0, 1.0, 2.0], [3.0, 4.0, 5.0]]
+    );
+}
+
+#[test]
+fn uniform_and_nonuniform_fields() {
+    let d = parse(
+        "internalField nonuniform List<scalar> 3(1 2 3);\nU nonuniform List<vector> 2((0 0 0) (1 2 3));\n\
+         p uniform 0;\nw uniform (1 0 0);\nl nonuniform List<label> 0();\n",
+    );
+    let v = vals(&d, "internalField");
+    assert_eq!(v.len(), 3);
+    assert_eq!(v[0].as_word().unwrap(), "nonuniform");
+    assert_eq!(v[1].as_word().unwrap(), "List<scalar>");
+    assert!(matches!(&v[2].kind, ValueKind::Scalars(x) if x == &[1.0, 2.0, 3.0]));
+    let u = vals(&d, "U");
+    assert!(
+        matches!(&u[2].kind, ValueKind::Vectors(x) if x == &[[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]])
+    );
+    assert_eq!(vals(&d, "w")[1].as_vector().unwrap(), [1.0, 0.0, 0.0]);
+    assert!(matches!(&vals(&d, "l")[2].kind, ValueKind::Labels(x) if x.is_empty()));
+}
+
+#[test]
+fn strings_with_escapes_and_pattern_keys() {
+    let d = parse(
+        "s \"a \\\"q\\\" b\\\\n\";\n\"(inlet|outlet)\" { type patch; }\ndiv(phi,U) Gauss linear;\n\
+         \"wall.*\" { type wall; }\n",
+    );
+    assert!(matches!(&d.value("s").unwrap().kind, ValueKind::Str(s) if s == "a \"q\" b\\\\n"));
+    assert!(is_dict(&d, "\"(inlet|outlet)\""));
+    assert_eq!(vals(&d, "div(phi,U)").len(), 2);
+    let e = d.get_matching("outlet").unwrap();
+    assert!(e.is_pattern());
+    assert_eq!(e.key_text(), "(inlet|outlet)");
+    assert_eq!(d.get_matching("wallLeft").unwrap().key, "\"wall.*\"");
+    assert!(d.get_matching("out").is_none());
+}
+
+#[test]
+fn bare_top_level_list() {
+    let d = parse(&format!(
+        "{}\n3\n(\n(0 0 0)\n(1 0 0)\n(0 1.5 0)\n)\n",
+        HEADER.replace("dictionary", "vectorField")
+    ));
+    match &d.value("").unwrap().kind {
+        ValueKind::Vectors(v) => assert_eq!(v.len(), 3),
+        k => panic!("{k:?}"),
+    }
+    let d = parse(&format!(
+        "{}\n2\n(\n4(0 1 2 3)\n3(1 2 3)\n)\n",
+        HEADER.replace("dictionary", "faceList")
+    ));
+    assert!(matches!(&d.value("").unwrap().kind, ValueKind::LabelLists(l) if l.len() == 2));
+    let d = parse(&format!(
+        "{}\n4\n(\n0 1 1 2\n)\n",
+        HEADER.replace("dictionary", "labelList")
+    ));
+    assert!(matches!(&d.value("").unwrap().kind, ValueKind::Labels(l) if l == &[0, 1, 1, 2]));
+    // boundary: a list of dictionaries.
+    let d = parse(&format!(
+        "{}\n2\n(\n    inlet\n    {{\n        type patch;\n        nFaces 2;\n    }}\n    wall {{ type wall; inGroups 1(wall); }}\n)\n",
+        HEADER.replace("dictionary", "polyBoundaryMesh")
+    ));
+    let l = d.value("").unwrap().as_list().unwrap();
+    assert_eq!(l.len(), 4);
+    assert_eq!(l[0].as_word().unwrap(), "inlet");
+    assert!(matches!(&l[1].kind, ValueKind::Dict(x) if x.lookup::<i64>("nFaces").unwrap() == 2));
+}
+
+#[test]
+fn variables_scoped_and_dict_copies() {
+    let d = parse(
+        "a 1;\nv (1 2 3);\ncommon { type fixed; value 2; }\nsub { b $a; c { d $..b; e $:common.value; f $../b; g $a; } }\n\
+         inlet { $common; value 3; }\ncopy $common;\nbr ${a};\ng $sub/b;\n",
+    );
+    let sub = d.sub_dict("sub").unwrap();
+    assert_eq!(sub.lookup::<i64>("b").unwrap(), 1);
+    let c = sub.sub_dict("c").unwrap();
+    assert_eq!(c.lookup::<i64>("d").unwrap(), 1);
+    assert_eq!(c.lookup::<i64>("e").unwrap(), 2);
+    assert_eq!(c.lookup::<i64>("f").unwrap(), 1);
+    assert_eq!(c.lookup::<i64>("g").unwrap(), 1);
+    let inlet = d.sub_dict("inlet").unwrap();
+    assert_eq!(inlet.keys().collect::<Vec<_>>(), ["type", "value"]);
+    assert_eq!(inlet.lookup::<i64>("value").unwrap(), 3);
+    assert_eq!(
+        d.sub_dict("copy")
+            .unwrap()
+            .lookup::<String>("type")
+            .unwrap(),
+        "fixed"
+    );
+    assert_eq!(d.lookup::<i64>("br").unwrap(), 1);
+    assert_eq!(d.lookup::<i64>("g").unwrap(), 1);
+}
+
+#[test]
+fn variable_matches_pattern_keys() {
+    let d = parse("solvers { \"(U|k)\" { tol 1e-6; } UFinal { $U; relTol 0; } }\n");
+    let u = d.sub_dict("solvers").unwrap().sub_dict("UFinal").unwrap();
+    assert_eq!(u.lookup::<f64>("tol").unwrap(), 1e-6);
+}
+
+#[test]
+fn duplicate_keys_merge_and_replace() {
+    let d = parse("a 1;\nb { x 1; y 2; }\na 2;\nb { y 3; z 4; }\n");
+    assert_eq!(d.keys().collect::<Vec<_>>(), ["a", "b"]);
+    assert_eq!(d.lookup::<i64>("a").unwrap(), 2);
+    let b = d.sub_dict("b").unwrap();
+    assert_eq!(b.keys().collect::<Vec<_>>(), ["x", "y", "z"]);
+    assert_eq!(b.lookup::<i64>("y").unwrap(), 3);
+}
+
+#[test]
+fn include_relative_to_file() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("system/inc")).unwrap();
+    std::fs::write(
+        dir.path().join("system/inc/common"),
+        "FoamFile { version 2.0; }\nx 5;\nsub { y 6; }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("system/main"),
+        "a 1;\n#include \"inc/common\"\nb $x;\n#includeIfPresent \"nothere\"\n",
+    )
+    .unwrap();
+    let d = Dict::read(&dir.path().join("system/main")).unwrap();
+    assert_eq!(d.keys().collect::<Vec<_>>(), ["a", "x", "sub", "b"]);
+    assert_eq!(d.lookup::<i64>("b").unwrap(), 5);
+    let x = d.value("x").unwrap();
+    assert!(x.loc.path().ends_with("inc/common"));
+    assert_eq!(x.loc.line, 2);
+}
