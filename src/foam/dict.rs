@@ -483,33 +483,33 @@ impl Dict {
     /// Scoped lookup as foamDictionary's `-entry` takes it: `a/b/c` (or `a.b.c` when no entry
     /// has that dotted name); patterns are matched.
     pub fn get_scoped(&self, path: &str) -> Option<&Entry> {
-        if let Some(e) = self.get_matching(path) {
+        if path.contains('/') {
+            let mut cur = self;
+            let parts: Vec<&str> = path.split('/').filter(|p| !p.is_empty()).collect();
+            let (last, dirs) = parts.split_last()?;
+            for p in dirs {
+                cur = cur.get_matching(p)?.as_dict()?;
+            }
+            return cur.get_matching(last);
+        }
+        if let Some(e) = self.get(path) {
             return Some(e);
         }
-        let sep = if path.contains('/') { '/' } else { '.' };
-        let (head, rest) = path.split_once(sep)?;
-        if head.is_empty() {
-            return self.get_scoped(rest);
+        if !path.contains('.') {
+            return self.get_matching(path);
         }
-        // Longest dotted head that names a sub-dictionary.
-        if let Some(d) = self.get_matching(head).and_then(Entry::as_dict) {
-            if let Some(e) = d.get_scoped(rest) {
-                return Some(e);
-            }
-        }
-        if sep == '.' {
-            let mut idx = head.len() + 1;
-            while let Some(k) = path[idx..].find('.') {
-                let h = &path[..idx + k];
-                if let Some(d) = self.get_matching(h).and_then(Entry::as_dict) {
-                    if let Some(e) = d.get_scoped(&path[idx + k + 1..]) {
-                        return Some(e);
-                    }
+        // Dotted: the keyword may itself contain dots; try each split point.
+        let mut idx = 0;
+        while let Some(k) = path[idx..].find('.') {
+            let split = idx + k;
+            if let Some(d) = self.get_matching(&path[..split]).and_then(Entry::as_dict) {
+                if let Some(e) = d.get_scoped(&path[split + 1..]) {
+                    return Some(e);
                 }
-                idx += k + 1;
             }
+            idx = split + 1;
         }
-        None
+        self.get_matching(path)
     }
 
     /// Write the dictionary's entries in OpenFOAM's layout (see [`super::dict_write`]).

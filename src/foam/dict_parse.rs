@@ -157,13 +157,21 @@ enum InputMode {
 /// Parsing state shared across included files: the dictionaries under construction.
 struct Ctx {
     stack: Vec<Dict>,
+    /// The case directory (for `<case>`, `<system>`, `$FOAM_CASE`), from the top file's place.
+    case_dir: PathBuf,
     mode: InputMode,
     include_depth: usize,
 }
 
 impl Ctx {
     fn new(loc: Loc) -> Self {
+        let dir = loc
+            .path()
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
         Ctx {
+            case_dir: guess_case_dir(&dir),
             stack: vec![Dict::new(loc)],
             mode: InputMode::Merge,
             include_depth: 0,
@@ -319,6 +327,10 @@ struct Parser<'a> {
     class: Option<String>,
     /// The top-level file (its FoamFile header is kept; an included file's is dropped).
     is_top: bool,
+    /// The next counted list is a bare top-level list (its count is checked).
+    bare_pending: bool,
+    /// The dictionary stack depth at this file's top level (1, or deeper for an include).
+    base_depth: usize,
 }
 
 impl<'a> Parser<'a> {
@@ -338,6 +350,8 @@ impl<'a> Parser<'a> {
             binary: None,
             class: None,
             is_top,
+            bare_pending: false,
+            base_depth: 1,
         }
     }
 
@@ -496,21 +510,30 @@ impl<'a> Parser<'a> {
         let start = self.pos;
         let mut i = start + 1;
         let mut out = Vec::new();
+        let mut escaped = false;
         while i < s.len() {
-            match s[i] {
+            let b = s[i];
+            i += 1;
+            match b {
+                b'"' if escaped => {
+                    // `\"`: the quote replaces the backslash.
+                    out.pop();
+                    out.push(b'"');
+                    escaped = false;
+                }
                 b'"' => {
-                    self.pos = i + 1;
+                    self.pos = i;
                     return Ok(String::from_utf8_lossy(&out).into_owned());
                 }
-                b'\\' if i + 1 < s.len() && s[i + 1] == b'"' => {
-                    out.push(b'"');
-                    i += 2;
+                b'\\' => {
+                    escaped = !escaped;
+                    out.push(b);
                 }
-                b'\\' if i + 1 < s.len() && s[i + 1] == b'\n' => {
-                    i += 2;
-                }
-                b'\\' if i + 2 < s.len() && s[i + 1] == b'\r' && s[i + 2] == b'\n' => {
-                    i += 3;
+                b'\n' if escaped => {
+                    // Backslash-newline: the newline is kept, the backslash dropped.
+                    out.pop();
+                    out.push(b);
+                    escaped = false;
                 }
                 b'\n' => {
                     return Err(self.err_at(
@@ -519,9 +542,9 @@ impl<'a> Parser<'a> {
                          (end a line with '\\' to continue a string)",
                     ))
                 }
-                b => {
+                _ => {
                     out.push(b);
-                    i += 1;
+                    escaped = false;
                 }
             }
         }
@@ -637,7 +660,9 @@ impl<'a> Parser<'a> {
         key_loc: Loc,
         kind: EntryKind,
     ) -> Result<()> {
-        if key == "FoamFile" && ctx.stack.len() == 1 {
+        // The FoamFile header of this file (at its own top level): read; an included file's
+        // header is dropped, as OpenFOAM does.
+        if key == "FoamFile" && ctx.stack.len() == self.base_depth {
             if let EntryKind::Dict(h) = &kind {
                 self.read_header(h)?;
             }
@@ -800,7 +825,8 @@ impl<'a> Parser<'a> {
             }
             b'$' => {
                 let l = self.loc();
-                let name = self.scan_variable()?;
+                let raw = self.scan_variable()?;
+                let name = expand_inner_vars(&ctx.stack, &raw, &l)?;
                 self.expand_variable(ctx, &name, &l, out, in_list)?;
             }
             b'#' => {
@@ -837,16 +863,21 @@ impl<'a> Parser<'a> {
                                 let after = self.pos;
                                 self.skip_ws()?;
                                 let adjacent = self.pos == after;
+                                let _ = adjacent;
                                 match self.peek() {
                                     Some(b'(') => {
                                         let h = std::mem::replace(hint, Hint::None);
+                                        let bare = std::mem::take(&mut self.bare_pending);
                                         let lp = self.pos;
-                                        if adjacent || self.binary.is_some() {
+                                        // Typed contexts (a List<T> word, a polyMesh file's
+                                        // list) check the count; elsewhere a count that does not
+                                        // match is an ordinary number before a list, as in
+                                        // OpenFOAM's token streams.
+                                        if h != Hint::None || bare || self.binary.is_some() {
                                             let v = self.list(ctx, Some(count as usize), h, lp)?;
                                             out.push(Value { loc: l, ..v });
                                             return Ok(());
                                         }
-                                        // `N (` with white space: a count when it matches.
                                         let v = self.list(ctx, None, h, lp)?;
                                         if list_len(&v.kind) == Some(count as usize) {
                                             out.push(Value { loc: l, ..v });
@@ -856,7 +887,7 @@ impl<'a> Parser<'a> {
                                         }
                                         return Ok(());
                                     }
-                                    Some(b'{') if adjacent => {
+                                    Some(b'{') => {
                                         let h = std::mem::replace(hint, Hint::None);
                                         let v = self.uniform_list(ctx, count as usize, h, l)?;
                                         out.push(v);
@@ -1346,7 +1377,9 @@ impl<'a> Parser<'a> {
         };
         let mut vals = Vec::new();
         let mut h = elem_hint;
+        self.bare_pending = true;
         self.parse_value(ctx, &mut h, &mut vals, true)?;
+        self.bare_pending = false;
         if hint == Hint::Compact {
             // faceCompactList: offsets list, then labels list.
             self.skip_ws()?;
@@ -1400,14 +1433,28 @@ impl<'a> Parser<'a> {
         self.pos += 1;
         if self.peek() == Some(b'{') {
             let s = self.s;
-            match s[self.pos..].iter().position(|&b| b == b'}') {
-                Some(k) => {
-                    let name = String::from_utf8_lossy(&s[self.pos + 1..self.pos + k]).into_owned();
-                    self.pos += k + 1;
-                    return Ok(name);
+            let mut depth = 0usize;
+            let mut k = self.pos;
+            while k < s.len() {
+                match s[k] {
+                    b'{' => depth += 1,
+                    b'}' => {
+                        depth -= 1;
+                        if depth == 0 {
+                            break;
+                        }
+                    }
+                    b'\n' => k = s.len() - 1,
+                    _ => {}
                 }
-                None => return Err(self.err_at(start, "unclosed '${': no closing '}'")),
+                k += 1;
             }
+            if k >= s.len() {
+                return Err(self.err_at(start, "unclosed '${': no closing '}' on its line"));
+            }
+            let name = String::from_utf8_lossy(&s[self.pos + 1..k]).into_owned();
+            self.pos = k + 1;
+            return Ok(name);
         }
         let w = self.scan_word();
         if w.is_empty() {
@@ -1449,12 +1496,19 @@ impl<'a> Parser<'a> {
     /// `$dict` at keyword position: merge a copy of the dictionary's entries into the current one.
     fn key_variable(&mut self, ctx: &mut Ctx) -> Result<()> {
         let l = self.loc();
-        let name = self.scan_variable()?;
+        let raw = self.scan_variable()?;
+        let name = expand_inner_vars(&ctx.stack, &raw, &l)?;
         let Some(e) = lookup_scoped(&ctx.stack, &name) else {
-            return Err(FoamError::at(
-                &l,
-                format!("undefined variable '${name}': no such entry in this dictionary or the enclosing ones"),
-            ));
+            // OpenFOAM ignores an undefined `$name` at keyword position; say so at least.
+            eprintln!(
+                "warning: {l}: '${name}' names no entry here or in the enclosing dictionaries; \
+                 ignored (as OpenFOAM does)"
+            );
+            self.skip_ws()?;
+            if self.peek() == Some(b';') {
+                self.pos += 1;
+            }
+            return Ok(());
         };
         let EntryKind::Dict(d) = &e.kind else {
             return Err(FoamError::at(
@@ -1541,7 +1595,7 @@ impl<'a> Parser<'a> {
                         }
                     }
                 } else {
-                    self.include_path(&fname, &fl)?
+                    self.include_path(ctx, &fname, &fl)?
                 };
                 self.include_file(ctx, &path, optional, &fl, &name)?;
             }
@@ -1635,8 +1689,8 @@ impl<'a> Parser<'a> {
 
     /// Expand `$VAR`, `<case>`, `<system>`, `<constant>`, `~` in an include file name and make it
     /// relative to the including file's directory.
-    fn include_path(&self, fname: &str, fl: &Loc) -> Result<PathBuf> {
-        let case_dir = guess_case_dir(&self.dir);
+    fn include_path(&self, ctx: &Ctx, fname: &str, fl: &Loc) -> Result<PathBuf> {
+        let case_dir = ctx.case_dir.clone();
         let mut s = fname.to_string();
         for (tag, sub) in [
             ("<case>", ""),
@@ -1697,6 +1751,7 @@ impl<'a> Parser<'a> {
         let file = SourceFile::new(&real, text);
         ctx.include_depth += 1;
         let mut p = Parser::new(file.text.as_bytes(), file.clone(), &real, false);
+        p.base_depth = ctx.stack.len();
         let r = p.parse_entries(ctx, None);
         ctx.include_depth -= 1;
         r
@@ -1934,4 +1989,61 @@ fn named_units(body: &str) -> std::result::Result<[f64; 7], String> {
         }
     }
     Ok(total)
+}
+
+/// Expand `$x` / `${x}` inside a variable name (`${:$LESModel}`, `${_${FOAM_EXECUTABLE}}`): from
+/// a single-token entry, else from the environment.
+fn expand_inner_vars(stack: &[Dict], raw: &str, l: &Loc) -> Result<String> {
+    if !raw.contains('$') {
+        return Ok(raw.to_string());
+    }
+    let mut out = String::new();
+    let mut rest = raw;
+    while let Some(i) = rest.find('$') {
+        out.push_str(&rest[..i]);
+        let r = &rest[i + 1..];
+        let (name, after) = if let Some(r2) = r.strip_prefix('{') {
+            // Matching brace.
+            let mut depth = 1;
+            let mut end = None;
+            for (j, c) in r2.char_indices() {
+                match c {
+                    '{' => depth += 1,
+                    '}' => {
+                        depth -= 1;
+                        if depth == 0 {
+                            end = Some(j);
+                            break;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            let j = end.ok_or_else(|| FoamError::at(l, format!("unclosed '${{' in '{raw}'")))?;
+            (expand_inner_vars(stack, &r2[..j], l)?, &r2[j + 1..])
+        } else {
+            let j = r
+                .find(|c: char| c == '$' || c == '}' || c.is_whitespace())
+                .unwrap_or(r.len());
+            (r[..j].to_string(), &r[j..])
+        };
+        let value = match lookup_scoped(stack, &name).map(|e| &e.kind) {
+            Some(EntryKind::Value(v)) if v.len() == 1 => match &v[0].kind {
+                ValueKind::Word(w) | ValueKind::Str(w) => w.clone(),
+                ValueKind::Int(i) => i.to_string(),
+                _ => String::new(),
+            },
+            _ => std::env::var(&name).unwrap_or_default(),
+        };
+        if value.is_empty() {
+            return Err(FoamError::at(
+                l,
+                format!("undefined variable '${name}' inside '${{{raw}}}'"),
+            ));
+        }
+        out.push_str(&value);
+        rest = after;
+    }
+    out.push_str(rest);
+    Ok(out)
 }
