@@ -102,7 +102,8 @@ impl Block {
             for j in 0..=nj {
                 for i in 0..=ni {
                     let vijk = b.point_label(i, j, k);
-                    let is_vertex = (i == 0 || i == ni) && (j == 0 || j == nj) && (k == 0 || k == nk);
+                    let is_vertex =
+                        (i == 0 || i == ni) && (j == 0 || j == nj) && (k == 0 || k == nk);
                     if is_vertex {
                         continue;
                     }
@@ -110,7 +111,8 @@ impl Block {
                     let (w4, w5, w6, w7) = (w[4][j], w[5][j], w[6][j], w[7][j]);
                     let (w8, w9, w10, w11) = (w[8][k], w[9][k], w[10][k], w[11][k]);
 
-                    let mut wx1 = (1.0 - w0) * (1.0 - w4) * (1.0 - w8) + w0 * (1.0 - w5) * (1.0 - w9);
+                    let mut wx1 =
+                        (1.0 - w0) * (1.0 - w4) * (1.0 - w8) + w0 * (1.0 - w5) * (1.0 - w9);
                     let mut wx2 = (1.0 - w1) * w4 * (1.0 - w11) + w1 * w5 * (1.0 - w10);
                     let mut wx3 = (1.0 - w2) * w7 * w11 + w2 * w6 * w10;
                     let mut wx4 = (1.0 - w3) * (1.0 - w7) * w8 + w3 * (1.0 - w6) * w9;
@@ -120,7 +122,8 @@ impl Block {
                     wx3 /= s;
                     wx4 /= s;
 
-                    let mut wy1 = (1.0 - w4) * (1.0 - w0) * (1.0 - w8) + w4 * (1.0 - w1) * (1.0 - w11);
+                    let mut wy1 =
+                        (1.0 - w4) * (1.0 - w0) * (1.0 - w8) + w4 * (1.0 - w1) * (1.0 - w11);
                     let mut wy2 = (1.0 - w5) * w0 * (1.0 - w9) + w5 * w1 * (1.0 - w10);
                     let mut wy3 = (1.0 - w6) * w3 * w9 + w6 * w2 * w10;
                     let mut wy4 = (1.0 - w7) * (1.0 - w3) * w8 + w7 * (1.0 - w2) * w11;
@@ -130,7 +133,8 @@ impl Block {
                     wy3 /= s;
                     wy4 /= s;
 
-                    let mut wz1 = (1.0 - w8) * (1.0 - w0) * (1.0 - w4) + w8 * (1.0 - w3) * (1.0 - w7);
+                    let mut wz1 =
+                        (1.0 - w8) * (1.0 - w0) * (1.0 - w4) + w8 * (1.0 - w3) * (1.0 - w7);
                     let mut wz2 = (1.0 - w9) * w0 * (1.0 - w5) + w9 * w3 * (1.0 - w6);
                     let mut wz3 = (1.0 - w10) * w1 * w5 + w10 * w2 * w6;
                     let mut wz4 = (1.0 - w11) * (1.0 - w1) * w4 + w11 * (1.0 - w2) * w7;
@@ -238,42 +242,72 @@ impl Block {
             0 => {
                 for k in 0..nk {
                     for j in 0..nj {
-                        out.push([pl(0, j, k), pl(0, j, k + 1), pl(0, j + 1, k + 1), pl(0, j + 1, k)]);
+                        out.push([
+                            pl(0, j, k),
+                            pl(0, j, k + 1),
+                            pl(0, j + 1, k + 1),
+                            pl(0, j + 1, k),
+                        ]);
                     }
                 }
             }
             1 => {
                 for k in 0..nk {
                     for j in 0..nj {
-                        out.push([pl(ni, j, k), pl(ni, j + 1, k), pl(ni, j + 1, k + 1), pl(ni, j, k + 1)]);
+                        out.push([
+                            pl(ni, j, k),
+                            pl(ni, j + 1, k),
+                            pl(ni, j + 1, k + 1),
+                            pl(ni, j, k + 1),
+                        ]);
                     }
                 }
             }
             2 => {
                 for i in 0..ni {
                     for k in 0..nk {
-                        out.push([pl(i, 0, k), pl(i + 1, 0, k), pl(i + 1, 0, k + 1), pl(i, 0, k + 1)]);
+                        out.push([
+                            pl(i, 0, k),
+                            pl(i + 1, 0, k),
+                            pl(i + 1, 0, k + 1),
+                            pl(i, 0, k + 1),
+                        ]);
                     }
                 }
             }
             3 => {
                 for i in 0..ni {
                     for k in 0..nk {
-                        out.push([pl(i, nj, k), pl(i, nj, k + 1), pl(i + 1, nj, k + 1), pl(i + 1, nj, k)]);
+                        out.push([
+                            pl(i, nj, k),
+                            pl(i, nj, k + 1),
+                            pl(i + 1, nj, k + 1),
+                            pl(i + 1, nj, k),
+                        ]);
                     }
                 }
             }
             4 => {
                 for i in 0..ni {
                     for j in 0..nj {
-                        out.push([pl(i, j, 0), pl(i, j + 1, 0), pl(i + 1, j + 1, 0), pl(i + 1, j, 0)]);
+                        out.push([
+                            pl(i, j, 0),
+                            pl(i, j + 1, 0),
+                            pl(i + 1, j + 1, 0),
+                            pl(i + 1, j, 0),
+                        ]);
                     }
                 }
             }
             _ => {
                 for i in 0..ni {
                     for j in 0..nj {
-                        out.push([pl(i, j, nk), pl(i + 1, j, nk), pl(i + 1, j + 1, nk), pl(i, j + 1, nk)]);
+                        out.push([
+                            pl(i, j, nk),
+                            pl(i + 1, j, nk),
+                            pl(i + 1, j + 1, nk),
+                            pl(i, j + 1, nk),
+                        ]);
                     }
                 }
             }

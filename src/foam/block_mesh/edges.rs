@@ -173,7 +173,12 @@ mod tests {
         assert!((p - Vec3::new(s, s, 0.0)).norm() < 1e-14);
         let p = a.position(1.0 / 3.0);
         assert!((p - Vec3::new(30f64.to_radians().cos(), 0.5, 0.0)).norm() < 1e-14);
-        assert!(Arc::through(Vec3::zeros(), Vec3::new(1.0, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.0)).is_none());
+        assert!(Arc::through(
+            Vec3::zeros(),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0)
+        )
+        .is_none());
     }
 
     #[test]

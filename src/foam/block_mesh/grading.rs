@@ -84,8 +84,8 @@ impl Grading {
                 let secn_end = secn_start + secn_div;
                 if exp_ratio == 1.0 {
                     for (k, dk) in d.iter_mut().enumerate().take(secn_end).skip(secn_start) {
-                        *dk = sec_start
-                            + block_frac * (k - secn_start + 1) as f64 / secn_div as f64;
+                        *dk =
+                            sec_start + block_frac * (k - secn_start + 1) as f64 / secn_div as f64;
                     }
                 } else {
                     let exp_fact = calc_gexp(exp_ratio, secn_div);
@@ -136,9 +136,21 @@ mod tests {
     #[test]
     fn multi_section() {
         let g = Grading::from_sections(vec![
-            GradingSection { block_fraction: 0.2, n_div_fraction: 0.3, expansion_ratio: 4.0 },
-            GradingSection { block_fraction: 0.6, n_div_fraction: 0.4, expansion_ratio: 1.0 },
-            GradingSection { block_fraction: 0.2, n_div_fraction: 0.3, expansion_ratio: 0.25 },
+            GradingSection {
+                block_fraction: 0.2,
+                n_div_fraction: 0.3,
+                expansion_ratio: 4.0,
+            },
+            GradingSection {
+                block_fraction: 0.6,
+                n_div_fraction: 0.4,
+                expansion_ratio: 1.0,
+            },
+            GradingSection {
+                block_fraction: 0.2,
+                n_div_fraction: 0.3,
+                expansion_ratio: 0.25,
+            },
         ]);
         let d = g.divisions(10);
         assert_eq!(d.len(), 11);

@@ -112,7 +112,8 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
     let patch_faces = topology::patch_faces(spec, &topo, &blocks, &offsets, &merge);
     drop(blocks);
     let sm = from_shapes(n_points, &cells, &patch_faces).map_err(|e| {
-        let (ShapeMeshError::NotOnCell { patch, face } | ShapeMeshError::AlreadyUsed { patch, face, .. }) = e;
+        let (ShapeMeshError::NotOnCell { patch, face }
+        | ShapeMeshError::AlreadyUsed { patch, face, .. }) = e;
         FoamError::at(
             &spec.loc,
             format!(
@@ -161,19 +162,26 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
         let (dict, nbr, loc) = match si {
             Some(i) => {
                 let ps = &spec.patches[*i];
-                (ps.dict.as_ref(), ps.neighbour_patch.as_deref(), ps.loc.clone())
+                (
+                    ps.dict.as_ref(),
+                    ps.neighbour_patch.as_deref(),
+                    ps.loc.clone(),
+                )
             }
             None => (None, None, spec.loc.clone()),
         };
-        patches.push(patches::make_patch(
+        let pin = patches::PatchIn {
             name,
             ty,
             dict,
-            nbr,
+            old_neighbour: nbr,
+            loc: &loc,
+        };
+        patches.push(patches::make_patch(
+            &pin,
             sizes[pi],
             starts[pi],
             opts.precision,
-            &loc,
         )?);
     }
 
@@ -190,7 +198,11 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
     };
     debug_assert_eq!(mesh.neighbour.len(), n_internal);
 
-    if mesh.patches.iter().any(|p| patches::is_cyclic(&p.patch_type)) {
+    if mesh
+        .patches
+        .iter()
+        .any(|p| patches::is_cyclic(&p.patch_type))
+    {
         cyclic::order_cyclic_faces(&mut mesh, spec)?;
     }
 
@@ -241,7 +253,12 @@ pub fn command(case: &Path, dict: Option<&Path>) -> Result<()> {
     };
     let d = Dict::read(&dict_path)?;
     let precision = write_precision(case)?;
-    let mesh = generate_with(&d, &GenerateOptions { precision: precision.max(10) })?;
+    let mesh = generate_with(
+        &d,
+        &GenerateOptions {
+            precision: precision.max(10),
+        },
+    )?;
     Err(FoamError::file(
         case.join("constant/polyMesh"),
         format!(

@@ -24,7 +24,14 @@ const SELF_GROUP: &[&str] = &[
 ];
 
 /// Patch types Debian's blockMesh knows; any other type is written back generically.
-const SIMPLE: &[&str] = &["patch", "wall", "empty", "symmetry", "symmetryPlane", "wedge"];
+const SIMPLE: &[&str] = &[
+    "patch",
+    "wall",
+    "empty",
+    "symmetry",
+    "symmetryPlane",
+    "wedge",
+];
 const COUPLED: &[&str] = &["cyclic", "cyclicAMI", "cyclicPeriodicAMI"];
 const KNOWN_UNSUPPORTED: &[&str] = &[
     "cyclicSlip",
@@ -71,7 +78,10 @@ fn tokens_text(v: &Value, precision: usize, out: &mut Vec<String>) {
         ValueKind::Float(x) => out.push(scalar_text(*x, precision)),
         ValueKind::Dimensions(d) => out.push(format!(
             "[{}]",
-            d.iter().map(|x| scalar_text(*x, precision)).collect::<Vec<_>>().join(" ")
+            d.iter()
+                .map(|x| scalar_text(*x, precision))
+                .collect::<Vec<_>>()
+                .join(" ")
         )),
         ValueKind::Dict(d) => {
             out.push("{".into());
@@ -111,18 +121,32 @@ fn entry_text(d: &Dict, key: &str, precision: usize) -> Option<String> {
     }
 }
 
-/// Build the written patch. `dict` is the patch's dictionary (None for old-style patches and for
-/// default patches, which OpenFOAM creates from name and type only).
+/// What a patch is made from.
+pub struct PatchIn<'a> {
+    pub name: &'a str,
+    pub ty: &'a str,
+    /// The patch's dictionary (None for old-style patches and for default patches, which OpenFOAM
+    /// creates from name and type only).
+    pub dict: Option<&'a Dict>,
+    /// Old-style `patches ( cyclic name nbr (...) )` neighbour.
+    pub old_neighbour: Option<&'a str>,
+    pub loc: &'a crate::foam::error::Loc,
+}
+
+/// Build the written patch with its size and start.
 pub fn make_patch(
-    name: &str,
-    ty: &str,
-    dict: Option<&Dict>,
-    old_neighbour: Option<&str>,
+    pin: &PatchIn,
     n_faces: usize,
     start_face: usize,
     precision: usize,
-    loc: &crate::foam::error::Loc,
 ) -> Result<Patch> {
+    let PatchIn {
+        name,
+        ty,
+        dict,
+        old_neighbour,
+        loc,
+    } = *pin;
     let mut in_groups: Vec<String> = Vec::new();
     let mut physical_type = None;
     if let Some(d) = dict {
@@ -171,7 +195,8 @@ pub fn make_patch(
     let d = dict.unwrap_or(&empty);
     if COUPLED.contains(&ty) {
         let tol = d.lookup_opt::<f64>("matchTolerance")?.unwrap_or(1e-4);
-        p.extra.push(("matchTolerance".into(), scalar_text(tol, precision)));
+        p.extra
+            .push(("matchTolerance".into(), scalar_text(tol, precision)));
         let transform = if d.contains("transform") {
             d.lookup_choice("transform", TRANSFORMS)?.to_string()
         } else {
@@ -197,15 +222,19 @@ pub fn make_patch(
             "rotational" => {
                 let axis = d.lookup::<[f64; 3]>("rotationAxis")?;
                 let centre = d.lookup::<[f64; 3]>("rotationCentre")?;
-                p.extra.push(("rotationAxis".into(), vector_text(axis, precision)));
-                p.extra.push(("rotationCentre".into(), vector_text(centre, precision)));
+                p.extra
+                    .push(("rotationAxis".into(), vector_text(axis, precision)));
+                p.extra
+                    .push(("rotationCentre".into(), vector_text(centre, precision)));
                 if let Some(a) = d.lookup_opt::<f64>("rotationAngle")? {
-                    p.extra.push(("rotationAngle".into(), scalar_text(a, precision)));
+                    p.extra
+                        .push(("rotationAngle".into(), scalar_text(a, precision)));
                 }
             }
             "translational" => {
                 let s = d.lookup::<[f64; 3]>("separationVector")?;
-                p.extra.push(("separationVector".into(), vector_text(s, precision)));
+                p.extra
+                    .push(("separationVector".into(), vector_text(s, precision)));
             }
             _ => {}
         }
@@ -260,13 +289,16 @@ pub fn make_patch(
             "normal" => {
                 let dist = d.lookup::<f64>("distance")?;
                 p.extra.push(("offsetMode".into(), "normal".into()));
-                p.extra.push(("distance".into(), scalar_text(dist, precision)));
+                p.extra
+                    .push(("distance".into(), scalar_text(dist, precision)));
             }
             _ => {
                 return Err(FoamError::at_key(
                     loc,
                     "offsetMode",
-                    format!("patch '{name}': offsetMode nonuniform is not supported by rarefoam blockMesh"),
+                    format!(
+                    "patch '{name}': offsetMode nonuniform is not supported by rarefoam blockMesh"
+                ),
                 ))
             }
         }

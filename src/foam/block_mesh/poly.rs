@@ -10,7 +10,11 @@ pub enum ShapeMeshError {
     /// The patch face is not a face of any cell.
     NotOnCell { patch: usize, face: usize },
     /// The patch face is an internal face or already in another patch.
-    AlreadyUsed { patch: usize, face: usize, cell: usize },
+    AlreadyUsed {
+        patch: usize,
+        face: usize,
+        cell: usize,
+    },
 }
 
 pub struct ShapeMesh {
@@ -151,7 +155,10 @@ pub fn from_shapes(
                     }
                 }
             }
-            let ci = inside.ok_or(ShapeMeshError::NotOnCell { patch: pi, face: fi })?;
+            let ci = inside.ok_or(ShapeMeshError::NotOnCell {
+                patch: pi,
+                face: fi,
+            })?;
             let cc = &cells[ci];
             let base = cell_face_offsets[ci] as usize;
             let mut done = false;
@@ -175,7 +182,10 @@ pub fn from_shapes(
                 }
             }
             if !done {
-                return Err(ShapeMeshError::NotOnCell { patch: pi, face: fi });
+                return Err(ShapeMeshError::NotOnCell {
+                    patch: pi,
+                    face: fi,
+                });
             }
         }
         patch_starts.push(start);

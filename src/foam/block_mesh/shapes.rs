@@ -35,7 +35,13 @@ const PRISM: &[&[u8]] = &[
     &[1, 2, 5, 4],
     &[0, 1, 4, 3],
 ];
-const PYR: &[&[u8]] = &[&[0, 3, 2, 1], &[0, 4, 3], &[3, 4, 2], &[1, 2, 4], &[0, 1, 4]];
+const PYR: &[&[u8]] = &[
+    &[0, 3, 2, 1],
+    &[0, 4, 3],
+    &[3, 4, 2],
+    &[1, 2, 4],
+    &[0, 1, 4],
+];
 const TET: &[&[u8]] = &[&[1, 2, 3], &[0, 3, 2], &[0, 1, 3], &[0, 2, 1]];
 
 impl Model {
@@ -85,7 +91,10 @@ impl SmallFace {
 
 impl CellShape {
     pub fn hex(v: [u32; 8]) -> Self {
-        CellShape { model: Model::Hex, v }
+        CellShape {
+            model: Model::Hex,
+            v,
+        }
     }
 
     #[inline]
@@ -105,7 +114,10 @@ impl CellShape {
         for (i, &l) in f.iter().enumerate() {
             p[i] = self.v[l as usize];
         }
-        SmallFace { n: f.len() as u8, p }
+        SmallFace {
+            n: f.len() as u8,
+            p,
+        }
     }
 
     /// `cellShape::collapsedFaces`: faces with repeated consecutive points removed, faces with
@@ -268,9 +280,8 @@ pub fn same_vertices(a: &[u32], b: &[u32]) -> bool {
     if a.len() == 1 {
         return a[0] == b[0];
     }
-    a.iter().all(|x| {
-        a.iter().filter(|y| *y == x).count() == b.iter().filter(|y| *y == x).count()
-    })
+    a.iter()
+        .all(|x| a.iter().filter(|y| *y == x).count() == b.iter().filter(|y| *y == x).count())
 }
 
 #[cfg(test)]

@@ -233,7 +233,14 @@ impl BlockMeshSpec {
             let mut it = list.iter();
             while let Some(v) = it.next() {
                 let ty = v.as_word().map_err(|_| {
-                    err(&v.loc, key, format!("expected an edge type ({EDGE_TYPES}), found {}", v.describe()))
+                    err(
+                        &v.loc,
+                        key,
+                        format!(
+                            "expected an edge type ({EDGE_TYPES}), found {}",
+                            v.describe()
+                        ),
+                    )
                 })?;
                 let mut next = |what: &str| {
                     it.next()
@@ -354,9 +361,9 @@ impl BlockMeshSpec {
                     zone = Some(w.clone());
                     i += 1;
                 }
-                let dv = list
-                    .get(i)
-                    .ok_or_else(|| err(&loc, key, "block: expected the numbers of cells (nx ny nz)"))?;
+                let dv = list.get(i).ok_or_else(|| {
+                    err(&loc, key, "block: expected the numbers of cells (nx ny nz)")
+                })?;
                 let mut density = [0usize; 3];
                 if let ValueKind::Int(_) = dv.kind {
                     for d in density.iter_mut() {
@@ -372,7 +379,10 @@ impl BlockMeshSpec {
                         return Err(err(
                             &dv.loc,
                             key,
-                            format!("block: expected 3 numbers of cells (nx ny nz), found {}", l.len()),
+                            format!(
+                                "block: expected 3 numbers of cells (nx ny nz), found {}",
+                                l.len()
+                            ),
                         ));
                     }
                     for (d, x) in density.iter_mut().zip(l.iter()) {
@@ -386,7 +396,11 @@ impl BlockMeshSpec {
                     i += 1;
                 }
                 let gv = list.get(i).ok_or_else(|| {
-                    err(&loc, key, "block: expected the grading, e.g. simpleGrading (1 1 1)")
+                    err(
+                        &loc,
+                        key,
+                        "block: expected the grading, e.g. simpleGrading (1 1 1)",
+                    )
                 })?;
                 if let Some(w) = &grading_word {
                     if w != "simpleGrading" && w != "edgeGrading" {
@@ -398,7 +412,8 @@ impl BlockMeshSpec {
                     }
                 }
                 let gl = gv.as_list().map_err(|e| e.with_key(key))?;
-                let per: Vec<Grading> = gl.iter().map(|g| grading(g, key)).collect::<Result<_>>()?;
+                let per: Vec<Grading> =
+                    gl.iter().map(|g| grading(g, key)).collect::<Result<_>>()?;
                 let grading = match per.len() {
                     1 => vec![per[0].clone(); 12],
                     3 => (0..12).map(|k| per[k / 4].clone()).collect(),
@@ -460,9 +475,13 @@ impl BlockMeshSpec {
                         i += 1;
                     }
                 }
-                let fv = list
-                    .get(i)
-                    .ok_or_else(|| err(&tv.loc, key, format!("patch '{name}': expected the faces ( ... )")))?;
+                let fv = list.get(i).ok_or_else(|| {
+                    err(
+                        &tv.loc,
+                        key,
+                        format!("patch '{name}': expected the faces ( ... )"),
+                    )
+                })?;
                 i += 1;
                 let (faces, face_locs) = patch_faces(fv, &names, nv, key)?;
                 if ty == "cyclic" && nbr.is_none() {
@@ -490,7 +509,13 @@ impl BlockMeshSpec {
                 let nvv = &list[i];
                 let name = nvv.as_text().map_err(|e| e.with_key(key))?.to_string();
                 let dv = list.get(i + 1).ok_or_else(|| {
-                    err(&nvv.loc, key, format!("patch '{name}': expected a dictionary {{ type ...; faces (...); }}"))
+                    err(
+                        &nvv.loc,
+                        key,
+                        format!(
+                            "patch '{name}': expected a dictionary {{ type ...; faces (...); }}"
+                        ),
+                    )
                 })?;
                 let pd = match &dv.kind {
                     ValueKind::Dict(d) => d,
@@ -603,7 +628,11 @@ fn grading(v: &Value, key: &str) -> Result<Grading> {
                             ));
                         }
                         if !(t[0] > 0.0 && t[1] >= 0.0) {
-                            return Err(err(&s.loc, key, "grading section fractions must be positive"));
+                            return Err(err(
+                                &s.loc,
+                                key,
+                                "grading section fractions must be positive",
+                            ));
                         }
                         check_ratio(t[2], s, key)?;
                         secs.push(GradingSection {
@@ -691,7 +720,11 @@ pub fn face_centre_area(pts: &[Vec3]) -> (Vec3, Vec3) {
         sum_a += a;
         sum_ac += a * c;
     }
-    let c = if sum_a > 1e-300 { sum_ac / (3.0 * sum_a) } else { centre };
+    let c = if sum_a > 1e-300 {
+        sum_ac / (3.0 * sum_a)
+    } else {
+        centre
+    };
     (c, 0.5 * sum_n)
 }
 
@@ -707,7 +740,10 @@ fn check_block(vertices: &[Vec3], verts: &[usize; 8], loc: &Loc, key: &str) -> R
         let pts: Vec<Vec3> = f.iter().map(|&k| vertices[verts[k]]).collect();
         let (c, a) = face_centre_area(&pts);
         if a.norm() > 1e-15 && (c - centre).dot(&a) <= 0.0 {
-            bad.push(format!("({} {} {} {})", verts[f[0]], verts[f[1]], verts[f[2]], verts[f[3]]));
+            bad.push(format!(
+                "({} {} {} {})",
+                verts[f[0]], verts[f[1]], verts[f[2]], verts[f[3]]
+            ));
         }
     }
     if !bad.is_empty() {
@@ -734,7 +770,7 @@ fn check_block(vertices: &[Vec3], verts: &[usize; 8], loc: &Loc, key: &str) -> R
             span = span.max((vertices[a] - vertices[b]).norm());
         }
     }
-    if !(vol > 1e-12 * span.powi(3)) {
+    if vol.is_nan() || vol <= 1e-12 * span.powi(3) {
         return Err(err(
             loc,
             key,

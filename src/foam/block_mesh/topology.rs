@@ -142,16 +142,20 @@ pub fn merge_points(
         .collect();
     let n_internal = tm.neighbour.len();
     let n_faces = tm.n_faces();
-    let cell_face = |b: usize, k: usize| tm.cell_faces[tm.cell_face_offsets[b] as usize + k] as usize;
+    let cell_face =
+        |b: usize, k: usize| tm.cell_faces[tm.cell_face_offsets[b] as usize + k] as usize;
     let mut glue: Vec<Vec<[i64; 4]>> = vec![Vec::new(); n_internal];
     let mut p_face_of = vec![0usize; n_faces];
     let mut n_face_of = vec![0usize; n_internal];
 
     for bf in 0..n_faces {
         let bp = tm.owner[bf] as usize;
-        let kp = (0..6)
-            .find(|&k| cell_face(bp, k) == bf)
-            .ok_or_else(|| FoamError::at(&spec.blocks[bp].loc, format!("cannot find merge face for block {bp}")))?;
+        let kp = (0..6).find(|&k| cell_face(bp, k) == bf).ok_or_else(|| {
+            FoamError::at(
+                &spec.blocks[bp].loc,
+                format!("cannot find merge face for block {bp}"),
+            )
+        })?;
         p_face_of[bf] = kp;
         let blk = &blocks[bp];
         let pts = &blk.points;
@@ -197,7 +201,10 @@ pub fn merge_points(
         if bf < n_internal {
             let bn = tm.neighbour[bf] as usize;
             let kn = local_face(tm, &cells, bn, bf).ok_or_else(|| {
-                FoamError::at(&spec.blocks[bn].loc, format!("cannot find merge face for block {bn}"))
+                FoamError::at(
+                    &spec.blocks[bn].loc,
+                    format!("cannot find merge face for block {bn}"),
+                )
             })?;
             n_face_of[bf] = kn;
             let nblk = &blocks[bn];
@@ -228,7 +235,9 @@ pub fn merge_points(
             if use_grid {
                 for (fi, f) in nfaces.iter().enumerate() {
                     for (pi, &l) in f.iter().enumerate() {
-                        grid.entry(key(&npts[l])).or_default().push((fi * 4 + pi) as u32);
+                        grid.entry(key(&npts[l]))
+                            .or_default()
+                            .push((fi * 4 + pi) as u32);
                     }
                 }
             }
@@ -272,7 +281,7 @@ pub fn merge_points(
                         }
                     }
                 }
-                if cp.iter().any(|&c| c == -1) {
+                if cp.contains(&-1) {
                     return Err(FoamError::at(
                         &spec.blocks[bn].loc,
                         format!(
@@ -314,7 +323,10 @@ pub fn merge_points(
             break;
         }
         if passes > 100 {
-            return Err(FoamError::at(&spec.loc, "point merging failed after 100 passes"));
+            return Err(FoamError::at(
+                &spec.loc,
+                "point merging failed after 100 passes",
+            ));
         }
     }
 
@@ -341,7 +353,10 @@ pub fn merge_points(
     for p in 0..n_total {
         let m = ml[p];
         if m > p as i64 {
-            return Err(FoamError::at(&spec.loc, "merge list contains a point index out of range"));
+            return Err(FoamError::at(
+                &spec.loc,
+                "merge list contains a point index out of range",
+            ));
         }
         if m == -1 || m == p as i64 {
             out[p] = new_label;
