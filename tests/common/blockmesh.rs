@@ -115,58 +115,98 @@ pub struct AsciiMesh {
     pub cell_zones: Vec<(String, Vec<u32>)>,
 }
 
-/// The lines of the list body of a polyMesh file (after the count and '(').
-fn list_lines(text: &str) -> Result<Vec<&str>, String> {
-    let lines: Vec<&str> = text.lines().collect();
-    let mut i = 0;
-    // skip the header (up to the end of FoamFile { })
-    while i < lines.len() && !lines[i].trim_start().starts_with('}') {
-        i += 1;
-    }
-    while i + 1 < lines.len() {
-        let l = lines[i].trim();
-        if !l.is_empty() && l.bytes().all(|b| b.is_ascii_digit()) && lines[i + 1].trim() == "(" {
-            let n: usize = l.parse().map_err(|e| format!("{e}"))?;
-            let body = &lines[i + 2..i + 2 + n];
-            return Ok(body.to_vec());
+/// Tokens of a polyMesh list file after its FoamFile header: numbers, `(` and `)`.
+fn body_tokens(text: &str) -> Vec<&str> {
+    let start = text.find("FoamFile").unwrap_or(0);
+    let start = start + text[start..].find('}').map_or(0, |k| k + 1);
+    let mut out = Vec::new();
+    for line in text[start..].lines() {
+        let line = line.split("//").next().unwrap_or("");
+        let mut rest = line;
+        while !rest.is_empty() {
+            rest = rest.trim_start();
+            if rest.is_empty() {
+                break;
+            }
+            if rest.starts_with('(') || rest.starts_with(')') {
+                out.push(&rest[..1]);
+                rest = &rest[1..];
+            } else {
+                let n = rest
+                    .find(|c: char| c == '(' || c == ')' || c.is_whitespace())
+                    .unwrap_or(rest.len());
+                out.push(&rest[..n]);
+                rest = &rest[n..];
+            }
         }
-        i += 1;
     }
-    Err("no list found".into())
+    out
 }
 
-fn nums(s: &str) -> Vec<&str> {
-    s.split(|c: char| c == '(' || c == ')' || c.is_whitespace())
-        .filter(|x| !x.is_empty())
-        .collect()
+/// The elements of the top-level list `N ( ... )`: each element is its tokens without brackets
+/// (`(x y z)` -> [x, y, z]; `4(a b c d)` -> [a, b, c, d]; `7` -> [7]).
+fn list_items(text: &str) -> Result<Vec<Vec<&str>>, String> {
+    let t = body_tokens(text);
+    let mut i = 0;
+    // skip to the count followed by '('
+    while i + 1 < t.len() && !(t[i].bytes().all(|b| b.is_ascii_digit()) && t[i + 1] == "(") {
+        i += 1;
+    }
+    if i + 1 >= t.len() {
+        return Err("no list found".into());
+    }
+    let n: usize = t[i].parse().map_err(|e| format!("{e}"))?;
+    i += 2;
+    let mut items = Vec::with_capacity(n);
+    while i < t.len() && t[i] != ")" {
+        if t[i] == "(" {
+            let mut item = Vec::new();
+            i += 1;
+            while i < t.len() && t[i] != ")" {
+                item.push(t[i]);
+                i += 1;
+            }
+            i += 1;
+            items.push(item);
+        } else if i + 1 < t.len() && t[i + 1] == "(" {
+            let mut item = Vec::new();
+            i += 2;
+            while i < t.len() && t[i] != ")" {
+                item.push(t[i]);
+                i += 1;
+            }
+            i += 1;
+            items.push(item);
+        } else {
+            items.push(vec![t[i]]);
+            i += 1;
+        }
+    }
+    if items.len() != n {
+        return Err(format!("list of {n} has {} elements", items.len()));
+    }
+    Ok(items)
 }
 
 pub fn read_ascii_mesh(poly: &Path) -> Result<AsciiMesh, String> {
     let rd = |n: &str| fs::read_to_string(poly.join(n)).map_err(|e| format!("{n}: {e}"));
     let mut m = AsciiMesh::default();
-    for l in list_lines(&rd("points")?)? {
-        let v = nums(l);
+    for v in list_items(&rd("points")?)? {
         if v.len() != 3 {
-            return Err(format!("bad point line '{l}'"));
+            return Err(format!("bad point {v:?}"));
         }
         let p: Vec<f64> = v.iter().map(|x| x.parse().unwrap_or(f64::NAN)).collect();
         m.points.push([p[0], p[1], p[2]]);
     }
-    for l in list_lines(&rd("faces")?)? {
-        let v = nums(l);
-        let f: Vec<u32> = v[1..]
-            .iter()
-            .map(|x| x.parse().unwrap_or(u32::MAX))
-            .collect();
+    for v in list_items(&rd("faces")?)? {
+        let f: Vec<u32> = v.iter().map(|x| x.parse().unwrap_or(u32::MAX)).collect();
         m.faces.push(f);
     }
-    for l in list_lines(&rd("owner")?)? {
-        m.owner
-            .push(l.trim().parse().map_err(|e| format!("owner: {e}"))?);
+    for v in list_items(&rd("owner")?)? {
+        m.owner.push(v[0].parse().map_err(|e| format!("owner: {e}"))?);
     }
-    for l in list_lines(&rd("neighbour")?)? {
-        m.neighbour
-            .push(l.trim().parse().map_err(|e| format!("neighbour: {e}"))?);
+    for v in list_items(&rd("neighbour")?)? {
+        m.neighbour.push(v[0].parse().map_err(|e| format!("neighbour: {e}"))?);
     }
     let b = rd("boundary")?;
     let body = b.split_once("\n(\n").ok_or("boundary: no list")?.1;
@@ -197,46 +237,27 @@ pub fn read_ascii_mesh(poly: &Path) -> Result<AsciiMesh, String> {
         }
     }
     if let Ok(cz) = rd("cellZones") {
-        let body = cz.split_once("\n(\n").map(|x| x.1).unwrap_or("");
-        let mut it = body.lines().map(str::trim).filter(|l| !l.is_empty());
-        while let Some(name) = it.next() {
-            if name == ")" {
-                break;
+        let t = body_tokens(&cz);
+        let mut i = t.iter().position(|x| *x == "(").ok_or("cellZones: no list")? + 1;
+        while i < t.len() && t[i] != ")" {
+            let name = t[i].to_string();
+            while i < t.len() && t[i] != "cellLabels" {
+                i += 1;
             }
+            while i < t.len() && t[i] != "(" {
+                i += 1;
+            }
+            i += 1;
             let mut labels = Vec::new();
-            // { type cellZone; cellLabels List<label> N ( ... ) ; }
-            for l in it.by_ref() {
-                if l.starts_with("cellLabels") {
-                    break;
-                }
+            while i < t.len() && t[i] != ")" {
+                labels.push(t[i].parse().map_err(|e| format!("cellZones: {e}"))?);
+                i += 1;
             }
-            let mut in_list = false;
-            for l in it.by_ref() {
-                if l == "(" {
-                    in_list = true;
-                    continue;
-                }
-                if l == ")" {
-                    break;
-                }
-                if in_list {
-                    labels.push(l.parse().map_err(|e| format!("cellZones: {e}"))?);
-                } else if let Some((_, rest)) = l.split_once('{') {
-                    // uniform/compact form N{x} or inline list N(a b c)
-                    let _ = rest;
-                } else if l.contains('(') {
-                    for x in nums(l).iter().skip(1) {
-                        labels.push(x.parse().map_err(|e| format!("cellZones: {e}"))?);
-                    }
-                    break;
-                }
+            while i < t.len() && t[i] != "}" {
+                i += 1;
             }
-            for l in it.by_ref() {
-                if l == "}" {
-                    break;
-                }
-            }
-            m.cell_zones.push((name.to_string(), labels));
+            i += 1;
+            m.cell_zones.push((name, labels));
         }
     }
     Ok(m)

@@ -125,17 +125,14 @@ fn vector(v: &Value, key: &str) -> Result<Vec3> {
     Ok(Vec3::new(a[0], a[1], a[2]))
 }
 
+/// The list value of `key`. Like OpenFOAM (which reads one list from the entry's token stream),
+/// tokens after the list are ignored (e.g. a `)` without `;` followed by `mergePatchPairs (...)`).
 fn list_of<'a>(d: &'a Dict, key: &str) -> Result<std::borrow::Cow<'a, [Value]>> {
     let e = d.entry(key)?;
     match &e.kind {
         EntryKind::Value(v) => match v.as_slice() {
-            [one] => one.as_list().map_err(|e| e.with_key(key)),
+            [first, ..] => first.as_list().map_err(|e| e.with_key(key)),
             [] => Err(err(&e.key_loc, key, "expected a list ( ... )")),
-            [_, second, ..] => Err(err(
-                &second.loc,
-                key,
-                "expected a single list ( ... ); found more tokens before ';'",
-            )),
         },
         EntryKind::Dict(_) => Err(err(
             &e.key_loc,
@@ -143,6 +140,47 @@ fn list_of<'a>(d: &'a Dict, key: &str) -> Result<std::borrow::Cow<'a, [Value]>> 
             "expected a list ( ... ), found a sub-dictionary",
         )),
     }
+}
+
+/// Was this list written with a count in front (`3 (a b c)`)? The dictionary parser reads `N (`
+/// with N elements as a counted list, but in a blockMeshDict token stream such as
+/// `arc 2 3 (x y z)` the `3` is a vertex label: returns it so that it can be put back.
+fn absorbed_count(v: &Value) -> Option<i64> {
+    if !matches!(
+        v.kind,
+        ValueKind::List(_)
+            | ValueKind::Scalars(_)
+            | ValueKind::Labels(_)
+            | ValueKind::Vectors(_)
+            | ValueKind::LabelLists(_)
+    ) {
+        return None;
+    }
+    let line = v.loc.file.line_text(v.loc.line)?;
+    let rest = line.get(v.loc.col.saturating_sub(1) as usize..)?;
+    let digits: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+    if digits.is_empty() {
+        return None;
+    }
+    let after = rest[digits.len()..].trim_start();
+    if !after.starts_with('(') {
+        return None;
+    }
+    let n: i64 = digits.parse().ok()?;
+    let len = v.as_list().ok()?.len() as i64;
+    (n == len).then_some(n)
+}
+
+/// A token sequence with counted lists split back into the count (a label) and the list.
+fn tokens(list: &[Value]) -> Vec<Value> {
+    let mut out = Vec::with_capacity(list.len());
+    for v in list {
+        if let Some(n) = absorbed_count(v) {
+            out.push(Value::new(ValueKind::Int(n), v.loc.clone()));
+        }
+        out.push(v.clone());
+    }
+    out
 }
 
 impl BlockMeshSpec {
@@ -178,7 +216,7 @@ impl BlockMeshSpec {
         let mut vertices = Vec::new();
         {
             let key = "vertices";
-            let list = list_of(dict, key)?;
+            let list = tokens(&list_of(dict, key)?);
             let mut it = list.iter();
             while let Some(v) = it.next() {
                 let mut v = v;
@@ -229,7 +267,7 @@ impl BlockMeshSpec {
         let mut edges = Vec::new();
         if dict.contains("edges") {
             let key = "edges";
-            let list = list_of(dict, key)?;
+            let list = tokens(&list_of(dict, key)?);
             let mut it = list.iter();
             while let Some(v) = it.next() {
                 let ty = v.as_word().map_err(|_| {
@@ -330,7 +368,7 @@ impl BlockMeshSpec {
         let mut blocks = Vec::new();
         {
             let key = "blocks";
-            let list = list_of(dict, key)?;
+            let list = tokens(&list_of(dict, key)?);
             let mut i = 0;
             while i < list.len() {
                 let v = &list[i];
@@ -348,7 +386,8 @@ impl BlockMeshSpec {
                     .get(i)
                     .ok_or_else(|| err(&loc, key, "hex: expected 8 vertex labels ( ... )"))?;
                 let labels = names.labels(lv, nv, key)?;
-                if labels.len() != 8 {
+                // OpenFOAM reads any number of labels and uses the first 8 (one tutorial has 9)
+                if labels.len() < 8 {
                     return Err(err(
                         &lv.loc,
                         key,
@@ -458,7 +497,7 @@ impl BlockMeshSpec {
         let mut patches = Vec::new();
         if dict.contains("patches") {
             let key = "patches";
-            let list = list_of(dict, key)?;
+            let list = tokens(&list_of(dict, key)?);
             let mut i = 0;
             while i < list.len() {
                 let tv = &list[i];
