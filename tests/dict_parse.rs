@@ -3,7 +3,7 @@
 #[path = "common/parser.rs"]
 mod parser_common;
 use parser_common::*;
-use rarefoam::foam::{Dict, EntryKind, ValueKind};
+use rarefoam::foam::{Dict, ValueKind};
 use std::path::Path;
 
 const HEADER: &str = "/*--- banner ---*\\\n\\*---*/\nFoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object test;\n}\n// * * * //\n";

@@ -201,7 +201,7 @@ pub fn quote(text: &str) -> String {
         if c == '\n' {
             backslash += 1;
         } else if c == '"' {
-            backslash += backslash + 1;
+            backslash = 2 * backslash + 1;
         }
         for _ in 0..backslash {
             s.push('\\');
