@@ -250,3 +250,232 @@ fn include_relative_to_file() {
     assert!(x.loc.path().ends_with("inc/common"));
     assert_eq!(x.loc.line, 2);
 }
+
+/// The error names `test/dict:LINE:COL` and contains every `what`.
+fn assert_err(text: &str, line_col: &str, what: &[&str]) {
+    let e = parse_err(text);
+    assert!(
+        e.starts_with(&format!("test/dict:{line_col}:")),
+        "location {line_col} expected in:\n{e}"
+    );
+    for w in what {
+        assert!(e.contains(w), "'{w}' expected in:\n{e}");
+    }
+    // The offending line is shown with a caret.
+    assert!(
+        e.contains(" | ") && e.contains('^'),
+        "no source line in:\n{e}"
+    );
+}
+
+#[test]
+fn error_missing_semicolon() {
+    assert_err(
+        "a 1;\nsub\n{\n    b 2\n}\n",
+        "4:8",
+        &["missing ';'", "entry 'b'", "found '}'"],
+    );
+    assert_err(
+        "a 1;\nb 2",
+        "2:4",
+        &["missing ';'", "entry 'b'", "end of the file"],
+    );
+}
+
+#[test]
+fn error_unclosed_brace_points_at_opening() {
+    assert_err("a 1;\nsub\n{\n    b 2;\n", "3:1", &["unclosed '{'"]);
+}
+
+#[test]
+fn error_unclosed_paren_points_at_opening() {
+    assert_err("a 1;\nv (1 2\n 3\n", "2:3", &["unclosed '('"]);
+    assert_err("v ( a b\n", "1:3", &["unclosed '('"]);
+    assert_err(
+        "v ( a b;\nc 1;\n",
+        "1:8",
+        &["unexpected ';'", "list opened at line 1, column 3"],
+    );
+}
+
+#[test]
+fn error_unexpected_close_brace() {
+    assert_err("a 1;\n}\n", "2:1", &["unexpected '}'"]);
+    assert_err("a 1;\nb );\n", "2:3", &["unexpected ')'"]);
+}
+
+#[test]
+fn error_bad_number() {
+    assert_err("a 1.2.3;\n", "1:3", &["bad number '1.2.3'"]);
+    assert_err("a (1 2e);\n", "1:6", &["bad number '2e'"]);
+}
+
+#[test]
+fn error_unterminated_string_and_comment() {
+    assert_err("a \"abc;\nb 1;\n", "1:3", &["unterminated string"]);
+    assert_err(
+        "a 1;\n/* comment\nb 2;\n",
+        "2:1",
+        &["unterminated comment", "'*/'"],
+    );
+    assert_err("a #{ code\n", "1:3", &["unterminated verbatim block"]);
+}
+
+#[test]
+fn error_compiler_directives_refused_with_file_and_line() {
+    assert_err(
+        "a 1;\nb #calc \"$a*2\";\n",
+        "2:3",
+        &["#calc needs a C++ compiler", "not supported"],
+    );
+    assert_err(
+        "a 1;\nb #codeStream { code #{ #}; };\n",
+        "2:3",
+        &["#codeStream needs a C++ compiler"],
+    );
+    assert_err(
+        "a 1;\nb #eval \"1+2\";\n",
+        "2:3",
+        &["#eval", "not supported"],
+    );
+    assert_err(
+        "a 1;\n#calc \"x\"\n",
+        "2:1",
+        &["#calc needs a C++ compiler"],
+    );
+}
+
+#[test]
+fn error_unknown_directive_lists_valid_ones() {
+    assert_err(
+        "a 1;\n#frobnicate x\n",
+        "2:1",
+        &["unknown directive '#frobnicate'", "#include", "#inputMode"],
+    );
+    assert_err(
+        "#inputMode sometimes\n",
+        "1:12",
+        &["unknown mode 'sometimes'", "merge, overwrite"],
+    );
+}
+
+#[test]
+fn error_undefined_variable() {
+    assert_err(
+        "a 1;\nb $nothere;\n",
+        "2:3",
+        &["undefined variable '$nothere'"],
+    );
+    assert_err(
+        "a 1;\nb c;\nd { $b; }\n",
+        "3:5",
+        &["must name a sub-dictionary"],
+    );
+}
+
+#[test]
+fn error_counts_checked_in_typed_lists() {
+    assert_err(
+        "f nonuniform List<scalar> 3(1 2);\n",
+        "1:28",
+        &["count says 3", "holds 2"],
+    );
+    // Without a type the count is an ordinary number, as in OpenFOAM's token streams.
+    let d = parse("a 3 (1 2);\n");
+    assert_eq!(vals(&d, "a").len(), 2);
+}
+
+#[test]
+fn error_bad_dimensions() {
+    assert_err("d [0 1 2];\n", "1:3", &["5 or 7 exponents, found 3"]);
+    assert_err(
+        "d [m furlong];\n",
+        "1:3",
+        &["unknown unit 'furlong'", "valid units"],
+    );
+}
+
+#[test]
+fn error_missing_include_names_the_file() {
+    let e = parse_err("#include \"nothere\"\n");
+    assert!(
+        e.starts_with("test/dict:1:10:") && e.contains("cannot open include file test/nothere"),
+        "{e}"
+    );
+}
+
+#[test]
+fn input_modes() {
+    let d = parse("a 1;\n#inputMode protect\na 2;\n#inputMode overwrite\nb { x 1; }\nb { y 2; }\n");
+    assert_eq!(d.lookup::<i64>("a").unwrap(), 1);
+    assert_eq!(d.sub_dict("b").unwrap().keys().collect::<Vec<_>>(), ["y"]);
+    assert_err(
+        "a 1;\n#inputMode error\na 2;\n",
+        "3:1",
+        &["already defined at test/dict:1:1"],
+    );
+    let d = parse("#inputMode default\nb { x 1; }\nb { y 2; }\n");
+    assert_eq!(
+        d.sub_dict("b").unwrap().keys().collect::<Vec<_>>(),
+        ["x", "y"]
+    );
+}
+
+#[test]
+fn remove_directive() {
+    let d = parse("a 1;\nb 2;\nc 3;\nd1 4;\nd2 5;\n#remove a\n#remove (b \"d.*\")\n");
+    assert_eq!(d.keys().collect::<Vec<_>>(), ["c"]);
+}
+
+#[test]
+fn verbatim_and_line_continued_strings() {
+    let d = parse("code #{\n    int x = 1;\n#};\ns \"one\\\ntwo\";\n");
+    assert!(
+        matches!(&d.value("code").unwrap().kind, ValueKind::Str(s) if s == "\n    int x = 1;\n")
+    );
+    assert!(matches!(&d.value("s").unwrap().kind, ValueKind::Str(s) if s == "one\ntwo"));
+}
+
+#[test]
+fn nested_variable_names() {
+    let d = parse("model kEqn;\nkEqnCoeffs { ce 1.05; }\nLES { ${:${model}Coeffs} }\n");
+    assert_eq!(
+        d.sub_dict("LES").unwrap().lookup::<f64>("ce").unwrap(),
+        1.05
+    );
+}
+
+#[test]
+fn gz_files_and_fallback() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let mut enc = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    enc.write_all(
+        b"FoamFile { version 2.0; format ascii; class dictionary; object d; }\na (1 2 3);\n",
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("d.gz"), enc.finish().unwrap()).unwrap();
+    for p in ["d", "d.gz"] {
+        let d = Dict::read(&dir.path().join(p)).unwrap();
+        assert!(matches!(&d.value("a").unwrap().kind, ValueKind::Labels(l) if l == &[1, 2, 3]));
+        assert!(d.value("a").unwrap().loc.path().ends_with("d.gz"));
+    }
+    let e = Dict::read(&dir.path().join("nothere"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("nothere") && e.contains("not found"), "{e}");
+}
+
+#[test]
+fn number_before_list_on_one_line_is_not_a_count() {
+    // blockMesh's `arc 2 3 (x y z)`: the 3 is a vertex label.
+    let d =
+        parse("edges ( arc 2 3 (0.1 0.4 0) arc 1 2 (1 2) );\ng 2 (a b);\nh 2\n(a b);\ni 2(a b);\n");
+    let e = d.value("edges").unwrap().as_list().unwrap();
+    assert_eq!(e.len(), 8);
+    assert_eq!(e[2].as_i64().unwrap(), 3);
+    assert_eq!(e[3].as_vector().unwrap(), [0.1, 0.4, 0.0]);
+    assert_eq!(vals(&d, "g").len(), 2);
+    assert_eq!(vals(&d, "h").len(), 1);
+    assert_eq!(vals(&d, "i").len(), 1);
+}

@@ -120,7 +120,11 @@ struct Job {
 }
 
 enum Outcome {
-    Pass { entries: usize, exact: usize },
+    Pass {
+        entries: usize,
+        exact: usize,
+        same_text: bool,
+    },
     Skip(String),
     Fail(String),
 }
@@ -185,6 +189,17 @@ fn check(job: &Job) -> Outcome {
     if let Err(m) = cmp_dicts(&canon_dict(&ours), &canon_dict(&theirs), "") {
         return Outcome::Fail(format!("expanded trees differ: {m}"));
     }
+    // The whole printed text (the banner's file name is the path given on the command line).
+    let our_text = render(&ours, &job.rel, &Options::default()).unwrap_or_default();
+    let same_text = our_text == text;
+    if !same_text && std::env::var_os("SHOW_TEXT_DIFF").is_some() {
+        let d = our_text
+            .lines()
+            .zip(text.lines())
+            .enumerate()
+            .find(|(_, (a, b))| a != b);
+        println!("TEXT {}: {d:?}", job.orig.display());
+    }
     // -keywords, textually.
     let kw = Options {
         keywords: true,
@@ -247,6 +262,7 @@ fn check(job: &Job) -> Outcome {
     Outcome::Pass {
         entries: samples.len(),
         exact,
+        same_text,
     }
 }
 
@@ -312,7 +328,7 @@ fn tutorial_dictionaries_match_debian_foam_dictionary() {
     });
     let mut results = results.into_inner().expect("results");
     results.sort_by_key(|r| r.0);
-    let (mut pass, mut entries, mut exact_values) = (0, 0, 0);
+    let (mut pass, mut entries, mut exact_values, mut same_texts) = (0, 0, 0, 0);
     let mut skips: BTreeMap<String, Vec<String>> = BTreeMap::new();
     let mut fails = Vec::new();
     for (i, o) in &results {
@@ -326,8 +342,10 @@ fn tutorial_dictionaries_match_debian_foam_dictionary() {
             Outcome::Pass {
                 entries: n,
                 exact: x,
+                same_text: t,
             } => {
                 pass += 1;
+                same_texts += usize::from(*t);
                 entries += n;
                 exact_values += x;
             }
@@ -347,7 +365,8 @@ fn tutorial_dictionaries_match_debian_foam_dictionary() {
         println!("FAIL {f}\n");
     }
     println!(
-        "{} dictionary files in {} cases: {pass} pass ({entries} -entry -value checks, \
+        "{} dictionary files in {} cases: {pass} pass ({same_texts} with the whole output \
+         identical to Debian's; {entries} -entry -value checks, \
          {exact_values} textually identical, the others equal as values), {nskip} skipped, {} \
          fail; {:.1} s",
         jobs.len(),

@@ -862,8 +862,10 @@ impl<'a> Parser<'a> {
                             if count >= 0 {
                                 let after = self.pos;
                                 self.skip_ws()?;
-                                let adjacent = self.pos == after;
-                                let _ = adjacent;
+                                // `N(` and `N\n(` are counts; `N (` on one line (blockMesh's
+                                // `arc 2 3 (0 1 0)`) is a number before a list.
+                                let counted =
+                                    self.pos == after || self.s[after..self.pos].contains(&b'\n');
                                 match self.peek() {
                                     Some(b'(') => {
                                         let h = std::mem::replace(hint, Hint::None);
@@ -873,13 +875,13 @@ impl<'a> Parser<'a> {
                                         // list) check the count; elsewhere a count that does not
                                         // match is an ordinary number before a list, as in
                                         // OpenFOAM's token streams.
-                                        if h != Hint::None || bare || self.binary.is_some() {
+                                        if h != Hint::None || bare {
                                             let v = self.list(ctx, Some(count as usize), h, lp)?;
                                             out.push(Value { loc: l, ..v });
                                             return Ok(());
                                         }
                                         let v = self.list(ctx, None, h, lp)?;
-                                        if list_len(&v.kind) == Some(count as usize) {
+                                        if counted && list_len(&v.kind) == Some(count as usize) {
                                             out.push(Value { loc: l, ..v });
                                         } else {
                                             out.push(Value::new(ValueKind::Int(count), l));

@@ -77,10 +77,8 @@ pub fn write_entry_with(e: &Entry, indent: usize, opts: &WriteOptions) -> String
         EntryKind::Value(v) => {
             let mut s = format!("{ind}{}", e.key);
             let pad = KEYWORD_WIDTH.saturating_sub(e.key.len()).max(1);
-            if !v.is_empty() {
-                s.push_str(&" ".repeat(pad));
-                s.push_str(&write_values_with(v, opts));
-            }
+            s.push_str(&" ".repeat(pad));
+            s.push_str(&write_values_with(v, opts));
             s.push_str(";\n");
             s
         }

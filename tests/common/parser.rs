@@ -51,11 +51,37 @@ pub fn canon_dict(d: &Dict) -> Vec<(String, CanonEntry)> {
         .map(|e| {
             let c = match &e.kind {
                 EntryKind::Dict(s) => CanonEntry::Dict(canon_dict(s)),
-                EntryKind::Value(v) => CanonEntry::Values(v.iter().map(canon_value).collect()),
+                EntryKind::Value(v) => CanonEntry::Values(canon_seq(v)),
             };
             (e.key.clone(), c)
         })
         .collect()
+}
+
+/// A token sequence; a count before a list of that length (`2 ( a b )`, as Debian prints
+/// `2(a b)`) is folded into the list, as our parser stores `2(a b)`.
+pub fn canon_seq(v: &[Value]) -> Vec<Canon> {
+    let mut out: Vec<Canon> = Vec::with_capacity(v.len());
+    for x in v {
+        let c = canon_value(x);
+        if let (Some(Canon::Num(n)), Canon::List(l)) = (out.last(), &c) {
+            if *n >= 0.0
+                && *n == l.len() as f64
+                && matches!(
+                    x.kind,
+                    ValueKind::List(_)
+                        | ValueKind::Scalars(_)
+                        | ValueKind::Labels(_)
+                        | ValueKind::Vectors(_)
+                        | ValueKind::LabelLists(_)
+                )
+            {
+                out.pop();
+            }
+        }
+        out.push(c);
+    }
+    out
 }
 
 pub fn canon_value(v: &Value) -> Canon {
@@ -65,7 +91,7 @@ pub fn canon_value(v: &Value) -> Canon {
         K::Str(s) => Canon::Str(s.clone()),
         K::Int(i) => Canon::Num(*i as f64),
         K::Float(x) => Canon::Num(*x),
-        K::List(l) => Canon::List(l.iter().map(canon_value).collect()),
+        K::List(l) => Canon::List(canon_seq(l)),
         K::Dict(d) => Canon::Dict(canon_dict(d)),
         K::Dimensions(d) => Canon::Dims(d.clone()),
         K::Scalars(s) => Canon::List(s.iter().map(|x| Canon::Num(*x)).collect()),
