@@ -479,3 +479,30 @@ fn number_before_list_on_one_line_is_not_a_count() {
     assert_eq!(vals(&d, "h").len(), 1);
     assert_eq!(vals(&d, "i").len(), 1);
 }
+
+#[test]
+fn numbers_end_where_openfoam_ends_them() {
+    assert_err("nu 1e-XXX;\n", "1:4", &["bad number '1e-'"]);
+    let d = parse("a 2D;\n");
+    let v = vals(&d, "a");
+    assert!(matches!(v[0].kind, ValueKind::Int(2)));
+    assert_eq!(v[1].as_word().unwrap(), "D");
+}
+
+#[test]
+fn include_func_reads_the_etc_function_file() {
+    let etc = std::path::Path::new("/usr/share/openfoam/etc/caseDicts/postProcessing/fields/mag");
+    if !etc.exists() && std::env::var_os("WM_PROJECT_DIR").is_none() {
+        println!("SKIPPED: no OpenFOAM etc directory");
+        return;
+    }
+    let d = parse("functions { #includeFunc mag(U) }\n");
+    let f = d.sub_dict("functions").unwrap().sub_dict("mag(U)").unwrap();
+    assert_eq!(f.lookup::<String>("type").unwrap(), "mag");
+    assert_eq!(f.lookup::<String>("field").unwrap(), "U");
+    let e = parse_err("functions { #includeFunc noSuchFunction }\n");
+    assert!(
+        e.contains("no function object file 'noSuchFunction'"),
+        "{e}"
+    );
+}

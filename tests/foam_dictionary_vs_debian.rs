@@ -7,7 +7,7 @@
 //! numbers to 6 significant digits), with our parse of the original file (read through `.gz`). Then
 //! `-keywords` is compared textually, and `-entry K -value` for up to two entries per file (a
 //! top-level one and a nested one). Files Debian's tool fails on, or that use directives we refuse
-//! (#calc, #codeStream, #eval, #includeFunc), are skipped and listed with the reason.
+//! (#calc, #codeStream, #eval), are skipped and listed with the reason.
 //!
 //! In CI (`CI` set) a missing /usr/bin/foamDictionary fails the test; elsewhere it is skipped.
 
@@ -163,7 +163,7 @@ fn check(job: &Job) -> Outcome {
         Ok(d) => Some(d),
         Err(e) => {
             let m = e.to_string();
-            for d in ["#calc", "#codeStream", "#eval", "#includeFunc"] {
+            for d in ["#calc", "#codeStream", "#eval"] {
                 if m.contains(d) {
                     return Outcome::Skip(format!("uses {d} (refused by our parser)"));
                 }

@@ -421,9 +421,9 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
-    /// Scan a number at `pos` (which must satisfy `number_starts`). Returns `None` if the token
-    /// continues with word characters (then it is a word, like `1a`), an error if it is number-like
-    /// but malformed (`1.2.3`, `1e`).
+    /// Scan a number at `pos` (which must satisfy `number_starts`): an error if it is number-like
+    /// but malformed (`1.2.3`, `1e-XXX`). (`None` is never returned now; callers keep handling it
+    /// as a word.)
     #[inline]
     fn scan_number(&mut self) -> Result<Option<Num>> {
         let s = self.s;
@@ -453,10 +453,8 @@ impl<'a> Parser<'a> {
         while j < s.len() && matches!(s[j], b'0'..=b'9' | b'.' | b'e' | b'E' | b'+' | b'-') {
             j += 1;
         }
-        if j < s.len() && !is_delim(s[j]) && s[j] != b'/' && s[j] != b',' {
-            // `1a`, `2D`, `0x1`: a word.
-            return Ok(None);
-        }
+        // As OpenFOAM's tokenizer: the number ends at the first character that cannot be part
+        // of one (`2D` is the label 2 and the word D), and a run that does not parse is an error.
         let txt = std::str::from_utf8(&s[start..j]).unwrap_or("");
         let is_int = s[dstart..j].iter().all(|b| b.is_ascii_digit());
         if is_int {
@@ -1534,19 +1532,25 @@ impl<'a> Parser<'a> {
 
     fn refuse_directive(&mut self, at: usize, name: &str, in_value: bool) -> FoamError {
         match name {
-            "calc" | "eval" | "codeStream" | "code" | "codeInclude" | "codeOptions"
-            | "codeLibs" => self.err_at(
+            "eval" => self.err_at(
                 at,
-                format!(
-                    "#{name} needs a C++ compiler (OpenFOAM compiles it at run time); it is \
-                         not supported: write the value out"
-                ),
+                "#eval (OpenFOAM's built-in expression evaluator) is not supported: write the \
+                 value out",
             ),
+            "calc" | "codeStream" | "code" | "codeInclude" | "codeOptions" | "codeLibs" => self
+                .err_at(
+                    at,
+                    format!(
+                        "#{name} needs a C++ compiler (OpenFOAM compiles it at run time); it is \
+                         not supported: write the value out"
+                    ),
+                ),
             _ => self.err_at(
                 at,
                 format!(
                     "unknown directive '#{name}'{}; valid directives: #include, \
-                     #includeIfPresent, #sinclude, #includeEtc, #includeFunc, #inputMode, #remove",
+                     #includeIfPresent, #sinclude, #includeEtc, #includeFunc, #inputMode, #remove \
+                     (#calc, #codeStream, #eval are refused)",
                     if in_value { " in a value" } else { "" }
                 ),
             ),
@@ -1602,11 +1606,18 @@ impl<'a> Parser<'a> {
                 self.include_file(ctx, &path, optional, &fl, &name)?;
             }
             "includeFunc" => {
-                return Err(self.err_at(
-                    start,
-                    "#includeFunc is not supported (it needs OpenFOAM's caseDicts/postProcessing \
-                     templates); write the function object dictionary out",
-                ));
+                self.skip_ws()?;
+                let fl = self.loc();
+                let call = match self.peek() {
+                    Some(b'"') => self.scan_string()?,
+                    Some(_) => self.scan_word().to_string(),
+                    None => String::new(),
+                };
+                if call.is_empty() {
+                    return Err(self.err_at(start, "#includeFunc: expected a function name"));
+                }
+                let e = include_func(ctx, &call, &fl)?;
+                ctx.add(e)?;
             }
             "inputMode" => {
                 self.skip_ws()?;
@@ -2048,4 +2059,129 @@ fn expand_inner_vars(stack: &[Dict], raw: &str, l: &Loc) -> Result<String> {
     }
     out.push_str(rest);
     Ok(out)
+}
+
+/// `#includeFunc name(arg, key=value)`, as OpenFOAM v1912's `functionObjectList::
+/// readFunctionObject`: the function's file (`<case>/system/name`, else a file `name` under
+/// `etc/caseDicts/postProcessing`) is read as a dictionary of its own; named arguments are set as
+/// entries; one positional argument sets `field` and `fields`, several set `fields`; the result is
+/// the sub-dictionary `name(args)` of the current dictionary.
+fn include_func(ctx: &Ctx, call: &str, fl: &Loc) -> Result<Entry> {
+    // Split the call into the name, positional and named arguments.
+    let valid = |t: &str| -> String {
+        t.chars()
+            .filter(|c| !c.is_whitespace() && !matches!(c, '"' | '\'' | '/' | ';' | '{' | '}'))
+            .collect()
+    };
+    let mut name = valid(call);
+    let mut args: Vec<String> = Vec::new();
+    let mut named: Vec<(String, String)> = Vec::new();
+    let mut level = 0;
+    let mut start = 0;
+    let mut arg_name: Option<String> = None;
+    for (i, c) in call.char_indices() {
+        match c {
+            '(' => {
+                if level == 0 {
+                    name = valid(&call[start..i]);
+                    start = i + 1;
+                }
+                level += 1;
+            }
+            ',' | ')' => {
+                if level == 1 {
+                    let text = &call[start..i];
+                    match arg_name.take() {
+                        Some(k) => named.push((k, text.to_string())),
+                        None => args.push(valid(text)),
+                    }
+                    start = i + 1;
+                }
+                if c == ')' {
+                    if level == 1 {
+                        break;
+                    }
+                    level -= 1;
+                }
+            }
+            '=' if level == 1 => {
+                arg_name = Some(valid(&call[start..i]));
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    args.retain(|a| !a.is_empty());
+    let path = find_function_file(&ctx.case_dir, &name).ok_or_else(|| {
+        FoamError::at(
+            fl,
+            format!(
+                "#includeFunc {call}: no function object file '{name}' in {}/system or under \
+                 the OpenFOAM etc directory's caseDicts/postProcessing (set WM_PROJECT_DIR)",
+                ctx.case_dir.display()
+            ),
+        )
+    })?;
+    let mut funcs = read_file(&path)?;
+    funcs.entries.retain(|e| e.key != "FoamFile");
+    let mut func = match funcs.get(&name).and_then(Entry::as_dict) {
+        Some(d) => d.clone(),
+        None => funcs,
+    };
+    for (k, v) in &named {
+        let d = parse_text(format!("{k} {v};"), &path)?;
+        for e in d.entries {
+            add_entry(&mut func, e, InputMode::Overwrite)?;
+        }
+    }
+    let word = |w: &str| Value::new(ValueKind::Word(w.to_string()), fl.clone());
+    let set = |func: &mut Dict, key: &str, v: Vec<Value>| {
+        let e = Entry {
+            key: key.to_string(),
+            key_loc: fl.clone(),
+            kind: EntryKind::Value(v),
+        };
+        add_entry(func, e, InputMode::Overwrite)
+    };
+    if !args.is_empty() {
+        if args.len() == 1 {
+            set(&mut func, "field", vec![word(&args[0])])?;
+        }
+        let list = Value::new(
+            ValueKind::List(args.iter().map(|a| word(a)).collect()),
+            fl.clone(),
+        );
+        set(&mut func, "fields", vec![list])?;
+    }
+    Ok(Entry {
+        key: valid(call),
+        key_loc: fl.clone(),
+        kind: EntryKind::Dict(func),
+    })
+}
+
+fn find_function_file(case_dir: &Path, name: &str) -> Option<PathBuf> {
+    let local = case_dir.join("system").join(name);
+    if local.is_file() {
+        return Some(local);
+    }
+    fn search(dir: &Path, name: &str) -> Option<PathBuf> {
+        let mut items: Vec<PathBuf> = std::fs::read_dir(dir)
+            .ok()?
+            .flatten()
+            .map(|e| e.path())
+            .collect();
+        items.sort();
+        if let Some(f) = items
+            .iter()
+            .find(|p| p.is_file() && p.file_name().is_some_and(|n| n == name))
+        {
+            return Some(f.clone());
+        }
+        items
+            .iter()
+            .filter(|p| p.is_dir())
+            .find_map(|d| search(d, name))
+    }
+    search(&etc_dir()?.join("caseDicts/postProcessing"), name)
 }
