@@ -123,7 +123,10 @@ fn debian_binary_and_gz_mesh_and_field_equal_ascii() {
             g.value("").unwrap(),
         );
         assert!(vg.loc.path().to_string_lossy().ends_with(".gz"));
-        assert_eq!(std::mem::discriminant(&vb.kind), std::mem::discriminant(&vg.kind));
+        assert_eq!(
+            std::mem::discriminant(&vb.kind),
+            std::mem::discriminant(&vg.kind)
+        );
         match f {
             "points" => {
                 let (pa, pb) = (va.as_vector_list().unwrap(), vb.as_vector_list().unwrap());
