@@ -506,3 +506,12 @@ fn include_func_reads_the_etc_function_file() {
         "{e}"
     );
 }
+
+#[test]
+fn error_implausible_uniform_count() {
+    assert_err(
+        "a 99999999999{1};\n",
+        "1:3",
+        &["more than 268435456 elements"],
+    );
+}

@@ -91,6 +91,10 @@ fn parse_bytes(bytes: Vec<u8>, path: &Path) -> Result<Dict> {
     }
 }
 
+/// The largest `N{value}` expanded (numbers, vectors), and for other values (each a full [`Value`]).
+const MAX_UNIFORM: usize = 1 << 28;
+const MAX_UNIFORM_GENERIC: usize = 1 << 20;
+
 /// What a list's elements are, when the context says it.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Hint {
@@ -926,6 +930,12 @@ impl<'a> Parser<'a> {
     /// `N{value}`: N copies (compact for numbers and vectors).
     fn uniform_list(&mut self, ctx: &mut Ctx, n: usize, hint: Hint, l: Loc) -> Result<Value> {
         let open = self.pos;
+        if n > MAX_UNIFORM {
+            return Err(FoamError::at(
+                &l,
+                format!("uniform list N{{value}} with N = {n}: more than {MAX_UNIFORM} elements"),
+            ));
+        }
         self.pos += 1;
         self.skip_ws()?;
         let mut one = Vec::new();
@@ -962,7 +972,18 @@ impl<'a> Parser<'a> {
                 let a = v.as_vector()?;
                 ValueKind::Vectors(vec![a; n])
             }
-            _ => ValueKind::List(vec![v.clone(); n]),
+            _ => {
+                if n > MAX_UNIFORM_GENERIC {
+                    return Err(FoamError::at(
+                        &l,
+                        format!(
+                            "uniform list N{{value}} of non-numeric values with N = {n}: more \
+                             than {MAX_UNIFORM_GENERIC} elements"
+                        ),
+                    ));
+                }
+                ValueKind::List(vec![v.clone(); n])
+            }
         };
         Ok(Value::new(kind, l))
     }
