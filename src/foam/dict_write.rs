@@ -77,10 +77,8 @@ pub fn write_entry_with(e: &Entry, indent: usize, opts: &WriteOptions) -> String
         EntryKind::Value(v) => {
             let mut s = format!("{ind}{}", e.key);
             let pad = KEYWORD_WIDTH.saturating_sub(e.key.len()).max(1);
-            if !v.is_empty() {
-                s.push_str(&" ".repeat(pad));
-                s.push_str(&write_values_with(v, opts));
-            }
+            s.push_str(&" ".repeat(pad));
+            s.push_str(&write_values_with(v, opts));
             s.push_str(";\n");
             s
         }
@@ -201,7 +199,7 @@ pub fn quote(text: &str) -> String {
         if c == '\n' {
             backslash += 1;
         } else if c == '"' {
-            backslash += backslash + 1;
+            backslash = 2 * backslash + 1;
         }
         for _ in 0..backslash {
             s.push('\\');
