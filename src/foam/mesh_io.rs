@@ -1,4 +1,11 @@
 //! polyMesh: points, faces, owner, neighbour, boundary, zones; ascii and binary, `.gz`.
+//!
+//! [`PolyMesh::read`] reads a `polyMesh` directory as OpenFOAM writes it (ascii or binary, each
+//! file optionally gzipped), through the crate's dictionary parser, and checks that the files agree
+//! with each other (errors name the file and what is wrong). [`PolyMesh::write`] writes the files in
+//! OpenFOAM v1912's layout: the ascii output is byte-identical to what Debian's `blockMesh` writes
+//! for the same mesh. A write goes into a temporary directory beside the target, which replaces the
+//! old `polyMesh` only once it is complete.
 
 use nalgebra::Vector3;
 
@@ -100,5 +107,203 @@ impl PolyMesh {
             .copied()
             .max();
         m.map_or(0, |m| m as usize + 1)
+    }
+}
+
+mod read;
+mod write;
+
+pub use write::{Format, WriteOptions, ZoneFiles};
+
+/// An inconsistency between the files of a mesh (found on read, or before a write).
+#[derive(Clone, Debug, PartialEq)]
+pub enum MeshProblem {
+    OwnerLength {
+        owner: usize,
+        faces: usize,
+    },
+    NeighbourLength {
+        neighbour: usize,
+        owner: usize,
+    },
+    FaceTooSmall {
+        face: usize,
+        n: usize,
+    },
+    PointLabel {
+        face: usize,
+        label: u32,
+        n_points: usize,
+    },
+    SameCell {
+        face: usize,
+        cell: u32,
+    },
+    Patches(String),
+    Zone {
+        object: &'static str,
+        name: String,
+        label: u32,
+        limit: usize,
+    },
+}
+
+impl std::fmt::Display for MeshProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MeshProblem::OwnerLength { owner, faces } => write!(
+                f,
+                "owner has {owner} entries but faces has {faces} faces: owner must give one cell \
+                 per face ({})",
+                if owner < faces {
+                    "owner is shorter than faces"
+                } else {
+                    "owner is longer than faces"
+                }
+            ),
+            MeshProblem::NeighbourLength { neighbour, owner } => write!(
+                f,
+                "neighbour has {neighbour} entries, more than the {owner} faces in owner: \
+                 neighbour lists the internal faces, which come first"
+            ),
+            MeshProblem::FaceTooSmall { face, n } => {
+                write!(f, "face {face} has {n} vertices; a face needs at least 3")
+            }
+            MeshProblem::PointLabel {
+                face,
+                label,
+                n_points,
+            } => write!(
+                f,
+                "face {face} uses point {label}, out of range: points has {n_points} points \
+                 (valid labels 0 to {})",
+                *n_points as i64 - 1
+            ),
+            MeshProblem::SameCell { face, cell } => write!(
+                f,
+                "internal face {face} has cell {cell} as both owner and neighbour"
+            ),
+            MeshProblem::Patches(m) => f.write_str(m),
+            MeshProblem::Zone {
+                object,
+                name,
+                label,
+                limit,
+            } => write!(
+                f,
+                "{object}: zone '{name}' holds label {label}, out of range (the mesh has {limit})"
+            ),
+        }
+    }
+}
+
+impl PolyMesh {
+    /// The first inconsistency between points, faces, owner, neighbour, patches and zones.
+    pub fn find_problem(&self) -> Option<MeshProblem> {
+        let n_faces = self.n_faces();
+        let n_points = self.n_points();
+        if self.owner.len() != n_faces {
+            return Some(MeshProblem::OwnerLength {
+                owner: self.owner.len(),
+                faces: n_faces,
+            });
+        }
+        if self.neighbour.len() > self.owner.len() {
+            return Some(MeshProblem::NeighbourLength {
+                neighbour: self.neighbour.len(),
+                owner: self.owner.len(),
+            });
+        }
+        for (i, f) in self.faces.iter().enumerate() {
+            if f.len() < 3 {
+                return Some(MeshProblem::FaceTooSmall {
+                    face: i,
+                    n: f.len(),
+                });
+            }
+            if let Some(&l) = f.iter().find(|&&l| l as usize >= n_points) {
+                return Some(MeshProblem::PointLabel {
+                    face: i,
+                    label: l,
+                    n_points,
+                });
+            }
+        }
+        for (i, (&o, &n)) in self.owner.iter().zip(&self.neighbour).enumerate() {
+            if o == n {
+                return Some(MeshProblem::SameCell { face: i, cell: o });
+            }
+        }
+        if let Some(m) = self.patch_problem() {
+            return Some(MeshProblem::Patches(m));
+        }
+        let n_cells = self.n_cells();
+        for (zones, object, limit) in [
+            (&self.cell_zones, "cellZones", n_cells),
+            (&self.face_zones, "faceZones", n_faces),
+            (&self.point_zones, "pointZones", n_points),
+        ] {
+            for z in zones {
+                if let Some(&l) = z.labels.iter().find(|&&l| l as usize >= limit) {
+                    return Some(MeshProblem::Zone {
+                        object,
+                        name: z.name.clone(),
+                        label: l,
+                        limit,
+                    });
+                }
+            }
+        }
+        None
+    }
+
+    fn patch_problem(&self) -> Option<String> {
+        let n_internal = self.n_internal_faces();
+        let n_faces = self.n_faces();
+        let mut next = n_internal;
+        for (i, p) in self.patches.iter().enumerate() {
+            if p.start_face != next {
+                return Some(if i == 0 {
+                    format!(
+                        "patch '{}' starts at face {} but the boundary faces start at face {} \
+                         (the number of internal faces, from neighbour)",
+                        p.name, p.start_face, n_internal
+                    )
+                } else {
+                    let prev = &self.patches[i - 1];
+                    format!(
+                        "patch '{}' starts at face {} but the previous patch '{}' ends at face {} \
+                         (startFace {} + nFaces {}): patches must cover the boundary faces \
+                         contiguously",
+                        p.name, p.start_face, prev.name, next, prev.start_face, prev.n_faces
+                    )
+                });
+            }
+            next += p.n_faces;
+        }
+        if next != n_faces {
+            return Some(match self.patches.last() {
+                Some(last) => format!(
+                    "the patches cover faces {n_internal} to {} but the mesh has {n_faces} faces \
+                     ({} boundary faces): the last patch '{}' should end at face {n_faces}",
+                    next as i64 - 1,
+                    n_faces - n_internal.min(n_faces),
+                    last.name
+                ),
+                None => format!(
+                    "the mesh has {} boundary faces but no patches",
+                    n_faces - n_internal.min(n_faces)
+                ),
+            });
+        }
+        None
+    }
+
+    /// Consistency check before a write: `Err` holds the problem's description.
+    pub fn validate(&self) -> std::result::Result<(), String> {
+        match self.find_problem() {
+            None => Ok(()),
+            Some(p) => Err(p.to_string()),
+        }
     }
 }

@@ -3,3 +3,4 @@
 
 pub mod check;
 pub mod geometry;
+pub mod topology;

@@ -1,0 +1,648 @@
+//! Writing a polyMesh directory in OpenFOAM v1912's layout (ascii byte-identical to Debian's
+//! `blockMesh`; binary as OpenFOAM writes it with `writeFormat binary`).
+
+use super::{Patch, PolyMesh, Vec3, Zone};
+use crate::foam::error::{FoamError, Result};
+use crate::foam::format::{fmt_scalar, foam_header, FOOTER};
+use rayon::prelude::*;
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// `writeFormat` of OpenFOAM's controlDict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Format {
+    #[default]
+    Ascii,
+    Binary,
+}
+
+/// When to write `cellZones`, `faceZones` and `pointZones` files that hold no zone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ZoneFiles {
+    /// As Debian's `blockMesh` does: a zone file is written when it has zones, and all three
+    /// (empty `0()` ones included) when the mesh has a `cyclic` patch (blockMesh re-orders such
+    /// meshes through polyTopoChange, which writes the zone files).
+    #[default]
+    LikeBlockMesh,
+    /// Write all three files, empty or not.
+    Always,
+    /// Write a zone file only when it holds zones.
+    WhenNotEmpty,
+}
+
+/// How to write a mesh (OpenFOAM's controlDict `writeFormat`, `writePrecision`,
+/// `writeCompression`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WriteOptions {
+    pub format: Format,
+    /// Significant digits of ascii point coordinates. Debian's `blockMesh` writes points with
+    /// `max(10, writePrecision)` digits (it raises the stream precision to 10 for the points), so
+    /// the default is 10; see [`WriteOptions::block_mesh`].
+    pub precision: usize,
+    /// gzip the files (`points.gz` ...); `boundary` is never compressed, as in OpenFOAM.
+    pub compress: bool,
+    /// The `location` written in the headers.
+    pub location: String,
+    pub zone_files: ZoneFiles,
+}
+
+impl Default for WriteOptions {
+    fn default() -> Self {
+        WriteOptions {
+            format: Format::Ascii,
+            precision: 10,
+            compress: false,
+            location: "constant/polyMesh".to_string(),
+            zone_files: ZoneFiles::LikeBlockMesh,
+        }
+    }
+}
+
+impl WriteOptions {
+    /// The options Debian's `blockMesh` writes with, from the case's controlDict settings
+    /// (`writeFormat`, `writePrecision`, `writeCompression`).
+    pub fn block_mesh(format: Format, write_precision: usize, compress: bool) -> Self {
+        WriteOptions {
+            format,
+            precision: write_precision.max(10),
+            compress,
+            ..Self::default()
+        }
+    }
+    pub fn ascii() -> Self {
+        Self::default()
+    }
+    pub fn binary() -> Self {
+        WriteOptions {
+            format: Format::Binary,
+            ..Self::default()
+        }
+    }
+}
+
+/// OpenFOAM's `UList::writeList` short-list length for `operator<<`.
+const SHORT_LIST_LEN: usize = 10;
+
+/// Header for a file; the binary form puts `arch` after `class` as OpenFOAM v1912 does.
+fn header(class: &str, location: &str, object: &str, binary: bool, note: Option<&str>) -> String {
+    let h = foam_header(class, Some(location), object, false, note);
+    if !binary {
+        return h;
+    }
+    let mut out = String::with_capacity(h.len() + 48);
+    for line in h.split_inclusive('\n') {
+        if line.trim_start().starts_with("format ") {
+            out.push_str("    format      binary;\n");
+            continue;
+        }
+        out.push_str(line);
+        if line.trim_start().starts_with("class ") {
+            out.push_str("    arch        \"LSB;label=32;scalar=64\";\n");
+        }
+    }
+    out
+}
+
+fn push_label(out: &mut Vec<u8>, v: u32) {
+    let mut buf = [0u8; 10];
+    let mut i = buf.len();
+    let mut x = v;
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (x % 10) as u8;
+        x /= 10;
+        if x == 0 {
+            break;
+        }
+    }
+    out.extend_from_slice(&buf[i..]);
+}
+
+fn push_vector(out: &mut Vec<u8>, v: &Vec3, precision: usize) {
+    out.push(b'(');
+    out.extend_from_slice(fmt_scalar(v.x, precision).as_bytes());
+    out.push(b' ');
+    out.extend_from_slice(fmt_scalar(v.y, precision).as_bytes());
+    out.push(b' ');
+    out.extend_from_slice(fmt_scalar(v.z, precision).as_bytes());
+    out.push(b')');
+}
+
+/// Ascii `UList<T>::writeList(os, 10)` for a contiguous element type (labels, scalars, vectors):
+/// `N{x}` when all N > 1 entries are equal, `N(a b c)` up to 10 entries, else one per line.
+/// `item` appends the text of element `i`; `equal(i, j)` compares two elements.
+fn ascii_contiguous_list(
+    out: &mut Vec<u8>,
+    len: usize,
+    equal: impl Fn(usize, usize) -> bool,
+    item: impl Fn(&mut Vec<u8>, usize) + Sync,
+) {
+    if len > 1 && (1..len).all(|i| equal(0, i)) {
+        push_label(out, len as u32);
+        out.push(b'{');
+        item(out, 0);
+        out.push(b'}');
+    } else if len <= SHORT_LIST_LEN {
+        push_label(out, len as u32);
+        out.push(b'(');
+        for i in 0..len {
+            if i > 0 {
+                out.push(b' ');
+            }
+            item(out, i);
+        }
+        out.push(b')');
+    } else {
+        out.push(b'\n');
+        push_label(out, len as u32);
+        out.extend_from_slice(b"\n(\n");
+        // Format in parallel chunks, concatenated in order (the output does not depend on threads).
+        const CHUNK: usize = 1 << 14;
+        let chunks: Vec<Vec<u8>> = (0..len.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let mut buf = Vec::with_capacity(CHUNK * 8);
+                for i in c * CHUNK..((c + 1) * CHUNK).min(len) {
+                    item(&mut buf, i);
+                    buf.push(b'\n');
+                }
+                buf
+            })
+            .collect();
+        for c in chunks {
+            out.extend_from_slice(&c);
+        }
+        out.extend_from_slice(b")\n");
+    }
+}
+
+/// Binary `UList<T>::writeList`: `\nN\n(` raw bytes `)`, or `\n0\n` for an empty list.
+fn binary_list(out: &mut Vec<u8>, len: usize, bytes: impl FnOnce(&mut Vec<u8>)) {
+    out.push(b'\n');
+    push_label(out, len as u32);
+    out.push(b'\n');
+    if len > 0 {
+        out.push(b'(');
+        bytes(out);
+        out.push(b')');
+    }
+}
+
+fn labels_ascii(out: &mut Vec<u8>, l: &[u32]) {
+    ascii_contiguous_list(
+        out,
+        l.len(),
+        |i, j| l[i] == l[j],
+        |o, i| push_label(o, l[i]),
+    );
+}
+
+fn labels_binary(out: &mut Vec<u8>, l: &[u32]) {
+    binary_list(out, l.len(), |o| {
+        o.reserve(4 * l.len());
+        for &x in l {
+            o.extend_from_slice(&(x as i32).to_le_bytes());
+        }
+    });
+}
+
+fn vectors_ascii(out: &mut Vec<u8>, v: &[Vec3], precision: usize) {
+    ascii_contiguous_list(
+        out,
+        v.len(),
+        |i, j| v[i] == v[j],
+        |o, i| push_vector(o, &v[i], precision),
+    );
+}
+
+fn vectors_binary(out: &mut Vec<u8>, v: &[Vec3]) {
+    binary_list(out, v.len(), |o| {
+        o.reserve(24 * v.len());
+        for p in v {
+            for x in [p.x, p.y, p.z] {
+                o.extend_from_slice(&x.to_le_bytes());
+            }
+        }
+    });
+}
+
+/// One face as `face::operator<<` writes it (a contiguous label list).
+fn face_ascii(out: &mut Vec<u8>, f: &[u32]) {
+    labels_ascii(out, f);
+}
+
+fn faces_ascii(out: &mut Vec<u8>, mesh: &PolyMesh) {
+    let faces = &mesh.faces;
+    let n = faces.len();
+    // faceList: a list of non-contiguous elements: one line only when it has at most one face.
+    if n <= 1 {
+        push_label(out, n as u32);
+        out.push(b'(');
+        if n == 1 {
+            face_ascii(out, faces.get(0));
+        }
+        out.push(b')');
+        return;
+    }
+    out.push(b'\n');
+    push_label(out, n as u32);
+    out.extend_from_slice(b"\n(\n");
+    const CHUNK: usize = 1 << 14;
+    let chunks: Vec<Vec<u8>> = (0..n.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut buf = Vec::with_capacity(CHUNK * 20);
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                face_ascii(&mut buf, faces.get(i));
+                buf.push(b'\n');
+            }
+            buf
+        })
+        .collect();
+    for c in chunks {
+        out.extend_from_slice(&c);
+    }
+    out.extend_from_slice(b")\n");
+}
+
+/// Binary faceCompactList: the offsets list then the labels list.
+fn faces_binary(out: &mut Vec<u8>, mesh: &PolyMesh) {
+    labels_binary(out, &mesh.faces.offsets);
+    labels_binary(out, &mesh.faces.labels);
+}
+
+/// `Ostream::writeKeyword` at the given indentation: the keyword padded to column 16 (at least one
+/// space).
+fn push_keyword(out: &mut String, indent: usize, key: &str) {
+    out.push_str(&" ".repeat(indent));
+    out.push_str(key);
+    let pad = 16usize.saturating_sub(key.len()).max(1);
+    out.push_str(&" ".repeat(pad));
+}
+
+fn push_entry(out: &mut String, indent: usize, key: &str, value: &str) {
+    if value.starts_with('{') {
+        // A sub-dictionary: keyword on its own line, then the braces at the same indentation.
+        out.push_str(&" ".repeat(indent));
+        out.push_str(key);
+        out.push('\n');
+        for line in value.lines() {
+            out.push_str(&" ".repeat(indent));
+            out.push_str(line);
+            out.push('\n');
+        }
+        return;
+    }
+    push_keyword(out, indent, key);
+    out.push_str(value);
+    out.push_str(";\n");
+}
+
+/// A word list as OpenFOAM writes it in a dictionary: `N(a b c)` up to 10 words.
+pub(crate) fn word_list(words: &[String]) -> String {
+    if words.len() <= SHORT_LIST_LEN {
+        format!("{}({})", words.len(), words.join(" "))
+    } else {
+        let mut s = format!("\n{}\n(\n", words.len());
+        for w in words {
+            s.push_str(w);
+            s.push('\n');
+        }
+        s.push(')');
+        s
+    }
+}
+
+/// The keywords OpenFOAM's coupled patches write before `neighbourPatch`.
+const BEFORE_NEIGHBOUR_PATCH: [&str; 2] = ["matchTolerance", "transform"];
+
+fn patch_text(out: &mut String, p: &Patch) {
+    out.push_str(&format!("    {}\n    {{\n", p.name));
+    push_entry(out, 8, "type", &p.patch_type);
+    if let Some(pt) = &p.physical_type {
+        push_entry(out, 8, "physicalType", pt);
+    }
+    if !p.in_groups.is_empty() {
+        push_entry(out, 8, "inGroups", &word_list(&p.in_groups));
+    }
+    push_entry(out, 8, "nFaces", &p.n_faces.to_string());
+    push_entry(out, 8, "startFace", &p.start_face.to_string());
+    // coupledPolyPatch::write (matchTolerance, transform), then cyclicPolyPatch's neighbourPatch,
+    // then everything else in the order it was read.
+    for (k, v) in p
+        .extra
+        .iter()
+        .filter(|(k, _)| BEFORE_NEIGHBOUR_PATCH.contains(&k.as_str()))
+    {
+        push_entry(out, 8, k, v);
+    }
+    if let Some(n) = &p.neighbour_patch {
+        push_entry(out, 8, "neighbourPatch", n);
+    }
+    for (k, v) in p
+        .extra
+        .iter()
+        .filter(|(k, _)| !BEFORE_NEIGHBOUR_PATCH.contains(&k.as_str()))
+    {
+        push_entry(out, 8, k, v);
+    }
+    out.push_str("    }\n");
+}
+
+fn boundary_body(mesh: &PolyMesh) -> String {
+    let mut s = format!("{}\n(\n", mesh.patches.len());
+    for p in &mesh.patches {
+        patch_text(&mut s, p);
+    }
+    s.push(')');
+    s
+}
+
+#[derive(Clone, Copy)]
+enum ZoneKind {
+    Cell,
+    Face,
+    Point,
+}
+
+impl ZoneKind {
+    fn object(self) -> &'static str {
+        match self {
+            ZoneKind::Cell => "cellZones",
+            ZoneKind::Face => "faceZones",
+            ZoneKind::Point => "pointZones",
+        }
+    }
+    fn zone_type(self) -> &'static str {
+        match self {
+            ZoneKind::Cell => "cellZone",
+            ZoneKind::Face => "faceZone",
+            ZoneKind::Point => "pointZone",
+        }
+    }
+    fn labels_name(self) -> &'static str {
+        match self {
+            ZoneKind::Cell => "cellLabels",
+            ZoneKind::Face => "faceLabels",
+            ZoneKind::Point => "pointLabels",
+        }
+    }
+}
+
+/// `ZoneMesh::writeData`: `N(` then each zone's `writeDict`, then `)`.
+fn zones_body(out: &mut Vec<u8>, zones: &[Zone], kind: ZoneKind, binary: bool) {
+    push_label(out, zones.len() as u32);
+    if zones.is_empty() {
+        out.extend_from_slice(b"()");
+        return;
+    }
+    out.extend_from_slice(b"\n(");
+    for z in zones {
+        out.extend_from_slice(
+            format!("\n{}\n{{\n    type {};\n", z.name, kind.zone_type()).as_bytes(),
+        );
+        let mut kw = String::new();
+        push_keyword(&mut kw, 0, kind.labels_name());
+        out.extend_from_slice(kw.as_bytes());
+        out.extend_from_slice(b"List<label> ");
+        if binary {
+            labels_binary(out, &z.labels);
+        } else {
+            labels_ascii(out, &z.labels);
+        }
+        out.extend_from_slice(b";\n");
+        if let ZoneKind::Face = kind {
+            let flips: Vec<bool> = z
+                .flip_map
+                .clone()
+                .unwrap_or_else(|| vec![false; z.labels.len()]);
+            let mut kw = String::new();
+            push_keyword(&mut kw, 0, "flipMap");
+            out.extend_from_slice(kw.as_bytes());
+            out.extend_from_slice(b"List<bool> ");
+            if binary {
+                binary_list(out, flips.len(), |o| {
+                    o.extend(flips.iter().map(|&b| b as u8))
+                });
+            } else {
+                ascii_contiguous_list(
+                    out,
+                    flips.len(),
+                    |i, j| flips[i] == flips[j],
+                    |o, i| o.push(if flips[i] { b'1' } else { b'0' }),
+                );
+            }
+            out.extend_from_slice(b";\n");
+        }
+        out.extend_from_slice(b"}\n");
+    }
+    out.push(b')');
+}
+
+/// The `note` OpenFOAM writes in the owner and neighbour headers.
+fn mesh_note(mesh: &PolyMesh) -> String {
+    format!(
+        "nPoints:{}  nCells:{}  nFaces:{}  nInternalFaces:{}",
+        mesh.n_points(),
+        mesh.n_cells(),
+        mesh.n_faces(),
+        mesh.n_internal_faces()
+    )
+}
+
+/// A file to write: name (without `.gz`), contents, and whether it may be compressed.
+struct OutFile {
+    name: &'static str,
+    bytes: Vec<u8>,
+    compressible: bool,
+}
+
+impl PolyMesh {
+    /// The contents of every file of the mesh, as OpenFOAM would write them (uncompressed).
+    fn render(&self, opts: &WriteOptions) -> Vec<OutFile> {
+        let binary = opts.format == Format::Binary;
+        let loc = opts.location.as_str();
+        let p = opts.precision;
+        let note = mesh_note(self);
+        let finish = |mut b: Vec<u8>| {
+            b.extend_from_slice(FOOTER.as_bytes());
+            b
+        };
+
+        let mut files = Vec::new();
+
+        let mut b = header("vectorField", loc, "points", binary, None).into_bytes();
+        if binary {
+            vectors_binary(&mut b, &self.points);
+        } else {
+            vectors_ascii(&mut b, &self.points, p);
+        }
+        files.push(OutFile {
+            name: "points",
+            bytes: finish(b),
+            compressible: true,
+        });
+
+        let class = if binary {
+            "faceCompactList"
+        } else {
+            "faceList"
+        };
+        let mut b = header(class, loc, "faces", binary, None).into_bytes();
+        if binary {
+            faces_binary(&mut b, self);
+        } else {
+            faces_ascii(&mut b, self);
+        }
+        files.push(OutFile {
+            name: "faces",
+            bytes: finish(b),
+            compressible: true,
+        });
+
+        for (name, list) in [("owner", &self.owner), ("neighbour", &self.neighbour)] {
+            let mut b = header("labelList", loc, name, binary, Some(&note)).into_bytes();
+            if binary {
+                labels_binary(&mut b, list);
+            } else {
+                labels_ascii(&mut b, list);
+            }
+            files.push(OutFile {
+                name,
+                bytes: finish(b),
+                compressible: true,
+            });
+        }
+
+        let mut b = header("polyBoundaryMesh", loc, "boundary", binary, None).into_bytes();
+        b.extend_from_slice(boundary_body(self).as_bytes());
+        files.push(OutFile {
+            name: "boundary",
+            bytes: finish(b),
+            compressible: false,
+        });
+
+        let all_zone_files = match opts.zone_files {
+            ZoneFiles::Always => true,
+            ZoneFiles::WhenNotEmpty => false,
+            ZoneFiles::LikeBlockMesh => self.patches.iter().any(|p| p.patch_type == "cyclic"),
+        };
+        for (zones, kind) in [
+            (&self.cell_zones, ZoneKind::Cell),
+            (&self.face_zones, ZoneKind::Face),
+            (&self.point_zones, ZoneKind::Point),
+        ] {
+            if zones.is_empty() && !all_zone_files {
+                continue;
+            }
+            let mut b = header("regIOobject", loc, kind.object(), binary, None).into_bytes();
+            zones_body(&mut b, zones, kind, binary);
+            files.push(OutFile {
+                name: kind.object(),
+                bytes: finish(b),
+                compressible: true,
+            });
+        }
+        files
+    }
+
+    /// The text of one file as it would be written in ascii (for tests and `foamDictionary`-like
+    /// use); `name` is `points`, `faces`, `owner`, `neighbour`, `boundary` or a zones file.
+    pub fn ascii_file(&self, name: &str, opts: &WriteOptions) -> Option<String> {
+        let opts = WriteOptions {
+            format: Format::Ascii,
+            ..opts.clone()
+        };
+        self.render(&opts)
+            .into_iter()
+            .find(|f| f.name == name)
+            .map(|f| String::from_utf8_lossy(&f.bytes).into_owned())
+    }
+
+    /// Write the mesh into `poly_mesh_dir` (e.g. `case/constant/polyMesh`), atomically: the files
+    /// are written into a temporary directory beside it, which then replaces the old directory.
+    /// The mesh is checked first ([`PolyMesh::validate`]), so an inconsistent mesh is never written.
+    pub fn write(&self, poly_mesh_dir: &Path, opts: &WriteOptions) -> Result<()> {
+        self.validate()
+            .map_err(|m| FoamError::file(poly_mesh_dir, format!("refusing to write: {m}")))?;
+        let files = self.render(opts);
+        let parent = match poly_mesh_dir.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let name = poly_mesh_dir
+            .file_name()
+            .ok_or_else(|| FoamError::file(poly_mesh_dir, "not a directory name"))?
+            .to_string_lossy()
+            .into_owned();
+        fs::create_dir_all(&parent).map_err(|e| FoamError::io(&parent, e))?;
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let tag = format!(
+            "{}-{}",
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        );
+        let tmp = parent.join(format!(".{name}.tmp-{tag}"));
+        let result = write_files(&tmp, &files, opts.compress).and_then(|()| {
+            replace_dir(
+                &tmp,
+                poly_mesh_dir,
+                &parent.join(format!(".{name}.old-{tag}")),
+            )
+        });
+        if result.is_err() {
+            let _ = fs::remove_dir_all(&tmp);
+        }
+        result
+    }
+}
+
+fn write_files(dir: &Path, files: &[OutFile], compress: bool) -> Result<()> {
+    if dir.exists() {
+        fs::remove_dir_all(dir).map_err(|e| FoamError::io(dir, e))?;
+    }
+    fs::create_dir(dir).map_err(|e| FoamError::io(dir, e))?;
+    files.par_iter().try_for_each(|f| {
+        let gz = compress && f.compressible;
+        let path = dir.join(if gz {
+            format!("{}.gz", f.name)
+        } else {
+            f.name.to_string()
+        });
+        let io = |e| FoamError::io(&path, e);
+        let file = fs::File::create(&path).map_err(io)?;
+        if gz {
+            let mut enc = flate2::write::GzEncoder::new(
+                std::io::BufWriter::new(file),
+                flate2::Compression::default(),
+            );
+            enc.write_all(&f.bytes).map_err(io)?;
+            let w = enc.finish().map_err(io)?;
+            let file = w.into_inner().map_err(|e| io(e.into_error()))?;
+            file.sync_all().map_err(io)?;
+        } else {
+            let mut file = file;
+            file.write_all(&f.bytes).map_err(io)?;
+            file.sync_all().map_err(io)?;
+        }
+        Ok(())
+    })
+}
+
+/// Move `new` into place at `target`; an existing `target` is moved aside first and removed once
+/// `new` is in place (and moved back if that fails).
+fn replace_dir(new: &Path, target: &Path, aside: &Path) -> Result<()> {
+    if target.exists() {
+        fs::rename(target, aside).map_err(|e| FoamError::io(target, e))?;
+        if let Err(e) = fs::rename(new, target) {
+            let _ = fs::rename(aside, target);
+            return Err(FoamError::io(target, e));
+        }
+        fs::remove_dir_all(aside).map_err(|e| FoamError::io(aside, e))?;
+    } else {
+        fs::rename(new, target).map_err(|e| FoamError::io(target, e))?;
+    }
+    Ok(())
+}
