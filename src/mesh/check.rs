@@ -624,7 +624,7 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
         .filter(|p| p.patch_type == "empty")
         .map(|p| p.n_faces)
         .sum();
-    if n_cells > 0 && n_empty_faces % n_cells != 0 {
+    if n_cells > 0 && !n_empty_faces.is_multiple_of(n_cells) {
         let _ = writeln!(
             out,
             " ***Total number of faces on empty patches is not divisible by the number of cells \
