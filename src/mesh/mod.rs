@@ -2,5 +2,6 @@
 //! particle tracking.
 
 pub mod check;
+pub mod generate;
 pub mod geometry;
 pub mod topology;

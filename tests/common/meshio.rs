@@ -112,3 +112,179 @@ pub fn block_case(dir: &Path, name: &str, block_mesh_dict: &str, control: &str) 
     .unwrap();
     case
 }
+
+/// `writePrecision` of a case's controlDict (6 when absent), read with a plain line scan (the
+/// tests must not depend on the parser under test for their reference values).
+pub fn case_write_precision(case: &Path) -> usize {
+    let text = fs::read_to_string(case.join("system/controlDict")).unwrap_or_default();
+    for line in text.lines() {
+        let mut w = line.split_whitespace();
+        if w.next() == Some("writePrecision") {
+            if let Some(v) = w.next() {
+                if let Ok(p) = v.trim_end_matches(';').parse() {
+                    return p;
+                }
+            }
+        }
+    }
+    6
+}
+
+/// The figures of a checkMesh report (Debian's or ours), parsed from its text.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct CheckMeshText {
+    /// `points:`, `internal points:`, `faces:` ... `cell zones:`, `hexahedra:` ... `polyhedra:`,
+    /// `regions`.
+    pub counts: Vec<(String, i64)>,
+    /// name, faces, points, surface topology
+    pub patches: Vec<(String, i64, i64, String)>,
+    /// Named numbers: `faces per cell`, `bb min x` ..., `max cell openness`, `max aspect ratio`,
+    /// `min face area`, `max face area`, `min volume`, `max volume`, `total volume`,
+    /// `max non-orthogonality`, `average non-orthogonality`, `max skewness`, `wedge NAME angle`.
+    pub numbers: Vec<(String, f64)>,
+    /// `(x y z)` of the geometric and solution directions.
+    pub directions: Vec<String>,
+    /// The polyhedra breakdown lines.
+    pub polyhedra: Vec<(i64, i64)>,
+    pub mesh_ok: bool,
+}
+
+impl CheckMeshText {
+    pub fn number(&self, key: &str) -> Option<f64> {
+        self.numbers.iter().find(|(k, _)| k == key).map(|(_, v)| *v)
+    }
+}
+
+fn parse_vec(s: &str) -> Vec<f64> {
+    s.trim_matches(|c| c == '(' || c == ')')
+        .split_whitespace()
+        .map(|x| x.parse().unwrap_or(f64::NAN))
+        .collect()
+}
+
+/// Parse the text of a checkMesh report from "Mesh stats" on.
+pub fn parse_check_mesh(text: &str) -> CheckMeshText {
+    let mut r = CheckMeshText::default();
+    let start = text.find("Mesh stats").expect("no 'Mesh stats' in checkMesh output");
+    let text = &text[start..];
+    let mut in_patches = false;
+    let mut in_poly = false;
+    for line in text.lines() {
+        let t = line.trim();
+        if t.is_empty() {
+            in_patches = false;
+            in_poly = false;
+            continue;
+        }
+        if in_patches {
+            let w: Vec<&str> = t.split_whitespace().collect();
+            if w.len() >= 4 {
+                r.patches.push((
+                    w[0].to_string(),
+                    w[1].parse().unwrap(),
+                    w[2].parse().unwrap(),
+                    w[3..].join(" "),
+                ));
+            }
+            continue;
+        }
+        if in_poly {
+            let w: Vec<&str> = t.split_whitespace().collect();
+            if w.len() == 2 {
+                if let (Ok(a), Ok(b)) = (w[0].parse(), w[1].parse()) {
+                    r.polyhedra.push((a, b));
+                    continue;
+                }
+            }
+            in_poly = false;
+        }
+        if t.starts_with("Patch ") && t.contains("Surface topology") {
+            in_patches = true;
+            continue;
+        }
+        if t.starts_with("faces   number of cells") {
+            in_poly = true;
+            continue;
+        }
+        if let Some((k, v)) = t.split_once(':') {
+            if let Ok(n) = v.trim().parse::<i64>() {
+                r.counts.push((k.trim().to_string(), n));
+                continue;
+            }
+            if k.trim() == "faces per cell" {
+                r.numbers
+                    .push(("faces per cell".into(), v.trim().parse().unwrap()));
+                continue;
+            }
+        }
+        if let Some(rest) = t.strip_prefix("Overall domain bounding box ") {
+            let (a, b) = rest.split_once(") (").unwrap();
+            let (lo, hi) = (parse_vec(a), parse_vec(b));
+            for (i, c) in ["x", "y", "z"].iter().enumerate() {
+                r.numbers.push((format!("bb min {c}"), lo[i]));
+                r.numbers.push((format!("bb max {c}"), hi[i]));
+            }
+        } else if t.starts_with("Mesh has ") {
+            let i = t.rfind('(').unwrap();
+            r.directions.push(format!("{} {}", &t[..10], &t[i..]));
+        } else if let Some(rest) = t.strip_prefix("Max cell openness = ") {
+            r.numbers.push(("max cell openness".into(), first_number(rest)));
+        } else if let Some(rest) = t.strip_prefix("Max aspect ratio = ") {
+            r.numbers.push(("max aspect ratio".into(), first_number(rest)));
+        } else if let Some(rest) = t.strip_prefix("Minimum face area = ") {
+            let (a, b) = rest.split_once(". Maximum face area = ").unwrap();
+            r.numbers.push(("min face area".into(), first_number(a)));
+            r.numbers.push(("max face area".into(), first_number(b)));
+        } else if let Some(rest) = t.strip_prefix("Min volume = ") {
+            let (a, rest) = rest.split_once(". Max volume = ").unwrap();
+            let (b, c) = rest.split_once(".  Total volume = ").unwrap();
+            r.numbers.push(("min volume".into(), first_number(a)));
+            r.numbers.push(("max volume".into(), first_number(b)));
+            r.numbers.push(("total volume".into(), first_number(c)));
+        } else if let Some(rest) = t.strip_prefix("Mesh non-orthogonality Max: ") {
+            let (a, b) = rest.split_once(" average: ").unwrap();
+            r.numbers.push(("max non-orthogonality".into(), first_number(a)));
+            r.numbers.push(("average non-orthogonality".into(), first_number(b)));
+        } else if let Some(rest) = t
+            .strip_prefix("Max skewness = ")
+            .or_else(|| t.strip_prefix("***Max skewness = "))
+        {
+            r.numbers.push(("max skewness".into(), first_number(rest)));
+        } else if let Some(rest) = t.strip_prefix("Number of regions: ") {
+            r.counts.push(("regions".into(), first_number(rest) as i64));
+        } else if let Some(rest) = t.strip_prefix("Wedge ") {
+            let (name, rest) = rest.split_once(" with angle ").unwrap();
+            r.numbers
+                .push((format!("wedge {name} angle"), first_number(rest)));
+        } else if let Some(rest) = t.strip_prefix("Boundary openness ") {
+            let v = parse_vec(rest.split(" OK").next().unwrap_or(rest));
+            for (i, c) in ["x", "y", "z"].iter().enumerate() {
+                r.numbers.push((format!("boundary openness {c}"), v[i]));
+            }
+        } else if t == "Mesh OK." {
+            r.mesh_ok = true;
+        }
+    }
+    r
+}
+
+fn first_number(s: &str) -> f64 {
+    let w: String = s
+        .trim()
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E'))
+        .collect();
+    let w = w.trim_end_matches('.');
+    w.parse()
+        .unwrap_or_else(|_| panic!("no number at the start of '{s}'"))
+}
+
+/// Half a unit in the last of `precision` significant digits of the printed value `printed`
+/// (the most a correctly rounded `%g` output can differ from the value it prints).
+pub fn half_unit(printed: f64, precision: usize) -> f64 {
+    if printed == 0.0 {
+        return 0.0;
+    }
+    let e = printed.abs().log10().floor() as i32;
+    0.5 * 10f64.powi(e - precision as i32 + 1)
+}
