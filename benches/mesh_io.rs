@@ -20,7 +20,12 @@ fn peak_mib() -> f64 {
     let s = fs::read_to_string("/proc/self/status").unwrap_or_default();
     for line in s.lines() {
         if let Some(v) = line.strip_prefix("VmHWM:") {
-            let kb: f64 = v.trim().trim_end_matches("kB").trim().parse().unwrap_or(0.0);
+            let kb: f64 = v
+                .trim()
+                .trim_end_matches("kB")
+                .trim()
+                .parse()
+                .unwrap_or(0.0);
             return kb / 1024.0;
         }
     }
@@ -31,7 +36,12 @@ fn rss_mib() -> f64 {
     let s = fs::read_to_string("/proc/self/status").unwrap_or_default();
     for line in s.lines() {
         if let Some(v) = line.strip_prefix("VmRSS:") {
-            let kb: f64 = v.trim().trim_end_matches("kB").trim().parse().unwrap_or(0.0);
+            let kb: f64 = v
+                .trim()
+                .trim_end_matches("kB")
+                .trim()
+                .parse()
+                .unwrap_or(0.0);
             return kb / 1024.0;
         }
     }
@@ -55,7 +65,12 @@ fn phase<T>(name: &str, f: impl FnOnce() -> T) -> T {
 
 fn dir_size(d: &Path) -> u64 {
     fs::read_dir(d)
-        .map(|it| it.filter_map(|e| e.ok()).filter_map(|e| e.metadata().ok()).map(|m| m.len()).sum())
+        .map(|it| {
+            it.filter_map(|e| e.ok())
+                .filter_map(|e| e.metadata().ok())
+                .map(|m| m.len())
+                .sum()
+        })
         .unwrap_or(0)
 }
 
@@ -85,11 +100,16 @@ fn main() {
     ] {
         let case = tmp.path().join(label);
         let dir = case.join("constant/polyMesh");
-        phase(&format!("write {label}"), || mesh.write(&dir, &opts).expect("write"));
+        phase(&format!("write {label}"), || {
+            mesh.write(&dir, &opts).expect("write")
+        });
         println!("  {:.1} MiB on disk", dir_size(&dir) as f64 / 1048576.0);
         let back = phase(&format!("read {label}"), || PolyMesh::read(&dir));
         match back {
-            Ok(m) => assert!(m == mesh, "{label}: the mesh read back differs from the one written"),
+            Ok(m) => assert!(
+                m == mesh,
+                "{label}: the mesh read back differs from the one written"
+            ),
             Err(e) => println!("  read failed: {e}"),
         }
     }

@@ -92,7 +92,11 @@ fn compare_case(case: &Path, name: &str) -> Vec<String> {
     }
     let (lo, ld) = (report_lines(&ours_text), report_lines(&debian_text));
     if lo != ld {
-        let at = lo.iter().zip(&ld).position(|(a, b)| a != b).unwrap_or(lo.len().min(ld.len()));
+        let at = lo
+            .iter()
+            .zip(&ld)
+            .position(|(a, b)| a != b)
+            .unwrap_or(lo.len().min(ld.len()));
         errs.push(format!(
             "{name}: report layout differs at line {at}:\n ours   {:?}\n Debian {:?}",
             lo.get(at),
@@ -162,31 +166,79 @@ fn run_cases(cases: &[(&str, &str, bool)]) {
 fn two_dimensional_and_graded_tutorials() {
     run_cases(&[
         ("incompressible/icoFoam/cavity/cavity", "cavity", false),
-        ("incompressible/icoFoam/cavity/cavityGrade", "cavityGrade", false),
+        (
+            "incompressible/icoFoam/cavity/cavityGrade",
+            "cavityGrade",
+            false,
+        ),
         ("incompressible/simpleFoam/pitzDaily", "pitzDaily", false),
-        ("compressible/rhoCentralFoam/forwardStep", "forwardStep", false),
-        ("compressible/rhoCentralFoam/obliqueShock", "obliqueShock", false),
-        ("multiphase/interFoam/laminar/damBreak/damBreak", "damBreak", false),
-        ("electromagnetics/electrostaticFoam/chargedWire", "chargedWire", false),
+        (
+            "compressible/rhoCentralFoam/forwardStep",
+            "forwardStep",
+            false,
+        ),
+        (
+            "compressible/rhoCentralFoam/obliqueShock",
+            "obliqueShock",
+            false,
+        ),
+        (
+            "multiphase/interFoam/laminar/damBreak/damBreak",
+            "damBreak",
+            false,
+        ),
+        (
+            "electromagnetics/electrostaticFoam/chargedWire",
+            "chargedWire",
+            false,
+        ),
     ]);
 }
 
 #[test]
 fn wedge_and_dsmc_tutorials() {
     run_cases(&[
-        ("incompressible/pimpleFoam/laminar/movingCone", "movingCone", false),
-        ("compressible/rhoCentralFoam/wedge15Ma5", "rhoCentralWedge15Ma5", false),
-        ("compressible/rhoCentralFoam/LadenburgJet60psi", "LadenburgJet60psi", false),
-        ("discreteMethods/dsmcFoam/wedge15Ma5", "dsmcWedge15Ma5", false),
-        ("discreteMethods/dsmcFoam/supersonicCorner", "supersonicCorner", false),
-        ("discreteMethods/dsmcFoam/freeSpacePeriodic", "freeSpacePeriodic", false),
+        (
+            "incompressible/pimpleFoam/laminar/movingCone",
+            "movingCone",
+            false,
+        ),
+        (
+            "compressible/rhoCentralFoam/wedge15Ma5",
+            "rhoCentralWedge15Ma5",
+            false,
+        ),
+        (
+            "compressible/rhoCentralFoam/LadenburgJet60psi",
+            "LadenburgJet60psi",
+            false,
+        ),
+        (
+            "discreteMethods/dsmcFoam/wedge15Ma5",
+            "dsmcWedge15Ma5",
+            false,
+        ),
+        (
+            "discreteMethods/dsmcFoam/supersonicCorner",
+            "supersonicCorner",
+            false,
+        ),
+        (
+            "discreteMethods/dsmcFoam/freeSpacePeriodic",
+            "freeSpacePeriodic",
+            false,
+        ),
     ]);
 }
 
 #[test]
 fn curved_three_dimensional_and_polyhedral_meshes() {
     run_cases(&[
-        ("stressAnalysis/solidDisplacementFoam/plateHole", "plateHole", false),
+        (
+            "stressAnalysis/solidDisplacementFoam/plateHole",
+            "plateHole",
+            false,
+        ),
         ("lagrangian/reactingParcelFoam/cylinder", "cylinder", false),
         ("mesh/blockMesh/sphere", "sphere", false),
         ("mesh/blockMesh/sphere7", "sphere7", false),
@@ -247,7 +299,11 @@ fn geometry_matches_debian_postprocess() {
         ("incompressible/simpleFoam/pitzDaily", "pitzDaily", false),
         ("lagrangian/reactingParcelFoam/cylinder", "cylinder", false),
         ("mesh/blockMesh/sphere7", "sphere7", false),
-        ("incompressible/pimpleFoam/laminar/movingCone", "movingCone", false),
+        (
+            "incompressible/pimpleFoam/laminar/movingCone",
+            "movingCone",
+            false,
+        ),
         ("mesh/blockMesh/pipe", "pipeDual", true),
     ] {
         let case = tutorial_with_mesh(tmp.path(), rel, name);
@@ -268,14 +324,18 @@ fn geometry_matches_debian_postprocess() {
         assert_eq!(vols.len(), mesh.n_cells(), "{name}: V");
         assert_eq!(ctrs.len(), mesh.n_cells(), "{name}: C");
         let rel_err = |a: f64, b: f64, scale: f64| (a - b).abs() / scale.max(1e-300);
-        let bb = mesh
-            .points
-            .iter()
-            .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs()));
+        let bb = mesh.points.iter().fold(0.0f64, |m, p| {
+            m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs())
+        });
         for c in 0..mesh.n_cells() {
             let e = rel_err(geo.cell_volumes[c], vols[c][0], vols[c][0].abs());
             worst = worst.max(e);
-            assert!(e <= 1e-10, "{name}: cell {c} volume ours {} Debian {}", geo.cell_volumes[c], vols[c][0]);
+            assert!(
+                e <= 1e-10,
+                "{name}: cell {c} volume ours {} Debian {}",
+                geo.cell_volumes[c],
+                vols[c][0]
+            );
             for k in 0..3 {
                 let e = rel_err(geo.cell_centres[c][k], ctrs[c][k], bb);
                 worst = worst.max(e);
@@ -295,7 +355,11 @@ fn geometry_matches_debian_postprocess() {
                 for k in 0..3 {
                     let e = rel_err(geo.face_centres[f][k], v[k], bb);
                     worst = worst.max(e);
-                    assert!(e <= 1e-10, "{name}: face {f} centre ours {:?} Debian {v:?}", geo.face_centres[f]);
+                    assert!(
+                        e <= 1e-10,
+                        "{name}: face {f} centre ours {:?} Debian {v:?}",
+                        geo.face_centres[f]
+                    );
                 }
             }
         }

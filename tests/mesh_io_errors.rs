@@ -78,7 +78,10 @@ fn neighbour_longer_than_owner() {
     assert_mentions(
         &read_err(&dir),
         "neighbour",
-        &[&format!("neighbour has {} entries, more than the {n} faces", n + 3)],
+        &[&format!(
+            "neighbour has {} entries, more than the {n} faces",
+            n + 3
+        )],
     );
 }
 
@@ -121,7 +124,11 @@ fn patches_with_a_gap() {
     assert_mentions(
         &read_err(&dir),
         "boundary",
-        &["patch 'yMin' starts at face", "previous patch 'xMax' ends", "contiguously"],
+        &[
+            "patch 'yMin' starts at face",
+            "previous patch 'xMax' ends",
+            "contiguously",
+        ],
     );
 }
 
@@ -130,7 +137,11 @@ fn patches_that_do_not_reach_the_last_face() {
     let mut bad = good_mesh();
     bad.patches.last_mut().unwrap().n_faces -= 2;
     let (_t, dir) = case_with(&bad, "boundary");
-    assert_mentions(&read_err(&dir), "boundary", &["the last patch 'zMax' should end at face"]);
+    assert_mentions(
+        &read_err(&dir),
+        "boundary",
+        &["the last patch 'zMax' should end at face"],
+    );
 }
 
 #[test]
@@ -139,7 +150,11 @@ fn first_patch_does_not_start_after_the_internal_faces() {
     bad.patches[0].start_face -= 1;
     bad.patches[0].n_faces += 1;
     let (_t, dir) = case_with(&bad, "boundary");
-    assert_mentions(&read_err(&dir), "boundary", &["patch 'xMin' starts at face", "internal faces"]);
+    assert_mentions(
+        &read_err(&dir),
+        "boundary",
+        &["patch 'xMin' starts at face", "internal faces"],
+    );
 }
 
 #[test]
@@ -196,5 +211,9 @@ fn a_zone_label_out_of_range() {
         bad.ascii_file("cellZones", &WriteOptions::ascii()).unwrap(),
     )
     .unwrap();
-    assert_mentions(&read_err(&dir), "cellZones", &["zone 'heater' holds label 99"]);
+    assert_mentions(
+        &read_err(&dir),
+        "cellZones",
+        &["zone 'heater' holds label 99"],
+    );
 }

@@ -46,7 +46,7 @@ const ZONED: &str = r"convertToMeters 0.1;
 vertices ( (0 0 0) (1 0 0) (2 0 0) (0 1 0) (1 1 0) (2 1 0)
            (0 0 0.1) (1 0 0.1) (2 0 0.1) (0 1 0.1) (1 1 0.1) (2 1 0.1) );
 blocks ( hex (0 1 4 3 6 7 10 9) heater (5 4 1) simpleGrading (2 1 1)
-         hex (1 2 5 4 7 8 11 10) (6 4 1) simpleGrading (1 0.5 1) );
+         hex (1 2 5 4 7 8 11 10) (6 4 1) simpleGrading (0.5 1 1) );
 edges ();
 boundary
 (
@@ -67,7 +67,10 @@ fn debian_meshes_round_trip_byte_for_byte() {
     let mut cases = vec![
         ("incompressible/icoFoam/cavity/cavity", "cavity"),
         ("incompressible/simpleFoam/pitzDaily", "pitzDaily"),
-        ("discreteMethods/dsmcFoam/freeSpacePeriodic", "freeSpacePeriodic"),
+        (
+            "discreteMethods/dsmcFoam/freeSpacePeriodic",
+            "freeSpacePeriodic",
+        ),
         ("compressible/rhoCentralFoam/wedge15Ma5", "wedge15Ma5"),
         ("lagrangian/reactingParcelFoam/cylinder", "cylinder"),
         ("incompressible/simpleFoam/pipeCyclic", "pipeCyclic"),
@@ -88,7 +91,11 @@ fn debian_meshes_round_trip_byte_for_byte() {
                 None => block_case(tmp.path(), &tag, ZONED, "writePrecision 6;"),
             };
             set_control(&case, "writeFormat", fmt);
-            set_control(&case, "writeCompression", if compress { "on" } else { "off" });
+            set_control(
+                &case,
+                "writeCompression",
+                if compress { "on" } else { "off" },
+            );
             run_tool(&case, "blockMesh", &[]);
             let debian = case.join("constant/polyMesh");
             let mesh = PolyMesh::read(&debian).unwrap_or_else(|e| panic!("{tag}: {e}"));
@@ -106,10 +113,14 @@ fn debian_meshes_round_trip_byte_for_byte() {
             mesh.write(&ours, &opts).unwrap();
             if compress {
                 // gzip streams depend on the compressor: compare with the ascii reading instead.
-                let plain = PolyMesh::read(&tmp.path().join(format!("{name}-ascii/constant/polyMesh")))
-                    .unwrap();
-                assert_eq!(mesh, plain, "{tag}: the .gz mesh reads as the plain one");
-                assert!(debian.join("faces.gz").is_file(), "{tag}: Debian wrote faces.gz");
+                let plain =
+                    PolyMesh::read(&tmp.path().join(format!("{name}-ascii/constant/polyMesh")))
+                        .unwrap();
+                assert!(mesh == plain, "{tag}: the .gz mesh reads as the plain one");
+                assert!(
+                    debian.join("faces.gz").is_file(),
+                    "{tag}: Debian wrote faces.gz"
+                );
             } else {
                 assert_same_dirs(&ours, &debian, &tag);
             }
@@ -140,7 +151,11 @@ fn debian_meshes_round_trip_byte_for_byte() {
 #[test]
 fn binary_and_gzip_writes_read_back_equal() {
     let tmp = tempfile::tempdir().unwrap();
-    let mut mesh = hex_box([7, 5, 3], Vec3::new(-1.0, 0.1, 0.0), Vec3::new(1.0 / 3.0, 2.0, 0.7));
+    let mut mesh = hex_box(
+        [7, 5, 3],
+        Vec3::new(-1.0, 0.1, 0.0),
+        Vec3::new(1.0 / 3.0, 2.0, 0.7),
+    );
     mesh.cell_zones.push(rarefoam::foam::mesh_io::Zone {
         name: "left".into(),
         labels: (0..40).collect(),
@@ -158,10 +173,11 @@ fn binary_and_gzip_writes_read_back_equal() {
     });
     mesh.patches[1].patch_type = "cyclic".into();
     mesh.patches[1].neighbour_patch = Some("xMin".into());
+    // In the order OpenFOAM writes them (coupledPolyPatch, then cyclicPolyPatch).
     mesh.patches[1].extra = vec![
+        ("matchTolerance".into(), "0.0001".into()),
         ("transform".into(), "translational".into()),
         ("separationVector".into(), "(1 0 0)".into()),
-        ("matchTolerance".into(), "0.0001".into()),
     ];
     for (name, opts) in [
         ("binary", WriteOptions::binary()),
@@ -187,6 +203,15 @@ fn binary_and_gzip_writes_read_back_equal() {
             assert!(dir.join("points.gz").is_file() && dir.join("boundary").is_file());
         }
         let back = PolyMesh::read(&dir).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(back, mesh, "{name}");
+        assert!(back.points == mesh.points, "{name}: points");
+        assert!(back.faces == mesh.faces, "{name}: faces");
+        assert!(
+            back.owner == mesh.owner && back.neighbour == mesh.neighbour,
+            "{name}: cells"
+        );
+        assert_eq!(back.patches, mesh.patches, "{name}");
+        assert_eq!(back.cell_zones, mesh.cell_zones, "{name}");
+        assert_eq!(back.face_zones, mesh.face_zones, "{name}");
+        assert_eq!(back.point_zones, mesh.point_zones, "{name}");
     }
 }

@@ -7,7 +7,10 @@ use crate::foam::mesh_io::{Faces, Patch, PolyMesh, Vec3};
 /// `yMax`, `zMin`, `zMax`, all of type `patch`). Face normals point out of the owner cell.
 pub fn hex_box(n: [usize; 3], lo: Vec3, hi: Vec3) -> PolyMesh {
     let [nx, ny, nz] = n;
-    assert!(nx > 0 && ny > 0 && nz > 0, "hex_box needs at least one cell per direction");
+    assert!(
+        nx > 0 && ny > 0 && nz > 0,
+        "hex_box needs at least one cell per direction"
+    );
     let (px, py) = (nx + 1, ny + 1);
     let pid = |i: usize, j: usize, k: usize| (i + px * (j + py * k)) as u32;
     let cid = |i: usize, j: usize, k: usize| (i + nx * (j + ny * k)) as u32;
@@ -27,9 +30,30 @@ pub fn hex_box(n: [usize; 3], lo: Vec3, hi: Vec3) -> PolyMesh {
         }
     }
     // Faces with normal +x, +y, +z at the low corner (i, j, k).
-    let fx = |i, j, k| [pid(i, j, k), pid(i, j + 1, k), pid(i, j + 1, k + 1), pid(i, j, k + 1)];
-    let fy = |i, j, k| [pid(i, j, k), pid(i, j, k + 1), pid(i + 1, j, k + 1), pid(i + 1, j, k)];
-    let fz = |i, j, k| [pid(i, j, k), pid(i + 1, j, k), pid(i + 1, j + 1, k), pid(i, j + 1, k)];
+    let fx = |i, j, k| {
+        [
+            pid(i, j, k),
+            pid(i, j + 1, k),
+            pid(i, j + 1, k + 1),
+            pid(i, j, k + 1),
+        ]
+    };
+    let fy = |i, j, k| {
+        [
+            pid(i, j, k),
+            pid(i, j, k + 1),
+            pid(i + 1, j, k + 1),
+            pid(i + 1, j, k),
+        ]
+    };
+    let fz = |i, j, k| {
+        [
+            pid(i, j, k),
+            pid(i + 1, j, k),
+            pid(i + 1, j + 1, k),
+            pid(i, j + 1, k),
+        ]
+    };
     let rev = |f: [u32; 4]| [f[0], f[3], f[2], f[1]];
 
     let n_cells = nx * ny * nz;
@@ -65,23 +89,24 @@ pub fn hex_box(n: [usize; 3], lo: Vec3, hi: Vec3) -> PolyMesh {
         }
     }
     let mut patches = Vec::new();
-    let mut add_patch = |name: &str, faces: &mut Faces, owner: &mut Vec<u32>, list: Vec<([u32; 4], u32)>| {
-        let start = faces.len();
-        for (f, c) in &list {
-            faces.push(f);
-            owner.push(*c);
-        }
-        patches.push(Patch {
-            name: name.to_string(),
-            patch_type: "patch".to_string(),
-            n_faces: list.len(),
-            start_face: start,
-            in_groups: Vec::new(),
-            physical_type: None,
-            neighbour_patch: None,
-            extra: Vec::new(),
-        });
-    };
+    let mut add_patch =
+        |name: &str, faces: &mut Faces, owner: &mut Vec<u32>, list: Vec<([u32; 4], u32)>| {
+            let start = faces.len();
+            for (f, c) in &list {
+                faces.push(f);
+                owner.push(*c);
+            }
+            patches.push(Patch {
+                name: name.to_string(),
+                patch_type: "patch".to_string(),
+                n_faces: list.len(),
+                start_face: start,
+                in_groups: Vec::new(),
+                physical_type: None,
+                neighbour_patch: None,
+                extra: Vec::new(),
+            });
+        };
     let mut l = Vec::new();
     for k in 0..nz {
         for j in 0..ny {

@@ -165,7 +165,9 @@ fn parse_vec(s: &str) -> Vec<f64> {
 /// Parse the text of a checkMesh report from "Mesh stats" on.
 pub fn parse_check_mesh(text: &str) -> CheckMeshText {
     let mut r = CheckMeshText::default();
-    let start = text.find("Mesh stats").expect("no 'Mesh stats' in checkMesh output");
+    let start = text
+        .find("Mesh stats")
+        .expect("no 'Mesh stats' in checkMesh output");
     let text = &text[start..];
     let mut in_patches = false;
     let mut in_poly = false;
@@ -228,9 +230,11 @@ pub fn parse_check_mesh(text: &str) -> CheckMeshText {
             let i = t.rfind('(').unwrap();
             r.directions.push(format!("{} {}", &t[..10], &t[i..]));
         } else if let Some(rest) = t.strip_prefix("Max cell openness = ") {
-            r.numbers.push(("max cell openness".into(), first_number(rest)));
+            r.numbers
+                .push(("max cell openness".into(), first_number(rest)));
         } else if let Some(rest) = t.strip_prefix("Max aspect ratio = ") {
-            r.numbers.push(("max aspect ratio".into(), first_number(rest)));
+            r.numbers
+                .push(("max aspect ratio".into(), first_number(rest)));
         } else if let Some(rest) = t.strip_prefix("Minimum face area = ") {
             let (a, b) = rest.split_once(". Maximum face area = ").unwrap();
             r.numbers.push(("min face area".into(), first_number(a)));
@@ -243,8 +247,10 @@ pub fn parse_check_mesh(text: &str) -> CheckMeshText {
             r.numbers.push(("total volume".into(), first_number(c)));
         } else if let Some(rest) = t.strip_prefix("Mesh non-orthogonality Max: ") {
             let (a, b) = rest.split_once(" average: ").unwrap();
-            r.numbers.push(("max non-orthogonality".into(), first_number(a)));
-            r.numbers.push(("average non-orthogonality".into(), first_number(b)));
+            r.numbers
+                .push(("max non-orthogonality".into(), first_number(a)));
+            r.numbers
+                .push(("average non-orthogonality".into(), first_number(b)));
         } else if let Some(rest) = t
             .strip_prefix("Max skewness = ")
             .or_else(|| t.strip_prefix("***Max skewness = "))

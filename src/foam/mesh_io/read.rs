@@ -199,7 +199,15 @@ fn value_text(v: &Value) -> String {
         _ => match v.as_list() {
             Ok(items) => {
                 let p: Vec<String> = items.iter().map(value_text).collect();
-                format!("{}({})", p.len(), p.join(" "))
+                let numeric = items
+                    .iter()
+                    .all(|x| matches!(x.kind, ValueKind::Int(_) | ValueKind::Float(_)));
+                if numeric && matches!(items.len(), 3 | 6 | 9) {
+                    // A vector or tensor: OpenFOAM writes VectorSpace types without a count.
+                    format!("({})", p.join(" "))
+                } else {
+                    format!("{}({})", p.len(), p.join(" "))
+                }
             }
             Err(_) => String::new(),
         },
@@ -340,6 +348,32 @@ fn read_boundary(path: &Path) -> Result<Vec<Patch>> {
     Ok(patches)
 }
 
+/// The list value of an entry written `key List<label> N(...)` or `key N(...)`.
+fn typed_list<'a>(d: &'a Dict, key: &str) -> Result<&'a Value> {
+    let vals = d.values(key)?;
+    let e = d.entry(key)?;
+    let rest: &[Value] = match vals.first() {
+        Some(Value {
+            kind: ValueKind::Word(w),
+            ..
+        }) if w.starts_with("List<") => &vals[1..],
+        _ => vals,
+    };
+    match rest {
+        [one] => Ok(one),
+        [] => Err(FoamError::at_key(
+            &e.key_loc,
+            key,
+            "expected a list before ';'",
+        )),
+        [_, second, ..] => Err(FoamError::at_key(
+            &second.loc,
+            key,
+            "expected a single list; found more tokens before ';'",
+        )),
+    }
+}
+
 fn read_zones(dir: &Path, object: &str, labels_key: &str) -> Result<Vec<Zone>> {
     let Some(path) = mesh_file(dir, object) else {
         return Ok(Vec::new());
@@ -347,14 +381,14 @@ fn read_zones(dir: &Path, object: &str, labels_key: &str) -> Result<Vec<Zone>> {
     let d = Dict::read(&path)?;
     let mut zones = Vec::new();
     for (name, zd) in named_dicts(&d, &path, &format!("a list of {object}"))? {
-        let v = zd.value(labels_key)?;
+        let v = typed_list(zd, labels_key)?;
         let l = v.as_label_list().map_err(|e| e.with_key(labels_key))?;
         let labels = to_labels(&l, &path, &format!("zone '{name}' label"))?;
         let flip_map = if labels_key == "faceLabels" {
             match zd.get("flipMap") {
                 None => None,
                 Some(_) => {
-                    let v = zd.value("flipMap")?;
+                    let v = typed_list(zd, "flipMap")?;
                     let fl = v.as_list().map_err(|e| e.with_key("flipMap"))?;
                     let mut flips = Vec::with_capacity(fl.len());
                     for f in fl.iter() {
