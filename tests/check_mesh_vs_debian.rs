@@ -249,11 +249,14 @@ fn curved_three_dimensional_and_polyhedral_meshes() {
     ]);
 }
 
+/// Values of a field (scalars in the first component).
+type Values = Vec<[f64; 3]>;
+
 /// Read a `nonuniform List<...>` field's values: the internal field and each patch's `value`.
-fn field_values(path: &Path) -> (Vec<[f64; 3]>, Vec<(String, Vec<[f64; 3]>)>) {
+fn field_values(path: &Path) -> (Values, Vec<(String, Values)>) {
     use rarefoam::foam::dict::{Dict, EntryKind, ValueKind};
     let d = Dict::read(path).unwrap();
-    let list = |vals: &[rarefoam::foam::dict::Value]| -> Vec<[f64; 3]> {
+    let list = |vals: &[rarefoam::foam::dict::Value]| -> Values {
         for v in vals {
             match &v.kind {
                 ValueKind::Scalars(s) => return s.iter().map(|x| [*x, 0.0, 0.0]).collect(),
@@ -272,7 +275,11 @@ fn field_values(path: &Path) -> (Vec<[f64; 3]>, Vec<(String, Vec<[f64; 3]>)>) {
                 _ => {}
             }
         }
-        panic!("{}: no list in the values", path.display())
+        panic!(
+            "{}: no list in the values: {:?}",
+            path.display(),
+            vals.iter().map(|v| v.describe()).collect::<Vec<_>>()
+        )
     };
     let internal = list(d.values("internalField").unwrap());
     let mut patches = Vec::new();
@@ -280,7 +287,10 @@ fn field_values(path: &Path) -> (Vec<[f64; 3]>, Vec<(String, Vec<[f64; 3]>)>) {
         for e in &bf.entries {
             if let EntryKind::Dict(pd) = &e.kind {
                 if let Ok(v) = pd.values("value") {
-                    patches.push((e.key.clone(), list(v)));
+                    // `uniform 0` (V's boundary values) carries no geometry.
+                    if v.first().and_then(|w| w.as_word().ok()) == Some("nonuniform") {
+                        patches.push((e.key.clone(), list(v)));
+                    }
                 }
             }
         }
@@ -312,6 +322,9 @@ fn geometry_matches_debian_postprocess() {
         }
         // 17 significant digits: Debian's values are written exactly.
         set_control(&case, "writePrecision", "17");
+        set_control(&case, "startFrom", "startTime");
+        set_control(&case, "startTime", "0");
+        std::fs::create_dir_all(case.join("0")).unwrap();
         run_tool(
             &case,
             "postProcess",

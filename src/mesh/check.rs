@@ -30,10 +30,21 @@ const GREAT: f64 = 1.0e15;
 
 /// Run the command on `<case>/constant/polyMesh`; returns the report to print.
 pub fn command(case: &Path) -> Result<String> {
-    let precision = write_precision(case)?;
     let dir = case.join("constant").join("polyMesh");
     let mesh = PolyMesh::read(&dir)?;
-    Ok(report(&mesh, precision))
+    let (precision, note) = match write_precision(case) {
+        Ok(p) => (p, None),
+        // The precision only affects how the numbers are printed: report, do not stop.
+        Err(e) => (
+            6,
+            Some(format!(
+                "writePrecision could not be read ({e}); numbers are printed with 6 digits\n\n"
+            )),
+        ),
+    };
+    let mut out = note.unwrap_or_default();
+    out.push_str(&report(&mesh, precision));
+    Ok(out)
 }
 
 /// `writePrecision` from the case's controlDict (OpenFOAM prints checkMesh's numbers with it);
