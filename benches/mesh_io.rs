@@ -123,6 +123,22 @@ fn main() {
          deltaT 1; writeControl timeStep; writeInterval 1; writePrecision 6;\n",
     )
     .unwrap();
+    // Debian's checkMesh reads these too.
+    let head = "FoamFile { version 2.0; format ascii; class dictionary; object";
+    fs::write(
+        case.join("system/fvSchemes"),
+        format!(
+            "{head} fvSchemes; }}\nddtSchemes {{ default Euler; }}\ngradSchemes {{ default Gauss linear; }}\n\
+             divSchemes {{ default none; }}\nlaplacianSchemes {{ default Gauss linear corrected; }}\n\
+             interpolationSchemes {{ default linear; }}\nsnGradSchemes {{ default corrected; }}\n"
+        ),
+    )
+    .unwrap();
+    fs::write(
+        case.join("system/fvSolution"),
+        format!("{head} fvSolution; }}\nsolvers {{ }}\n"),
+    )
+    .unwrap();
     let report = phase("checkMesh (ours, read + check)", || {
         rarefoam::mesh::check::command(&case)
     });

@@ -379,3 +379,61 @@ fn geometry_matches_debian_postprocess() {
     }
     eprintln!("largest relative difference from Debian's postProcess: {worst:e}");
 }
+
+/// Meshes written by our writer (ascii, binary, gzipped) are read by Debian's checkMesh, which
+/// reports the same figures as ours.
+#[test]
+fn meshes_we_write_are_read_and_checked_alike_by_debian() {
+    use rarefoam::foam::mesh_io::{Vec3, WriteOptions, Zone};
+    if !openfoam_available("checkMesh") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let mut mesh = rarefoam::mesh::generate::hex_box(
+        [9, 7, 5],
+        Vec3::new(-0.5, 0.0, 1.0),
+        Vec3::new(0.5, 0.7, 1.25),
+    );
+    mesh.cell_zones.push(Zone {
+        name: "core".into(),
+        labels: (20..60).collect(),
+        flip_map: None,
+    });
+    for (name, opts) in [
+        ("oursAscii", WriteOptions::ascii()),
+        ("oursBinary", WriteOptions::binary()),
+        (
+            "oursGz",
+            WriteOptions {
+                compress: true,
+                ..WriteOptions::ascii()
+            },
+        ),
+    ] {
+        let case = tmp.path().join(name);
+        copy_case(
+            &Path::new(TUTORIALS).join("incompressible/icoFoam/cavity/cavity/system"),
+            &case.join("system"),
+        );
+        mesh.write(&case.join("constant/polyMesh"), &opts).unwrap();
+        let errs = compare_case(&case, name);
+        assert!(errs.is_empty(), "{}", errs.join("\n"));
+    }
+}
+
+/// The project's own tutorial, meshed by Debian's blockMesh.
+#[test]
+fn the_lunar_plume_tutorial_mesh() {
+    if !openfoam_available("checkMesh") || !openfoam_available("blockMesh") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tmp.path().join("axisymmetricPlume");
+    copy_case(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("tutorials/lunarPSI/axisymmetricPlume"),
+        &case,
+    );
+    run_tool(&case, "blockMesh", &[]);
+    let errs = compare_case(&case, "axisymmetricPlume");
+    assert!(errs.is_empty(), "{}", errs.join("\n"));
+}
