@@ -120,13 +120,100 @@ fn push_label(out: &mut Vec<u8>, v: u32) {
     out.extend_from_slice(&buf[i..]);
 }
 
+/// Append `x` formatted as [`fmt_scalar`] formats it (`%.{precision}g`), without allocating.
+///
+/// Fast path: when the shortest representation that reads back as `x` (Rust's `{:e}`) has at most
+/// `precision` digits and `precision <= 15`, it is also the `precision`-digit rounding of `x` (the
+/// decimal grid at 15 digits is coarser than the double spacing), so `%g` prints those digits.
+/// Otherwise [`fmt_scalar`] does the rounding.
+pub(crate) fn push_scalar(out: &mut Vec<u8>, x: f64, precision: usize) {
+    use std::io::Write as _;
+    let p = precision.max(1);
+    // Subnormals have a coarser relative spacing: leave them to fmt_scalar.
+    if p > 15 || !x.is_normal() {
+        out.extend_from_slice(fmt_scalar(x, p).as_bytes());
+        return;
+    }
+    let mut buf = [0u8; 40];
+    let len = {
+        let mut cur = std::io::Cursor::new(&mut buf[..]);
+        if write!(cur, "{x:e}").is_err() {
+            out.extend_from_slice(fmt_scalar(x, p).as_bytes());
+            return;
+        }
+        cur.position() as usize
+    };
+    let s = &buf[..len];
+    let (neg, s) = match s.first() {
+        Some(b'-') => (true, &s[1..]),
+        _ => (false, s),
+    };
+    let epos = s.iter().position(|&c| c == b'e').unwrap_or(s.len());
+    let (mant, exp) = (&s[..epos], &s[(epos + 1).min(s.len())..]);
+    let mut digits = [0u8; 20];
+    let mut nd = 0;
+    for &c in mant {
+        if c.is_ascii_digit() {
+            if nd == digits.len() {
+                out.extend_from_slice(fmt_scalar(x, p).as_bytes());
+                return;
+            }
+            digits[nd] = c;
+            nd += 1;
+        }
+    }
+    let exp: i32 = match std::str::from_utf8(exp).ok().and_then(|e| e.parse().ok()) {
+        Some(e) => e,
+        None => {
+            out.extend_from_slice(fmt_scalar(x, p).as_bytes());
+            return;
+        }
+    };
+    if nd > p {
+        out.extend_from_slice(fmt_scalar(x, p).as_bytes());
+        return;
+    }
+    let digits = &digits[..nd];
+    if neg {
+        out.push(b'-');
+    }
+    if exp < -4 || exp >= p as i32 {
+        out.push(digits[0]);
+        if nd > 1 {
+            out.push(b'.');
+            out.extend_from_slice(&digits[1..]);
+        }
+        out.push(b'e');
+        out.push(if exp < 0 { b'-' } else { b'+' });
+        let a = exp.unsigned_abs();
+        if a < 10 {
+            out.push(b'0');
+        }
+        push_label(out, a);
+    } else if exp >= 0 {
+        let int_len = exp as usize + 1;
+        if nd <= int_len {
+            out.extend_from_slice(digits);
+            out.extend(std::iter::repeat_n(b'0', int_len - nd));
+        } else {
+            out.extend_from_slice(&digits[..int_len]);
+            out.push(b'.');
+            out.extend_from_slice(&digits[int_len..]);
+        }
+    } else {
+        out.extend_from_slice(b"0.");
+        out.extend(std::iter::repeat_n(b'0', (-exp - 1) as usize));
+        out.extend_from_slice(digits);
+    }
+}
+
 fn push_vector(out: &mut Vec<u8>, v: &Vec3, precision: usize) {
     out.push(b'(');
-    out.extend_from_slice(fmt_scalar(v.x, precision).as_bytes());
+    push_scalar(out, v.x, precision);
     out.push(b' ');
-    out.extend_from_slice(fmt_scalar(v.y, precision).as_bytes());
+    push_scalar(out, v.y, precision);
     out.push(b' ');
-    out.extend_from_slice(fmt_scalar(v.z, precision).as_bytes());
+    push_scalar(out, v.z, precision);
     out.push(b')');
 }
 
@@ -645,4 +732,69 @@ fn replace_dir(new: &Path, target: &Path, aside: &Path) -> Result<()> {
         fs::rename(new, target).map_err(|e| FoamError::io(target, e))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_scalar;
+    use crate::foam::format::fmt_scalar;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn push_scalar_matches_fmt_scalar() {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        let mut specials = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            0.5,
+            1e-5,
+            1e-4,
+            9.9999e-5,
+            123456.0,
+            1234567.0,
+            999999.5,
+            0.005,
+            0.3333333333333333,
+            2.0 / 3.0,
+            1e100,
+            -2.5e-7,
+            1e21,
+            1e-300,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            100.0,
+            1e15,
+            1e16,
+            0.01,
+            0.08529854567,
+        ];
+        for _ in 0..200_000 {
+            let kind = rng.gen_range(0..4);
+            let x = match kind {
+                0 => f64::from_bits(rng.gen::<u64>()),
+                1 => rng.gen_range(-1.0..1.0) * 10f64.powi(rng.gen_range(-12..12)),
+                // Few digits: the fast path.
+                2 => (rng.gen_range(-100000..100000) as f64) * 10f64.powi(rng.gen_range(-9..4)),
+                _ => (rng.gen_range(0..1000) as f64) / 8.0,
+            };
+            if x.is_finite() {
+                specials.push(x);
+            }
+        }
+        for x in specials {
+            for p in [1, 2, 3, 6, 8, 10, 12, 15, 16, 17] {
+                let mut out = Vec::new();
+                push_scalar(&mut out, x, p);
+                assert_eq!(
+                    String::from_utf8(out).unwrap(),
+                    fmt_scalar(x, p),
+                    "{x:e} at precision {p}"
+                );
+            }
+        }
+    }
 }
