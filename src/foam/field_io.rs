@@ -1,1 +1,866 @@
-//! (in progress)
+//! `volScalarField`, `volVectorField`, `volSymmTensorField`, `volTensorField`: reading and writing
+//! in OpenFOAM v1912's layout, ascii and binary, `.gz`.
+//!
+//! The writer produces the bytes OpenFOAM's `GeometricField::writeData` produces for the same data
+//! and the same `writeFormat`/`writePrecision`: `dimensions`, two blank lines, `internalField`
+//! (`uniform X` when all values are equal, as `Field::writeEntry` decides; otherwise `nonuniform
+//! List<T>` with the list inline when it has at most 10 elements, one element a line otherwise,
+//! raw little-endian doubles between `(` `)` in binary), `boundaryField` with one sub-dictionary
+//! per patch whose entries are kept in order.
+
+use super::case::{keyword_line, TimeWriter, WriteOptions};
+use super::dict::{Dict, EntryKind, Value, ValueKind};
+use super::error::{FoamError, Loc, Result};
+use super::format::{fmt_scalar, foam_header, FOOTER};
+use std::path::{Path, PathBuf};
+
+/// The element type of a field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FieldKind {
+    Scalar,
+    Vector,
+    SymmTensor,
+    Tensor,
+}
+
+impl FieldKind {
+    /// Number of components of one element.
+    pub fn n_comp(self) -> usize {
+        match self {
+            FieldKind::Scalar => 1,
+            FieldKind::Vector => 3,
+            FieldKind::SymmTensor => 6,
+            FieldKind::Tensor => 9,
+        }
+    }
+    /// OpenFOAM's `pTraits<T>::typeName`.
+    pub fn type_name(self) -> &'static str {
+        match self {
+            FieldKind::Scalar => "scalar",
+            FieldKind::Vector => "vector",
+            FieldKind::SymmTensor => "symmTensor",
+            FieldKind::Tensor => "tensor",
+        }
+    }
+    /// The class of the volume field (`volVectorField`).
+    pub fn vol_class(self) -> &'static str {
+        match self {
+            FieldKind::Scalar => "volScalarField",
+            FieldKind::Vector => "volVectorField",
+            FieldKind::SymmTensor => "volSymmTensorField",
+            FieldKind::Tensor => "volTensorField",
+        }
+    }
+    /// The class of a plain field (`vectorField`), as cloud fields are written.
+    pub fn field_class(self) -> &'static str {
+        match self {
+            FieldKind::Scalar => "scalarField",
+            FieldKind::Vector => "vectorField",
+            FieldKind::SymmTensor => "symmTensorField",
+            FieldKind::Tensor => "tensorField",
+        }
+    }
+    pub fn from_vol_class(class: &str) -> Option<FieldKind> {
+        Self::all().into_iter().find(|k| k.vol_class() == class)
+    }
+    pub fn from_type_name(t: &str) -> Option<FieldKind> {
+        Self::all().into_iter().find(|k| k.type_name() == t)
+    }
+    pub fn from_n_comp(n: usize) -> Option<FieldKind> {
+        Self::all().into_iter().find(|k| k.n_comp() == n)
+    }
+    fn all() -> [FieldKind; 4] {
+        [
+            FieldKind::Scalar,
+            FieldKind::Vector,
+            FieldKind::SymmTensor,
+            FieldKind::Tensor,
+        ]
+    }
+}
+
+/// Values of a field, components flattened (`[x0 y0 z0 x1 y1 z1 ...]` for vectors).
+#[derive(Clone, Debug, PartialEq)]
+pub enum FieldValues {
+    /// One element for every cell or face.
+    Uniform(Vec<f64>),
+    /// `n * n_comp` numbers.
+    Nonuniform(Vec<f64>),
+}
+
+/// A typed field value: `uniform X` or `nonuniform List<T> ...`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldData {
+    pub kind: FieldKind,
+    pub values: FieldValues,
+}
+
+impl FieldData {
+    pub fn uniform_scalar(x: f64) -> Self {
+        FieldData {
+            kind: FieldKind::Scalar,
+            values: FieldValues::Uniform(vec![x]),
+        }
+    }
+    pub fn uniform_vector(v: [f64; 3]) -> Self {
+        FieldData {
+            kind: FieldKind::Vector,
+            values: FieldValues::Uniform(v.to_vec()),
+        }
+    }
+    pub fn scalars(v: Vec<f64>) -> Self {
+        FieldData {
+            kind: FieldKind::Scalar,
+            values: FieldValues::Nonuniform(v),
+        }
+    }
+    pub fn vectors(v: &[[f64; 3]]) -> Self {
+        FieldData {
+            kind: FieldKind::Vector,
+            values: FieldValues::Nonuniform(v.iter().flatten().copied().collect()),
+        }
+    }
+    /// Number of elements of a nonuniform field (None for uniform).
+    pub fn len(&self) -> Option<usize> {
+        match &self.values {
+            FieldValues::Uniform(_) => None,
+            FieldValues::Nonuniform(v) => Some(v.len() / self.kind.n_comp()),
+        }
+    }
+    /// Element `i` (any `i` for a uniform field).
+    pub fn element(&self, i: usize) -> &[f64] {
+        let n = self.kind.n_comp();
+        match &self.values {
+            FieldValues::Uniform(v) => v,
+            FieldValues::Nonuniform(v) => &v[i * n..(i + 1) * n],
+        }
+    }
+    /// All `n` elements, flattened (a uniform value repeated).
+    pub fn expand(&self, n: usize) -> Vec<f64> {
+        match &self.values {
+            FieldValues::Uniform(v) => v.repeat(n),
+            FieldValues::Nonuniform(v) => v.clone(),
+        }
+    }
+}
+
+/// An entry of a patch's dictionary in `boundaryField`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PatchEntry {
+    /// `uniform X` / `nonuniform List<T> ...` (`value`, `refValue`, `gradient`, `inletValue` ...).
+    Field(FieldData),
+    /// Anything else, as the text to write between the keyword and the `;`.
+    Text(String),
+    /// A sub-dictionary.
+    Dict(Vec<(String, PatchEntry)>),
+}
+
+/// One patch of `boundaryField`: its name (or pattern/group) and its entries in order, `type`
+/// first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PatchField {
+    pub name: String,
+    pub entries: Vec<(String, PatchEntry)>,
+}
+
+impl PatchField {
+    /// A patch field of `patch_type` with no other entries (`empty`, `zeroGradient`, `cyclic`).
+    pub fn new(name: &str, patch_type: &str) -> Self {
+        PatchField {
+            name: name.to_string(),
+            entries: vec![("type".into(), PatchEntry::Text(patch_type.to_string()))],
+        }
+    }
+    /// A patch field with a `value` entry (`calculated`, `fixedValue`).
+    pub fn with_value(name: &str, patch_type: &str, value: FieldData) -> Self {
+        let mut p = Self::new(name, patch_type);
+        p.entries.push(("value".into(), PatchEntry::Field(value)));
+        p
+    }
+    /// Add or replace an entry (replaced in place, added at the end).
+    pub fn set(&mut self, key: &str, e: PatchEntry) {
+        if let Some(slot) = self.entries.iter_mut().find(|(k, _)| k == key) {
+            slot.1 = e;
+        } else {
+            self.entries.push((key.to_string(), e));
+        }
+    }
+    pub fn get(&self, key: &str) -> Option<&PatchEntry> {
+        self.entries.iter().find(|(k, _)| k == key).map(|(_, e)| e)
+    }
+    pub fn patch_type(&self) -> Option<&str> {
+        match self.get("type") {
+            Some(PatchEntry::Text(t)) => Some(t.as_str()),
+            _ => None,
+        }
+    }
+    pub fn value(&self) -> Option<&FieldData> {
+        match self.get("value") {
+            Some(PatchEntry::Field(f)) => Some(f),
+            _ => None,
+        }
+    }
+}
+
+/// A volume field (`vol*Field`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct VolField {
+    /// The object name (file name).
+    pub name: String,
+    pub kind: FieldKind,
+    /// Exponents of kg m s K mol A cd.
+    pub dimensions: [f64; 7],
+    /// `internalField`; its kind is `kind`.
+    pub internal: FieldValues,
+    pub boundary: Vec<PatchField>,
+}
+
+impl VolField {
+    /// A scalar field with per-cell values.
+    pub fn scalar(name: &str, dimensions: [f64; 7], cells: Vec<f64>) -> Self {
+        VolField {
+            name: name.into(),
+            kind: FieldKind::Scalar,
+            dimensions,
+            internal: FieldValues::Nonuniform(cells),
+            boundary: Vec::new(),
+        }
+    }
+    /// A vector field with per-cell values.
+    pub fn vector(name: &str, dimensions: [f64; 7], cells: &[[f64; 3]]) -> Self {
+        VolField {
+            name: name.into(),
+            kind: FieldKind::Vector,
+            dimensions,
+            internal: FieldValues::Nonuniform(cells.iter().flatten().copied().collect()),
+            boundary: Vec::new(),
+        }
+    }
+
+    pub fn internal_data(&self) -> FieldData {
+        FieldData {
+            kind: self.kind,
+            values: self.internal.clone(),
+        }
+    }
+
+    /// The patch field for mesh patch `patch` (in groups `groups`), as OpenFOAM picks it: the
+    /// exact name first, then a group name, then the last matching pattern (`".*"`,
+    /// `"(inlet|outlet)"`, `"wall.*"`).
+    pub fn patch_for(&self, patch: &str, groups: &[String]) -> Option<&PatchField> {
+        if let Some(p) = self.boundary.iter().find(|p| p.name == patch) {
+            return Some(p);
+        }
+        for g in groups {
+            if let Some(p) = self.boundary.iter().find(|p| &p.name == g) {
+                return Some(p);
+            }
+        }
+        self.boundary
+            .iter()
+            .rev()
+            .find(|p| is_pattern(&p.name) && pattern_matches(&p.name, patch))
+    }
+
+    /// The file's bytes as OpenFOAM writes them; `time_name` is the header's `location`.
+    pub fn to_bytes(&self, time_name: &str, opts: &WriteOptions) -> Vec<u8> {
+        let mut out = foam_header(
+            self.kind.vol_class(),
+            Some(time_name),
+            &self.name,
+            opts.binary(),
+            None,
+        )
+        .into_bytes();
+        let p = opts.precision;
+        out.extend_from_slice(
+            keyword_line("dimensions", &fmt_dimensions(&self.dimensions, p), 0).as_bytes(),
+        );
+        out.extend_from_slice(b"\n\n");
+        write_field_entry(&mut out, "internalField", &self.internal_data(), 0, opts);
+        out.extend_from_slice(b"\nboundaryField\n{\n");
+        for patch in &self.boundary {
+            write_dict_body(&mut out, &patch.name, &patch.entries, 1, opts);
+        }
+        out.extend_from_slice(b"}\n");
+        out.extend_from_slice(FOOTER.as_bytes());
+        out
+    }
+
+    /// Write `<time>/<name>` (`.gz` when `opts.compress`) into a time directory being written.
+    pub fn write(&self, w: &TimeWriter, opts: &WriteOptions) -> Result<PathBuf> {
+        w.write_file(&self.name, &self.to_bytes(w.name(), opts), opts.compress)
+    }
+
+    /// Write to an explicit path (`location` in the header is `time_name`).
+    pub fn write_to(&self, path: &Path, time_name: &str, opts: &WriteOptions) -> Result<PathBuf> {
+        super::case::write_file_maybe_gz(path, &self.to_bytes(time_name, opts), opts.compress)
+    }
+
+    /// Read a volume field file (ascii or binary, `.gz` transparently).
+    pub fn read(path: &Path) -> Result<VolField> {
+        let d = Dict::read(path)?;
+        Self::from_dict(&d, path)
+    }
+
+    /// Build from a parsed field file.
+    pub fn from_dict(d: &Dict, path: &Path) -> Result<VolField> {
+        let header = d.sub_dict("FoamFile")?;
+        let class_v = header.value("class")?;
+        let class = class_v.as_text()?;
+        let kind = FieldKind::from_vol_class(class).ok_or_else(|| {
+            FoamError::at_key(
+                &class_v.loc,
+                "class",
+                format!(
+                    "'{class}' is not a volume field class handled here; valid classes: \
+                     volScalarField, volVectorField, volSymmTensorField, volTensorField"
+                ),
+            )
+        })?;
+        let name = match header.lookup_opt::<String>("object")? {
+            Some(o) => o,
+            None => file_stem(path),
+        };
+        let dv = d.value("dimensions")?;
+        let dimensions = parse_dimensions(dv)?;
+        let internal_values = d.values("internalField")?;
+        let internal_loc = &d.entry("internalField")?.key_loc;
+        let internal = parse_field_values(internal_values, Some(kind), internal_loc)
+            .map_err(|e| e.with_key("internalField"))?;
+        let bf = d.sub_dict("boundaryField")?;
+        let mut boundary = Vec::new();
+        for e in &bf.entries {
+            match &e.kind {
+                EntryKind::Dict(pd) => boundary.push(PatchField {
+                    name: e.key.clone(),
+                    entries: patch_entries(pd)?,
+                }),
+                EntryKind::Value(_) => {
+                    return Err(FoamError::at_key(
+                        &e.key_loc,
+                        &e.key,
+                        "expected a patch sub-dictionary { type ...; } in boundaryField",
+                    ))
+                }
+            }
+        }
+        for p in &boundary {
+            if p.patch_type().is_none() {
+                let e = bf.entry(&p.name)?;
+                return Err(FoamError::at_key(
+                    &e.key_loc,
+                    &p.name,
+                    "patch field without a 'type' entry",
+                ));
+            }
+        }
+        Ok(VolField {
+            name,
+            kind,
+            dimensions,
+            internal: internal.values,
+            boundary,
+        })
+    }
+}
+
+fn file_stem(path: &Path) -> String {
+    let n = path
+        .file_name()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    n.strip_suffix(".gz").unwrap_or(&n).to_string()
+}
+
+fn is_pattern(name: &str) -> bool {
+    name.chars().any(|c| ".*+?|()[]{}^$\\".contains(c))
+}
+
+/// Whole-string match of an OpenFOAM (POSIX extended) regular expression as used for patch names.
+pub fn pattern_matches(pattern: &str, name: &str) -> bool {
+    match regex::Regex::new(&format!("^(?:{pattern})$")) {
+        Ok(re) => re.is_match(name),
+        Err(_) => false,
+    }
+}
+
+/// `[0 1 -1 0 0 0 0]` (exponents written like scalars).
+pub fn fmt_dimensions(d: &[f64; 7], precision: usize) -> String {
+    let parts: Vec<String> = d.iter().map(|x| fmt_scalar(*x, precision)).collect();
+    format!("[{}]", parts.join(" "))
+}
+
+fn parse_dimensions(v: &Value) -> Result<[f64; 7]> {
+    match &v.kind {
+        ValueKind::Dimensions(d) if d.len() == 7 || d.len() == 5 => {
+            let mut out = [0.0; 7];
+            out[..d.len()].copy_from_slice(d);
+            Ok(out)
+        }
+        _ => Err(FoamError::at_key(
+            &v.loc,
+            "dimensions",
+            format!(
+                "expected a dimension set [kg m s K mol A cd], found {}",
+                v.describe()
+            ),
+        )),
+    }
+}
+
+/// Append one element (`x` or `(x y z)`) in ascii.
+fn push_element(out: &mut String, e: &[f64], precision: usize) {
+    if e.len() == 1 {
+        out.push_str(&fmt_scalar(e[0], precision));
+    } else {
+        out.push('(');
+        for (i, x) in e.iter().enumerate() {
+            if i > 0 {
+                out.push(' ');
+            }
+            out.push_str(&fmt_scalar(*x, precision));
+        }
+        out.push(')');
+    }
+}
+
+/// Whether all elements of a flattened list are equal (OpenFOAM's `Field::writeEntry` test).
+fn all_equal(v: &[f64], n: usize) -> bool {
+    if v.len() < n {
+        return false;
+    }
+    let first = &v[..n];
+    v.chunks(n).all(|c| c == first)
+}
+
+/// A list as `UList::writeList(os, 10)` writes it (after the `List<T> ` tag): ascii uniform
+/// `N{x}`, short `N(a b c)`, long `\nN\n(\na\nb\n)\n`; binary `\nN\n(<raw>)`.
+pub(crate) fn write_list(out: &mut Vec<u8>, v: &[f64], n_comp: usize, opts: &WriteOptions) {
+    let len = v.len() / n_comp;
+    let p = opts.precision;
+    if opts.binary() {
+        out.extend_from_slice(format!("\n{len}\n").as_bytes());
+        if len > 0 {
+            out.push(b'(');
+            for x in v {
+                out.extend_from_slice(&x.to_le_bytes());
+            }
+            out.push(b')');
+        }
+        return;
+    }
+    let mut s = String::new();
+    if len > 1 && all_equal(v, n_comp) {
+        s.push_str(&format!("{len}{{"));
+        push_element(&mut s, &v[..n_comp], p);
+        s.push('}');
+    } else if len <= 10 {
+        s.push_str(&format!("{len}("));
+        for (i, e) in v.chunks(n_comp).enumerate() {
+            if i > 0 {
+                s.push(' ');
+            }
+            push_element(&mut s, e, p);
+        }
+        s.push(')');
+    } else {
+        s.reserve(len * (n_comp * (p + 7) + 3));
+        s.push_str(&format!("\n{len}\n(\n"));
+        for e in v.chunks(n_comp) {
+            push_element(&mut s, e, p);
+            s.push('\n');
+        }
+        s.push_str(")\n");
+    }
+    out.extend_from_slice(s.as_bytes());
+}
+
+/// `keyword  uniform X;` or `keyword  nonuniform List<T> ...;` as `Field::writeEntry` writes it.
+fn write_field_entry(
+    out: &mut Vec<u8>,
+    key: &str,
+    f: &FieldData,
+    indent: usize,
+    opts: &WriteOptions,
+) {
+    let n = f.kind.n_comp();
+    let pad = 16usize.saturating_sub(key.len()).max(1);
+    out.extend_from_slice(format!("{}{key}{}", "    ".repeat(indent), " ".repeat(pad)).as_bytes());
+    let uniform_value: Option<&[f64]> = match &f.values {
+        FieldValues::Uniform(v) => Some(v),
+        FieldValues::Nonuniform(v) if all_equal(v, n) => Some(&v[..n]),
+        FieldValues::Nonuniform(_) => None,
+    };
+    match (uniform_value, &f.values) {
+        (Some(u), _) => {
+            let mut s = String::from("uniform ");
+            push_element(&mut s, u, opts.precision);
+            out.extend_from_slice(s.as_bytes());
+        }
+        (None, FieldValues::Nonuniform(v)) => {
+            out.extend_from_slice(b"nonuniform ");
+            if v.is_empty() {
+                out.extend_from_slice(if opts.binary() { b"0" } else { b"0()" });
+            } else {
+                out.extend_from_slice(format!("List<{}> ", f.kind.type_name()).as_bytes());
+                write_list(out, v, n, opts);
+            }
+        }
+        (None, FieldValues::Uniform(_)) => unreachable!("uniform values are always uniform"),
+    }
+    out.extend_from_slice(b";\n");
+}
+
+fn write_dict_body(
+    out: &mut Vec<u8>,
+    name: &str,
+    entries: &[(String, PatchEntry)],
+    indent: usize,
+    opts: &WriteOptions,
+) {
+    let ind = "    ".repeat(indent);
+    out.extend_from_slice(format!("{ind}{name}\n{ind}{{\n").as_bytes());
+    for (k, e) in entries {
+        match e {
+            PatchEntry::Field(f) => write_field_entry(out, k, f, indent + 1, opts),
+            PatchEntry::Text(t) => {
+                out.extend_from_slice(keyword_line(k, t, indent + 1).as_bytes());
+            }
+            PatchEntry::Dict(sub) => write_dict_body(out, k, sub, indent + 1, opts),
+        }
+    }
+    out.extend_from_slice(format!("{ind}}}\n").as_bytes());
+}
+
+fn patch_entries(d: &Dict) -> Result<Vec<(String, PatchEntry)>> {
+    let mut out = Vec::new();
+    for e in &d.entries {
+        let pe = match &e.kind {
+            EntryKind::Dict(sub) => PatchEntry::Dict(patch_entries(sub)?),
+            EntryKind::Value(vals) => {
+                let is_field = matches!(
+                    vals.first().map(|v| &v.kind),
+                    Some(ValueKind::Word(w)) if w == "uniform" || w == "nonuniform"
+                );
+                if is_field {
+                    PatchEntry::Field(
+                        parse_field_values(vals, None, &e.key_loc).map_err(|x| x.with_key(&e.key))?,
+                    )
+                } else {
+                    PatchEntry::Text(render_values(vals))
+                }
+            }
+        };
+        // A repeated keyword replaces the earlier one (dictionary semantics).
+        if let Some(slot) = out.iter_mut().find(|(k, _): &&mut (String, PatchEntry)| *k == e.key) {
+            slot.1 = pe;
+        } else {
+            out.push((e.key.clone(), pe));
+        }
+    }
+    Ok(out)
+}
+
+/// Parse `uniform X` / `nonuniform List<T> N(...)` / `nonuniform 0()`; `expect` fixes the element
+/// kind (the internal field), otherwise it is taken from the `List<T>` tag or the uniform value.
+pub fn parse_field_values(
+    vals: &[Value],
+    expect: Option<FieldKind>,
+    loc: &Loc,
+) -> Result<FieldData> {
+    let first = vals
+        .first()
+        .ok_or_else(|| FoamError::at(loc, "expected 'uniform' or 'nonuniform' before ';'"))?;
+    let word = first.as_word().ok();
+    match word {
+        Some("uniform") => {
+            let v = vals.get(1).ok_or_else(|| {
+                FoamError::at(&first.loc, "expected a value after 'uniform'")
+            })?;
+            if let Some(extra) = vals.get(2) {
+                return Err(FoamError::at(
+                    &extra.loc,
+                    format!("unexpected {} after the uniform value", extra.describe()),
+                ));
+            }
+            let comps: Vec<f64> = match &v.kind {
+                ValueKind::Int(_) | ValueKind::Float(_) => vec![v.as_f64()?],
+                _ => v.as_scalar_list()?,
+            };
+            let kind = match expect {
+                Some(k) => k,
+                None => FieldKind::from_n_comp(comps.len()).ok_or_else(|| {
+                    FoamError::at(
+                        &v.loc,
+                        format!(
+                            "a uniform value has 1, 3, 6 or 9 components, found {}",
+                            comps.len()
+                        ),
+                    )
+                })?,
+            };
+            if comps.len() != kind.n_comp() {
+                return Err(FoamError::at(
+                    &v.loc,
+                    format!(
+                        "expected a {} ({} component{}), found {}",
+                        kind.type_name(),
+                        kind.n_comp(),
+                        if kind.n_comp() == 1 { "" } else { "s" },
+                        v.describe()
+                    ),
+                ));
+            }
+            Ok(FieldData {
+                kind,
+                values: FieldValues::Uniform(comps),
+            })
+        }
+        Some("nonuniform") => {
+            let mut i = 1;
+            let mut kind = expect;
+            if let Some(Ok(tag)) = vals.get(1).map(|v| v.as_word()) {
+                let inner = tag
+                    .strip_prefix("List<")
+                    .and_then(|t| t.strip_suffix('>'))
+                    .and_then(FieldKind::from_type_name);
+                let k = inner.ok_or_else(|| {
+                    FoamError::at(
+                        &vals[1].loc,
+                        format!(
+                            "unknown list type '{tag}'; valid: List<scalar>, List<vector>, \
+                             List<symmTensor>, List<tensor>"
+                        ),
+                    )
+                })?;
+                if let Some(e) = expect {
+                    if e != k {
+                        return Err(FoamError::at(
+                            &vals[1].loc,
+                            format!("expected List<{}>, found {tag}", e.type_name()),
+                        ));
+                    }
+                }
+                kind = Some(k);
+                i = 2;
+            }
+            let lv = vals.get(i).ok_or_else(|| {
+                FoamError::at(&first.loc, "expected a list after 'nonuniform'")
+            })?;
+            if let Some(extra) = vals.get(i + 1) {
+                return Err(FoamError::at(
+                    &extra.loc,
+                    format!("unexpected {} after the list", extra.describe()),
+                ));
+            }
+            // Binary empty list: `nonuniform 0`.
+            if matches!(lv.kind, ValueKind::Int(0)) {
+                return Ok(FieldData {
+                    kind: kind.unwrap_or(FieldKind::Scalar),
+                    values: FieldValues::Nonuniform(Vec::new()),
+                });
+            }
+            let flat = flatten_list(lv, kind)?;
+            let kind = match kind {
+                Some(k) => k,
+                None => flat.1,
+            };
+            Ok(FieldData {
+                kind,
+                values: FieldValues::Nonuniform(flat.0),
+            })
+        }
+        _ => Err(FoamError::at(
+            &first.loc,
+            format!(
+                "expected 'uniform' or 'nonuniform', found {}",
+                first.describe()
+            ),
+        )),
+    }
+}
+
+/// Flatten a list value into components; returns the components and the element kind found.
+fn flatten_list(v: &Value, kind: Option<FieldKind>) -> Result<(Vec<f64>, FieldKind)> {
+    match (&v.kind, kind) {
+        (ValueKind::Scalars(s), Some(k)) if k != FieldKind::Scalar => {
+            if s.len() % k.n_comp() != 0 {
+                return Err(FoamError::at(
+                    &v.loc,
+                    format!(
+                        "{} numbers do not make whole {} elements",
+                        s.len(),
+                        k.type_name()
+                    ),
+                ));
+            }
+            Ok((s.clone(), k))
+        }
+        (ValueKind::Scalars(_) | ValueKind::Labels(_), _) => {
+            Ok((v.as_scalar_list()?, FieldKind::Scalar))
+        }
+        (ValueKind::Vectors(s), None | Some(FieldKind::Vector)) => {
+            Ok((s.iter().flatten().copied().collect(), FieldKind::Vector))
+        }
+        _ => {
+            let items = v.as_list()?;
+            let mut out = Vec::new();
+            let mut found: Option<FieldKind> = kind;
+            for it in items.iter() {
+                let comps = match &it.kind {
+                    ValueKind::Int(_) | ValueKind::Float(_) => vec![it.as_f64()?],
+                    _ => it.as_scalar_list()?,
+                };
+                let k = match found {
+                    Some(k) => k,
+                    None => {
+                        let k = FieldKind::from_n_comp(comps.len()).ok_or_else(|| {
+                            FoamError::at(&it.loc, "an element has 1, 3, 6 or 9 components")
+                        })?;
+                        found = Some(k);
+                        k
+                    }
+                };
+                if comps.len() != k.n_comp() {
+                    return Err(FoamError::at(
+                        &it.loc,
+                        format!("expected a {}, found {}", k.type_name(), it.describe()),
+                    ));
+                }
+                out.extend(comps);
+            }
+            Ok((out, found.unwrap_or(FieldKind::Scalar)))
+        }
+    }
+}
+
+/// Render value tokens back to text (for patch entries that are kept as they are).
+pub fn render_values(vals: &[Value]) -> String {
+    let parts: Vec<String> = vals.iter().map(render_value).collect();
+    parts.join(" ")
+}
+
+fn render_value(v: &Value) -> String {
+    match &v.kind {
+        ValueKind::Word(w) => w.clone(),
+        ValueKind::Str(s) => format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\"")),
+        ValueKind::Int(i) => i.to_string(),
+        ValueKind::Float(x) => fmt_scalar(*x, 17).to_string(),
+        ValueKind::Dimensions(d) => {
+            let parts: Vec<String> = d.iter().map(|x| fmt_scalar(*x, 17)).collect();
+            format!("[{}]", parts.join(" "))
+        }
+        ValueKind::Dict(_) => "{ }".to_string(),
+        _ => match v.as_list() {
+            Ok(items) => {
+                let parts: Vec<String> = items.iter().map(render_value).collect();
+                format!("({})", parts.join(" "))
+            }
+            Err(_) => String::new(),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::foam::case::WriteFormat;
+
+    fn ascii(p: usize) -> WriteOptions {
+        WriteOptions {
+            format: WriteFormat::Ascii,
+            precision: p,
+            compress: false,
+        }
+    }
+
+    fn body(b: &[u8]) -> String {
+        let s = String::from_utf8_lossy(b).to_string();
+        let sep = "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //\n";
+        s.split_once(sep).unwrap().1.to_string()
+    }
+
+    #[test]
+    fn ascii_layout_like_openfoam() {
+        // As Debian's icoFoam v1912 writes 0.01/U of the cavity (values shortened to 12 cells).
+        let cells: Vec<[f64; 3]> = (0..12).map(|i| [i as f64 * 0.5, -0.25, 0.0]).collect();
+        let mut f = VolField::vector("U", [0., 1., -1., 0., 0., 0., 0.], &cells);
+        f.boundary = vec![
+            PatchField::with_value("movingWall", "fixedValue", FieldData::uniform_vector([1., 0., 0.])),
+            PatchField::new("fixedWalls", "noSlip"),
+            PatchField::new("frontAndBack", "empty"),
+        ];
+        let b = f.to_bytes("0.01", &ascii(6));
+        let mut want = String::from(
+            "\ndimensions      [0 1 -1 0 0 0 0];\n\n\ninternalField   nonuniform List<vector> \n12\n(\n",
+        );
+        for c in &cells {
+            want.push_str(&format!("({} -0.25 0)\n", fmt_scalar(c[0], 6)));
+        }
+        want.push_str(
+            ")\n;\n\nboundaryField\n{\n    movingWall\n    {\n        type            fixedValue;\n        \
+             value           uniform (1 0 0);\n    }\n    fixedWalls\n    {\n        type            \
+             noSlip;\n    }\n    frontAndBack\n    {\n        type            empty;\n    }\n}\n\n\n\
+             // ************************************************************************* //\n",
+        );
+        assert_eq!(body(&b), want);
+        let s = String::from_utf8(b).unwrap();
+        assert!(s.contains("    class       volVectorField;\n    location    \"0.01\";\n    object      U;\n"));
+    }
+
+    #[test]
+    fn uniform_short_and_empty_lists() {
+        let mut f = VolField::scalar("V", [0., 3., 0., 0., 0., 0., 0.], vec![1e-4]);
+        f.boundary = vec![
+            PatchField::with_value("a", "calculated", FieldData::scalars(vec![1.0, 2.0, 3.5])),
+            PatchField::with_value("b", "calculated", FieldData::scalars(vec![])),
+        ];
+        let s = body(&f.to_bytes("0", &ascii(6)));
+        // One cell: written uniform (Field::writeEntry), as postProcess -func writeCellVolumes does.
+        assert!(s.contains("\ninternalField   uniform 0.0001;\n\nboundaryField\n"), "{s}");
+        assert!(s.contains("value           nonuniform List<scalar> 3(1 2 3.5);\n"), "{s}");
+        assert!(s.contains("value           nonuniform 0();\n"), "{s}");
+        let bin = WriteOptions {
+            format: WriteFormat::Binary,
+            ..ascii(6)
+        };
+        let s = String::from_utf8_lossy(&f.to_bytes("0", &bin)).to_string();
+        assert!(s.contains("value           nonuniform 0;\n"), "{s}");
+        assert!(s.contains("arch        \"LSB;label=32;scalar=64\""));
+    }
+
+    #[test]
+    fn binary_list_bytes() {
+        let f = VolField::scalar("p", [0.; 7], vec![1.0, 2.0]);
+        let bin = WriteOptions {
+            format: WriteFormat::Binary,
+            ..ascii(6)
+        };
+        let b = f.to_bytes("0", &bin);
+        let mut want = b"internalField   nonuniform List<scalar> \n2\n(".to_vec();
+        want.extend_from_slice(&1.0f64.to_le_bytes());
+        want.extend_from_slice(&2.0f64.to_le_bytes());
+        want.extend_from_slice(b");\n\nboundaryField\n{\n}\n");
+        assert!(b.windows(want.len()).any(|w| w == want.as_slice()));
+    }
+
+    #[test]
+    fn patterns() {
+        let mut f = VolField::scalar("p", [0.; 7], vec![1.0, 2.0]);
+        f.boundary = vec![
+            PatchField::new(".*", "zeroGradient"),
+            PatchField::new("wall", "fixedValue"),
+            PatchField::new("inlet", "fixedValue"),
+            PatchField::new("(outlet|side[12])", "inletOutlet"),
+        ];
+        let t = |n: &str, g: &[&str]| {
+            let g: Vec<String> = g.iter().map(|s| s.to_string()).collect();
+            f.patch_for(n, &g).map(|p| p.name.clone())
+        };
+        assert_eq!(t("inlet", &[]).as_deref(), Some("inlet"));
+        assert_eq!(t("lowerWall", &["wall"]).as_deref(), Some("wall"));
+        assert_eq!(t("side2", &[]).as_deref(), Some("(outlet|side[12])"));
+        assert_eq!(t("top", &[]).as_deref(), Some(".*"));
+    }
+}
