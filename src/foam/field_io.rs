@@ -121,7 +121,7 @@ impl FieldData {
         }
     }
     /// Number of elements of a nonuniform field (None for uniform).
-    pub fn len(&self) -> Option<usize> {
+    pub fn n_elements(&self) -> Option<usize> {
         match &self.values {
             FieldValues::Uniform(_) => None,
             FieldValues::Nonuniform(v) => Some(v.len() / self.kind.n_comp()),
@@ -545,7 +545,8 @@ fn patch_entries(d: &Dict) -> Result<Vec<(String, PatchEntry)>> {
                 );
                 if is_field {
                     PatchEntry::Field(
-                        parse_field_values(vals, None, &e.key_loc).map_err(|x| x.with_key(&e.key))?,
+                        parse_field_values(vals, None, &e.key_loc)
+                            .map_err(|x| x.with_key(&e.key))?,
                     )
                 } else {
                     PatchEntry::Text(render_values(vals))
@@ -553,7 +554,10 @@ fn patch_entries(d: &Dict) -> Result<Vec<(String, PatchEntry)>> {
             }
         };
         // A repeated keyword replaces the earlier one (dictionary semantics).
-        if let Some(slot) = out.iter_mut().find(|(k, _): &&mut (String, PatchEntry)| *k == e.key) {
+        if let Some(slot) = out
+            .iter_mut()
+            .find(|(k, _): &&mut (String, PatchEntry)| *k == e.key)
+        {
             slot.1 = pe;
         } else {
             out.push((e.key.clone(), pe));
@@ -575,9 +579,9 @@ pub fn parse_field_values(
     let word = first.as_word().ok();
     match word {
         Some("uniform") => {
-            let v = vals.get(1).ok_or_else(|| {
-                FoamError::at(&first.loc, "expected a value after 'uniform'")
-            })?;
+            let v = vals
+                .get(1)
+                .ok_or_else(|| FoamError::at(&first.loc, "expected a value after 'uniform'"))?;
             if let Some(extra) = vals.get(2) {
                 return Err(FoamError::at(
                     &extra.loc,
@@ -645,9 +649,9 @@ pub fn parse_field_values(
                 kind = Some(k);
                 i = 2;
             }
-            let lv = vals.get(i).ok_or_else(|| {
-                FoamError::at(&first.loc, "expected a list after 'nonuniform'")
-            })?;
+            let lv = vals
+                .get(i)
+                .ok_or_else(|| FoamError::at(&first.loc, "expected a list after 'nonuniform'"))?;
             if let Some(extra) = vals.get(i + 1) {
                 return Err(FoamError::at(
                     &extra.loc,
@@ -777,7 +781,8 @@ mod tests {
 
     fn body(b: &[u8]) -> String {
         let s = String::from_utf8_lossy(b).to_string();
-        let sep = "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //\n";
+        let sep =
+            "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //\n";
         s.split_once(sep).unwrap().1.to_string()
     }
 
@@ -787,7 +792,11 @@ mod tests {
         let cells: Vec<[f64; 3]> = (0..12).map(|i| [i as f64 * 0.5, -0.25, 0.0]).collect();
         let mut f = VolField::vector("U", [0., 1., -1., 0., 0., 0., 0.], &cells);
         f.boundary = vec![
-            PatchField::with_value("movingWall", "fixedValue", FieldData::uniform_vector([1., 0., 0.])),
+            PatchField::with_value(
+                "movingWall",
+                "fixedValue",
+                FieldData::uniform_vector([1., 0., 0.]),
+            ),
             PatchField::new("fixedWalls", "noSlip"),
             PatchField::new("frontAndBack", "empty"),
         ];
@@ -806,7 +815,9 @@ mod tests {
         );
         assert_eq!(body(&b), want);
         let s = String::from_utf8(b).unwrap();
-        assert!(s.contains("    class       volVectorField;\n    location    \"0.01\";\n    object      U;\n"));
+        assert!(s.contains(
+            "    class       volVectorField;\n    location    \"0.01\";\n    object      U;\n"
+        ));
     }
 
     #[test]
@@ -818,8 +829,14 @@ mod tests {
         ];
         let s = body(&f.to_bytes("0", &ascii(6)));
         // One cell: written uniform (Field::writeEntry), as postProcess -func writeCellVolumes does.
-        assert!(s.contains("\ninternalField   uniform 0.0001;\n\nboundaryField\n"), "{s}");
-        assert!(s.contains("value           nonuniform List<scalar> 3(1 2 3.5);\n"), "{s}");
+        assert!(
+            s.contains("\ninternalField   uniform 0.0001;\n\nboundaryField\n"),
+            "{s}"
+        );
+        assert!(
+            s.contains("value           nonuniform List<scalar> 3(1 2 3.5);\n"),
+            "{s}"
+        );
         assert!(s.contains("value           nonuniform 0();\n"), "{s}");
         let bin = WriteOptions {
             format: WriteFormat::Binary,
