@@ -20,8 +20,8 @@
 
 use super::case::{keyword_line, TimeWriter, WriteOptions};
 use super::error::{FoamError, Loc, Result, SourceFile};
-use super::field_io::write_list;
-use super::format::{fmt_scalar, foam_header, FOOTER};
+use super::field_io::{file_header, write_list};
+use super::format::{fmt_scalar, FOOTER};
 use super::mesh_io::{PolyMesh, Vec3};
 use std::fs;
 use std::io::Read;
@@ -135,7 +135,7 @@ impl Cloud {
     pub fn positions_bytes(&self, time_name: &str, opts: &WriteOptions) -> Vec<u8> {
         let loc = format!("{time_name}/{}", self.lagrangian_dir());
         let mut out =
-            foam_header(&self.class, Some(&loc), "positions", opts.binary(), None).into_bytes();
+            file_header(&self.class, Some(&loc), "positions", opts.binary(), None).into_bytes();
         out.extend_from_slice(format!("{}\n(\n", self.len()).as_bytes());
         let p = opts.precision;
         for (x, c) in self.positions.iter().zip(&self.cells) {
@@ -167,7 +167,7 @@ impl Cloud {
     pub fn field_bytes(&self, f: &CloudField, time_name: &str, opts: &WriteOptions) -> Vec<u8> {
         let loc = format!("{time_name}/{}", self.lagrangian_dir());
         let mut out =
-            foam_header(f.data.class(), Some(&loc), &f.name, opts.binary(), None).into_bytes();
+            file_header(f.data.class(), Some(&loc), &f.name, opts.binary(), None).into_bytes();
         match &f.data {
             CloudFieldData::Scalar(v) => write_list(&mut out, v, 1, opts),
             CloudFieldData::Vector(v) => {
@@ -183,7 +183,7 @@ impl Cloud {
     /// The bytes of `uniform/lagrangian/<cloud>/cloudProperties`.
     pub fn cloud_properties_bytes(&self, time_name: &str) -> Vec<u8> {
         let loc = format!("{time_name}/uniform/{}", self.lagrangian_dir());
-        let mut s = foam_header("dictionary", Some(&loc), "cloudProperties", false, None);
+        let mut s = file_header("dictionary", Some(&loc), "cloudProperties", false, None);
         s.push_str(&keyword_line("geometry", "positions", 0));
         s.push_str("\nprocessor0\n{\n");
         let count = self.particle_count.unwrap_or(self.len() as i64);

@@ -12,6 +12,33 @@ use super::case::{keyword_line, TimeWriter, WriteOptions};
 use super::dict::{Dict, EntryKind, Value, ValueKind};
 use super::error::{FoamError, Loc, Result};
 use super::format::{fmt_scalar, foam_header, FOOTER};
+
+/// The FoamFile header as OpenFOAM v1912 writes it: for binary files `arch` comes right after
+/// `class` (`IOobject::writeHeader`); `format::foam_header` puts it before, so it is reordered.
+pub fn file_header(
+    class: &str,
+    location: Option<&str>,
+    object: &str,
+    binary: bool,
+    note: Option<&str>,
+) -> String {
+    let h = foam_header(class, location, object, false, note);
+    if !binary {
+        return h;
+    }
+    let mut out = String::with_capacity(h.len() + 48);
+    for line in h.split_inclusive('\n') {
+        if line.starts_with("    format ") {
+            out.push_str("    format      binary;\n");
+            continue;
+        }
+        out.push_str(line);
+        if line.starts_with("    class ") {
+            out.push_str("    arch        \"LSB;label=32;scalar=64\";\n");
+        }
+    }
+    out
+}
 use std::path::{Path, PathBuf};
 
 /// The element type of a field.
@@ -264,7 +291,7 @@ impl VolField {
 
     /// The file's bytes as OpenFOAM writes them; `time_name` is the header's `location`.
     pub fn to_bytes(&self, time_name: &str, opts: &WriteOptions) -> Vec<u8> {
-        let mut out = foam_header(
+        let mut out = file_header(
             self.kind.vol_class(),
             Some(time_name),
             &self.name,
