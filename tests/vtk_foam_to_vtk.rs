@@ -7,8 +7,8 @@ mod fields_common;
 
 use fields_common::*;
 use rarefoam::foam::case::{
-    write_time_dict, RunTime, StartFrom, StopAt, TimeFormat, TimeWriter, WriteControl,
-    WriteFormat, WriteOptions,
+    write_time_dict, RunTime, StartFrom, StopAt, TimeFormat, TimeWriter, WriteControl, WriteFormat,
+    WriteOptions,
 };
 use rarefoam::foam::cloud_io::{Cloud, CloudFieldData};
 use rarefoam::foam::field_io::{FieldData, PatchField, VolField};
@@ -55,15 +55,15 @@ fn write_case(case: &std::path::Path, opts: &WriteOptions) -> (Written, String) 
     tf.boundary = vec![
         PatchField::with_value("inlet", "fixedValue", FieldData::uniform_scalar(350.0)),
         PatchField::new("outlet", "zeroGradient"),
-        PatchField::with_value(
-            "walls",
-            "calculated",
-            FieldData::uniform_scalar(0.0),
-        ),
+        PatchField::with_value("walls", "calculated", FieldData::uniform_scalar(0.0)),
     ];
     let mut uf = VolField::vector("U", [0., 1., -1., 0., 0., 0., 0.], &u);
     uf.boundary = vec![
-        PatchField::with_value("inlet", "fixedValue", FieldData::uniform_vector([1.0, 0.0, 0.0])),
+        PatchField::with_value(
+            "inlet",
+            "fixedValue",
+            FieldData::uniform_vector([1.0, 0.0, 0.0]),
+        ),
         PatchField::new("outlet", "zeroGradient"),
         PatchField::new("walls", "noSlip"),
     ];
@@ -95,8 +95,12 @@ fn write_case(case: &std::path::Path, opts: &WriteOptions) -> (Written, String) 
     let type_id: Vec<i64> = (0..N_PARCELS).map(|p| (p % 4) as i64).collect();
     cloud.set_field("U", CloudFieldData::Vector(pu)).unwrap();
     cloud.set_field("d", CloudFieldData::Scalar(d)).unwrap();
-    cloud.set_field("nParticle", CloudFieldData::Scalar(np)).unwrap();
-    cloud.set_field("typeId", CloudFieldData::Label(type_id)).unwrap();
+    cloud
+        .set_field("nParticle", CloudFieldData::Scalar(np))
+        .unwrap();
+    cloud
+        .set_field("typeId", CloudFieldData::Label(type_id))
+        .unwrap();
 
     // The time loop decides the time name, index and deltaT as OpenFOAM would.
     let mut rt = RunTime::new(&control(), 0.0, 0);
@@ -193,7 +197,10 @@ fn check_vtk(case: &std::path::Path, w: &Written, time: &str) {
         };
         assert_eq!((*nc, v.len()), (1, N_PARCELS));
         for (p, (a, b)) in v.iter().zip(want).enumerate() {
-            assert!(close(*a, *b, 2e-6), "{name} of parcel {p}: VTK {a}, written {b}");
+            assert!(
+                close(*a, *b, 2e-6),
+                "{name} of parcel {p}: VTK {a}, written {b}"
+            );
         }
     }
     let (_, nc, v) = get("U");

@@ -423,6 +423,17 @@ impl Case {
         })
     }
 
+    /// The existing time directory whose value equals `value` (OpenFOAM's `findInstancePath`:
+    /// equal within 1e-15, whatever the formatting of the name), if any.
+    pub fn find_time_dir(&self, value: f64) -> Result<Option<String>> {
+        Ok(self
+            .times()?
+            .into_iter()
+            .rev()
+            .find(|i| (i.value - value).abs() < SMALL)
+            .map(|i| i.name))
+    }
+
     /// Remove a time directory safely: it is first renamed to a hidden name (so that no reader
     /// ever sees it half removed), then deleted.
     pub fn remove_time(&self, name: &str) -> Result<()> {
@@ -499,6 +510,9 @@ pub struct RunTime {
     write_time_index: i64,
     write_time: bool,
     previous_writes: VecDeque<String>,
+    /// The directory the start time is read from (may be named differently from the time name,
+    /// e.g. `0` for `0.000000` in fixed format).
+    start_dir: Option<String>,
     /// Notes for the log (precision increases), drained by [`RunTime::take_warnings`].
     warnings: Vec<String>,
 }
@@ -538,7 +552,13 @@ impl RunTime {
                 rt.name = time_name(start, rt.time_format, p);
             }
         }
-        let time_dict = case.time_dir(&rt.name).join("uniform").join("time");
+        rt.start_dir = if case.time_dir(&rt.name).is_dir() {
+            Some(rt.name.clone())
+        } else {
+            case.find_time_dir(start)?
+        };
+        let dir = rt.start_dir.clone().unwrap_or_else(|| rt.name.clone());
+        let time_dict = case.time_dir(&dir).join("uniform").join("time");
         if time_dict.is_file() || time_dict.with_extension("gz").is_file() {
             let d = Dict::read(&time_dict)?;
             if let Some(dt0) = d.lookup_opt::<f64>("deltaT0")? {
@@ -573,6 +593,7 @@ impl RunTime {
             write_time_index: 0,
             write_time: false,
             previous_writes: VecDeque::new(),
+            start_dir: None,
             warnings: Vec::new(),
         };
         rt.name = rt.format_name(start_time);
@@ -599,6 +620,10 @@ impl RunTime {
     }
     pub fn index(&self) -> i64 {
         self.index
+    }
+    /// The existing directory holding the start time (None when there is none).
+    pub fn start_dir(&self) -> Option<&str> {
+        self.start_dir.as_deref()
     }
     pub fn start_index(&self) -> i64 {
         self.start_index
