@@ -181,7 +181,9 @@ fn time_names_match_openfoam_runs() {
     if !openfoam_tool("icoFoam") || !openfoam_tool("blockMesh") {
         return;
     }
-    let cases: &[(&str, f64, f64, usize, &str, usize, &str, f64)] = &[
+    // (name, startTime, deltaT, steps, timeFormat, timePrecision, writeControl, writeInterval)
+    type Run<'a> = (&'a str, f64, f64, usize, &'a str, usize, &'a str, f64);
+    let cases: &[Run] = &[
         ("a", 0.0, 0.1, 5, "general", 6, "timeStep", 1.0),
         ("b", 0.0, 1e-5, 3, "general", 6, "timeStep", 1.0),
         ("c", 1.0, 1e-7, 3, "general", 6, "timeStep", 1.0),
