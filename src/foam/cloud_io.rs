@@ -255,13 +255,25 @@ impl Cloud {
     /// Read cloud `name` of the time directory `time_dir`. `mesh` (with its cell centres, as
     /// OpenFOAM computes them) is needed when the cloud is stored as barycentric `coordinates`.
     pub fn read(time_dir: &Path, name: &str, mesh: Option<(&PolyMesh, &[Vec3])>) -> Result<Cloud> {
+        Self::read_geometry(time_dir, name, None, mesh)
+    }
+
+    /// As [`Cloud::read`], reading the locations from the file `geometry` names instead of the
+    /// one `cloudProperties` says (v1912 writes both `positions` and `coordinates`).
+    pub fn read_geometry(
+        time_dir: &Path,
+        name: &str,
+        geometry: Option<CloudGeometry>,
+        mesh: Option<(&PolyMesh, &[Vec3])>,
+    ) -> Result<Cloud> {
         let dir = time_dir.join("lagrangian").join(name);
         let props = time_dir
             .join("uniform")
             .join("lagrangian")
             .join(name)
             .join("cloudProperties");
-        let (geometry, particle_count) = read_cloud_properties(&props)?;
+        let (stored, particle_count) = read_cloud_properties(&props)?;
+        let geometry = geometry.unwrap_or(stored);
         let mut cloud = Cloud::new(name, "Cloud<passiveParticle>");
         cloud.particle_count = particle_count;
         let pos_name = match geometry {

@@ -1,0 +1,140 @@
+//! Clouds against Debian's OpenFOAM v1912 dsmcFoam (freeSpacePeriodic, one step, 64098
+//! parcels): our reader reads what dsmcFoam writes (ascii and binary), and our writer writes the
+//! same data back byte for byte (positions and every per-parcel field file).
+
+#[path = "common/fields.rs"]
+mod fields_common;
+
+use fields_common::*;
+use rarefoam::foam::case::{WriteFormat, WriteOptions};
+use rarefoam::foam::cloud_io::{Cloud, CloudFieldData, CloudGeometry};
+use std::fs;
+use std::path::{Path, PathBuf};
+
+const TUTORIAL: &str =
+    "/usr/share/doc/openfoam-examples/examples/discreteMethods/dsmcFoam/freeSpacePeriodic";
+
+fn copy_dir(from: &Path, to: &Path) {
+    fs::create_dir_all(to).unwrap();
+    for e in fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let p = e.path();
+        if p.is_dir() {
+            copy_dir(&p, &to.join(e.file_name()));
+        } else {
+            fs::copy(&p, to.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+/// The tutorial run for one step of 1e-6 s; returns (tempdir, case).
+fn dsmc_one_step(format: &str) -> Option<(tempfile::TempDir, PathBuf)> {
+    for t in ["blockMesh", "dsmcInitialise", "dsmcFoam"] {
+        if !openfoam_tool(t) {
+            return None;
+        }
+    }
+    if !Path::new(TUTORIAL).is_dir() {
+        assert!(std::env::var_os("CI").is_none(), "CI: {TUTORIAL} missing");
+        eprintln!("skipping: {TUTORIAL} not installed");
+        return None;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = d.path().join("fsp");
+    copy_dir(Path::new(TUTORIAL), &case);
+    let cd = case.join("system/controlDict");
+    let text = fs::read_to_string(&cd).unwrap();
+    let text: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("endTime ") {
+                "endTime         1e-6;".to_string()
+            } else if l.starts_with("writeInterval ") {
+                "writeInterval   1e-6;".to_string()
+            } else if l.starts_with("writeFormat ") {
+                format!("writeFormat     {format};")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    fs::write(&cd, text).unwrap();
+    run_tool(&case, "blockMesh", &[]);
+    run_tool(&case, "dsmcInitialise", &[]);
+    run_tool(&case, "dsmcFoam", &[]);
+    assert!(case.join("1e-06/lagrangian/dsmc/positions").is_file());
+    Some((d, case))
+}
+
+fn same_bytes(ours: &[u8], path: &Path) {
+    let theirs = fs::read(path).unwrap();
+    if ours != theirs.as_slice() {
+        let at = ours
+            .iter()
+            .zip(&theirs)
+            .position(|(a, b)| a != b)
+            .unwrap_or(ours.len().min(theirs.len()));
+        let ctx = |b: &[u8]| {
+            String::from_utf8_lossy(&b[at.saturating_sub(60)..(at + 60).min(b.len())]).to_string()
+        };
+        panic!(
+            "{}: differs at byte {at} (ours {} bytes, OpenFOAM {}):\n ours: {:?}\n   OF: {:?}",
+            path.display(),
+            ours.len(),
+            theirs.len(),
+            ctx(ours),
+            ctx(&theirs)
+        );
+    }
+}
+
+fn rewrite_identical(format: &str, wf: WriteFormat) {
+    let Some((_d, case)) = dsmc_one_step(format) else {
+        return;
+    };
+    let t = case.join("1e-06");
+    let cloud = Cloud::read_geometry(&t, "dsmc", Some(CloudGeometry::Positions), None)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(cloud.len(), 64098);
+    assert_eq!(cloud.class, "Cloud<dsmcParcel>");
+    assert_eq!(cloud.particle_count, Some(64098));
+    let names: Vec<&str> = cloud.fields.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["Ei", "U", "origId", "origProcId", "typeId"]);
+    assert!(matches!(cloud.field("U"), Some(CloudFieldData::Vector(_))));
+    assert!(matches!(
+        cloud.field("typeId"),
+        Some(CloudFieldData::Label(_))
+    ));
+    // Every parcel sits in a cell of the 5120-cell mesh.
+    assert!(cloud.cells.iter().all(|c| (0..5120).contains(c)));
+    let opts = WriteOptions {
+        format: wf,
+        precision: 10,
+        compress: false,
+    };
+    let dir = t.join("lagrangian/dsmc");
+    // v1912 says `geometry coordinates;`: without a mesh the reader says what it needs.
+    let e = Cloud::read(&t, "dsmc", None).unwrap_err().to_string();
+    assert!(
+        e.contains("coordinates") && e.contains("needs the mesh"),
+        "{e}"
+    );
+    same_bytes(
+        &cloud.positions_bytes("1e-06", &opts),
+        &dir.join("positions"),
+    );
+    for f in &cloud.fields {
+        same_bytes(&cloud.field_bytes(f, "1e-06", &opts), &dir.join(&f.name));
+    }
+}
+
+#[test]
+fn dsmc_foam_ascii_cloud_rewrites_byte_identical() {
+    rewrite_identical("ascii", WriteFormat::Ascii);
+}
+
+#[test]
+fn dsmc_foam_binary_cloud_rewrites_byte_identical() {
+    rewrite_identical("binary", WriteFormat::Binary);
+}
