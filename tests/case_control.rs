@@ -288,3 +288,56 @@ fn write_zero_fields(case: &Path, start: f64) {
     )
     .unwrap();
 }
+
+#[test]
+fn run_time_modifiable_stop_at_write_now() {
+    let (_d, case) = case_with(
+        &BASE
+            .replace("writeControl    runTime;", "writeControl    timeStep;")
+            .replace("writeInterval   1e-4;", "writeInterval   1000;"),
+    );
+    let mut c = Case::open(&case).unwrap();
+    let mut rt = RunTime::new(&c.control, 0.0, 0);
+    assert!(!c.reread_control_if_modified().unwrap(), "not modified yet");
+    for _ in 0..3 {
+        rt.advance();
+        assert!(!rt.is_write_time());
+    }
+    // The user edits controlDict during the run.
+    let cd = case.join("system/controlDict");
+    let text = fs::read_to_string(&cd).unwrap();
+    fs::write(
+        &cd,
+        text.replace("stopAt          endTime;", "stopAt          writeNow;"),
+    )
+    .unwrap();
+    fs::File::options()
+        .write(true)
+        .open(&cd)
+        .unwrap()
+        .set_modified(std::time::SystemTime::now() + std::time::Duration::from_secs(2))
+        .unwrap();
+    assert!(c.reread_control_if_modified().unwrap());
+    assert_eq!(c.control.stop_at, StopAt::WriteNow);
+    rt.apply_control(&c.control);
+    rt.advance();
+    assert!(rt.is_write_time(), "writeNow writes the next time");
+    assert!(!rt.running(), "and stops");
+    assert_eq!(rt.name(), "4e-06");
+
+    // A broken edit is an error, and the old settings stay.
+    fs::write(
+        &cd,
+        text.replace("stopAt          endTime;", "stopAt          later;"),
+    )
+    .unwrap();
+    fs::File::options()
+        .write(true)
+        .open(&cd)
+        .unwrap()
+        .set_modified(std::time::SystemTime::now() + std::time::Duration::from_secs(4))
+        .unwrap();
+    let e = c.reread_control_if_modified().unwrap_err().to_string();
+    assert!(e.contains("later") && e.contains("writeNow"), "{e}");
+    assert_eq!(c.control.stop_at, StopAt::WriteNow);
+}

@@ -350,6 +350,8 @@ pub struct Instant {
 pub struct Case {
     root: PathBuf,
     pub control: ControlDict,
+    /// Modification time of system/controlDict when it was read (for `runTimeModifiable`).
+    control_mtime: Option<std::time::SystemTime>,
 }
 
 impl Case {
@@ -372,11 +374,31 @@ impl Case {
                 "not an OpenFOAM case: system/controlDict is missing",
             ));
         }
+        let control_mtime = control_dict_mtime(dir);
         let control = ControlDict::read(&cd)?;
         Ok(Case {
             root: dir.to_path_buf(),
             control,
+            control_mtime,
         })
+    }
+
+    /// With `runTimeModifiable`, read system/controlDict again if it changed since it was read;
+    /// returns whether it was re-read. A run applies the new settings with
+    /// [`RunTime::apply_control`]. An error in the edited file is returned (the old settings
+    /// stay).
+    pub fn reread_control_if_modified(&mut self) -> Result<bool> {
+        if !self.control.run_time_modifiable {
+            return Ok(false);
+        }
+        let now = control_dict_mtime(&self.root);
+        if now.is_none() || now == self.control_mtime {
+            return Ok(false);
+        }
+        let control = ControlDict::read(&self.root.join("system").join("controlDict"))?;
+        self.control = control;
+        self.control_mtime = now;
+        Ok(true)
     }
 
     /// A case with a control dictionary built in code (tests, tools).
@@ -384,6 +406,7 @@ impl Case {
         Case {
             root: dir.to_path_buf(),
             control,
+            control_mtime: None,
         }
     }
 
@@ -439,6 +462,14 @@ impl Case {
     pub fn remove_time(&self, name: &str) -> Result<()> {
         remove_time_dir(&self.root, name)
     }
+}
+
+fn control_dict_mtime(root: &Path) -> Option<std::time::SystemTime> {
+    let p = root.join("system").join("controlDict");
+    fs::metadata(&p)
+        .or_else(|_| fs::metadata(p.with_extension("gz")))
+        .and_then(|m| m.modified())
+        .ok()
 }
 
 /// List the time directories of `root` as OpenFOAM's `findTimes` does: directories whose whole
@@ -507,6 +538,9 @@ pub struct RunTime {
     delta_t: f64,
     delta_t0: f64,
     delta_t_save: f64,
+    /// The solver changed the time step ([`RunTime::set_delta_t`]): a re-read controlDict
+    /// does not reset it (OpenFOAM's `deltaTchanged_`).
+    delta_t_changed: bool,
     write_time_index: i64,
     write_time: bool,
     previous_writes: VecDeque<String>,
@@ -590,6 +624,7 @@ impl RunTime {
             delta_t: c.delta_t,
             delta_t0: c.delta_t,
             delta_t_save: c.delta_t,
+            delta_t_changed: false,
             write_time_index: 0,
             write_time: false,
             previous_writes: VecDeque::new(),
@@ -653,6 +688,33 @@ impl RunTime {
     /// Change the time step (before the next [`advance`](Self::advance)).
     pub fn set_delta_t(&mut self, dt: f64) {
         self.delta_t = dt;
+        self.delta_t_changed = true;
+    }
+
+    /// Apply a re-read controlDict as OpenFOAM's `Time::readDict` does: `deltaT` (unless the
+    /// solver set its own), `writeControl`/`writeInterval` (the run-time write index is
+    /// recomputed when the interval changes), `stopAt`, `endTime`, `purgeWrite`, `timeFormat`,
+    /// `timePrecision`.
+    pub fn apply_control(&mut self, c: &ControlDict) {
+        if !self.delta_t_changed {
+            self.delta_t = c.delta_t;
+        }
+        let old_interval = self.write_interval;
+        self.write_control = c.write_control;
+        self.write_interval = c.write_interval;
+        if old_interval != self.write_interval
+            && matches!(
+                self.write_control,
+                WriteControl::RunTime | WriteControl::AdjustableRunTime
+            )
+        {
+            self.write_time_index = self.run_time_write_index();
+        }
+        self.stop_at = c.stop_at;
+        self.end_time = c.end_time;
+        self.purge_write = c.purge_write;
+        self.time_format = c.time_format;
+        self.precision = c.time_precision;
     }
 
     /// Ask for a stop (as a `stopAt` change in a modified controlDict would).

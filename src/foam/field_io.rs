@@ -12,6 +12,7 @@ use super::case::{keyword_line, TimeWriter, WriteOptions};
 use super::dict::{Dict, EntryKind, Value, ValueKind};
 use super::error::{FoamError, Loc, Result};
 use super::format::{fmt_scalar, foam_header, FOOTER};
+use super::mesh_io::PolyMesh;
 
 /// The FoamFile header as OpenFOAM v1912 writes it: for binary files `arch` comes right after
 /// `class` (`IOobject::writeHeader`); `format::foam_header` puts it before, so it is reordered.
@@ -287,6 +288,60 @@ impl VolField {
             .iter()
             .rev()
             .find(|p| is_pattern(&p.name) && pattern_matches(&p.name, patch))
+    }
+
+    /// Check the field against the mesh it belongs to, as OpenFOAM does when it reads a field:
+    /// one value per cell, a patch field for every patch (by name, group or pattern), one value
+    /// per face for nonuniform patch values. `path` names the file in the error.
+    pub fn check_against(&self, mesh: &PolyMesh, path: &Path) -> Result<()> {
+        let n_cells = mesh.n_cells();
+        if let FieldValues::Nonuniform(v) = &self.internal {
+            let n = v.len() / self.kind.n_comp();
+            if n != n_cells || v.len() % self.kind.n_comp() != 0 {
+                return Err(FoamError::file(
+                    path,
+                    format!("internalField has {n} values; the mesh has {n_cells} cells"),
+                ));
+            }
+        }
+        for patch in &mesh.patches {
+            let pf = self
+                .patch_for(&patch.name, &patch.in_groups)
+                .ok_or_else(|| {
+                    FoamError::file(
+                        path,
+                        format!(
+                            "boundaryField has no entry for patch '{}' (type {}); patches of the \
+                         mesh: {}",
+                            patch.name,
+                            patch.patch_type,
+                            mesh.patches
+                                .iter()
+                                .map(|p| p.name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    )
+                })?;
+            for (key, e) in &pf.entries {
+                if let PatchEntry::Field(f) = e {
+                    if let Some(n) = f.n_elements() {
+                        let empty_ok = n == 0 && patch.patch_type == "empty";
+                        if n != patch.n_faces && !empty_ok {
+                            return Err(FoamError::file(
+                                path,
+                                format!(
+                                    "boundaryField/{}/{key} has {n} values; patch '{}' has {} \
+                                     faces",
+                                    pf.name, patch.name, patch.n_faces
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The file's bytes as OpenFOAM writes them; `time_name` is the header's `location`.
@@ -906,5 +961,59 @@ mod tests {
         assert_eq!(t("lowerWall", &["wall"]).as_deref(), Some("wall"));
         assert_eq!(t("side2", &[]).as_deref(), Some("(outlet|side[12])"));
         assert_eq!(t("top", &[]).as_deref(), Some(".*"));
+    }
+
+    #[test]
+    fn check_against_mesh() {
+        use crate::foam::mesh_io::{Patch, PolyMesh};
+        let patch = |name: &str, t: &str, n: usize, start: usize, groups: &[&str]| Patch {
+            name: name.into(),
+            patch_type: t.into(),
+            n_faces: n,
+            start_face: start,
+            in_groups: groups.iter().map(|g| g.to_string()).collect(),
+            physical_type: None,
+            neighbour_patch: None,
+            extra: vec![],
+        };
+        let mesh = PolyMesh {
+            owner: vec![0, 1, 1, 2],
+            patches: vec![
+                patch("lowerWall", "wall", 2, 0, &["wall"]),
+                patch("front", "empty", 2, 2, &["empty"]),
+            ],
+            ..Default::default()
+        };
+        let p = Path::new("0/T");
+        let mut f = VolField::scalar("T", [0.; 7], vec![1.0, 2.0, 3.0]);
+        f.boundary = vec![
+            PatchField::with_value("wall", "calculated", FieldData::scalars(vec![4.0, 5.0])),
+            PatchField::with_value("front", "empty", FieldData::scalars(vec![])),
+        ];
+        f.check_against(&mesh, p).unwrap();
+        let mut bad = f.clone();
+        bad.internal = FieldValues::Nonuniform(vec![1.0, 2.0]);
+        let e = bad.check_against(&mesh, p).unwrap_err().to_string();
+        assert!(
+            e.contains("0/T") && e.contains("2 values") && e.contains("3 cells"),
+            "{e}"
+        );
+        let mut bad = f.clone();
+        bad.boundary[0].set(
+            "value",
+            PatchEntry::Field(FieldData::scalars(vec![1.0, 2.0, 3.0])),
+        );
+        let e = bad.check_against(&mesh, p).unwrap_err().to_string();
+        assert!(
+            e.contains("boundaryField/wall/value") && e.contains("'lowerWall' has 2"),
+            "{e}"
+        );
+        let mut bad = f.clone();
+        bad.boundary.remove(1);
+        let e = bad.check_against(&mesh, p).unwrap_err().to_string();
+        assert!(
+            e.contains("no entry for patch 'front'") && e.contains("lowerWall, front"),
+            "{e}"
+        );
     }
 }
