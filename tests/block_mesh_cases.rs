@@ -38,3 +38,107 @@ fn pitz_daily_graded_multiblock() {
 fn cavity_clipped_multiblock() {
     check_tutorial("incompressible/icoFoam/cavity/cavityClipped/system/blockMeshDict");
 }
+
+/// Mesh `dict_text` with Debian's blockMesh and ours in a temporary case and compare.
+fn check_text(name: &str, dict_text: &str) {
+    if !debian_available() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tmp.path();
+    std::fs::create_dir_all(case.join("system")).unwrap();
+    std::fs::write(case.join("system/controlDict"), CONTROL_DICT).unwrap();
+    let text = format!(
+        "FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}\n{dict_text}"
+    );
+    std::fs::write(case.join("system/blockMeshDict"), &text).unwrap();
+    if let Err(e) = run_debian(case, Path::new("system/blockMeshDict")) {
+        panic!("{name}: Debian's blockMesh failed: {e}");
+    }
+    let deb = read_ascii_mesh(&case.join("constant/polyMesh")).unwrap();
+    let d = Dict::read(&case.join("system/blockMeshDict")).unwrap();
+    let ours = generate_with(&d, &GenerateOptions { precision: 17 })
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    if let Err(e) = compare(&ours, &deb, 1e-9) {
+        panic!("{name}: {e}");
+    }
+}
+
+const BOX2: &str = "
+vertices ( (0 0 0) (1 0 0) (2 0 0) (0 1 0) (1 1 0) (2 1 0)
+           (0 0 1) (1 0 1) (2 0 1) (0 1 1) (1 1 1) (2 1 1) );
+";
+
+#[test]
+fn poly_line_and_reversed_arc_edges() {
+    check_text(
+        "polyLine",
+        &format!(
+            "{BOX2}
+blocks ( hex (0 1 4 3 6 7 10 9) (5 4 3) simpleGrading (2 0.5 1)
+         hex (1 2 5 4 7 8 11 10) (6 4 3) simpleGrading (1 0.5 1) );
+edges ( polyLine 1 4 ((1.1 0.3 0) (1.05 0.7 0))
+        polyLine 7 10 ((1.1 0.3 1) (1.05 0.7 1))
+        arc 11 10 (1.5 1.2 1)
+        arc 6 9 (-0.2 0.5 1) );
+boundary ( walls {{ type wall; faces ((0 3 9 6) (2 8 11 5)); }} );
+"
+        ),
+    );
+}
+
+#[test]
+fn named_vertices_multi_grading_edge_grading_zones() {
+    check_text(
+        "named",
+        "
+scale 0.01;
+vertices ( name a (0 0 0) name b (1 0 0) (1 1 0) (0 1 0)
+           (0 0 1) (1 0 1) (1 1 1) (0 1 1)
+           (2 0 0) (2 1 0) (2 0 1) (2 1 1) );
+blocks (
+  hex (a b 2 3 4 5 6 7) left (12 10 2)
+      simpleGrading (((0.2 0.3 4) (0.6 0.4 1) (0.2 0.3 0.25)) 3 1)
+  hex (b 8 9 2 5 10 11 6) right (7 10 2)
+      edgeGrading (1 2 3 4 3 ((1 1 2) (1 1 0.5)) ((1 1 2) (1 1 0.5)) 3 1 ((1 1 2) (1 1 0.5)) ((1 1 2) (1 1 0.5)) 1)
+);
+boundary ( inlet { type patch; faces ((a 4 7 3)); }
+           outlet { type patch; inGroups (outlets); faces ((8 9 11 10)); } );
+defaultPatch { name sides; type wall; }
+",
+    );
+}
+
+#[test]
+fn wedge_axis_collapsed_into_prisms_old_patches() {
+    check_text(
+        "wedge",
+        "
+convertToMeters 0.1;
+vertices ( (0 0 0) (1 0 0) (1 0.99619 -0.08716) (0 0.99619 -0.08716)
+           (1 0.99619 0.08716) (0 0.99619 0.08716) );
+blocks ( hex (0 1 2 3 0 1 4 5) (10 6 1) simpleGrading (1 0.5 1) );
+patches ( wedge front ((0 1 2 3)) wedge back ((0 5 4 1)) patch top ((3 2 4 5))
+          patch inlet ((0 3 5 0)) patch outlet ((1 1 4 2)) );
+",
+    );
+}
+
+#[test]
+fn cyclic_pairs() {
+    check_text(
+        "cyclic",
+        &format!(
+            "{BOX2}
+blocks ( hex (0 1 4 3 6 7 10 9) (3 4 2) simpleGrading (2 2 1)
+         hex (1 2 5 4 7 8 11 10) (5 4 2) simpleGrading (1 2 1) );
+boundary (
+  left {{ type cyclic; neighbourPatch right; faces ((0 6 9 3)); }}
+  right {{ type cyclic; neighbourPatch left; faces ((2 5 11 8)); }}
+  bottom {{ type cyclic; neighbourPatch top; faces ((0 1 7 6) (1 2 8 7)); }}
+  top {{ type cyclic; neighbourPatch bottom; matchTolerance 0.001; faces ((3 9 10 4) (4 10 11 5)); }}
+);
+"
+        ),
+    );
+}

@@ -147,6 +147,12 @@ fn body_tokens(text: &str) -> Vec<&str> {
 /// (`(x y z)` -> [x, y, z]; `4(a b c d)` -> [a, b, c, d]; `7` -> [7]).
 fn list_items(text: &str) -> Result<Vec<Vec<&str>>, String> {
     let t = body_tokens(text);
+    // uniform list N{v}
+    if let Some(u) = t.iter().find(|x| x.contains('{')) {
+        let (n, v) = u.split_once('{').unwrap_or(("0", "}"));
+        let n: usize = n.parse().map_err(|e| format!("{e}"))?;
+        return Ok(vec![vec![v.trim_end_matches('}')]; n]);
+    }
     let mut i = 0;
     // skip to the count followed by '('
     while i + 1 < t.len() && !(t[i].bytes().all(|b| b.is_ascii_digit()) && t[i + 1] == "(") {

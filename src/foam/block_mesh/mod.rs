@@ -22,7 +22,7 @@ pub use spec::BlockMeshSpec;
 
 use crate::foam::dict::Dict;
 use crate::foam::error::{FoamError, Result};
-use crate::foam::mesh_io::{Faces, Patch, PolyMesh, Vec3, Zone};
+use crate::foam::mesh_io::{Faces, Format, Patch, PolyMesh, Vec3, WriteOptions, Zone};
 use block::Block;
 use poly::{from_shapes, ShapeMeshError};
 use rayon::prelude::*;
@@ -236,14 +236,17 @@ pub fn faces_to_vec(f: &Faces) -> Vec<Vec<u32>> {
     f.iter().map(|x| x.to_vec()).collect()
 }
 
-/// `rarefoam blockMesh`: read `dict` (default `<case>/system/blockMeshDict`), write
-/// `<case>/constant/polyMesh`.
+/// `rarefoam blockMesh`: read `dict` (default `<case>/system/blockMeshDict`; a relative path is
+/// taken relative to the case, as OpenFOAM's `-dict`), write `<case>/constant/polyMesh` with the
+/// case's `writeFormat`, `writePrecision` (at least 10 digits, as Debian's blockMesh) and
+/// `writeCompression`. Nothing is written if anything fails.
 pub fn command(case: &Path, dict: Option<&Path>) -> Result<()> {
     let dict_path = match dict {
         Some(d) if d.is_absolute() => d.to_path_buf(),
         Some(d) => {
             let in_case = case.join(d);
-            if in_case.exists() || in_case.with_extension("gz").exists() {
+            let gz = in_case.as_os_str().to_string_lossy().into_owned() + ".gz";
+            if in_case.exists() || Path::new(&gz).exists() {
                 in_case
             } else {
                 d.to_path_buf()
@@ -252,30 +255,55 @@ pub fn command(case: &Path, dict: Option<&Path>) -> Result<()> {
         None => case.join("system").join("blockMeshDict"),
     };
     let d = Dict::read(&dict_path)?;
-    let precision = write_precision(case)?;
+    let (format, precision, compress) = write_settings(case)?;
     let mesh = generate_with(
         &d,
         &GenerateOptions {
             precision: precision.max(10),
         },
     )?;
-    Err(FoamError::file(
-        case.join("constant/polyMesh"),
-        format!(
-            "generated {} points, {} faces, {} cells, but the polyMesh writer is not available yet",
-            mesh.n_points(),
-            mesh.n_faces(),
-            mesh.n_cells()
-        ),
-    ))
+    let out = case.join("constant").join("polyMesh");
+    mesh.write(&out, &WriteOptions::block_mesh(format, precision, compress))?;
+    println!(
+        "Wrote {}: {} points, {} faces ({} internal), {} cells, {} patches, {} cellZones",
+        out.display(),
+        mesh.n_points(),
+        mesh.n_faces(),
+        mesh.n_internal_faces(),
+        mesh.n_cells(),
+        mesh.patches.len(),
+        mesh.cell_zones.len()
+    );
+    Ok(())
 }
 
-/// `writePrecision` of the case's controlDict (6 if absent, as OpenFOAM's default).
-fn write_precision(case: &Path) -> Result<usize> {
+/// `writeFormat`, `writePrecision` and `writeCompression` of the case's controlDict (OpenFOAM's
+/// defaults ascii, 6, off where absent).
+fn write_settings(case: &Path) -> Result<(Format, usize, bool)> {
     let cd = case.join("system").join("controlDict");
-    if !cd.exists() {
-        return Ok(6);
+    if !cd.exists() && !case.join("system").join("controlDict.gz").exists() {
+        return Ok((Format::Ascii, 6, false));
     }
     let d = Dict::read(&cd)?;
-    Ok(d.lookup_opt::<usize>("writePrecision")?.unwrap_or(6))
+    let format = match d.get("writeFormat") {
+        None => Format::Ascii,
+        Some(_) => match d.lookup_choice("writeFormat", &["ascii", "binary"])? {
+            "binary" => Format::Binary,
+            _ => Format::Ascii,
+        },
+    };
+    let precision = d.lookup_opt::<usize>("writePrecision")?.unwrap_or(6);
+    let compress = match d.get("writeCompression") {
+        None => false,
+        Some(_) => {
+            let v = d.value("writeCompression")?;
+            match v.as_text().map_err(|e| e.with_key("writeCompression"))? {
+                "compressed" => true,
+                "uncompressed" => false,
+                _ => d.lookup::<bool>("writeCompression")?,
+            }
+        }
+    };
+    // OpenFOAM does not compress binary files
+    Ok((format, precision, compress && format == Format::Ascii))
 }
