@@ -5,6 +5,12 @@ fn main() {
     let d = Dict::read(std::path::Path::new(&p)).unwrap();
     for k in key.split(',') {
         let e = d.values(k).unwrap();
-        for v in e { println!("{k}: {:?}", v.as_list().map(|l| l.iter().map(|x| x.describe()).collect::<Vec<_>>())); }
+        for v in e {
+            println!(
+                "{k}: {:?}",
+                v.as_list()
+                    .map(|l| l.iter().map(|x| x.describe()).collect::<Vec<_>>())
+            );
+        }
     }
 }

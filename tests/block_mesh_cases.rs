@@ -142,3 +142,74 @@ boundary (
         ),
     );
 }
+
+/// `rarefoam blockMesh` (through the polyMesh writer) writes the same bytes as Debian's
+/// blockMesh, with the case's own write settings.
+fn check_files(rel: &str, control: &str) {
+    if !debian_available() {
+        return;
+    }
+    let src = Path::new(EXAMPLES).join(rel);
+    let tmp = tempfile::tempdir().unwrap();
+    let a = tmp.path().join("debian");
+    let b = tmp.path().join("ours");
+    let dict_rel = prepare_case(&src, &a).unwrap();
+    prepare_case(&src, &b).unwrap();
+    let cd = CONTROL_DICT.replace("writeFormat ascii; writePrecision 17;", control);
+    std::fs::write(a.join("system/controlDict"), &cd).unwrap();
+    std::fs::write(b.join("system/controlDict"), &cd).unwrap();
+    run_debian(&a, &dict_rel).unwrap();
+    rarefoam::foam::block_mesh::command(&b, Some(&dict_rel)).unwrap();
+    let mut names: Vec<String> = std::fs::read_dir(a.join("constant/polyMesh"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let mut ours: Vec<String> = std::fs::read_dir(b.join("constant/polyMesh"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    ours.sort();
+    assert_eq!(names, ours, "{rel}: different files written");
+    for n in &names {
+        let x = std::fs::read(a.join("constant/polyMesh").join(n)).unwrap();
+        let y = std::fs::read(b.join("constant/polyMesh").join(n)).unwrap();
+        if x != y {
+            let i = x
+                .iter()
+                .zip(&y)
+                .position(|(p, q)| p != q)
+                .unwrap_or(x.len().min(y.len()));
+            let s = i.saturating_sub(80);
+            panic!(
+                "{rel}: {n} differs at byte {i}:\nDebian: {}\nours:   {}",
+                String::from_utf8_lossy(&x[s..(i + 80).min(x.len())]),
+                String::from_utf8_lossy(&y[s..(i + 80).min(y.len())])
+            );
+        }
+    }
+}
+
+#[test]
+fn command_files_identical_cavity_default_precision() {
+    check_files(
+        "incompressible/icoFoam/cavity/cavity/system/blockMeshDict",
+        "writeFormat ascii; writePrecision 6;",
+    );
+}
+
+#[test]
+fn command_files_identical_binary_pitz_daily() {
+    check_files(
+        "incompressible/simpleFoam/pitzDaily/system/blockMeshDict",
+        "writeFormat binary; writePrecision 6;",
+    );
+}
+
+#[test]
+fn command_files_identical_cyclic_box_turb() {
+    check_files(
+        "DNS/dnsFoam/boxTurb16/system/blockMeshDict",
+        "writeFormat ascii; writePrecision 8;",
+    );
+}

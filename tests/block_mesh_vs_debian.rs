@@ -117,10 +117,19 @@ fn all_tutorial_block_mesh_dicts_identical_to_debian() {
     let filter = std::env::var("BLOCKMESH_FILTER").ok();
     let names: Vec<String> = dicts
         .iter()
-        .map(|d| d.strip_prefix(EXAMPLES).unwrap().to_string_lossy().trim_start_matches('/').to_string())
+        .map(|d| {
+            d.strip_prefix(EXAMPLES)
+                .unwrap()
+                .to_string_lossy()
+                .trim_start_matches('/')
+                .to_string()
+        })
         .collect();
     for s in skip.keys() {
-        assert!(names.contains(s), "skip list names {s}, which is not in openfoam-examples");
+        assert!(
+            names.contains(s),
+            "skip list names {s}, which is not in openfoam-examples"
+        );
     }
     let work = tempfile::tempdir().unwrap();
     let next = AtomicUsize::new(0);
@@ -173,5 +182,9 @@ fn all_tutorial_block_mesh_dicts_identical_to_debian() {
     for f in &failures {
         println!("FAIL {f}");
     }
-    assert!(failures.is_empty(), "{} dictionaries failed (see above)", failures.len());
+    assert!(
+        failures.is_empty(),
+        "{} dictionaries failed (see above)",
+        failures.len()
+    );
 }

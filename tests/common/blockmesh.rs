@@ -209,10 +209,12 @@ pub fn read_ascii_mesh(poly: &Path) -> Result<AsciiMesh, String> {
         m.faces.push(f);
     }
     for v in list_items(&rd("owner")?)? {
-        m.owner.push(v[0].parse().map_err(|e| format!("owner: {e}"))?);
+        m.owner
+            .push(v[0].parse().map_err(|e| format!("owner: {e}"))?);
     }
     for v in list_items(&rd("neighbour")?)? {
-        m.neighbour.push(v[0].parse().map_err(|e| format!("neighbour: {e}"))?);
+        m.neighbour
+            .push(v[0].parse().map_err(|e| format!("neighbour: {e}"))?);
     }
     let b = rd("boundary")?;
     let body = b.split_once("\n(\n").ok_or("boundary: no list")?.1;
@@ -244,7 +246,11 @@ pub fn read_ascii_mesh(poly: &Path) -> Result<AsciiMesh, String> {
     }
     if let Ok(cz) = rd("cellZones") {
         let t = body_tokens(&cz);
-        let mut i = t.iter().position(|x| *x == "(").ok_or("cellZones: no list")? + 1;
+        let mut i = t
+            .iter()
+            .position(|x| *x == "(")
+            .ok_or("cellZones: no list")?
+            + 1;
         while i < t.len() && t[i] != ")" {
             let name = t[i].to_string();
             while i < t.len() && t[i] != "cellLabels" {

@@ -32,7 +32,9 @@ fn rotation_tensor(n1: &Vec3, n2: &Vec3) -> Matrix3<f64> {
     let n3 = n1.cross(n2);
     let m = n3.norm_squared();
     if m > SMALL {
-        Matrix3::identity() * s + (1.0 - s) * (n3 * n3.transpose()) / m + (n2 * n1.transpose() - n1 * n2.transpose())
+        Matrix3::identity() * s
+            + (1.0 - s) * (n3 * n3.transpose()) / m
+            + (n2 * n1.transpose() - n1 * n2.transpose())
     } else if s < 0.0 {
         Matrix3::identity() + 2.0 * n1 * n2.transpose()
     } else {
@@ -59,7 +61,10 @@ pub fn order_cyclic_faces(mesh: &mut PolyMesh, spec: &BlockMeshSpec) -> Result<(
                 FoamError::at_key(
                     &spec.loc,
                     "neighbourPatch",
-                    format!("cyclic patch '{}': neighbourPatch '{nbr_name}' does not exist", p.name),
+                    format!(
+                        "cyclic patch '{}': neighbourPatch '{nbr_name}' does not exist",
+                        p.name
+                    ),
                 )
             })?;
         if pi < ni {
@@ -88,24 +93,38 @@ pub fn order_cyclic_faces(mesh: &mut PolyMesh, spec: &BlockMeshSpec) -> Result<(
             continue;
         }
         let pts = &mesh.points;
-        let face_pts = |f: usize| -> Vec<Vec3> { mesh.faces.get(f).iter().map(|&l| pts[l as usize]).collect() };
+        let face_pts = |f: usize| -> Vec<Vec3> {
+            mesh.faces.get(f).iter().map(|&l| pts[l as usize]).collect()
+        };
         let (s0, s1) = (q.start_face, p.start_face);
-        let ca0: Vec<(Vec3, Vec3)> = (0..n).map(|i| face_centre_area(&face_pts(s0 + i))).collect();
-        let ca1: Vec<(Vec3, Vec3)> = (0..n).map(|i| face_centre_area(&face_pts(s1 + i))).collect();
+        let ca0: Vec<(Vec3, Vec3)> = (0..n)
+            .map(|i| face_centre_area(&face_pts(s0 + i)))
+            .collect();
+        let ca1: Vec<(Vec3, Vec3)> = (0..n)
+            .map(|i| face_centre_area(&face_pts(s1 + i)))
+            .collect();
         let mut half0: Vec<Vec3> = ca0.iter().map(|x| x.0).collect();
         let half1: Vec<Vec3> = ca1.iter().map(|x| x.0).collect();
-        let mut anchors0: Vec<Vec3> = (0..n).map(|i| pts[mesh.faces.get(s0 + i)[0] as usize]).collect();
+        let mut anchors0: Vec<Vec3> = (0..n)
+            .map(|i| pts[mesh.faces.get(s0 + i)[0] as usize])
+            .collect();
 
         match transform.as_str() {
             "translational" => {
-                let sep = extra(p, "separationVector").and_then(parse_vec).unwrap_or_default();
+                let sep = extra(p, "separationVector")
+                    .and_then(parse_vec)
+                    .unwrap_or_default();
                 for x in half0.iter_mut().chain(anchors0.iter_mut()) {
                     *x -= sep;
                 }
             }
             "rotational" => {
-                let axis = extra(p, "rotationAxis").and_then(parse_vec).unwrap_or_default();
-                let centre = extra(p, "rotationCentre").and_then(parse_vec).unwrap_or_default();
+                let axis = extra(p, "rotationAxis")
+                    .and_then(parse_vec)
+                    .unwrap_or_default();
+                let centre = extra(p, "rotationCentre")
+                    .and_then(parse_vec)
+                    .unwrap_or_default();
                 let far = |c: &[Vec3]| -> Vec3 {
                     let mut best = 0;
                     let mut bm = -1.0;
@@ -122,8 +141,16 @@ pub fn order_cyclic_faces(mesh: &mut PolyMesh, spec: &BlockMeshSpec) -> Result<(
                 let mut n1 = -far(&half1);
                 n0 /= n0.norm() + 1e-300;
                 n1 /= n1.norm() + 1e-300;
-                let e0 = Matrix3::from_rows(&[axis.transpose(), n0.cross(&axis).transpose(), n0.transpose()]);
-                let e1 = Matrix3::from_rows(&[axis.transpose(), (-n1).cross(&axis).transpose(), (-n1).transpose()]);
+                let e0 = Matrix3::from_rows(&[
+                    axis.transpose(),
+                    n0.cross(&axis).transpose(),
+                    n0.transpose(),
+                ]);
+                let e1 = Matrix3::from_rows(&[
+                    axis.transpose(),
+                    (-n1).cross(&axis).transpose(),
+                    (-n1).transpose(),
+                ]);
                 let rev = e1.transpose() * e0;
                 for x in half0.iter_mut().chain(anchors0.iter_mut()) {
                     *x = rev * (*x - centre) + centre;
@@ -152,7 +179,9 @@ pub fn order_cyclic_faces(mesh: &mut PolyMesh, spec: &BlockMeshSpec) -> Result<(
                     }
                 } else {
                     let mean = |s: usize| -> Vec3 {
-                        let mut used: Vec<u32> = (0..n).flat_map(|i| mesh.faces.get(s + i).to_vec()).collect();
+                        let mut used: Vec<u32> = (0..n)
+                            .flat_map(|i| mesh.faces.get(s + i).to_vec())
+                            .collect();
                         used.sort_unstable();
                         used.dedup();
                         let mut c = Vec3::zeros();
@@ -222,7 +251,10 @@ pub fn order_cyclic_faces(mesh: &mut PolyMesh, spec: &BlockMeshSpec) -> Result<(
                 return Err(FoamError::at_key(
                     &spec.loc,
                     "boundary",
-                    format!("cyclic patches '{}' and '{}': faces do not match one to one", q.name, p.name),
+                    format!(
+                        "cyclic patches '{}' and '{}': faces do not match one to one",
+                        q.name, p.name
+                    ),
                 ));
             }
             seen[m] = true;

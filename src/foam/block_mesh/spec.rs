@@ -774,6 +774,29 @@ fn check_block(vertices: &[Vec3], verts: &[usize; 8], loc: &Loc, key: &str) -> R
         centre += vertices[v];
     }
     centre /= 8.0;
+    // zero volume (decomposition into pyramids on the faces)
+    let mut vol = 0.0;
+    let mut span = 0.0f64;
+    for f in HEX_FACES {
+        let pts: Vec<Vec3> = f.iter().map(|&k| vertices[verts[k]]).collect();
+        let (c, a) = face_centre_area(&pts);
+        vol += (c - centre).dot(&a) / 3.0;
+    }
+    for &a in verts {
+        for &b in verts {
+            span = span.max((vertices[a] - vertices[b]).norm());
+        }
+    }
+    if vol.is_nan() || vol.abs() <= 1e-12 * span.powi(3) {
+        return Err(err(
+            loc,
+            key,
+            format!(
+                "block hex ({}) has zero volume",
+                verts.map(|v| v.to_string()).join(" ")
+            ),
+        ));
+    }
     let mut bad = Vec::new();
     for f in HEX_FACES {
         let pts: Vec<Vec3> = f.iter().map(|&k| vertices[verts[k]]).collect();
@@ -793,29 +816,6 @@ fn check_block(vertices: &[Vec3], verts: &[usize; 8], loc: &Loc, key: &str) -> R
                 "block hex ({}) is inside-out or has inward-pointing faces: {}; list the vertices counter-clockwise seen from outside on the bottom face, then the top face",
                 verts.map(|v| v.to_string()).join(" "),
                 bad.join(" ")
-            ),
-        ));
-    }
-    // zero volume (decomposition into pyramids on the faces)
-    let mut vol = 0.0;
-    let mut span = 0.0f64;
-    for f in HEX_FACES {
-        let pts: Vec<Vec3> = f.iter().map(|&k| vertices[verts[k]]).collect();
-        let (c, a) = face_centre_area(&pts);
-        vol += (c - centre).dot(&a) / 3.0;
-    }
-    for &a in verts {
-        for &b in verts {
-            span = span.max((vertices[a] - vertices[b]).norm());
-        }
-    }
-    if vol.is_nan() || vol <= 1e-12 * span.powi(3) {
-        return Err(err(
-            loc,
-            key,
-            format!(
-                "block hex ({}) has zero volume",
-                verts.map(|v| v.to_string()).join(" ")
             ),
         ));
     }
