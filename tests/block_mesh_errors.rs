@@ -195,3 +195,40 @@ fn missing_dictionary_is_a_file_error() {
     assert!(e.contains("blockMeshDict"), "{e}");
     let _ = Path::new("");
 }
+
+#[test]
+fn checks_debian_makes_on_patches() {
+    let two = "vertices ( (0 0 0) (1 0 0) (2 0 0) (0 1 0) (1 1 0) (2 1 0)
+           (0 0 1) (1 0 1) (2 0 1) (0 1 1) (1 1 1) (2 1 1) );
+blocks ( hex (0 1 4 3 6 7 10 9) (2 2 1) simpleGrading (2 1 1)
+         hex (1 2 5 4 7 8 11 10) (2 2 1) simpleGrading (1 1 1) );";
+    // a symmetryPlane over two perpendicular faces
+    let e = error_of(&format!(
+        "{two}\nboundary ( sym {{ type symmetryPlane; faces ((0 6 9 3) (0 1 7 6)); }} );"
+    ));
+    assert_has(
+        &e,
+        &["blockMeshDict:6:", "symmetry plane 'sym' is not planar"],
+    );
+    // cyclic halves listed in different orders: areas differ face by face
+    let e = error_of(&format!(
+        "{two}\nboundary ( a {{ type cyclic; neighbourPatch b; faces ((0 1 7 6) (1 2 8 7)); }}
+ b {{ type cyclic; neighbourPatch a; faces ((4 10 11 5) (3 9 10 4)); }} );"
+    ));
+    assert_has(
+        &e,
+        &[
+            "blockMeshDict:6:",
+            "cyclic patch 'a'",
+            "does not match the area",
+        ],
+    );
+    let e = error_of(&format!(
+        "{two}\nboundary ( a {{ type cyclic; neighbourPatch b; faces ((0 1 7 6) (1 2 8 7)); }}
+ b {{ type cyclic; neighbourPatch a; faces ((3 9 10 4)); }} );"
+    ));
+    assert_has(
+        &e,
+        &["cyclic patch 'a' has 4 faces whereas its neighbour 'b' has 2"],
+    );
+}

@@ -1,14 +1,35 @@
 //! Built-in blockMesh: blockMeshDict -> polyMesh, identical to Debian's OpenFOAM v1912 blockMesh.
 //!
-//! The steps are OpenFOAM's: the blocks form a topology mesh (one cell per block, the patches
-//! as given, the undefined block faces in the default patch); each block creates its points
-//! with its grading and curved edges; points on faces shared by two blocks are merged
-//! geometrically (`blockMesh::calcMergeInfo`); the cells are collapsed to the shape they
-//! degenerate to (wedges become prisms); and the polyMesh is built from the cell shapes and the
-//! patch faces with OpenFOAM's face ordering. Cyclic patches get their faces ordered like
-//! `polyTopoChange` does, and zoned blocks become cellZones.
+//! The steps are OpenFOAM's, with the same arithmetic and the same orderings:
+//! 1. `spec.rs`: the dictionary becomes a typed [`BlockMeshSpec`] (`scale`/`convertToMeters`,
+//!    `vertices` (also `name v (x y z)`), `edges` (`arc` through a point, `polyLine`, `line`),
+//!    `blocks` (`hex`, optional zone name, `simpleGrading`/`edgeGrading` with multi-section
+//!    grading), `boundary` or old-style `patches`, `defaultPatch`); every error names the file,
+//!    line and keyword.
+//! 2. `topology.rs`: the blocks form a topology mesh (one cell per block, the patches as given,
+//!    the undefined block faces in the default patch, `defaultFaces`/`empty` unless set).
+//! 3. `block.rs`: each block creates its points (transfinite interpolation of the 12 graded
+//!    edges with the curved-edge correction, `block::createPoints`).
+//! 4. Points on faces shared by two blocks are merged geometrically
+//!    (`blockMesh::calcMergeInfo`, the default; the same result as the fast topological merge
+//!    where both apply); points are numbered by block, later blocks overwriting merged points.
+//! 5. `shapes.rs`: each cell is collapsed to the shape it degenerates to (`degenerateMatcher`:
+//!    an axis-collapsed wedge cell becomes a prism, with OpenFOAM's vertex order).
+//! 6. `poly.rs`: the polyMesh is built from the cell shapes and the patch faces as
+//!    `polyMesh(cellShapeList ...)` does (internal faces in upper-triangular order, boundary faces
+//!    patch by patch, each face as its cell model gives it).
+//! 7. `checks.rs`: the checks Debian makes while building (planar `symmetryPlane`, matching
+//!    `cyclic` halves); `cyclic.rs`: cyclic faces ordered and rotated as `polyTopoChange` does.
+//! 8. Zoned blocks become cellZones (in order of first appearance); `patches.rs`: the boundary
+//!    entries each patch type writes (`inGroups`, coupled and mapped settings, generic types
+//!    written back as given).
+//!
+//! Not supported (clear errors): projection (`geometry`, `faces`, `project` vertices and edges),
+//! `spline`/`simpleSpline`/`BSpline` edges, non-empty `mergePatchPairs`, patch types Debian's
+//! blockMesh knows but this one does not (cyclicSlip, cyclicACMI, processor, mappedWall ...).
 
 mod block;
+mod checks;
 mod cyclic;
 mod edges;
 mod grading;
@@ -158,6 +179,7 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
             sizes.push(n_default);
         }
     }
+    let mut locs = Vec::with_capacity(names.len());
     for (pi, (name, ty, si)) in names.iter().enumerate() {
         let (dict, nbr, loc) = match si {
             Some(i) => {
@@ -170,6 +192,7 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
             }
             None => (None, None, spec.loc.clone()),
         };
+        locs.push(loc.clone());
         let pin = patches::PatchIn {
             name,
             ty,
@@ -198,6 +221,7 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
     };
     debug_assert_eq!(mesh.neighbour.len(), n_internal);
 
+    checks::check_patches(&mesh, &locs)?;
     if mesh
         .patches
         .iter()

@@ -148,6 +148,14 @@ impl CellShape {
     /// `cellShape(hex, labels, true)`: collapse a hex with repeated labels into the cell model it
     /// degenerates to, with OpenFOAM's vertex order. `None` if it matches no model.
     pub fn collapse_hex(v: [u32; 8]) -> Option<CellShape> {
+        // fast path: a proper hex; the matcher starts from face 0 (0 4 7 3) walked backwards
+        let distinct = (0..8).all(|i| (i + 1..8).all(|j| v[i] != v[j]));
+        if distinct {
+            return Some(CellShape {
+                model: Model::Hex,
+                v: [v[0], v[3], v[7], v[4], v[1], v[2], v[6], v[5]],
+            });
+        }
         let faces = CellShape::hex(v).collapsed_faces();
         let n_tri = faces.iter().filter(|f| f.n == 3).count();
         let n_quad = faces.iter().filter(|f| f.n == 4).count();
@@ -293,6 +301,16 @@ mod tests {
         let c = CellShape::collapse_hex([0, 1, 2, 3, 4, 5, 6, 7]).unwrap();
         assert_eq!(c.model, Model::Hex);
         assert_eq!(&c.v, &[0, 3, 7, 4, 1, 2, 6, 5]);
+    }
+
+    #[test]
+    fn fast_path_agrees_with_matcher() {
+        let v = [10, 11, 12, 13, 14, 15, 16, 17];
+        let faces = CellShape::hex(v).collapsed_faces();
+        let f = faces[0];
+        assert_eq!(&f.p, &[10, 14, 17, 13]);
+        let c = CellShape::collapse_hex(v).unwrap();
+        assert_eq!(&c.v[..4], &[f.p[0], f.p[3], f.p[2], f.p[1]]);
     }
 
     #[test]
