@@ -1,6 +1,7 @@
 //! Every blockMeshDict of Debian's openfoam-examples, meshed by Debian's blockMesh (v1912) and by
 //! ours: points (to 1e-9 of the bounding-box size), faces (same point order), owner, neighbour,
-//! boundary and cellZones must be identical. The dictionaries we do not mesh are listed in
+//! boundary and cellZones must be identical. m4 templates (`blockMeshDict.m4`) are expanded with
+//! m4 first, as the tutorials' Allrun scripts do, when m4 is installed. The dictionaries we do not mesh are listed in
 //! tests/fixtures/block_mesh_skipped.txt with the reason; a listed dictionary that rarefoam
 //! meshes after all, or an unlisted one that differs or fails, fails the test.
 
@@ -68,6 +69,35 @@ fn one(dict: &Path, rel_name: &str, skip: Option<&String>, work: &Path) -> Outco
     let rel = match prepare_case(dict, &case) {
         Ok(r) => r,
         Err(e) => return Outcome::Failed(format!("cannot prepare the case: {e}")),
+    };
+    // m4 templates: preprocess them as the tutorials' Allrun scripts do (`m4 file.m4 >
+    // system/blockMeshDict`), when m4 is installed
+    let rel = if rel.extension().is_some_and(|e| e == "m4") {
+        if !Path::new("/usr/bin/m4").exists() {
+            return Outcome::Skipped("needs m4 preprocessing (m4 not installed)".into());
+        }
+        let out = std::process::Command::new("/usr/bin/m4")
+            .arg(&rel)
+            .current_dir(&case)
+            .output();
+        match out {
+            Ok(o) if o.status.success() => {
+                let target = PathBuf::from("system/blockMeshDict");
+                if let Err(e) = std::fs::write(case.join(&target), &o.stdout) {
+                    return Outcome::Failed(format!("cannot write the m4 output: {e}"));
+                }
+                target
+            }
+            Ok(o) => {
+                return Outcome::Failed(format!(
+                    "m4 failed: {}",
+                    String::from_utf8_lossy(&o.stderr)
+                ))
+            }
+            Err(e) => return Outcome::Failed(format!("cannot run m4: {e}")),
+        }
+    } else {
+        rel
     };
     let large = std::env::var_os("BLOCKMESH_LARGE").is_some();
     let skip = skip.filter(|r| !(large && r.starts_with("too large for CI")));

@@ -37,7 +37,11 @@ fn copy_tree(src: &Path, dst: &Path) -> std::io::Result<()> {
         let e = e?;
         let name = e.file_name();
         let s = e.path();
-        let ft = e.file_type()?;
+        // follow symbolic links (some tutorials link a shared blockMeshDict.m4)
+        let ft = match fs::metadata(&s) {
+            Ok(m) => m.file_type(),
+            Err(_) => continue,
+        };
         if ft.is_dir() {
             if name == "polyMesh" {
                 continue;
