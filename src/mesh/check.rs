@@ -583,6 +583,11 @@ fn upper_triangular(mesh: &PolyMesh, cells: &CellFaces) -> (bool, usize) {
 
 /// The full checkMesh report for a mesh, numbers printed with `precision` significant digits.
 pub fn report(mesh: &PolyMesh, precision: usize) -> String {
+    // The checks index points and cells by the labels: an inconsistent mesh (which
+    // PolyMesh::read never returns) gets its problem reported instead.
+    if let Err(m) = mesh.validate() {
+        return format!("Mesh stats\n    the mesh is inconsistent: {m}\n\nFailed 1 mesh checks.\n");
+    }
     let p = precision;
     let g = |x: f64| fmt_scalar(x, p);
     let a = analyse(mesh);
