@@ -59,6 +59,11 @@ fn compare_case(case: &Path, name: &str) -> Vec<String> {
     let ours = parse_check_mesh(&ours_text);
     let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
     let full = parse_check_mesh(&check::report(&mesh, 17));
+    // The comparison must not pass vacuously: Debian's report parsed into all its figures.
+    assert!(
+        deb.counts.len() >= 17 && deb.numbers.len() >= 17 && !deb.patches.is_empty(),
+        "{name}: Debian's checkMesh output was not parsed: {deb:?}"
+    );
 
     if ours.counts != deb.counts {
         errs.push(format!(
@@ -228,6 +233,12 @@ fn wedge_and_dsmc_tutorials() {
             "freeSpacePeriodic",
             false,
         ),
+        (
+            "incompressible/pimpleFoam/LES/channel395",
+            "channel395",
+            false,
+        ),
+        ("incompressible/simpleFoam/pipeCyclic", "pipeCyclic", false),
     ]);
 }
 

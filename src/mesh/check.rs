@@ -1333,13 +1333,11 @@ fn analyse(mesh: &PolyMesh) -> Analysis {
     }
     let (solution_d, geometric_d) = directions(mesh, &geo);
 
-    // checkClosedBoundary: uncoupled boundary faces, in face order.
+    // checkClosedBoundary: all boundary faces in face order (Debian's v1912 includes cyclic
+    // faces: on freeSpacePeriodic, whose patches are all cyclic, it reports a non-zero openness).
     let mut sum_closed = Vec3::zeros();
     let mut sum_mag = 0.0;
     for f in n_int..mesh.n_faces() {
-        if cpl.partner[f - n_int].is_some() {
-            continue;
-        }
         sum_closed += geo.face_areas[f];
         sum_mag += mag(&geo.face_areas[f]);
     }
