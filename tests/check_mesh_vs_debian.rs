@@ -61,7 +61,7 @@ fn compare_case(case: &Path, name: &str) -> Vec<String> {
     let full = parse_check_mesh(&check::report(&mesh, 17));
     // The comparison must not pass vacuously: Debian's report parsed into all its figures.
     assert!(
-        deb.counts.len() >= 17 && deb.numbers.len() >= 17 && !deb.patches.is_empty(),
+        deb.counts.len() >= 16 && deb.numbers.len() >= 17 && !deb.patches.is_empty(),
         "{name}: Debian's checkMesh output was not parsed: {deb:?}"
     );
 

@@ -208,6 +208,76 @@ pub fn parse_check_mesh(text: &str) -> CheckMeshText {
             in_poly = true;
             continue;
         }
+        // The failure forms of the checks.
+        if let Some(rest) = t.strip_prefix("***High aspect ratio cells found, Max aspect ratio: ") {
+            let (a, b) = rest.split_once(", number of cells ").unwrap();
+            r.numbers.push(("max aspect ratio".into(), first_number(a)));
+            r.counts
+                .push(("high aspect ratio cells".into(), first_number(b) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("***Open cells found, max cell openness: ") {
+            let (a, b) = rest.split_once(", number of open cells ").unwrap();
+            r.numbers
+                .push(("max cell openness".into(), first_number(a)));
+            r.counts.push(("open cells".into(), first_number(b) as i64));
+            continue;
+        }
+        if let Some(rest) =
+            t.strip_prefix("***Zero or negative cell volume detected.  Minimum negative volume: ")
+        {
+            let (a, b) = rest
+                .split_once(", Number of negative volume cells: ")
+                .unwrap();
+            r.numbers.push(("min volume".into(), first_number(a)));
+            r.counts
+                .push(("negative volume cells".into(), first_number(b) as i64));
+            continue;
+        }
+        if let Some(rest) =
+            t.strip_prefix("***Zero or negative face area detected.  Minimum area: ")
+        {
+            r.numbers.push(("min face area".into(), first_number(rest)));
+            continue;
+        }
+        if let Some(rest) =
+            t.strip_prefix("*Number of severely non-orthogonal (> 70 degrees) faces: ")
+        {
+            r.counts.push((
+                "severely non-orthogonal faces".into(),
+                first_number(rest) as i64,
+            ));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("***Number of non-orthogonality errors: ") {
+            r.counts
+                .push(("non-orthogonality errors".into(), first_number(rest) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("***Error in face pyramids: ") {
+            r.counts
+                .push(("wrong face pyramids".into(), first_number(rest) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("***Max skewness = ") {
+            let (a, b) = rest.split_once(", ").unwrap();
+            r.numbers.push(("max skewness".into(), first_number(a)));
+            r.counts
+                .push(("highly skew faces".into(), first_number(b) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix(
+            "***Number of edges not aligned with or perpendicular to non-empty directions: ",
+        ) {
+            r.counts
+                .push(("misaligned edges".into(), first_number(rest) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("Failed ") {
+            r.counts
+                .push(("failed checks".into(), first_number(rest) as i64));
+            continue;
+        }
         if let Some((k, v)) = t.split_once(':') {
             if let Ok(n) = v.trim().parse::<i64>() {
                 r.counts.push((k.trim().to_string(), n));
@@ -251,10 +321,7 @@ pub fn parse_check_mesh(text: &str) -> CheckMeshText {
                 .push(("max non-orthogonality".into(), first_number(a)));
             r.numbers
                 .push(("average non-orthogonality".into(), first_number(b)));
-        } else if let Some(rest) = t
-            .strip_prefix("Max skewness = ")
-            .or_else(|| t.strip_prefix("***Max skewness = "))
-        {
+        } else if let Some(rest) = t.strip_prefix("Max skewness = ") {
             r.numbers.push(("max skewness".into(), first_number(rest)));
         } else if let Some(rest) = t.strip_prefix("Number of regions: ") {
             r.counts.push(("regions".into(), first_number(rest) as i64));
