@@ -215,3 +215,39 @@ fn binary_and_gzip_writes_read_back_equal() {
         assert_eq!(back.point_zones, mesh.point_zones, "{name}");
     }
 }
+
+/// `faces` may also be an ascii faceCompactList (offsets, then vertex labels).
+#[test]
+fn ascii_face_compact_list_reads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("polyMesh");
+    let mesh = hex_box([3, 2, 1], Vec3::zeros(), Vec3::new(3.0, 2.0, 1.0));
+    mesh.write(&dir, &WriteOptions::ascii()).unwrap();
+    let list = |v: &[u32]| {
+        let body: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+        format!("\n{}\n(\n{}\n)\n", v.len(), body.join("\n"))
+    };
+    let text = format!(
+        "FoamFile\n{{\n    version     2.0;\n    format      ascii;\n    class       faceCompactList;\n    \
+         location    \"constant/polyMesh\";\n    object      faces;\n}}\n\n{}{}\n",
+        list(&mesh.faces.offsets),
+        list(&mesh.faces.labels)
+    );
+    fs::write(dir.join("faces"), text).unwrap();
+    let back = PolyMesh::read(&dir).unwrap();
+    assert!(back == mesh);
+    // A compact list whose offsets do not end at the number of labels is refused.
+    let mut bad = mesh.faces.offsets.clone();
+    *bad.last_mut().unwrap() += 1;
+    let text = format!(
+        "FoamFile {{ version 2.0; format ascii; class faceCompactList; object faces; }}\n{}{}\n",
+        list(&bad),
+        list(&mesh.faces.labels)
+    );
+    fs::write(dir.join("faces"), text).unwrap();
+    let err = PolyMesh::read(&dir).unwrap_err().to_string();
+    assert!(
+        err.contains("polyMesh/faces") && err.contains("offsets"),
+        "{err}"
+    );
+}
