@@ -217,3 +217,30 @@ fn a_zone_label_out_of_range() {
         &["zone 'heater' holds label 99"],
     );
 }
+
+#[test]
+fn boundary_written_by_newer_openfoam_versions_reads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("constant/polyMesh");
+    let mut m = good_mesh();
+    m.patches[0].in_groups = vec!["wall".into(), "heated".into()];
+    m.write(&dir, &WriteOptions::ascii()).unwrap();
+    let text = fs::read_to_string(dir.join("boundary")).unwrap();
+    let text = text.replace("2(wall heated)", "List<word> 2(wall heated)");
+    assert!(text.contains("List<word>"));
+    fs::write(dir.join("boundary"), text).unwrap();
+    let back = PolyMesh::read(&dir).unwrap();
+    assert_eq!(back.patches, m.patches);
+}
+
+#[test]
+fn a_patch_without_nfaces_is_an_error_at_its_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("constant/polyMesh");
+    good_mesh().write(&dir, &WriteOptions::ascii()).unwrap();
+    let text = fs::read_to_string(dir.join("boundary")).unwrap();
+    let text = text.replacen("        nFaces          6;\n", "", 1);
+    fs::write(dir.join("boundary"), text).unwrap();
+    let err = read_err(&dir);
+    assert_mentions(&err, "boundary", &["nFaces", "missing"]);
+}

@@ -307,7 +307,8 @@ fn read_boundary(path: &Path) -> Result<Vec<Patch>> {
         let in_groups = match pd.get("inGroups") {
             None => Vec::new(),
             Some(_) => {
-                let v = pd.value("inGroups")?;
+                // `inGroups 1(wall);` (v1912) or `inGroups List<word> 1(wall);` (newer versions).
+                let v = typed_list(pd, "inGroups")?;
                 v.as_list()
                     .map_err(|e| e.with_key("inGroups"))?
                     .iter()
