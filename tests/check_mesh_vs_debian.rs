@@ -143,17 +143,42 @@ fn compare_case(case: &Path, name: &str) -> Vec<String> {
 
 /// Mesh tutorials with Debian's blockMesh (and polyDualMesh where `dual`), compare each.
 fn run_cases(cases: &[(&str, &str, bool)]) {
+    run_cases_then(
+        &cases
+            .iter()
+            .map(|&(rel, name, dual)| (rel, name, if dual { Post::Dual } else { Post::None }))
+            .collect::<Vec<_>>(),
+    );
+}
+
+/// What to run on a case after blockMesh.
+#[derive(Clone, Copy)]
+enum Post {
+    None,
+    /// `polyDualMesh 60 -overwrite` (polyhedral cells).
+    Dual,
+    /// `extrudeMesh` with the tutorial's extrudeMeshDict.
+    Extrude,
+}
+
+fn run_cases_then(cases: &[(&str, &str, Post)]) {
     if !openfoam_available("checkMesh") || !openfoam_available("blockMesh") {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
     let mut errs = Vec::new();
     let mut summary = Vec::new();
-    for &(rel, name, dual) in cases {
+    for &(rel, name, post) in cases {
         let t0 = std::time::Instant::now();
         let case = tutorial_with_mesh(tmp.path(), rel, name);
-        if dual {
-            run_tool(&case, "polyDualMesh", &["60", "-overwrite"]);
+        match post {
+            Post::None => {}
+            Post::Dual => {
+                run_tool(&case, "polyDualMesh", &["60", "-overwrite"]);
+            }
+            Post::Extrude => {
+                run_tool(&case, "extrudeMesh", &[]);
+            }
         }
         let e = compare_case(&case, name);
         summary.push(format!(
@@ -262,6 +287,18 @@ fn curved_three_dimensional_and_polyhedral_meshes() {
 
 /// Values of a field (scalars in the first component).
 type Values = Vec<[f64; 3]>;
+
+#[test]
+fn an_extruded_wedge_mesh() {
+    if !openfoam_available("extrudeMesh") {
+        return;
+    }
+    run_cases_then(&[(
+        "multiphase/compressibleInterFoam/laminar/climbingRod",
+        "climbingRodExtruded",
+        Post::Extrude,
+    )]);
+}
 
 /// Read a `nonuniform List<...>` field's values: the internal field and each patch's `value`.
 fn field_values(path: &Path) -> (Values, Vec<(String, Values)>) {
