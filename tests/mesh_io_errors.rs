@@ -244,3 +244,42 @@ fn a_patch_without_nfaces_is_an_error_at_its_line() {
     let err = read_err(&dir);
     assert_mentions(&err, "boundary", &["nFaces", "missing"]);
 }
+
+#[test]
+fn a_huge_cell_label_is_an_error_not_an_allocation() {
+    let mut bad = good_mesh();
+    let last = bad.owner.len() - 1;
+    bad.owner[last] = 4_000_000_000;
+    let (_t, dir) = case_with(&bad, "owner");
+    assert_mentions(
+        &read_err(&dir),
+        "owner",
+        &["the owner of face", "is cell 4000000000"],
+    );
+}
+
+#[test]
+fn a_gap_in_the_cell_numbering() {
+    let mut bad = good_mesh();
+    // Renumber cell 5 as a new cell past the end: no face names cell 5 any more.
+    let n = bad.n_cells() as u32;
+    for c in bad.owner.iter_mut().chain(bad.neighbour.iter_mut()) {
+        if *c == 5 {
+            *c = n;
+        }
+    }
+    let (_t, dir) = {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("constant/polyMesh");
+        good_mesh().write(&dir, &WriteOptions::ascii()).unwrap();
+        for name in ["owner", "neighbour"] {
+            fs::write(
+                dir.join(name),
+                bad.ascii_file(name, &WriteOptions::ascii()).unwrap(),
+            )
+            .unwrap();
+        }
+        (tmp, dir)
+    };
+    assert_mentions(&read_err(&dir), "owner", &["cell 5 has no faces"]);
+}

@@ -139,6 +139,19 @@ pub enum MeshProblem {
         face: usize,
         cell: u32,
     },
+    /// A cell label beyond what the faces can make (cells are numbered 0 to nCells-1, each with
+    /// at least one face): `in_owner` tells which file holds it.
+    CellLabel {
+        in_owner: bool,
+        face: usize,
+        label: u32,
+        limit: usize,
+    },
+    /// A cell number no face refers to.
+    UnusedCell {
+        cell: usize,
+        n_cells: usize,
+    },
     Patches(String),
     Zone {
         object: &'static str,
@@ -182,6 +195,27 @@ impl std::fmt::Display for MeshProblem {
             MeshProblem::SameCell { face, cell } => write!(
                 f,
                 "internal face {face} has cell {cell} as both owner and neighbour"
+            ),
+            MeshProblem::CellLabel {
+                in_owner,
+                face,
+                label,
+                limit,
+            } => write!(
+                f,
+                "{} of face {face} is cell {label}, but {limit} face sides can make at most \
+                 {limit} cells (cells are numbered from 0 without gaps)",
+                if *in_owner {
+                    "the owner"
+                } else {
+                    "the neighbour"
+                }
+            ),
+            MeshProblem::UnusedCell { cell, n_cells } => write!(
+                f,
+                "cell {cell} has no faces: cells must be numbered 0 to {} without gaps (no \
+                 owner or neighbour entry names cell {cell})",
+                n_cells - 1
             ),
             MeshProblem::Patches(m) => f.write_str(m),
             MeshProblem::Zone {
@@ -234,10 +268,31 @@ impl PolyMesh {
                 return Some(MeshProblem::SameCell { face: i, cell: o });
             }
         }
+        // Bound the cell labels before anything allocates per cell.
+        let limit = self.owner.len() + self.neighbour.len();
+        for (in_owner, list) in [(true, &self.owner), (false, &self.neighbour)] {
+            if let Some((face, &label)) =
+                list.iter().enumerate().find(|(_, &c)| c as usize >= limit)
+            {
+                return Some(MeshProblem::CellLabel {
+                    in_owner,
+                    face,
+                    label,
+                    limit,
+                });
+            }
+        }
+        let n_cells = self.n_cells();
+        let mut used = vec![false; n_cells];
+        for &c in self.owner.iter().chain(&self.neighbour) {
+            used[c as usize] = true;
+        }
+        if let Some(cell) = used.iter().position(|u| !u) {
+            return Some(MeshProblem::UnusedCell { cell, n_cells });
+        }
         if let Some(m) = self.patch_problem() {
             return Some(MeshProblem::Patches(m));
         }
-        let n_cells = self.n_cells();
         for (zones, object, limit) in [
             (&self.cell_zones, "cellZones", n_cells),
             (&self.face_zones, "faceZones", n_faces),

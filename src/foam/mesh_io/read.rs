@@ -504,6 +504,10 @@ impl PolyMesh {
                     P::FaceTooSmall { .. } | P::PointLabel { .. } => faces_path.into(),
                     P::OwnerLength { .. } => owner_path.into(),
                     P::NeighbourLength { .. } | P::SameCell { .. } => neighbour_path.into(),
+                    P::CellLabel { in_owner: true, .. } => owner_path.into(),
+                    P::CellLabel { .. } => neighbour_path.into(),
+                    // A gap in the cell numbering: owner holds most of the labels.
+                    P::UnusedCell { .. } => owner_path.into(),
                     P::Patches(_) => boundary_path.into(),
                     P::Zone { object, .. } => {
                         mesh_file(dir, object).unwrap_or_else(|| dir.join(object))
