@@ -288,6 +288,27 @@ fn curved_three_dimensional_and_polyhedral_meshes() {
 /// Values of a field (scalars in the first component).
 type Values = Vec<[f64; 3]>;
 
+/// Zones made by Debian's topoSet: the faceZone topology and cellZone addressing sections.
+#[test]
+fn cell_face_and_point_zones() {
+    if !openfoam_available("topoSet") || !openfoam_available("checkMesh") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let case = cavity_with_zones(tmp.path(), "cavityZones");
+    let errs = compare_case(&case, "cavityZones");
+    assert!(errs.is_empty(), "{}", errs.join("\n"));
+    let ours = check::command(&case).unwrap();
+    assert!(
+        ours.contains("    fz                  327      198      multiply connected (shared edge)"),
+        "{ours}"
+    );
+    assert!(
+        ours.contains("CellZone            Cells        Points       Volume       BoundingBox"),
+        "{ours}"
+    );
+}
+
 #[test]
 fn an_extruded_wedge_mesh() {
     if !openfoam_available("extrudeMesh") {

@@ -251,3 +251,28 @@ fn ascii_face_compact_list_reads() {
         "{err}"
     );
 }
+
+/// Zone files written by Debian's topoSet (cellZone, faceZone with flipMap, pointZone) read and
+/// are written back byte for byte.
+#[test]
+fn topo_set_zones_round_trip() {
+    if !openfoam_available("topoSet") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let case = cavity_with_zones(tmp.path(), "cavityZones");
+    let debian = case.join("constant/polyMesh");
+    let mesh = PolyMesh::read(&debian).unwrap();
+    assert_eq!(mesh.cell_zones.len(), 1);
+    assert_eq!(mesh.face_zones.len(), 1);
+    assert_eq!(mesh.point_zones.len(), 1);
+    assert!(mesh.face_zones[0]
+        .flip_map
+        .as_ref()
+        .is_some_and(|f| f.len() == 327));
+    let ours = tmp.path().join("ours/polyMesh");
+    mesh.write(&ours, &WriteOptions::ascii()).unwrap();
+    // topoSet also leaves a sets/ directory, which is not part of the mesh.
+    fs::remove_dir_all(debian.join("sets")).unwrap();
+    assert_same_dirs(&ours, &debian, "cavityZones");
+}

@@ -361,3 +361,24 @@ pub fn half_unit(printed: f64, precision: usize) -> f64 {
     let e = printed.abs().log10().floor() as i32;
     0.5 * 10f64.powi(e - precision as i32 + 1)
 }
+
+/// A topoSetDict making a faceZone (with flips), a cellZone and a pointZone in the cavity.
+pub const CAVITY_TOPO_SET: &str = r"FoamFile { version 2.0; format ascii; class dictionary; object topoSetDict; }
+actions
+(
+    { name f0; type faceSet; action new; source boxToFace; box (0.02 0.02 -1) (0.06 0.07 1); }
+    { name fz; type faceZoneSet; action new; source setToFaceZone; faceSet f0; }
+    { name c0; type cellSet; action new; source boxToCell; box (0 0 -1) (0.05 0.05 1); }
+    { name cz; type cellZoneSet; action new; source setToCellZone; set c0; }
+    { name p0; type pointSet; action new; source boxToPoint; box (0 0 -1) (0.03 0.03 1); }
+    { name pz; type pointZoneSet; action new; source setToPointZone; set p0; }
+);
+";
+
+/// The cavity tutorial meshed by Debian's blockMesh, with zones made by Debian's topoSet.
+pub fn cavity_with_zones(dir: &Path, name: &str) -> PathBuf {
+    let case = tutorial_with_mesh(dir, "incompressible/icoFoam/cavity/cavity", name);
+    fs::write(case.join("system/topoSetDict"), CAVITY_TOPO_SET).unwrap();
+    run_tool(&case, "topoSet", &[]);
+    case
+}
