@@ -4,9 +4,11 @@
 //! `polyMeshCheck.C`, `checkTopology.C`, `checkGeometry.C`), computed from the same geometry
 //! ([`MeshGeometry`]) in the same order, so the figures agree with Debian's `checkMesh`. The report
 //! keeps Debian's layout; numbers are printed with the case's `writePrecision` (6 by default), as
-//! OpenFOAM does. Coupled patches: `cyclic` patches with a translation are coupled as in OpenFOAM;
-//! `cyclicAMI`, rotational `cyclic` and `processor` patches are treated as plain boundaries
-//! (a note in the report says so).
+//! OpenFOAM does. Sets are not written (Debian's `<<Writing ... to set` lines have no counterpart).
+//! Coupled patches: `cyclic` patches with a translation are coupled as in OpenFOAM (non-orthogonality,
+//! skewness and regions across them); `cyclicAMI`, rotational `cyclic` and `processor` patches are
+//! treated as plain boundaries (a note in the report says so). Rounding-noise figures on coupled
+//! meshes (skewness ~1e-14, coupled point mismatch ~1e-17) can differ from Debian's in their digits.
 
 use super::geometry::{cross, dot, mag, MeshGeometry, ROOTVSMALL, VSMALL};
 use super::topology::CellFaces;
@@ -80,8 +82,10 @@ pub struct CellTypes {
     pub polyhedra_by_faces: BTreeMap<usize, usize>,
 }
 
-/// Classify cells as OpenFOAM's cell matchers do (by the number of faces, their sizes and the
-/// number of vertices), in checkMesh's order: hex, tet, pyramid, prism, wedge, tetWedge.
+/// Classify cells in checkMesh's order (hex, tet, pyramid, prism, wedge, tetWedge, else
+/// polyhedron) by the shape signature OpenFOAM's cell matchers test first: the number of faces,
+/// how many are triangles and quads, and the number of vertices. (The matchers then also check the
+/// vertex ordering, which a closed cell with that signature satisfies.)
 pub fn cell_types(mesh: &PolyMesh, cells: &CellFaces) -> CellTypes {
     let mut t = CellTypes::default();
     let mut verts: Vec<u32> = Vec::new();
@@ -1311,7 +1315,8 @@ struct Analysis {
     q: MeshQuality,
 }
 
-/// The figures checkMesh reports for a mesh.
+/// The figures checkMesh reports for a mesh (which must be consistent, as [`PolyMesh::read`]
+/// returns it; see [`PolyMesh::validate`]).
 pub fn quality(mesh: &PolyMesh) -> MeshQuality {
     analyse(mesh).q
 }
