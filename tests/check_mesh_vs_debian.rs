@@ -367,6 +367,76 @@ fn field_values(path: &Path) -> (Values, Vec<(String, Values)>) {
     (internal, patches)
 }
 
+/// Compare our geometry of the mesh in `case` with Debian's postProcess output there; returns the
+/// largest relative difference (cell volumes relative to themselves, centres to the domain size).
+fn compare_geometry(case: &Path, name: &str, tolerance: f64) -> f64 {
+    set_control(case, "writePrecision", "17"); // Debian's values are written exactly
+    set_control(case, "startFrom", "startTime");
+    set_control(case, "startTime", "0");
+    std::fs::create_dir_all(case.join("0")).unwrap();
+    run_tool(
+        case,
+        "postProcess",
+        &["-funcs", "(writeCellCentres writeCellVolumes)"],
+    );
+    let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+    let geo = MeshGeometry::new(&mesh);
+    let (vols, _) = field_values(&case.join("0/V"));
+    let (ctrs, patch_ctrs) = field_values(&case.join("0/C"));
+    assert_eq!(vols.len(), mesh.n_cells(), "{name}: V");
+    assert_eq!(ctrs.len(), mesh.n_cells(), "{name}: C");
+    assert!(!patch_ctrs.is_empty(), "{name}: no patch face centres in C");
+    let rel_err = |a: f64, b: f64, scale: f64| (a - b).abs() / scale.max(1e-300);
+    let bb = mesh.points.iter().fold(0.0f64, |m, p| {
+        m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs())
+    });
+    let mut worst = 0.0f64;
+    for c in 0..mesh.n_cells() {
+        let e = rel_err(geo.cell_volumes[c], vols[c][0], vols[c][0].abs());
+        worst = worst.max(e);
+        assert!(
+            e <= tolerance,
+            "{name}: cell {c} volume ours {:e} Debian {:e}",
+            geo.cell_volumes[c],
+            vols[c][0]
+        );
+        for k in 0..3 {
+            let e = rel_err(geo.cell_centres[c][k], ctrs[c][k], bb);
+            worst = worst.max(e);
+            assert!(
+                e <= tolerance,
+                "{name}: cell {c} centre ours {:?} Debian {:?}",
+                geo.cell_centres[c],
+                ctrs[c]
+            );
+        }
+    }
+    for (pname, vals) in patch_ctrs {
+        let p = mesh.patches.iter().find(|p| p.name == pname).unwrap();
+        assert_eq!(vals.len(), p.n_faces, "{name}: patch {pname}");
+        for (i, v) in vals.iter().enumerate() {
+            let f = p.start_face + i;
+            for k in 0..3 {
+                let e = rel_err(geo.face_centres[f][k], v[k], bb);
+                worst = worst.max(e);
+                assert!(
+                    e <= tolerance,
+                    "{name}: face {f} centre ours {:?} Debian {v:?}",
+                    geo.face_centres[f]
+                );
+            }
+        }
+    }
+    worst
+}
+
+/// Cell volumes and centres, and patch face centres, against Debian's postProcess.
+///
+/// On the ascii meshes Debian's blockMesh writes they agree to 1e-10 relative (in practice
+/// ~6e-15): Debian reads ascii numbers through long double, and rounding twice makes a few
+/// near-halfway decimals (2 of 75036 coordinates in pitzDaily) one ulp away from the nearest
+/// double, which our reader returns. Given the same doubles (the mesh written in binary by our
+/// writer), the geometry is bit-identical.
 #[test]
 fn geometry_matches_debian_postprocess() {
     if !openfoam_available("postProcess") || !openfoam_available("blockMesh") {
@@ -389,64 +459,21 @@ fn geometry_matches_debian_postprocess() {
         if dual {
             run_tool(&case, "polyDualMesh", &["60", "-overwrite"]);
         }
-        // 17 significant digits: Debian's values are written exactly.
-        set_control(&case, "writePrecision", "17");
-        set_control(&case, "startFrom", "startTime");
-        set_control(&case, "startTime", "0");
-        std::fs::create_dir_all(case.join("0")).unwrap();
-        run_tool(
-            &case,
-            "postProcess",
-            &["-funcs", "(writeCellCentres writeCellVolumes)"],
-        );
-        let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
-        let geo = MeshGeometry::new(&mesh);
-        let (vols, _) = field_values(&case.join("0/V"));
-        let (ctrs, patch_ctrs) = field_values(&case.join("0/C"));
-        assert_eq!(vols.len(), mesh.n_cells(), "{name}: V");
-        assert_eq!(ctrs.len(), mesh.n_cells(), "{name}: C");
-        let rel_err = |a: f64, b: f64, scale: f64| (a - b).abs() / scale.max(1e-300);
-        let bb = mesh.points.iter().fold(0.0f64, |m, p| {
-            m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs())
-        });
-        for c in 0..mesh.n_cells() {
-            let e = rel_err(geo.cell_volumes[c], vols[c][0], vols[c][0].abs());
-            worst = worst.max(e);
-            assert!(
-                e <= 1e-10,
-                "{name}: cell {c} volume ours {} Debian {}",
-                geo.cell_volumes[c],
-                vols[c][0]
-            );
-            for k in 0..3 {
-                let e = rel_err(geo.cell_centres[c][k], ctrs[c][k], bb);
-                worst = worst.max(e);
-                assert!(
-                    e <= 1e-10,
-                    "{name}: cell {c} centre ours {:?} Debian {:?}",
-                    geo.cell_centres[c],
-                    ctrs[c]
-                );
-            }
-        }
-        for (pname, vals) in patch_ctrs {
-            let p = mesh.patches.iter().find(|p| p.name == pname).unwrap();
-            assert_eq!(vals.len(), p.n_faces, "{name}: patch {pname}");
-            for (i, v) in vals.iter().enumerate() {
-                let f = p.start_face + i;
-                for k in 0..3 {
-                    let e = rel_err(geo.face_centres[f][k], v[k], bb);
-                    worst = worst.max(e);
-                    assert!(
-                        e <= 1e-10,
-                        "{name}: face {f} centre ours {:?} Debian {v:?}",
-                        geo.face_centres[f]
-                    );
-                }
-            }
-        }
+        // The same mesh in binary, written by us: Debian reads exactly our doubles.
+        let bin = tmp.path().join(format!("{name}-binary"));
+        copy_case(&case.join("system"), &bin.join("system"));
+        PolyMesh::read(&case.join("constant/polyMesh"))
+            .unwrap()
+            .write(
+                &bin.join("constant/polyMesh"),
+                &rarefoam::foam::mesh_io::WriteOptions::binary(),
+            )
+            .unwrap();
+        worst = worst.max(compare_geometry(&case, name, 1e-10));
+        let exact = compare_geometry(&bin, &format!("{name} (binary)"), 0.0);
+        assert_eq!(exact, 0.0);
     }
-    eprintln!("largest relative difference from Debian's postProcess: {worst:e}");
+    eprintln!("largest relative difference from Debian's postProcess on ascii meshes: {worst:e}");
 }
 
 /// Meshes written by our writer (ascii, binary, gzipped) are read by Debian's checkMesh, which

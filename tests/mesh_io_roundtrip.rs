@@ -276,3 +276,35 @@ fn topo_set_zones_round_trip() {
     fs::remove_dir_all(debian.join("sets")).unwrap();
     assert_same_dirs(&ours, &debian, "cavityZones");
 }
+
+/// Debian's foamFormatConvert output (binary; it writes `inGroups 1 ( wall );`) reads as the mesh.
+#[test]
+fn foam_format_convert_output_reads() {
+    if !openfoam_available("foamFormatConvert") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tutorial_with_mesh(
+        tmp.path(),
+        "incompressible/simpleFoam/pitzDaily",
+        "pitzDaily",
+    );
+    let ascii = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+    set_control(&case, "writeFormat", "binary");
+    run_tool(&case, "foamFormatConvert", &["-constant"]);
+    let text = fs::read(case.join("constant/polyMesh/boundary")).unwrap();
+    assert!(
+        String::from_utf8_lossy(&text).contains("inGroups        1 ( wall );"),
+        "the spaced count form is what this test is about"
+    );
+    let binary = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+    assert_eq!(binary.patches, ascii.patches);
+    assert!(binary.faces == ascii.faces && binary.owner == ascii.owner);
+    // Debian parsed the ascii points through long double: at most one ulp from ours.
+    for (a, b) in ascii.points.iter().zip(&binary.points) {
+        for k in 0..3 {
+            let d = (a[k].to_bits() as i64 - b[k].to_bits() as i64).abs();
+            assert!(d <= 1, "{a:?} vs {b:?}");
+        }
+    }
+}

@@ -362,6 +362,23 @@ fn typed_list<'a>(d: &'a Dict, key: &str) -> Result<&'a Value> {
     };
     match rest {
         [one] => Ok(one),
+        // `1 ( wall )` as OpenFOAM's foamFormatConvert writes it: a count, then the list.
+        [Value {
+            kind: ValueKind::Int(n),
+            ..
+        }, list]
+            if list.as_list().is_ok() =>
+        {
+            let len = list.as_list()?.len();
+            if *n as usize != len || *n < 0 {
+                return Err(FoamError::at_key(
+                    &list.loc,
+                    key,
+                    format!("the count says {n} elements but the list holds {len}"),
+                ));
+            }
+            Ok(list)
+        }
         [] => Err(FoamError::at_key(
             &e.key_loc,
             key,
