@@ -533,3 +533,97 @@ fn the_lunar_plume_tutorial_mesh() {
     let errs = compare_case(&case, "axisymmetricPlume");
     assert!(errs.is_empty(), "{}", errs.join("\n"));
 }
+
+/// Given the same doubles (the tutorial mesh written in binary by our writer) and 17 printed
+/// digits, our report is Debian's, line for line: the figures are computed bit for bit alike.
+/// (`<<Writing ... to set` lines are Debian's only; on cyclic meshes the coupled-point mismatch
+/// and skewness noise are left out, see the module notes of `rarefoam::mesh::check`.)
+#[test]
+fn reports_are_identical_to_17_digits_on_binary_meshes() {
+    if !openfoam_available("checkMesh") || !openfoam_available("blockMesh") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let mut errs = Vec::new();
+    for (rel, name, post) in [
+        (
+            "incompressible/simpleFoam/pitzDaily",
+            "pitzDaily",
+            Post::None,
+        ),
+        (
+            "lagrangian/reactingParcelFoam/cylinder",
+            "cylinder",
+            Post::None,
+        ),
+        (
+            "incompressible/pimpleFoam/laminar/movingCone",
+            "movingCone",
+            Post::None,
+        ),
+        ("mesh/blockMesh/sphere", "sphere", Post::None),
+        ("mesh/blockMesh/pipe", "pipeDual", Post::Dual),
+        (
+            "incompressible/icoFoam/cavity/cavity",
+            "cavityDual",
+            Post::Dual,
+        ),
+        (
+            "discreteMethods/dsmcFoam/freeSpacePeriodic",
+            "freeSpacePeriodic",
+            Post::None,
+        ),
+    ] {
+        let case = tutorial_with_mesh(tmp.path(), rel, name);
+        if let Post::Dual = post {
+            run_tool(&case, "polyDualMesh", &["60", "-overwrite"]);
+        }
+        let bin = tmp.path().join(format!("{name}-binary"));
+        copy_case(&case.join("system"), &bin.join("system"));
+        set_control(&bin, "writePrecision", "17");
+        PolyMesh::read(&case.join("constant/polyMesh"))
+            .unwrap()
+            .write(
+                &bin.join("constant/polyMesh"),
+                &rarefoam::foam::mesh_io::WriteOptions::binary(),
+            )
+            .unwrap();
+        let keep = |l: &&str| {
+            let t = l.trim_start();
+            !t.starts_with("<<Writing")
+                && !t.starts_with("Note:")
+                && !(name == "freeSpacePeriodic"
+                    && (t.starts_with("Max skewness")
+                        || t.starts_with("Coupled point location match")))
+        };
+        let section = |text: &str| -> Vec<String> {
+            let s = text.find("Mesh stats").unwrap();
+            text[s..]
+                .lines()
+                .take_while(|l| !l.starts_with("End"))
+                .filter(keep)
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+                .join("\n")
+                .trim_end()
+                .lines()
+                .map(str::to_string)
+                .collect()
+        };
+        let deb = section(&run_tool(&bin, "checkMesh", &[]));
+        let ours = section(&check::command(&bin).unwrap());
+        if deb != ours {
+            let at = deb
+                .iter()
+                .zip(&ours)
+                .position(|(a, b)| a != b)
+                .unwrap_or(deb.len().min(ours.len()));
+            errs.push(format!(
+                "{name}: line {at}:\n Debian {:?}\n ours   {:?}",
+                deb.get(at),
+                ours.get(at)
+            ));
+        }
+    }
+    assert!(errs.is_empty(), "{}", errs.join("\n"));
+}

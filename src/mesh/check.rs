@@ -30,6 +30,16 @@ const SMALL: f64 = 1.0e-15;
 const VGREAT: f64 = 1.0e300;
 const GREAT: f64 = 1.0e15;
 
+/// OpenFOAM's `radToDeg`: `rad*180.0/pi`, in that order (Rust's `to_degrees` rounds differently).
+fn rad_to_deg(rad: f64) -> f64 {
+    rad * 180.0 / std::f64::consts::PI
+}
+
+/// OpenFOAM's `degToRad`: `deg*pi/180.0`.
+fn deg_to_rad(deg: f64) -> f64 {
+    deg * std::f64::consts::PI / 180.0
+}
+
 /// Run the command on `<case>/constant/polyMesh`; returns the report to print.
 pub fn command(case: &Path) -> Result<String> {
     let dir = case.join("constant").join("polyMesh");
@@ -240,6 +250,19 @@ fn fmt_vec(v: &Vec3, p: usize) -> String {
         fmt_scalar(v.y, p),
         fmt_scalar(v.z, p)
     )
+}
+
+/// Columns as C++ `setw` writes them: padded to the width (never cut), left or right aligned.
+fn cols(items: &[(&str, usize)], right: bool) -> String {
+    let mut s = String::new();
+    for (text, w) in items {
+        if right {
+            let _ = write!(s, "{text:>w$}");
+        } else {
+            let _ = write!(s, "{text:<w$}");
+        }
+    }
+    s
 }
 
 /// `primitiveMesh::calcPointOrder`: the number of internal points when the points are ordered
@@ -727,20 +750,31 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
         out,
         "Checking patch topology for multiply connected surfaces..."
     );
+    // Debian's Info stream keeps the right alignment the polyhedra breakdown switched on.
+    let right = t.polyhedra > 0;
     let _ = writeln!(
         out,
-        "    {:<20}{:<9}{:<9}{:<34}",
-        "Patch", "Faces", "Points", "Surface topology"
+        "    {}",
+        cols(
+            &[
+                ("Patch", 20),
+                ("Faces", 9),
+                ("Points", 9),
+                ("Surface topology", 34)
+            ],
+            right
+        )
     );
     for pa in &mesh.patches {
         if pa.patch_type == "processor" {
             continue;
         }
         let (np, topo) = patch_topology(mesh, pa.start_face, pa.n_faces);
+        let (nf, np) = (pa.n_faces.to_string(), np.to_string());
         let _ = writeln!(
             out,
-            "    {:<20}{:<9}{:<9}{:<34}",
-            pa.name, pa.n_faces, np, topo
+            "    {}",
+            cols(&[(&pa.name, 20), (&nf, 9), (&np, 9), (topo, 34)], right)
         );
     }
     let _ = writeln!(out);
@@ -753,8 +787,16 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
     } else {
         let _ = writeln!(
             out,
-            "    {:<20}{:<9}{:<9}{:<34}",
-            "FaceZone", "Faces", "Points", "Surface topology"
+            "    {}",
+            cols(
+                &[
+                    ("FaceZone", 20),
+                    ("Faces", 9),
+                    ("Points", 9),
+                    ("Surface topology", 34)
+                ],
+                right
+            )
         );
         for z in &mesh.face_zones {
             let sub = PolyMesh {
@@ -769,13 +811,11 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
                 ..Default::default()
             };
             let (np, topo) = patch_topology(&sub, 0, sub.faces.len());
+            let (nf, np) = (z.labels.len().to_string(), np.to_string());
             let _ = writeln!(
                 out,
-                "    {:<20}{:<9}{:<9}{:<34}",
-                z.name,
-                z.labels.len(),
-                np,
-                topo
+                "    {}",
+                cols(&[(&z.name, 20), (&nf, 9), (&np, 9), (topo, 34)], right)
             );
         }
     }
@@ -786,8 +826,16 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
     } else {
         let _ = writeln!(
             out,
-            "    {:<20}{:<13}{:<13}{:<13}BoundingBox",
-            "CellZone", "Cells", "Points", "Volume"
+            "    {}BoundingBox",
+            cols(
+                &[
+                    ("CellZone", 20),
+                    ("Cells", 13),
+                    ("Points", 13),
+                    ("Volume", 13)
+                ],
+                right
+            )
         );
         let mut is_zone_point = vec![false; mesh.n_points()];
         for z in &mesh.cell_zones {
@@ -809,13 +857,14 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
                     }
                 }
             }
+            let (nc, np, vol) = (z.labels.len().to_string(), npts.to_string(), g(v));
             let _ = writeln!(
                 out,
-                "    {:<19} {:<12} {:<12} {:<12} {} {}",
-                z.name,
-                z.labels.len(),
-                npts,
-                g(v),
+                "    {} {} {} {} {} {}",
+                cols(&[(&z.name, 19)], right),
+                cols(&[(&nc, 12)], right),
+                cols(&[(&np, 12)], right),
+                cols(&[(&vol, 12)], right),
                 fmt_vec(&lo, p),
                 fmt_vec(&hi, p)
             );
@@ -864,7 +913,7 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
                 .collect();
             for (i, w) in &wedges {
                 let pa = &mesh.patches[*i];
-                let angle = w.cos_angle.clamp(-1.0, 1.0).acos().to_degrees();
+                let angle = rad_to_deg(w.cos_angle.acos());
                 let _ = writeln!(out, "    Wedge {} with angle {} degrees", pa.name, g(angle));
                 let opposite = wedges.iter().find(|(j, o)| {
                     j != i
@@ -1003,7 +1052,7 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
             g(q.total_volume)
         );
     }
-    let severe_cos = NON_ORTH_THRESHOLD.to_radians().cos();
+    let severe_cos = deg_to_rad(NON_ORTH_THRESHOLD).cos();
     let severe = a
         .ortho
         .iter()
@@ -1380,7 +1429,7 @@ fn analyse(mesh: &PolyMesh) -> Analysis {
             n_summed += 1;
         }
     }
-    let to_deg = |c: f64| c.clamp(-1.0, 1.0).acos().to_degrees();
+    let to_deg = |c: f64| rad_to_deg(c.clamp(-1.0, 1.0).acos());
     let (max_non_orthogonality, average_non_orthogonality) = if n_summed > 0 {
         (to_deg(min_ddots), to_deg(sum_ddots / n_summed as f64))
     } else {
