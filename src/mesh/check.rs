@@ -207,13 +207,79 @@ fn coupling(mesh: &PolyMesh, geo: &MeshGeometry) -> Coupling {
         }
         c.coupled[pi] = true;
         c.owner_side[pi] = pi < ni;
+        let sep = separation(mesh, geo, p, q);
         for i in 0..p.n_faces {
             let (f, g) = (p.start_face + i, q.start_face + i);
             c.partner[f - n_int] = Some(g as u32);
-            c.shift[f - n_int] = geo.face_centres[f] - geo.face_centres[g];
+            // transformPosition on this side subtracts the separation.
+            let s = match sep.len() {
+                0 => Vec3::zeros(),
+                1 => sep[0],
+                _ => sep[i],
+            };
+            c.shift[f - n_int] = -s;
         }
     }
     c
+}
+
+/// `coupledPolyPatch::calcFaceTol`: a typical size of each face of a patch.
+fn face_tolerances(mesh: &PolyMesh, geo: &MeshGeometry, p: &Patch) -> Vec<f64> {
+    (p.start_face..p.start_face + p.n_faces)
+        .map(|f| {
+            let cc = geo.face_centres[f];
+            let mut max_len_sqr = -GREAT;
+            let mut max_cmpt = -GREAT;
+            for &pt in mesh.faces.get(f) {
+                let x = mesh.points[pt as usize];
+                let d = x - cc;
+                max_len_sqr = max_len_sqr.max(d.x * d.x + d.y * d.y + d.z * d.z);
+                max_cmpt = max_cmpt.max(x.x.abs().max(x.y.abs()).max(x.z.abs()));
+            }
+            SMALL.max((SMALL * max_cmpt).max(max_len_sqr.sqrt()))
+        })
+        .collect()
+}
+
+/// The separation of a translational cyclic patch `p` from its neighbour `q`, as
+/// `coupledPolyPatch::calcTransformTensors` computes it: `(n & (Cr - Cf))*n` per face, collapsed
+/// to one vector when all agree within the match tolerance, and to none when that one is smaller
+/// than the tolerance (collocated halves).
+fn separation(mesh: &PolyMesh, geo: &MeshGeometry, p: &Patch, q: &Patch) -> Vec<Vec3> {
+    let match_tol = p
+        .extra
+        .iter()
+        .find(|(k, _)| k == "matchTolerance")
+        .and_then(|(_, v)| v.parse::<f64>().ok())
+        .unwrap_or(1.0e-4);
+    let tols: Vec<f64> = face_tolerances(mesh, geo, p)
+        .into_iter()
+        .map(|t| match_tol * t)
+        .collect();
+    let mut sep: Vec<Vec3> = (0..p.n_faces)
+        .map(|i| {
+            let (f, g) = (p.start_face + i, q.start_face + i);
+            let a = &geo.face_areas[f];
+            let m = mag(a);
+            let n = Vec3::new(a.x / m, a.y / m, a.z / m);
+            let d = dot(&n, &(geo.face_centres[g] - geo.face_centres[f]));
+            Vec3::new(d * n.x, d * n.y, d * n.z)
+        })
+        .collect();
+    if sep.is_empty() {
+        return sep;
+    }
+    let same = sep.iter().zip(&tols).all(|(s, t)| {
+        let d = s - sep[0];
+        d.x * d.x + d.y * d.y + d.z * d.z <= t * t
+    });
+    if same {
+        sep.truncate(1);
+        if mag(&sep[0]) < tols[0] {
+            sep.clear();
+        }
+    }
+    sep
 }
 
 /// Numbers checkMesh reports.
