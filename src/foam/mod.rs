@@ -11,6 +11,7 @@ pub mod field_io;
 pub mod foam_dictionary;
 pub mod format;
 pub mod mesh_io;
+pub mod vtk;
 
 pub use dict::{Dict, Entry, EntryKind, FromValue, Value, ValueKind};
 pub use error::{FoamError, Loc, Result};

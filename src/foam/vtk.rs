@@ -1,0 +1,353 @@
+//! Legacy VTK output (`rarefoam toVTK`): the cells of a polyMesh as an unstructured grid with
+//! the volume fields as cell data, and each cloud as poly data (one vertex per parcel) with the
+//! parcel properties as point data. ASCII, full double precision, readable by ParaView/VisIt and
+//! by the `vtk`/`meshio` Python packages.
+//!
+//! Cells are written with their VTK shape when they are one (hexahedron, wedge, pyramid,
+//! tetrahedron, found from the faces as OpenFOAM's cell models would match them), and as
+//! `VTK_POLYHEDRON` (face stream) otherwise.
+
+use super::cloud_io::{Cloud, CloudFieldData};
+use super::error::{FoamError, Result};
+use super::field_io::VolField;
+use super::mesh_io::PolyMesh;
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+pub const VTK_TETRA: u8 = 10;
+pub const VTK_HEXAHEDRON: u8 = 12;
+pub const VTK_WEDGE: u8 = 13;
+pub const VTK_PYRAMID: u8 = 14;
+pub const VTK_POLYHEDRON: u8 = 42;
+
+/// Round-trip formatting of a double (shortest representation that reads back exactly).
+fn num(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// The faces of each cell (owner faces and neighbour faces, in face order).
+pub fn cell_faces(mesh: &PolyMesh) -> Vec<Vec<usize>> {
+    let mut cells = vec![Vec::new(); mesh.n_cells()];
+    for (f, &o) in mesh.owner.iter().enumerate() {
+        cells[o as usize].push(f);
+    }
+    for (f, &n) in mesh.neighbour.iter().enumerate() {
+        cells[n as usize].push(f);
+    }
+    for c in &mut cells {
+        c.sort_unstable();
+    }
+    cells
+}
+
+/// The face's points ordered so that its normal points into cell `cell`.
+fn inward(mesh: &PolyMesh, f: usize, cell: usize) -> Vec<u32> {
+    let mut pts = mesh.faces.get(f).to_vec();
+    if mesh.owner[f] as usize == cell {
+        pts.reverse();
+    }
+    pts
+}
+
+/// For the points of `base`, the point joined to each by an edge of the cell's other faces that
+/// is not in `base`.
+fn opposite(mesh: &PolyMesh, faces: &[usize], skip: &[usize], base: &[u32]) -> Option<Vec<u32>> {
+    let mut across: HashMap<u32, u32> = HashMap::new();
+    for &f in faces {
+        if skip.contains(&f) {
+            continue;
+        }
+        let pts = mesh.faces.get(f);
+        let n = pts.len();
+        for i in 0..n {
+            let (a, b) = (pts[i], pts[(i + 1) % n]);
+            if base.contains(&a) && !base.contains(&b) {
+                across.insert(a, b);
+            } else if base.contains(&b) && !base.contains(&a) {
+                across.insert(b, a);
+            }
+        }
+    }
+    base.iter().map(|p| across.get(p).copied()).collect()
+}
+
+/// The VTK cell type and point list of a cell; polyhedra get the face stream
+/// `[nFaces, n0, p.., n1, p.., ...]` with outward faces.
+pub fn vtk_cell(mesh: &PolyMesh, cell: usize, faces: &[usize]) -> (u8, Vec<u32>) {
+    let sizes: Vec<usize> = faces.iter().map(|&f| mesh.faces.get(f).len()).collect();
+    let n_tri = sizes.iter().filter(|&&s| s == 3).count();
+    let n_quad = sizes.iter().filter(|&&s| s == 4).count();
+    let shaped = match (faces.len(), n_tri, n_quad) {
+        (6, 0, 6) => {
+            let base = inward(mesh, faces[0], cell);
+            let top_face = faces
+                .iter()
+                .copied()
+                .find(|&f| f != faces[0] && mesh.faces.get(f).iter().all(|p| !base.contains(p)));
+            top_face.and_then(|t| {
+                opposite(mesh, faces, &[faces[0], t], &base).map(|top| {
+                    let mut v = base.clone();
+                    v.extend(top);
+                    (VTK_HEXAHEDRON, v)
+                })
+            })
+        }
+        (5, 2, 3) => {
+            let tris: Vec<usize> = faces
+                .iter()
+                .copied()
+                .filter(|&f| mesh.faces.get(f).len() == 3)
+                .collect();
+            // VTK's wedge: the first triangle's normal points away from the second.
+            let mut base = inward(mesh, tris[0], cell);
+            base.reverse();
+            opposite(mesh, faces, &tris, &base).map(|top| {
+                let mut v = base.clone();
+                v.extend(top);
+                (VTK_WEDGE, v)
+            })
+        }
+        (5, 4, 1) => {
+            let q = faces
+                .iter()
+                .copied()
+                .find(|&f| mesh.faces.get(f).len() == 4)
+                .expect("one quad");
+            let base = inward(mesh, q, cell);
+            apex(mesh, faces, &base).map(|a| {
+                let mut v = base.clone();
+                v.push(a);
+                (VTK_PYRAMID, v)
+            })
+        }
+        (4, 4, 0) => {
+            let base = inward(mesh, faces[0], cell);
+            apex(mesh, faces, &base).map(|a| {
+                let mut v = base.clone();
+                v.push(a);
+                (VTK_TETRA, v)
+            })
+        }
+        _ => None,
+    };
+    shaped.unwrap_or_else(|| {
+        let mut stream = vec![faces.len() as u32];
+        for &f in faces {
+            let mut pts = inward(mesh, f, cell);
+            pts.reverse();
+            stream.push(pts.len() as u32);
+            stream.extend(pts);
+        }
+        (VTK_POLYHEDRON, stream)
+    })
+}
+
+fn apex(mesh: &PolyMesh, faces: &[usize], base: &[u32]) -> Option<u32> {
+    faces
+        .iter()
+        .flat_map(|&f| mesh.faces.get(f).iter().copied())
+        .find(|p| !base.contains(p))
+}
+
+/// The legacy VTK text of the mesh's cells with cell data (`title` on the second line).
+pub fn unstructured_grid(
+    mesh: &PolyMesh,
+    fields: &[&VolField],
+    title: &str,
+    time: f64,
+) -> Result<String> {
+    let n_cells = mesh.n_cells();
+    let mut s = String::with_capacity(64 * (mesh.n_points() + n_cells * 4));
+    let _ = write!(
+        s,
+        "# vtk DataFile Version 2.0\n{}\nASCII\nDATASET UNSTRUCTURED_GRID\nFIELD FieldData 1\nTimeValue 1 1 double\n{}\n",
+        title.replace('\n', " "),
+        num(time)
+    );
+    let _ = writeln!(s, "POINTS {} double", mesh.n_points());
+    for p in &mesh.points {
+        let _ = writeln!(s, "{} {} {}", num(p.x), num(p.y), num(p.z));
+    }
+    let cf = cell_faces(mesh);
+    let cells: Vec<(u8, Vec<u32>)> = (0..n_cells).map(|c| vtk_cell(mesh, c, &cf[c])).collect();
+    // A polyhedron's CELLS entry is its face stream (VTK >= 5.8 legacy reader).
+    let size: usize = cells.iter().map(|(_, v)| v.len() + 1).sum();
+    let _ = writeln!(s, "CELLS {n_cells} {size}");
+    for (_, v) in &cells {
+        s.push_str(&v.len().to_string());
+        for p in v {
+            s.push(' ');
+            s.push_str(&p.to_string());
+        }
+        s.push('\n');
+    }
+    let _ = writeln!(s, "CELL_TYPES {n_cells}");
+    for (t, _) in &cells {
+        let _ = writeln!(s, "{t}");
+    }
+    if !fields.is_empty() {
+        let _ = write!(s, "CELL_DATA {n_cells}\nFIELD FieldData {}\n", fields.len());
+        for f in fields {
+            let n = f.kind.n_comp();
+            let vals = f.internal_data().expand(n_cells);
+            if vals.len() != n * n_cells {
+                return Err(FoamError::file(
+                    Path::new(&f.name),
+                    format!("{} values for {n_cells} cells", vals.len() / n),
+                ));
+            }
+            let _ = writeln!(s, "{} {n} {n_cells} double", f.name);
+            for c in vals.chunks(n) {
+                let parts: Vec<String> = c.iter().map(|x| num(*x)).collect();
+                s.push_str(&parts.join(" "));
+                s.push('\n');
+            }
+        }
+    }
+    Ok(s)
+}
+
+/// The legacy VTK text of a cloud: one vertex per parcel, the properties as point data.
+pub fn cloud_poly_data(cloud: &Cloud, time: f64) -> String {
+    let n = cloud.len();
+    let mut s = String::with_capacity(64 * n + 256);
+    let _ = write!(
+        s,
+        "# vtk DataFile Version 2.0\ncloud {}\nASCII\nDATASET POLYDATA\nFIELD FieldData 1\nTimeValue 1 1 double\n{}\nPOINTS {n} double\n",
+        cloud.name,
+        num(time)
+    );
+    for p in &cloud.positions {
+        let _ = writeln!(s, "{} {} {}", num(p.x), num(p.y), num(p.z));
+    }
+    let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
+    for i in 0..n {
+        let _ = writeln!(s, "1 {i}");
+    }
+    let _ = write!(
+        s,
+        "POINT_DATA {n}\nFIELD FieldData {}\n",
+        cloud.fields.len() + 1
+    );
+    let _ = writeln!(s, "cell 1 {n} int");
+    for c in &cloud.cells {
+        let _ = writeln!(s, "{c}");
+    }
+    for f in &cloud.fields {
+        match &f.data {
+            CloudFieldData::Scalar(v) => {
+                let _ = writeln!(s, "{} 1 {n} double", f.name);
+                for x in v {
+                    let _ = writeln!(s, "{}", num(*x));
+                }
+            }
+            CloudFieldData::Vector(v) => {
+                let _ = writeln!(s, "{} 3 {n} double", f.name);
+                for x in v {
+                    let _ = writeln!(s, "{} {} {}", num(x[0]), num(x[1]), num(x[2]));
+                }
+            }
+            CloudFieldData::Label(v) => {
+                let _ = writeln!(s, "{} 1 {n} int", f.name);
+                for x in v {
+                    let _ = writeln!(s, "{x}");
+                }
+            }
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::foam::mesh_io::{Faces, Vec3};
+
+    /// Two unit hexes side by side along x, as blockMesh numbers them.
+    fn two_hexes() -> PolyMesh {
+        let mut points = Vec::new();
+        for z in [0.0, 1.0] {
+            for y in [0.0, 1.0] {
+                for x in [0.0, 1.0, 2.0] {
+                    points.push(Vec3::new(x, y, z));
+                }
+            }
+        }
+        // point (i, j, k) = i + 3 j + 6 k
+        let p = |i: u32, j: u32, k: u32| i + 3 * j + 6 * k;
+        let mut faces = Faces::new();
+        // internal face x = 1, normal +x (owner 0 -> neighbour 1)
+        faces.push(&[p(1, 0, 0), p(1, 1, 0), p(1, 1, 1), p(1, 0, 1)]);
+        let mut owner = vec![0];
+        // boundary faces with outward normals
+        for (c, face) in [
+            (0, [p(0, 0, 0), p(0, 0, 1), p(0, 1, 1), p(0, 1, 0)]), // x = 0
+            (1, [p(2, 0, 0), p(2, 1, 0), p(2, 1, 1), p(2, 0, 1)]), // x = 2
+            (0, [p(0, 0, 0), p(1, 0, 0), p(1, 0, 1), p(0, 0, 1)]), // y = 0
+            (1, [p(1, 0, 0), p(2, 0, 0), p(2, 0, 1), p(1, 0, 1)]),
+            (0, [p(0, 1, 0), p(0, 1, 1), p(1, 1, 1), p(1, 1, 0)]), // y = 1
+            (1, [p(1, 1, 0), p(1, 1, 1), p(2, 1, 1), p(2, 1, 0)]),
+            (0, [p(0, 0, 0), p(0, 1, 0), p(1, 1, 0), p(1, 0, 0)]), // z = 0
+            (1, [p(1, 0, 0), p(1, 1, 0), p(2, 1, 0), p(2, 0, 0)]),
+            (0, [p(0, 0, 1), p(1, 0, 1), p(1, 1, 1), p(0, 1, 1)]), // z = 1
+            (1, [p(1, 0, 1), p(2, 0, 1), p(2, 1, 1), p(1, 1, 1)]),
+        ] {
+            faces.push(&face);
+            owner.push(c);
+        }
+        PolyMesh {
+            points,
+            faces,
+            owner,
+            neighbour: vec![1],
+            ..Default::default()
+        }
+    }
+
+    /// Signed volume of a VTK hexahedron from its point order (positive when VTK-valid).
+    fn hex_volume(m: &PolyMesh, v: &[u32]) -> f64 {
+        let p = |i: usize| m.points[v[i] as usize];
+        // bottom face normal (right hand) must point to the top face
+        let n = (p(1) - p(0)).cross(&(p(3) - p(0)));
+        n.dot(&(p(4) - p(0)))
+    }
+
+    #[test]
+    fn hexes_have_vtk_order() {
+        let m = two_hexes();
+        let cf = cell_faces(&m);
+        for c in 0..2 {
+            let (t, v) = vtk_cell(&m, c, &cf[c]);
+            assert_eq!(t, VTK_HEXAHEDRON);
+            assert_eq!(v.len(), 8);
+            assert!(hex_volume(&m, &v) > 0.0, "cell {c}: {v:?}");
+            // Each top point is above its bottom point along an edge of length 1.
+            for i in 0..4 {
+                let d = m.points[v[i + 4] as usize] - m.points[v[i] as usize];
+                assert!((d.norm() - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn grid_text_has_cells_and_data() {
+        let m = two_hexes();
+        let t = VolField::scalar("T", [0.; 7], vec![300.0, 301.5]);
+        let s = unstructured_grid(&m, &[&t], "box", 0.5).unwrap();
+        assert!(
+            s.starts_with("# vtk DataFile Version 2.0\nbox\nASCII\nDATASET UNSTRUCTURED_GRID\n")
+        );
+        assert!(s.contains("POINTS 12 double\n"));
+        assert!(s.contains("CELLS 2 18\n"));
+        assert!(s.contains("CELL_TYPES 2\n12\n12\n"));
+        assert!(s.contains("CELL_DATA 2\nFIELD FieldData 1\nT 1 2 double\n300.0\n301.5\n"));
+    }
+
+    #[test]
+    fn numbers_read_back_exactly() {
+        for x in [0.1, 1.0 / 3.0, -2.5e-7, 300.0, 1e300, 123456789.0] {
+            assert_eq!(num(x).parse::<f64>().unwrap(), x, "{}", num(x));
+        }
+    }
+}
