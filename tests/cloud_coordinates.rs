@@ -1,0 +1,95 @@
+//! Barycentric `coordinates` (what v1912 dsmcFoam stores, `geometry coordinates;`) converted to
+//! Cartesian positions through our tet decomposition equal the `positions` dsmcFoam writes
+//! beside them, parcel by parcel.
+
+#[path = "common/fields.rs"]
+mod fields_common;
+
+use fields_common::*;
+use rarefoam::foam::cloud_io::{Cloud, CloudGeometry, TetDecomposition};
+use rarefoam::foam::mesh_io::PolyMesh;
+use rarefoam::mesh::geometry::MeshGeometry;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+const TUTORIAL: &str =
+    "/usr/share/doc/openfoam-examples/examples/discreteMethods/dsmcFoam/freeSpacePeriodic";
+
+fn copy_dir(from: &Path, to: &Path) {
+    fs::create_dir_all(to).unwrap();
+    for e in fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let p = e.path();
+        if p.is_dir() {
+            copy_dir(&p, &to.join(e.file_name()));
+        } else {
+            fs::copy(&p, to.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+fn dsmc_one_step(format: &str) -> Option<(tempfile::TempDir, PathBuf)> {
+    for t in ["blockMesh", "dsmcInitialise", "dsmcFoam"] {
+        if !openfoam_tool(t) {
+            return None;
+        }
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = d.path().join("fsp");
+    copy_dir(Path::new(TUTORIAL), &case);
+    let cd = case.join("system/controlDict");
+    let text: String = fs::read_to_string(&cd)
+        .unwrap()
+        .lines()
+        .map(|l| match l.split_whitespace().next() {
+            Some("endTime") => "endTime 1e-6;".to_string(),
+            Some("writeInterval") => "writeInterval 1e-6;".to_string(),
+            Some("writeFormat") => format!("writeFormat {format};"),
+            _ => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    fs::write(&cd, text).unwrap();
+    run_tool(&case, "blockMesh", &[]);
+    run_tool(&case, "dsmcInitialise", &[]);
+    run_tool(&case, "dsmcFoam", &[]);
+    Some((d, case))
+}
+
+fn check(format: &str, tol: f64) {
+    let Some((_d, case)) = dsmc_one_step(format) else {
+        return;
+    };
+    let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap_or_else(|e| panic!("{e}"));
+    let geo = MeshGeometry::new(&mesh);
+    let t = case.join("1e-06");
+    let from_coords =
+        Cloud::read(&t, "dsmc", Some((&mesh, &geo.cell_centres))).unwrap_or_else(|e| panic!("{e}"));
+    let from_positions =
+        Cloud::read_geometry(&t, "dsmc", Some(CloudGeometry::Positions), None).unwrap();
+    assert_eq!(from_coords.len(), from_positions.len());
+    assert_eq!(from_coords.cells, from_positions.cells);
+    let mut worst = 0.0f64;
+    for (a, b) in from_coords.positions.iter().zip(&from_positions.positions) {
+        worst = worst.max((a - b).abs().max());
+    }
+    eprintln!("{format}: largest |coordinates->position - positions| = {worst:e} m");
+    assert!(
+        worst <= tol,
+        "{format}: worst difference {worst:e} m > {tol:e}"
+    );
+    // The base points: the hex mesh is convex, every face has a good decomposition from 0.
+    let tets = TetDecomposition::new(&mesh, &geo.cell_centres);
+    assert!(tets.base_points.iter().all(|b| *b == 0));
+}
+
+#[test]
+fn ascii_coordinates_give_the_positions() {
+    // Both files hold 10 significant digits (writePrecision 10) of coordinates in a 0.1 m box.
+    check("ascii", 2e-11);
+}
+
+#[test]
+fn binary_coordinates_give_the_positions_exactly() {
+    check("binary", 0.0);
+}
