@@ -55,7 +55,10 @@ fn reads_the_dsmc_tutorial_control_dict() {
 fn unknown_choices_list_the_valid_ones() {
     let e = open_err(&BASE.replace("writeControl    runTime;", "writeControl    runtime;"));
     assert!(e.contains("writeControl") && e.contains("runtime"), "{e}");
-    assert!(e.contains("timeStep, runTime, adjustableRunTime"), "{e}");
+    assert!(
+        e.contains("timeStep, runTime, adjustableRunTime, adjustable, none"),
+        "{e}"
+    );
     assert!(e.contains("controlDict:"), "{e}");
 
     let e = open_err(&BASE.replace("timeFormat      general;", "timeFormat      short;"));
@@ -94,6 +97,29 @@ fn missing_and_bad_values_name_the_key() {
     assert!(e.contains("timePrecision") && e.contains("1 to 18"), "{e}");
     let e = open_err(&BASE.replace("endTime         1e-3;", "endTime         soon;"));
     assert!(e.contains("endTime") && e.contains("number"), "{e}");
+}
+
+#[test]
+fn openfoam_aliases() {
+    // `adjustable` is v1912's short name of adjustableRunTime (176 of the tutorials use it).
+    let (_d, case) =
+        case_with(&BASE.replace("writeControl    runTime;", "writeControl    adjustable;"));
+    assert_eq!(
+        Case::open(&case).unwrap().control.write_control,
+        WriteControl::AdjustableRunTime
+    );
+    let (_d, case) = case_with(&BASE.replace("writeCompression off;", "writeCompression no;"));
+    assert!(!Case::open(&case).unwrap().control.write_compression);
+    let (_d, case) = case_with(&BASE.replace("writeControl    runTime;", "writeControl    none;"));
+    let c = Case::open(&case).unwrap();
+    assert_eq!(c.control.write_control, WriteControl::None);
+    let mut rt = RunTime::new(&c.control, 0.0, 0);
+    let mut writes = 0;
+    while rt.running() {
+        rt.advance();
+        writes += rt.is_write_time() as usize;
+    }
+    assert_eq!(writes, 0);
 }
 
 #[test]

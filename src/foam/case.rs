@@ -44,6 +44,8 @@ pub enum StopAt {
 /// every machine).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WriteControl {
+    /// `none`: the write control never asks for a write (`writeNow` still does).
+    None,
     TimeStep,
     RunTime,
     AdjustableRunTime,
@@ -123,6 +125,8 @@ const WRITE_CONTROL: &[&str] = &[
     "timeStep",
     "runTime",
     "adjustableRunTime",
+    "adjustable",
+    "none",
     "clockTime",
     "cpuTime",
 ];
@@ -174,7 +178,8 @@ impl ControlDict {
         let write_control = match opt_choice(d, "writeControl", WRITE_CONTROL)? {
             None | Some("timeStep") => WriteControl::TimeStep,
             Some("runTime") => WriteControl::RunTime,
-            Some("adjustableRunTime") => WriteControl::AdjustableRunTime,
+            Some("adjustableRunTime" | "adjustable") => WriteControl::AdjustableRunTime,
+            Some("none") => WriteControl::None,
             Some(other) => {
                 return Err(value_error(
                     d,
@@ -750,6 +755,7 @@ impl RunTime {
         }
         self.write_time = false;
         match self.write_control {
+            WriteControl::None => {}
             WriteControl::TimeStep => {
                 let every = self.write_interval as i64;
                 self.write_time = self.index % every == 0;

@@ -7,13 +7,17 @@
 //! tetrahedron, found from the faces as OpenFOAM's cell models would match them), and as
 //! `VTK_POLYHEDRON` (face stream) otherwise.
 
+use super::case::{list_times, write_file_maybe_gz, Case};
 use super::cloud_io::{Cloud, CloudFieldData};
+use super::dict::Dict;
 use super::error::{FoamError, Result};
-use super::field_io::VolField;
+use super::field_io::{FieldKind, VolField};
 use super::mesh_io::PolyMesh;
 use std::collections::HashMap;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::fs;
+use std::io::Read;
+use std::path::{Path, PathBuf};
 
 pub const VTK_TETRA: u8 = 10;
 pub const VTK_HEXAHEDRON: u8 = 12;
@@ -259,6 +263,132 @@ pub fn cloud_poly_data(cloud: &Cloud, time: f64) -> String {
     s
 }
 
+/// The class in a file's FoamFile header, from its first bytes (no full parse); None when the
+/// file has no header.
+fn peek_class(path: &Path) -> Option<String> {
+    let f = fs::File::open(path).ok()?;
+    let mut head = Vec::with_capacity(4096);
+    if path.extension().is_some_and(|e| e == "gz") {
+        flate2::read::GzDecoder::new(f)
+            .take(4096)
+            .read_to_end(&mut head)
+            .ok()?;
+    } else {
+        f.take(4096).read_to_end(&mut head).ok()?;
+    }
+    let text = String::from_utf8_lossy(&head);
+    let start = text.find("FoamFile")?;
+    let end = start + text[start..].find('}')?;
+    let header = &text[start..end];
+    let i = header.find("class")? + "class".len();
+    let rest = header[i..].trim_start();
+    let word: String = rest
+        .chars()
+        .take_while(|c| !c.is_whitespace() && *c != ';')
+        .collect();
+    Some(word)
+}
+
+/// `rarefoam toVTK -case DIR`: every time directory (and its clouds) to legacy VTK under
+/// `DIR/VTK/`, named as Debian's `foamToVTK -legacy` names them: `VTK/<case>_<index>.vtk` and
+/// `VTK/lagrangian/<cloud>/<cloud>_<index>.vtk`, the index from `<time>/uniform/time`. Returns
+/// the report to print.
+pub fn command(case_dir: &Path) -> Result<String> {
+    let case = Case::open(case_dir)?;
+    let mesh = PolyMesh::read(&case.poly_mesh_dir())?;
+    let mut centres: Option<Vec<super::mesh_io::Vec3>> = None;
+    let case_name = fs::canonicalize(case_dir)
+        .ok()
+        .and_then(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
+        .unwrap_or_else(|| "case".to_string());
+    let out_dir = case_dir.join("VTK");
+    let mut report = format!(
+        "Mesh: {} points, {} cells, {} patches\n",
+        mesh.n_points(),
+        mesh.n_cells(),
+        mesh.patches.len()
+    );
+    let times = list_times(case_dir)?;
+    if times.is_empty() {
+        return Err(FoamError::file(case_dir, "no time directories to convert"));
+    }
+    for (ti, t) in times.iter().enumerate() {
+        let tdir = case.time_dir(&t.name);
+        let index = read_time_index(&tdir)?.unwrap_or(ti as i64);
+        let mut files: Vec<PathBuf> = fs::read_dir(&tdir)
+            .map_err(|e| FoamError::io(&tdir, e))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file())
+            .collect();
+        files.sort();
+        let mut fields = Vec::new();
+        for p in files {
+            let is_vol = peek_class(&p)
+                .map(|c| FieldKind::from_vol_class(&c).is_some())
+                .unwrap_or(false);
+            if !is_vol {
+                continue;
+            }
+            let f = VolField::read(&p)?;
+            f.check_against(&mesh, &p)?;
+            fields.push(f);
+        }
+        let refs: Vec<&VolField> = fields.iter().collect();
+        let text = unstructured_grid(&mesh, &refs, &case_name, t.value)?;
+        fs::create_dir_all(&out_dir).map_err(|e| FoamError::io(&out_dir, e))?;
+        let path = out_dir.join(format!("{case_name}_{index}.vtk"));
+        write_file_maybe_gz(&path, text.as_bytes(), false)?;
+        let names: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
+        let _ = writeln!(
+            report,
+            "Time {}: {} ({})",
+            t.name,
+            path.display(),
+            if names.is_empty() {
+                "no fields".to_string()
+            } else {
+                names.join(" ")
+            }
+        );
+        let lag = tdir.join("lagrangian");
+        if lag.is_dir() {
+            let mut clouds: Vec<String> = fs::read_dir(&lag)
+                .map_err(|e| FoamError::io(&lag, e))?
+                .filter_map(|e| e.ok())
+                .filter(|e| e.path().is_dir())
+                .map(|e| e.file_name().to_string_lossy().to_string())
+                .collect();
+            clouds.sort();
+            for name in clouds {
+                if centres.is_none() {
+                    centres = Some(crate::mesh::geometry::MeshGeometry::new(&mesh).cell_centres);
+                }
+                let cc = centres.as_deref().unwrap_or(&[]);
+                let cloud = Cloud::read(&tdir, &name, Some((&mesh, cc)))?;
+                let dir = out_dir.join("lagrangian").join(&name);
+                fs::create_dir_all(&dir).map_err(|e| FoamError::io(&dir, e))?;
+                let path = dir.join(format!("{name}_{index}.vtk"));
+                write_file_maybe_gz(&path, cloud_poly_data(&cloud, t.value).as_bytes(), false)?;
+                let _ = writeln!(
+                    report,
+                    "    cloud {name}: {} parcels -> {}",
+                    cloud.len(),
+                    path.display()
+                );
+            }
+        }
+    }
+    Ok(report)
+}
+
+fn read_time_index(tdir: &Path) -> Result<Option<i64>> {
+    let p = tdir.join("uniform").join("time");
+    if !p.is_file() && !p.with_extension("gz").is_file() {
+        return Ok(None);
+    }
+    Dict::read(&p)?.lookup_opt::<i64>("index")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -317,8 +447,8 @@ mod tests {
     fn hexes_have_vtk_order() {
         let m = two_hexes();
         let cf = cell_faces(&m);
-        for c in 0..2 {
-            let (t, v) = vtk_cell(&m, c, &cf[c]);
+        for (c, faces) in cf.iter().enumerate() {
+            let (t, v) = vtk_cell(&m, c, faces);
             assert_eq!(t, VTK_HEXAHEDRON);
             assert_eq!(v.len(), 8);
             assert!(hex_volume(&m, &v) > 0.0, "cell {c}: {v:?}");

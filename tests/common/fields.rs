@@ -177,3 +177,45 @@ pub fn vtk_xml_arrays(text: &str) -> Vec<(String, usize, Vec<f64>)> {
 pub fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs()).max(1e-30)
 }
+
+/// POINTS, CELLS and CELL_TYPES of a legacy ascii VTK unstructured grid.
+pub fn vtk_legacy_grid(text: &str) -> (Vec<[f64; 3]>, Vec<Vec<u32>>, Vec<u8>) {
+    let toks: Vec<&str> = text.split_whitespace().collect();
+    let at = |k: &str| {
+        toks.iter()
+            .position(|t| *t == k)
+            .unwrap_or_else(|| panic!("no {k} in the VTK file"))
+    };
+    let i = at("POINTS");
+    let n: usize = toks[i + 1].parse().unwrap();
+    let pts: Vec<[f64; 3]> = (0..n)
+        .map(|p| {
+            let b = i + 3 + 3 * p;
+            [
+                toks[b].parse().unwrap(),
+                toks[b + 1].parse().unwrap(),
+                toks[b + 2].parse().unwrap(),
+            ]
+        })
+        .collect();
+    let i = at("CELLS");
+    let nc: usize = toks[i + 1].parse().unwrap();
+    let mut j = i + 3;
+    let mut cells = Vec::with_capacity(nc);
+    for _ in 0..nc {
+        let m: usize = toks[j].parse().unwrap();
+        cells.push(
+            toks[j + 1..j + 1 + m]
+                .iter()
+                .map(|t| t.parse().unwrap())
+                .collect(),
+        );
+        j += m + 1;
+    }
+    let i = at("CELL_TYPES");
+    let types = toks[i + 2..i + 2 + nc]
+        .iter()
+        .map(|t| t.parse().unwrap())
+        .collect();
+    (pts, cells, types)
+}
