@@ -20,8 +20,8 @@
 
 use super::case::{keyword_line, TimeWriter, WriteOptions};
 use super::error::{FoamError, Loc, Result, SourceFile};
-use super::field_io::{file_header, write_list};
-use super::format::{fmt_scalar, FOOTER};
+use super::field_io::{file_header, push_scalar, write_list};
+use super::format::FOOTER;
 use super::mesh_io::{PolyMesh, Vec3};
 use std::fs;
 use std::io::Read;
@@ -138,24 +138,39 @@ impl Cloud {
             file_header(&self.class, Some(&loc), "positions", opts.binary(), None).into_bytes();
         out.extend_from_slice(format!("{}\n(\n", self.len()).as_bytes());
         let p = opts.precision;
-        for (x, c) in self.positions.iter().zip(&self.cells) {
-            if opts.binary() {
+        if opts.binary() {
+            for (x, c) in self.positions.iter().zip(&self.cells) {
                 out.push(b'(');
                 for v in [x.x, x.y, x.z] {
                     out.extend_from_slice(&v.to_le_bytes());
                 }
                 out.extend_from_slice(&(*c as i32).to_le_bytes());
                 out.extend_from_slice(b")\n");
-            } else {
-                out.extend_from_slice(
-                    format!(
-                        "({} {} {}) {c}\n",
-                        fmt_scalar(x.x, p),
-                        fmt_scalar(x.y, p),
-                        fmt_scalar(x.z, p)
-                    )
-                    .as_bytes(),
-                );
+            }
+        } else {
+            use rayon::prelude::*;
+            use std::fmt::Write as _;
+            const CHUNK: usize = 8192;
+            let parts: Vec<String> = self
+                .positions
+                .par_chunks(CHUNK)
+                .zip(self.cells.par_chunks(CHUNK))
+                .map(|(xs, cs)| {
+                    let mut t = String::with_capacity(xs.len() * (3 * p + 30));
+                    for (x, c) in xs.iter().zip(cs) {
+                        t.push('(');
+                        push_scalar(&mut t, x.x, p);
+                        t.push(' ');
+                        push_scalar(&mut t, x.y, p);
+                        t.push(' ');
+                        push_scalar(&mut t, x.z, p);
+                        let _ = writeln!(t, ") {c}");
+                    }
+                    t
+                })
+                .collect();
+            for part in parts {
+                out.extend_from_slice(part.as_bytes());
             }
         }
         out.extend_from_slice(b")\n");

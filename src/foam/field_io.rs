@@ -491,17 +491,61 @@ fn parse_dimensions(v: &Value) -> Result<[f64; 7]> {
     }
 }
 
+/// Append `x` as `%.{precision}g` writes it (the same text as [`fmt_scalar`], without its
+/// allocations: this is the hot loop of ascii output).
+pub fn push_scalar(out: &mut String, x: f64, precision: usize) {
+    use std::fmt::Write as _;
+    let p = precision.max(1);
+    if !x.is_finite() || x == 0.0 {
+        out.push_str(&fmt_scalar(x, p));
+        return;
+    }
+    let start = out.len();
+    let _ = write!(out, "{:.*e}", p - 1, x);
+    let epos = start + out[start..].find('e').expect("exponent in {:e} output");
+    let exp: i32 = out[epos + 1..].parse().expect("integer exponent");
+    if exp < -4 || exp >= p as i32 {
+        // Scientific: strip trailing zeros of the mantissa, exponent with sign and 2 digits.
+        out.truncate(epos);
+        if out[start..].contains('.') {
+            let t = out.trim_end_matches('0').len();
+            out.truncate(t);
+            if out.ends_with('.') {
+                out.pop();
+            }
+        }
+        out.push('e');
+        out.push(if exp < 0 { '-' } else { '+' });
+        let a = exp.unsigned_abs();
+        if a < 10 {
+            out.push('0');
+        }
+        let _ = write!(out, "{a}");
+    } else {
+        out.truncate(start);
+        let decimals = (p as i32 - 1 - exp).max(0) as usize;
+        let _ = write!(out, "{:.*}", decimals, x);
+        if out[start..].contains('.') {
+            let t = out.trim_end_matches('0').len();
+            out.truncate(t);
+            if out.ends_with('.') {
+                out.pop();
+            }
+        }
+    }
+}
+
 /// Append one element (`x` or `(x y z)`) in ascii.
 fn push_element(out: &mut String, e: &[f64], precision: usize) {
     if e.len() == 1 {
-        out.push_str(&fmt_scalar(e[0], precision));
+        push_scalar(out, e[0], precision);
     } else {
         out.push('(');
         for (i, x) in e.iter().enumerate() {
             if i > 0 {
                 out.push(' ');
             }
-            out.push_str(&fmt_scalar(*x, precision));
+            push_scalar(out, *x, precision);
         }
         out.push(')');
     }
@@ -547,13 +591,28 @@ pub(crate) fn write_list(out: &mut Vec<u8>, v: &[f64], n_comp: usize, opts: &Wri
         }
         s.push(')');
     } else {
-        s.reserve(len * (n_comp * (p + 7) + 3));
+        use rayon::prelude::*;
         s.push_str(&format!("\n{len}\n(\n"));
-        for e in v.chunks(n_comp) {
-            push_element(&mut s, e, p);
-            s.push('\n');
+        out.extend_from_slice(s.as_bytes());
+        // Formatting dominates: chunks in parallel, joined in order (same bytes for any number
+        // of threads).
+        const CHUNK: usize = 8192;
+        let parts: Vec<String> = v
+            .par_chunks(CHUNK * n_comp)
+            .map(|chunk| {
+                let mut t = String::with_capacity(chunk.len() * (p + 8));
+                for e in chunk.chunks(n_comp) {
+                    push_element(&mut t, e, p);
+                    t.push('\n');
+                }
+                t
+            })
+            .collect();
+        for part in parts {
+            out.extend_from_slice(part.as_bytes());
         }
-        s.push_str(")\n");
+        out.extend_from_slice(b")\n");
+        return;
     }
     out.extend_from_slice(s.as_bytes());
 }
@@ -1015,5 +1074,31 @@ mod tests {
             e.contains("no entry for patch 'front'") && e.contains("lowerWall, front"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn push_scalar_is_fmt_scalar() {
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut vals = vec![
+            0.0, -0.0, 1.0, 0.1, 1e-5, 9.99999e-5, 0.0001, 999999.5, 1e21, -3.5e-300,
+        ];
+        for _ in 0..20000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if v.is_finite() {
+                vals.push(v);
+            }
+            vals.push((x % 1_000_000) as f64 / 1000.0 - 500.0);
+            vals.push(((x % 2000) as f64 - 1000.0) * 1e-7);
+        }
+        for v in vals {
+            for p in [1, 3, 6, 10, 17] {
+                let mut s = String::from("x");
+                push_scalar(&mut s, v, p);
+                assert_eq!(&s[1..], fmt_scalar(v, p), "{v:e} at precision {p}");
+            }
+        }
     }
 }
