@@ -367,3 +367,74 @@ fn run_time_modifiable_stop_at_write_now() {
     assert!(e.contains("later") && e.contains("writeNow"), "{e}");
     assert_eq!(c.control.stop_at, StopAt::WriteNow);
 }
+
+#[test]
+fn write_time_is_atomic_and_purges_after_commit() {
+    use rarefoam::foam::field_io::VolField;
+    let (_d, case) = case_with(
+        &BASE
+            .replace("writeControl    runTime;", "writeControl    timeStep;")
+            .replace("writeInterval   1e-4;", "writeInterval   2;")
+            .replace("purgeWrite      0;", "purgeWrite      2;")
+            .replace("endTime         1e-3;", "endTime         1e-5;"),
+    );
+    fs::create_dir_all(case.join("0")).unwrap();
+    let c = Case::open(&case).unwrap();
+    let mut rt = RunTime::new(&c.control, 0.0, 0);
+    let t = VolField::scalar("T", [0., 0., 0., 1., 0., 0., 0.], vec![1.0, 2.0]);
+    let mut written = Vec::new();
+    while rt.running() {
+        rt.advance();
+        if rt.is_write_time() {
+            c.write_time(&mut rt, &[&t], &[]).unwrap();
+            written.push(rt.name().to_string());
+            // Never more than purgeWrite times from this run, and the initial time stays.
+            let names: Vec<_> = list_times(&case)
+                .unwrap()
+                .into_iter()
+                .map(|i| i.name)
+                .collect();
+            assert!(names.len() <= 3, "{names:?}");
+            assert_eq!(names[0], "0");
+            assert_eq!(names.last().unwrap(), rt.name());
+        }
+    }
+    assert_eq!(written, ["2e-06", "4e-06", "6e-06", "8e-06", "1e-05"]);
+    let names: Vec<_> = list_times(&case)
+        .unwrap()
+        .into_iter()
+        .map(|i| i.name)
+        .collect();
+    assert_eq!(names, ["0", "8e-06", "1e-05"]);
+    assert!(case.join("1e-05/T").is_file() && case.join("1e-05/uniform/time").is_file());
+    // No hidden leftovers.
+    let hidden: Vec<_> = fs::read_dir(&case)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+}
+
+#[test]
+fn a_write_interrupted_by_a_panic_leaves_no_visible_time() {
+    let (_d, case) = case_with(BASE);
+    let root = case.clone();
+    let r = std::panic::catch_unwind(move || {
+        let w = TimeWriter::begin(&root, "0.5").unwrap();
+        w.write_file("U", b"partial", false).unwrap();
+        panic!("simulated crash in the middle of writing");
+    });
+    assert!(r.is_err());
+    assert!(!case.join("0.5").exists());
+    assert!(list_times(&case).unwrap().is_empty());
+    // A crashed process (no unwinding) leaves a hidden directory that no reader lists; the next
+    // write of that time clears it.
+    fs::create_dir_all(case.join(".0.5.tmp-99999/lagrangian")).unwrap();
+    assert!(list_times(&case).unwrap().is_empty());
+    let w = TimeWriter::begin(&case, "0.5").unwrap();
+    w.write_file("U", b"complete", false).unwrap();
+    w.commit().unwrap();
+    assert!(!case.join(".0.5.tmp-99999").exists());
+    assert_eq!(fs::read(case.join("0.5/U")).unwrap(), b"complete");
+}

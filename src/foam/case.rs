@@ -912,10 +912,17 @@ impl TimeWriter {
                 format!("'{name}' is not a valid time directory name"),
             ));
         }
-        let tmp = root.join(format!(".{name}.tmp-{}", std::process::id()));
-        if tmp.exists() {
-            fs::remove_dir_all(&tmp).map_err(|e| FoamError::io(&tmp, e))?;
+        // Leftovers of an earlier crashed write of this time (any process) go first.
+        let stale_prefix = format!(".{name}.tmp-");
+        if let Ok(rd) = fs::read_dir(root) {
+            for e in rd.flatten() {
+                if e.file_name().to_string_lossy().starts_with(&stale_prefix) {
+                    let p = e.path();
+                    fs::remove_dir_all(&p).map_err(|err| FoamError::io(&p, err))?;
+                }
+            }
         }
+        let tmp = root.join(format!(".{name}.tmp-{}", std::process::id()));
         fs::create_dir_all(&tmp).map_err(|e| FoamError::io(&tmp, e))?;
         Ok(TimeWriter {
             root: root.to_path_buf(),
@@ -1048,6 +1055,35 @@ pub fn write_file_maybe_gz(path: &Path, bytes: &[u8], compress: bool) -> Result<
     } else {
         fs::write(path, bytes).map_err(|e| FoamError::io(path, e))?;
         Ok(path.to_path_buf())
+    }
+}
+
+impl Case {
+    /// Write the current time of `rt` atomically: the volume fields, the clouds and
+    /// `uniform/time`, with the controlDict's write options; then, once the new directory is in
+    /// place, remove the times that `purgeWrite` no longer keeps. Returns the time directory.
+    pub fn write_time(
+        &self,
+        rt: &mut RunTime,
+        fields: &[&super::field_io::VolField],
+        clouds: &[&super::cloud_io::Cloud],
+    ) -> Result<PathBuf> {
+        let opts = self.control.write_options();
+        let w = TimeWriter::begin(&self.root, rt.name())?;
+        for f in fields {
+            f.write(&w, &opts)?;
+        }
+        for c in clouds {
+            c.write(&w, &opts)?;
+        }
+        write_time_dict(&w, rt, opts.precision)?;
+        let dir = w.commit()?;
+        for old in rt.record_write() {
+            if old != rt.name() {
+                self.remove_time(&old)?;
+            }
+        }
+        Ok(dir)
     }
 }
 
