@@ -480,4 +480,80 @@ mod tests {
             assert_eq!(num(x).parse::<f64>().unwrap(), x, "{}", num(x));
         }
     }
+
+    #[test]
+    fn other_shapes() {
+        // A unit cube whose x = 1 face is split in two quads: 7 faces, a polyhedron.
+        let pts = [
+            [0., 0., 0.],
+            [1., 0., 0.],
+            [1., 1., 0.],
+            [0., 1., 0.],
+            [0., 0., 1.],
+            [1., 0., 1.],
+            [1., 1., 1.],
+            [0., 1., 1.],
+            [1., 0.5, 0.],
+            [1., 0.5, 1.],
+        ];
+        let mut faces = Faces::new();
+        for f in [
+            [0u32, 4, 7, 3].as_slice(), // x = 0, outward
+            &[1, 8, 9, 5],              // x = 1 lower half
+            &[8, 2, 6, 9],              // x = 1 upper half
+            &[0, 1, 5, 4],              // y = 0
+            &[3, 7, 6, 2],              // y = 1
+            &[0, 3, 2, 8, 1],           // z = 0 (pentagon: 8 lies on its edge)
+            &[4, 5, 9, 6, 7],           // z = 1
+        ] {
+            faces.push(f);
+        }
+        let m = PolyMesh {
+            points: pts.iter().map(|p| Vec3::new(p[0], p[1], p[2])).collect(),
+            faces,
+            owner: vec![0; 7],
+            ..Default::default()
+        };
+        let cf = cell_faces(&m);
+        let (t, stream) = vtk_cell(&m, 0, &cf[0]);
+        assert_eq!(t, VTK_POLYHEDRON);
+        assert_eq!(stream[0], 7);
+        assert_eq!(stream.len(), 1 + 7 + 4 * 5 + 5 * 2);
+        // Faces in the stream are the mesh faces, outward (as the owner's are).
+        assert_eq!(&stream[1..6], &[4, 0, 4, 7, 3]);
+
+        // A pyramid: square base z = 0 and apex above; its faces point out of the cell.
+        let mut faces = Faces::new();
+        for f in [
+            [0u32, 3, 2, 1].as_slice(),
+            &[0, 1, 4],
+            &[1, 2, 4],
+            &[2, 3, 4],
+            &[3, 0, 4],
+        ] {
+            faces.push(f);
+        }
+        let m = PolyMesh {
+            points: vec![
+                Vec3::new(0., 0., 0.),
+                Vec3::new(1., 0., 0.),
+                Vec3::new(1., 1., 0.),
+                Vec3::new(0., 1., 0.),
+                Vec3::new(0.5, 0.5, 1.),
+            ],
+            faces,
+            owner: vec![0; 5],
+            ..Default::default()
+        };
+        let cf = cell_faces(&m);
+        let (t, v) = vtk_cell(&m, 0, &cf[0]);
+        assert_eq!(t, VTK_PYRAMID);
+        let p = |i: usize| m.points[v[i] as usize];
+        let n = (p(1) - p(0)).cross(&(p(3) - p(0)));
+        assert!(
+            n.dot(&(p(4) - p(0))) > 0.0,
+            "base normal points to the apex: {v:?}"
+        );
+        assert_eq!(v[4], 4);
+    }
 }
