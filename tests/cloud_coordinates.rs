@@ -81,6 +81,65 @@ fn check(format: &str, tol: f64) {
     // The base points: the hex mesh is convex, every face has a good decomposition from 0.
     let tets = TetDecomposition::new(&mesh, &geo.cell_centres);
     assert!(tets.base_points.iter().all(|b| *b == 0));
+
+    // Locating each parcel again finds OpenFOAM's tet and barycentric coordinates.
+    let theirs = raw_coordinates(&t.join("lagrangian/dsmc/coordinates"), format == "binary");
+    let cells = rarefoam::mesh::topology::CellFaces::new(&mesh);
+    let (mut same_tet, mut worst_l) = (0usize, 0.0f64);
+    for (x, r) in from_coords.positions.iter().zip(&theirs) {
+        let c = r.1 as usize;
+        let ours = tets.locate(c, cells.get(c), x);
+        if (ours.tet_facei, ours.tet_pti) == (r.2, r.3) {
+            same_tet += 1;
+            for k in 0..4 {
+                worst_l = worst_l.max((ours.coords[k] - r.0[k]).abs());
+            }
+        } else {
+            // A parcel on a tet boundary: either tet is right, the point is on both.
+            assert!(ours.coords.iter().all(|l| *l > -1e-9), "{ours:?} vs {r:?}");
+        }
+    }
+    eprintln!(
+        "{format}: {same_tet} of {} parcels located in OpenFOAM's tet, largest coordinate \
+         difference {worst_l:e}",
+        theirs.len()
+    );
+    assert!(same_tet as f64 > 0.999 * theirs.len() as f64);
+    assert!(worst_l < 1e-8, "{worst_l:e}");
+}
+
+/// The records of a v1912 `coordinates` file: (coordinates, celli, tetFacei, tetPti).
+fn raw_coordinates(path: &Path, binary: bool) -> Vec<([f64; 4], i64, i64, i64)> {
+    let b = fs::read(path).unwrap();
+    let body = &b[b.windows(3).position(|w| w == b"\n(\n").unwrap() + 3..];
+    let mut out = Vec::new();
+    if binary {
+        let mut i = 0;
+        while body[i] == b'(' {
+            let f = |k: usize| {
+                f64::from_le_bytes(body[i + 1 + 8 * k..i + 9 + 8 * k].try_into().unwrap())
+            };
+            let l = |k: usize| {
+                i32::from_le_bytes(body[i + 33 + 4 * k..i + 37 + 4 * k].try_into().unwrap()) as i64
+            };
+            out.push(([f(0), f(1), f(2), f(3)], l(0), l(1), l(2)));
+            i += 47;
+        }
+    } else {
+        for line in String::from_utf8_lossy(body).lines() {
+            if !line.starts_with('(') {
+                break;
+            }
+            let t: Vec<&str> = line
+                .split(|c: char| c == '(' || c == ')' || c.is_whitespace())
+                .filter(|s| !s.is_empty())
+                .collect();
+            let f = |k: usize| t[k].parse::<f64>().unwrap();
+            let l = |k: usize| t[k].parse::<i64>().unwrap();
+            out.push(([f(0), f(1), f(2), f(3)], l(4), l(5), l(6)));
+        }
+    }
+    out
 }
 
 #[test]

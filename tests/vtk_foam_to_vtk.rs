@@ -12,7 +12,8 @@ use rarefoam::foam::case::{
 };
 use rarefoam::foam::cloud_io::{Cloud, CloudFieldData};
 use rarefoam::foam::field_io::{FieldData, PatchField, VolField};
-use rarefoam::foam::mesh_io::Vec3;
+use rarefoam::foam::mesh_io::{PolyMesh, Vec3};
+use rarefoam::mesh::geometry::MeshGeometry;
 use std::fs;
 
 const N_PARCELS: usize = 50;
@@ -45,7 +46,11 @@ fn control() -> rarefoam::foam::case::ControlDict {
     }
 }
 
-fn write_case(case: &std::path::Path, opts: &WriteOptions) -> (Written, String) {
+fn write_case(
+    case: &std::path::Path,
+    opts: &WriteOptions,
+    mesh: Option<(&PolyMesh, &[Vec3])>,
+) -> (Written, String) {
     let n_cells = NX * NY * NZ;
     let t: Vec<f64> = (0..n_cells).map(|c| 300.0 + 1.5 * c as f64).collect();
     let u: Vec<[f64; 3]> = (0..n_cells)
@@ -111,7 +116,10 @@ fn write_case(case: &std::path::Path, opts: &WriteOptions) -> (Written, String) 
     let w = TimeWriter::begin(case, rt.name()).unwrap();
     tf.write(&w, opts).unwrap();
     uf.write(&w, opts).unwrap();
-    cloud.write(&w, opts).unwrap();
+    match mesh {
+        Some((m, c)) => cloud.write_with_mesh(&w, opts, m, c).unwrap(),
+        None => cloud.write(&w, opts).unwrap(),
+    }
     write_time_dict(&w, &rt, opts.precision).unwrap();
     w.commit().unwrap();
     (Written { t, u, cloud }, rt.name().to_string())
@@ -227,7 +235,7 @@ fn check_vtk(case: &std::path::Path, w: &Written, time: &str) {
     assert_eq!(v.iter().map(|x| *x as i64).collect::<Vec<_>>(), *want);
 }
 
-fn run(opts: WriteOptions) {
+fn run(opts: WriteOptions, coordinates: bool) {
     if !openfoam_tool("foamToVTK") || !openfoam_tool("blockMesh") {
         return;
     }
@@ -235,34 +243,78 @@ fn run(opts: WriteOptions) {
     let case = dir.path().join("box");
     write_box_case(&case, "");
     run_tool(&case, "blockMesh", &[]);
-    let (w, time) = write_case(&case, &opts);
+    let (w, time) = if coordinates {
+        let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+        let geo = MeshGeometry::new(&mesh);
+        let r = write_case(&case, &opts, Some((&mesh, &geo.cell_centres)));
+        let props =
+            fs::read_to_string(case.join("0.5/uniform/lagrangian/solidCloud/cloudProperties"))
+                .unwrap();
+        assert!(props.contains("geometry        coordinates;"), "{props}");
+        assert!(case.join("0.5/lagrangian/solidCloud/coordinates").is_file());
+        r
+    } else {
+        write_case(&case, &opts, None)
+    };
     assert_eq!(time, "0.5");
     check_vtk(&case, &w, &time);
 }
 
 #[test]
 fn foam_to_vtk_reads_our_ascii_time() {
-    run(WriteOptions {
-        format: WriteFormat::Ascii,
-        precision: 6,
-        compress: false,
-    });
+    run(
+        WriteOptions {
+            format: WriteFormat::Ascii,
+            precision: 6,
+            compress: false,
+        },
+        false,
+    );
 }
 
 #[test]
 fn foam_to_vtk_reads_our_binary_time() {
-    run(WriteOptions {
-        format: WriteFormat::Binary,
-        precision: 6,
-        compress: false,
-    });
+    run(
+        WriteOptions {
+            format: WriteFormat::Binary,
+            precision: 6,
+            compress: false,
+        },
+        false,
+    );
 }
 
 #[test]
 fn foam_to_vtk_reads_our_compressed_time() {
-    run(WriteOptions {
-        format: WriteFormat::Ascii,
-        precision: 6,
-        compress: true,
-    });
+    run(
+        WriteOptions {
+            format: WriteFormat::Ascii,
+            precision: 6,
+            compress: true,
+        },
+        false,
+    );
+}
+
+/// The cloud as v1912 writes it by default: barycentric `coordinates` in the tets of our
+/// decomposition, `geometry coordinates;`. foamToVTK then takes the coordinates, not the
+/// positions, and must find the same places.
+#[test]
+fn foam_to_vtk_reads_our_barycentric_cloud() {
+    run(
+        WriteOptions {
+            format: WriteFormat::Ascii,
+            precision: 12,
+            compress: false,
+        },
+        true,
+    );
+    run(
+        WriteOptions {
+            format: WriteFormat::Binary,
+            precision: 6,
+            compress: false,
+        },
+        true,
+    );
 }

@@ -11,8 +11,10 @@
 //!   `UList::writeList(os, 10)` writes it (`N{v}` when all equal).
 //! - `uniform/lagrangian/<cloud>/cloudProperties`: `geometry` and `processor0 { particleCount N; }`.
 //!
-//! We write `positions` with `geometry positions;`: v1912 readers locate each parcel from its
-//! position, starting in the cell given, which is exact when the parcel is inside that cell.
+//! [`Cloud::write`] writes `positions` with `geometry positions;`: v1912 readers locate each
+//! parcel from its position, tracking from the centre of the cell given. [`Cloud::write_with_mesh`]
+//! writes as v1912 does by default: `coordinates` too (each parcel located in the tets of its
+//! cell) and `geometry coordinates;`, so readers take the parcels exactly where we put them.
 //!
 //! Converting `coordinates` to Cartesian positions needs the tet decomposition of the mesh, as
 //! OpenFOAM's `tetIndices::faceTriIs` and `polyMeshTetDecomposition::findFaceBasePts` define it;
@@ -178,6 +180,86 @@ impl Cloud {
         out
     }
 
+    /// The bytes of the barycentric `coordinates` file (v1912's default geometry): every
+    /// parcel located in the tets of its cell.
+    pub fn coordinates_bytes(
+        &self,
+        mesh: &PolyMesh,
+        centres: &[Vec3],
+        time_name: &str,
+        opts: &WriteOptions,
+    ) -> Result<Vec<u8>> {
+        let here = PathBuf::from(format!("{}/coordinates", self.lagrangian_dir()));
+        let tets = TetDecomposition::new(mesh, centres);
+        let cells = crate::mesh::topology::CellFaces::new(mesh);
+        let loc = format!("{time_name}/{}", self.lagrangian_dir());
+        let mut out =
+            file_header(&self.class, Some(&loc), "coordinates", opts.binary(), None).into_bytes();
+        out.extend_from_slice(format!("{}\n(\n", self.len()).as_bytes());
+        let p = opts.precision;
+        for (i, (x, &c)) in self.positions.iter().zip(&self.cells).enumerate() {
+            if c < 0 || c as usize >= cells.len() {
+                return Err(FoamError::file(
+                    &here,
+                    format!("parcel {i}: cell {c} is not a cell of the mesh"),
+                ));
+            }
+            let r = tets.locate(c as usize, cells.get(c as usize), x);
+            if opts.binary() {
+                out.push(b'(');
+                for v in r.coords {
+                    out.extend_from_slice(&v.to_le_bytes());
+                }
+                for l in [r.celli, r.tet_facei, r.tet_pti] {
+                    out.extend_from_slice(&(l as i32).to_le_bytes());
+                }
+                out.extend_from_slice(b")\n");
+            } else {
+                let mut t = String::from("(");
+                for (k, v) in r.coords.iter().enumerate() {
+                    if k > 0 {
+                        t.push(' ');
+                    }
+                    push_scalar(&mut t, *v, p);
+                }
+                t.push_str(&format!(") {} {} {}\n", r.celli, r.tet_facei, r.tet_pti));
+                out.extend_from_slice(t.as_bytes());
+            }
+        }
+        out.extend_from_slice(b")\n");
+        out.extend_from_slice(FOOTER.as_bytes());
+        Ok(out)
+    }
+
+    /// Write the cloud as v1912 does by default: `positions` and the barycentric `coordinates`,
+    /// `geometry coordinates;` in cloudProperties, and the property files. `centres` are the
+    /// mesh's cell centres as OpenFOAM computes them.
+    pub fn write_with_mesh(
+        &self,
+        w: &TimeWriter,
+        opts: &WriteOptions,
+        mesh: &PolyMesh,
+        centres: &[Vec3],
+    ) -> Result<()> {
+        self.check()?;
+        let t = w.name().to_string();
+        let dir = self.lagrangian_dir();
+        if !self.is_empty() {
+            w.write_file(
+                &format!("{dir}/coordinates"),
+                &self.coordinates_bytes(mesh, centres, &t, opts)?,
+                opts.compress,
+            )?;
+        }
+        self.write(w, opts)?;
+        w.write_file(
+            &format!("uniform/{dir}/cloudProperties"),
+            &self.cloud_properties_bytes_for(&t, CloudGeometry::Coordinates),
+            opts.compress,
+        )?;
+        Ok(())
+    }
+
     /// The bytes of one property file.
     pub fn field_bytes(&self, f: &CloudField, time_name: &str, opts: &WriteOptions) -> Vec<u8> {
         let loc = format!("{time_name}/{}", self.lagrangian_dir());
@@ -197,9 +279,18 @@ impl Cloud {
 
     /// The bytes of `uniform/lagrangian/<cloud>/cloudProperties`.
     pub fn cloud_properties_bytes(&self, time_name: &str) -> Vec<u8> {
+        self.cloud_properties_bytes_for(time_name, CloudGeometry::Positions)
+    }
+
+    /// `cloudProperties` naming the given geometry.
+    pub fn cloud_properties_bytes_for(&self, time_name: &str, geometry: CloudGeometry) -> Vec<u8> {
         let loc = format!("{time_name}/uniform/{}", self.lagrangian_dir());
         let mut s = file_header("dictionary", Some(&loc), "cloudProperties", false, None);
-        s.push_str(&keyword_line("geometry", "positions", 0));
+        let g = match geometry {
+            CloudGeometry::Positions => "positions",
+            CloudGeometry::Coordinates => "coordinates",
+        };
+        s.push_str(&keyword_line("geometry", g, 0));
         s.push_str("\nprocessor0\n{\n");
         let count = self.particle_count.unwrap_or(self.len() as i64);
         s.push_str(&keyword_line("particleCount", &count.to_string(), 1));
@@ -498,6 +589,49 @@ impl<'a> TetDecomposition<'a> {
         }
         let p = |i: usize| m.points[f[i] as usize];
         Ok([self.centres[celli as usize], p(base), p(a), p(b)])
+    }
+
+    /// Locate `x` in cell `celli` (whose faces are `faces`): the tet and the barycentric
+    /// coordinates of `x` in it, choosing among the cell's tets the one whose smallest
+    /// coordinate is the largest (the tet that contains `x`, or the nearest one when `x` is
+    /// slightly outside the cell).
+    pub fn locate(&self, celli: usize, faces: &[u32], x: &Vec3) -> BarycentricRecord {
+        let mut best: Option<(f64, BarycentricRecord)> = None;
+        for &f in faces {
+            let n = self.mesh.faces.get(f as usize).len();
+            for tet_pt in 1..n.saturating_sub(1) {
+                let Ok([a, b, c, d]) = self.tet(celli as i64, f as i64, tet_pt as i64) else {
+                    continue;
+                };
+                let (e1, e2, e3, r) = (b - a, c - a, d - a, x - a);
+                let det = e1.dot(&e2.cross(&e3));
+                if det.abs() < 1e-300 {
+                    continue;
+                }
+                let l1 = r.dot(&e2.cross(&e3)) / det;
+                let l2 = e1.dot(&r.cross(&e3)) / det;
+                let l3 = e1.dot(&e2.cross(&r)) / det;
+                let coords = [1.0 - l1 - l2 - l3, l1, l2, l3];
+                let worst = coords.iter().copied().fold(f64::INFINITY, f64::min);
+                if best.as_ref().is_none_or(|(w, _)| worst > *w) {
+                    best = Some((
+                        worst,
+                        BarycentricRecord {
+                            coords,
+                            celli: celli as i64,
+                            tet_facei: f as i64,
+                            tet_pti: tet_pt as i64,
+                        },
+                    ));
+                }
+            }
+        }
+        best.map(|(_, r)| r).unwrap_or(BarycentricRecord {
+            coords: [1.0, 0.0, 0.0, 0.0],
+            celli: celli as i64,
+            tet_facei: faces.first().map_or(0, |f| *f as i64),
+            tet_pti: 1,
+        })
     }
 
     /// The Cartesian position of barycentric `coords` in a tet.
