@@ -418,13 +418,9 @@ impl VolField {
                     name: e.key.clone(),
                     entries: patch_entries(pd)?,
                 }),
-                EntryKind::Value(_) => {
-                    return Err(FoamError::at_key(
-                        &e.key_loc,
-                        &e.key,
-                        "expected a patch sub-dictionary { type ...; } in boundaryField",
-                    ))
-                }
+                // A plain entry (e.g. brought in by `#include` of shared settings) is not a
+                // patch; OpenFOAM looks patches up by name and ignores it, so do we.
+                EntryKind::Value(_) => {}
             }
         }
         for p in &boundary {
