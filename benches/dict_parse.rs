@@ -83,7 +83,61 @@ fn main() {
         total_s += best;
     }
     println!(
-        "  total: {total_mb:.1} MB in {total_s:.3} s ({:.1} MB/s) for a {n}^3-cell mesh",
+        "  total: {total_mb:.1} MB in {total_s:.3} s ({:.1} MB/s) for a {n}^3-cell ascii mesh",
         total_mb / total_s
+    );
+
+    // The same sizes in binary (OpenFOAM's `format binary`): points, faces (faceCompactList), owner.
+    let bin_header = |class: &str| {
+        format!(
+            "FoamFile\n{{\n    version     2.0;\n    format      binary;\n    arch        \
+             \"LSB;label=32;scalar=64\";\n    class       {class};\n    object      x;\n}}\n\n"
+        )
+        .into_bytes()
+    };
+    let mut bp = bin_header("vectorField");
+    bp.extend(format!("{}\n(", npts).bytes());
+    for i in 0..npts * 3 {
+        bp.extend((i as f64 * 1.0e-3).to_le_bytes());
+    }
+    bp.extend(b")\n");
+    let mut bf = bin_header("faceCompactList");
+    bf.extend(format!("{}\n(", nf + 1).bytes());
+    for f in 0..=nf {
+        bf.extend(((4 * f) as i32).to_le_bytes());
+    }
+    bf.extend(format!(")\n{}\n(", 4 * nf).bytes());
+    for f in 0..4 * nf {
+        bf.extend(((f % npts) as i32).to_le_bytes());
+    }
+    bf.extend(b")\n");
+    let mut bo = bin_header("labelList");
+    bo.extend(format!("{nf}\n(").bytes());
+    for f in 0..nf {
+        bo.extend(((f / 3) as i32).to_le_bytes());
+    }
+    bo.extend(b")\n");
+    let (mut tmb, mut ts) = (0.0, 0.0);
+    for (name, bytes) in [("points", bp), ("faces", bf), ("owner", bo)] {
+        let path = dir.path().join(format!("{name}.bin"));
+        std::fs::write(&path, &bytes).expect("write");
+        let mb = bytes.len() as f64 / 1e6;
+        let mut best = f64::INFINITY;
+        for _ in 0..3 {
+            let t = Instant::now();
+            let d = Dict::read(&path).expect("parse binary");
+            best = best.min(t.elapsed().as_secs_f64());
+            assert!(d.value("").is_ok());
+        }
+        println!(
+            "{name:>7}: binary {mb:7.1} MB, {best:6.3} s, {:7.1} MB/s",
+            mb / best
+        );
+        tmb += mb;
+        ts += best;
+    }
+    println!(
+        "  total: {tmb:.1} MB in {ts:.3} s ({:.1} MB/s) binary",
+        tmb / ts
     );
 }

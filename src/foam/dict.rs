@@ -355,6 +355,12 @@ impl Value {
     pub fn as_vector_list(&self) -> Result<Vec<[f64; 3]>> {
         match &self.kind {
             ValueKind::Vectors(s) => Ok(s.clone()),
+            // A list of integer triples (`((0 0 0) (1 0 0))`) is parsed as label lists.
+            ValueKind::LabelLists(l) if l.offsets.windows(2).all(|w| w[1] - w[0] == 3) => Ok(l
+                .labels
+                .chunks_exact(3)
+                .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64])
+                .collect()),
             _ => self.as_list()?.iter().map(|v| v.as_vector()).collect(),
         }
     }

@@ -76,10 +76,11 @@ fn parse_bytes(bytes: Vec<u8>, path: &Path) -> Result<Dict> {
             // Binary content: the parser reads the raw bytes; the source text kept for error
             // messages has every non-ascii byte replaced by '?', so offsets stay the same.
             let bytes = e.into_bytes();
-            let text: String = bytes
+            let ascii: Vec<u8> = bytes
                 .iter()
-                .map(|&b| if b < 128 { b as char } else { '?' })
+                .map(|&b| if b < 128 { b } else { b'?' })
                 .collect();
+            let text = String::from_utf8(ascii).expect("ascii is utf-8");
             let file = SourceFile::new(path, text);
             let mut ctx = Ctx::new(Loc::new(file.clone(), 1, 1));
             {
@@ -1410,8 +1411,19 @@ impl<'a> Parser<'a> {
                 self.parse_value(ctx, &mut h, &mut vals, true)?;
             }
             if vals.len() == 2 {
-                let offs = vals[0].as_label_list()?;
-                let labels = vals[1].as_label_list()?;
+                let take = |v: &mut Value| match std::mem::replace(&mut v.kind, ValueKind::Int(0)) {
+                    ValueKind::Labels(l) => Ok(l),
+                    ValueKind::List(l) if l.is_empty() => Ok(Vec::new()),
+                    other => Err(FoamError::at(
+                        &v.loc,
+                        format!(
+                            "a compact list (faceCompactList) holds two label lists; found {}",
+                            Value::new(other, v.loc.clone()).describe()
+                        ),
+                    )),
+                };
+                let offs = take(&mut vals[0])?;
+                let labels = take(&mut vals[1])?;
                 let ok = offs.first() == Some(&0)
                     && offs.windows(2).all(|w| w[0] <= w[1])
                     && offs.last().is_some_and(|&x| x as usize == labels.len());
@@ -1427,7 +1439,7 @@ impl<'a> Parser<'a> {
                     ));
                 }
                 let ll = LabelLists {
-                    offsets: offs.iter().map(|&x| x as usize).collect(),
+                    offsets: offs.into_iter().map(|x| x as usize).collect(),
                     labels,
                 };
                 vals = vec![Value::new(ValueKind::LabelLists(ll), l.clone())];
