@@ -381,3 +381,47 @@ fn tutorial_dictionaries_match_debian_foam_dictionary() {
     );
     assert!(pass >= 300, "only {pass} files compared");
 }
+
+/// OpenFOAM's own parser tests (examples/IO/dictionary): the `fatal-*` files must be rejected by
+/// both parsers, the `good-*` ones accepted and equal (the `#if`/`#ifeq` ones excepted: those
+/// conditionals are not supported, and must be refused with a clear error); `missed-ending3` (a
+/// stray `{}` OpenFOAM lets through) is an error for us.
+#[test]
+fn openfoam_io_dictionary_parser_tests() {
+    if !have_debian() {
+        return;
+    }
+    let dir = Path::new(EXAMPLES).join("IO/dictionary");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("IO/dictionary")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".dict"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 15, "{names:?}");
+    let mut checked = 0;
+    for n in &names {
+        let ours = Dict::read(&dir.join(n));
+        let theirs = debian(&dir, &["-expand", n]);
+        if n.starts_with("fatal") {
+            let e = ours.expect_err(n).to_string();
+            assert!(e.starts_with(&format!("{}/{n}:", dir.display())), "{e}");
+            assert!(theirs.is_err(), "{n}: Debian accepts it");
+        } else if n.starts_with("missed") {
+            assert!(theirs.is_ok());
+            let e = ours.expect_err(n).to_string();
+            assert!(e.contains("unexpected '{'"), "{e}");
+        } else if n.contains("-if") {
+            let e = ours.expect_err(n).to_string();
+            assert!(e.contains("not supported"), "{e}");
+        } else {
+            let ours = ours.unwrap_or_else(|e| panic!("{n}: {e}"));
+            let t = theirs.unwrap_or_else(|e| panic!("{n}: Debian fails: {e}"));
+            let theirs = Dict::parse_str(&t, Path::new("debian")).unwrap();
+            cmp_dicts(&canon_dict(&ours), &canon_dict(&theirs), n).unwrap();
+        }
+        checked += 1;
+    }
+    println!("{checked} IO/dictionary parser test files checked");
+}

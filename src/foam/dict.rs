@@ -8,6 +8,24 @@
 //! Directives (`#include`, `#includeEtc`, `#inputMode`, `#remove`) and `$macro` substitution are
 //! expanded while parsing, so the resulting tree is the expanded dictionary, as OpenFOAM's
 //! `foamDictionary -expand` shows it. `#calc`, `#eval`, `#codeStream` are refused with an error.
+//!
+//! How the parser represents what it reads (see `dict_parse.rs` for the details):
+//! - A list of plain numbers is always compact: `Labels` when all are integers, else `Scalars`
+//!   (`(1 0 0)` is `Labels`; [`Value::as_vector`] and friends accept every list form). A list whose
+//!   elements are all numeric lists is `LabelLists` when all are integers, else `Vectors` when all
+//!   have 3 elements (else a generic `List`). A preceding `List<scalar|label|vector>` word, or the
+//!   header `class` of a polyMesh file, fixes the compact type. `()` is an empty `List` (or the
+//!   typed empty compact list in those contexts).
+//! - A count prefix is part of the list, never a separate token: `3(1 2 3)` and `3\n(1 2 3)` are
+//!   one list; in typed contexts a wrong count is an error. `N (` on one line is a number and then
+//!   a list (blockMesh's `arc 2 3 (0 1 0)`), unless a `List<T>` word precedes.
+//! - `N{v}` is expanded into N elements (compact for numbers and vectors).
+//! - A quoted keyword is a pattern; its [`Entry::key`] keeps the quotes (`"(inlet|outlet)"`), see
+//!   [`Dict::get_matching`]. A `#{ ... #}` verbatim block is a `Str`.
+//! - A bare top-level list (polyMesh `points`, `faces`, `owner`, `boundary`) is the entry with the
+//!   empty keyword `""`; a binary `faceCompactList` becomes one `LabelLists`.
+//! - Repeated keywords follow `#inputMode` (default merge: a sub-dictionary given twice is merged,
+//!   any other repeated keyword replaces the earlier entry in place), so no duplicates remain.
 
 use super::error::{FoamError, Loc, Result};
 use std::path::Path;

@@ -1578,6 +1578,13 @@ impl<'a> Parser<'a> {
                          not supported: write the value out"
                     ),
                 ),
+            "if" | "ifeq" | "elif" | "else" | "endif" => self.err_at(
+                at,
+                format!(
+                    "#{name}: the conditionals #if/#ifeq/#else/#endif are not supported; write \
+                     the branch you want out"
+                ),
+            ),
             _ => self.err_at(
                 at,
                 format!(
