@@ -97,3 +97,28 @@ fn round_trip() {
     let again = parse(&write_entries(&d, 0));
     cmp_dicts(&canon_dict(&d), &canon_dict(&again), "").unwrap();
 }
+
+#[test]
+fn bare_polymesh_lists_in_file_layout() {
+    use rarefoam::foam::dict_write::write_entry;
+    let b = parse("FoamFile { version 2.0; format ascii; class polyBoundaryMesh; object boundary; }\n\
+        2\n(\n    inlet\n    {\n        type patch;\n        nFaces 2;\n        inGroups 1(wall);\n    }\n    out { type wall; }\n)\n");
+    assert_eq!(
+        write_entry(b.get("").unwrap(), 0),
+        "2\n(\n    inlet\n    {\n        type            patch;\n        nFaces          2;\n        \
+         inGroups        ( wall );\n    }\n    out\n    {\n        type            wall;\n    }\n)\n"
+    );
+    let f = parse("FoamFile { version 2.0; format ascii; class faceList; object faces; }\n2\n(\n4(0 1 2 3)\n3(4 5 6)\n)\n");
+    assert_eq!(
+        write_entry(f.get("").unwrap(), 0),
+        "2\n(\n4(0 1 2 3)\n3(4 5 6)\n)\n"
+    );
+    let p = parse("FoamFile { version 2.0; format ascii; class vectorField; object points; }\n2\n(\n(0 0 0)\n(1 0.5 2e-07)\n)\n");
+    assert_eq!(
+        write_entry(p.get("").unwrap(), 0),
+        "2\n(\n(0 0 0)\n(1 0.5 2e-07)\n)\n"
+    );
+    // And it reads back.
+    let again = parse(&write_entries(&p, 0));
+    cmp_dicts(&canon_dict(&p), &canon_dict(&again), "").unwrap();
+}

@@ -63,9 +63,18 @@ pub fn write_entry(e: &Entry, indent: usize) -> String {
     write_entry_with(e, indent, &WriteOptions::default())
 }
 
-/// One entry at nesting level `indent`.
+/// One entry at nesting level `indent`. The keyword-less entry of a polyMesh-style file (the bare
+/// top-level list, keyword `""`) is written in OpenFOAM's file layout: `N\n(\n` one element per
+/// line `)\n` (faces as `4(0 1 2 3)`, points as `(x y z)`, boundary patches as sub-dictionaries).
 pub fn write_entry_with(e: &Entry, indent: usize, opts: &WriteOptions) -> String {
     let ind = indent_str(indent);
+    if let (true, EntryKind::Value(v)) = (e.key.is_empty(), &e.kind) {
+        let mut s = String::new();
+        for x in v {
+            write_bare_list(&mut s, x, opts);
+        }
+        return s;
+    }
     match &e.kind {
         EntryKind::Dict(d) => {
             format!(
@@ -304,4 +313,62 @@ fn write_inline_entry(s: &mut String, e: &Entry, opts: &WriteOptions) {
             s.push_str(" ;");
         }
     }
+}
+
+/// A list in OpenFOAM's file layout (see [`write_entry_with`]); other values as tokens.
+pub fn write_bare_list(s: &mut String, v: &Value, opts: &WriteOptions) {
+    let mut lines: Vec<String> = Vec::new();
+    match &v.kind {
+        ValueKind::Labels(l) => lines.extend(l.iter().map(|x| x.to_string())),
+        ValueKind::Scalars(l) => lines.extend(l.iter().map(|x| fmt_scalar(*x, opts.precision))),
+        ValueKind::Vectors(l) => lines.extend(l.iter().map(|x| {
+            let mut t = String::new();
+            push_vector(&mut t, x, opts);
+            t
+        })),
+        ValueKind::LabelLists(l) => lines.extend((0..l.len()).map(|i| {
+            let f = l.get(i);
+            let items: Vec<String> = f.iter().map(|x| x.to_string()).collect();
+            format!("{}({})", f.len(), items.join(" "))
+        })),
+        ValueKind::List(l) => {
+            let mut i = 0;
+            let mut n = 0;
+            while i < l.len() {
+                n += 1;
+                if let (ValueKind::Word(name), Some(ValueKind::Dict(d))) =
+                    (&l[i].kind, l.get(i + 1).map(|x| &x.kind))
+                {
+                    lines.push(format!(
+                        "    {name}\n    {{\n{}    }}",
+                        write_entries_with(d, 2, opts)
+                    ));
+                    i += 2;
+                } else {
+                    let mut t = String::new();
+                    write_value_into(&mut t, &l[i], opts);
+                    lines.push(t);
+                    i += 1;
+                }
+            }
+            let _ = write!(s, "{n}\n(\n");
+            for l in &lines {
+                s.push_str(l);
+                s.push('\n');
+            }
+            s.push_str(")\n");
+            return;
+        }
+        _ => {
+            write_value_into(s, v, opts);
+            s.push('\n');
+            return;
+        }
+    }
+    let _ = write!(s, "{}\n(\n", lines.len());
+    for l in &lines {
+        s.push_str(l);
+        s.push('\n');
+    }
+    s.push_str(")\n");
 }
