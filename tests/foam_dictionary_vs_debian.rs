@@ -1,6 +1,7 @@
 //! Cross-check of the parser and `rarefoam foamDictionary` against Debian's OpenFOAM v1912
 //! `/usr/bin/foamDictionary`, over the dictionaries of the tutorials in
-//! /usr/share/doc/openfoam-examples/examples/*/*/*/{system,constant}.
+//! /usr/share/doc/openfoam-examples/examples/*/*/*/{system,constant} (and the initial fields 0*/ of
+//! the discreteMethods and lagrangian tutorials).
 //!
 //! For each dictionary file: Debian's `foamDictionary -expand FILE` (in a copy of the case, with the
 //! `.gz` files gunzipped) is parsed with our parser and compared, as trees (keywords, order, values,
@@ -291,6 +292,15 @@ fn tutorial_dictionaries_match_debian_foam_dictionary() {
         let mut files = Vec::new();
         walk(&case.join("system"), &mut files);
         walk(&case.join("constant"), &mut files);
+        // The initial fields too, for the families this project reads (DSMC, Lagrangian/MPPIC).
+        let rel = case.strip_prefix(EXAMPLES).unwrap_or(case);
+        if rel.starts_with("discreteMethods") || rel.starts_with("lagrangian") {
+            for t in std::fs::read_dir(case).into_iter().flatten().flatten() {
+                if t.file_name().to_string_lossy().starts_with('0') && t.path().is_dir() {
+                    walk(&t.path(), &mut files);
+                }
+            }
+        }
         let dicts: Vec<PathBuf> = files
             .into_iter()
             .filter(|f| read_maybe_gz(f).is_some_and(|b| is_dictionary(&b)))
