@@ -284,7 +284,11 @@ fn error_missing_semicolon() {
 
 #[test]
 fn error_unclosed_brace_points_at_opening() {
-    assert_err("a 1;\nsub\n{\n    b 2;\n", "3:1", &["unclosed '{'"]);
+    assert_err(
+        "a 1;\nsub\n{\n    b 2;\n",
+        "3:1",
+        &["keyword 'sub'", "unclosed '{'"],
+    );
 }
 
 #[test]

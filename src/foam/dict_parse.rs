@@ -207,20 +207,16 @@ fn add_entry(d: &mut Dict, e: Entry, mode: InputMode) -> Result<()> {
         return Ok(());
     };
     match mode {
-        InputMode::Merge => {
-            if let (EntryKind::Dict(old), EntryKind::Dict(_)) = (&d.entries[i].kind, &e.kind) {
-                let _ = old;
-                let EntryKind::Dict(new) = e.kind else {
-                    unreachable!()
-                };
-                let EntryKind::Dict(old) = &mut d.entries[i].kind else {
-                    unreachable!()
-                };
-                merge_dict(old, new);
-            } else {
-                d.entries[i] = e;
+        InputMode::Merge => match (&mut d.entries[i].kind, e.kind) {
+            (EntryKind::Dict(old), EntryKind::Dict(new)) => merge_dict(old, new),
+            (_, kind) => {
+                d.entries[i] = Entry {
+                    key: e.key,
+                    key_loc: e.key_loc,
+                    kind,
+                }
             }
-        }
+        },
         InputMode::Overwrite => d.entries[i] = e,
         InputMode::Protect => {}
         InputMode::Warn => {
@@ -601,11 +597,10 @@ impl<'a> Parser<'a> {
                     self.bare_list(ctx)?
                 }
                 b'"' => {
-                    let kpos = self.pos;
+                    // A pattern keyword keeps its quotes (written back as OpenFOAM writes it).
                     let kl = self.loc();
                     let s = self.scan_string()?;
-                    let _ = kpos;
-                    self.entry_body(ctx, format!("\"{s}\""), kl)?;
+                    self.entry_body(ctx, super::dict_write::quote(&s), kl)?;
                 }
                 b'[' | b'(' => {
                     return Err(self.err_at(
@@ -637,20 +632,28 @@ impl<'a> Parser<'a> {
             let open = self.pos;
             self.pos += 1;
             let dl = self.loc_at(open);
-            ctx.stack.push(Dict::new(dl));
+            ctx.stack.push(Dict::new(dl.clone()));
             let r = self.parse_entries(ctx, Some(open));
             let d = ctx.stack.pop().expect("pushed dictionary");
-            r?;
+            // An unclosed '{' of this sub-dictionary: name it.
+            r.map_err(|e| match &e {
+                FoamError::At { loc, .. } if loc.line == dl.line && loc.col == dl.col => {
+                    e.with_key(&key)
+                }
+                _ => e,
+            })?;
             return self.finish_entry(ctx, key, key_loc, EntryKind::Dict(d));
         }
         let (vals, from_dict_var) = self.parse_values(ctx, &key, &key_loc)?;
+        let mut vals = vals;
         if from_dict_var && vals.len() == 1 {
-            if let ValueKind::Dict(_) = &vals[0].kind {
-                let v = vals.into_iter().next().expect("one value");
-                let ValueKind::Dict(d) = v.kind else {
-                    unreachable!()
-                };
-                return self.finish_entry(ctx, key, key_loc, EntryKind::Dict(d));
+            match vals.pop() {
+                Some(Value {
+                    kind: ValueKind::Dict(d),
+                    ..
+                }) => return self.finish_entry(ctx, key, key_loc, EntryKind::Dict(d)),
+                Some(v) => vals.push(v),
+                None => {}
             }
         }
         self.finish_entry(ctx, key, key_loc, EntryKind::Value(vals))
@@ -776,7 +779,7 @@ impl<'a> Parser<'a> {
                     if c != b'$' {
                         only_var = false;
                     }
-                    self.parse_value(ctx, &mut hint, &mut vals, false)?;
+                    self.parse_value(ctx, &mut hint, &mut vals)?;
                     last_end = self.pos;
                 }
             }
@@ -796,13 +799,7 @@ impl<'a> Parser<'a> {
     }
 
     /// One value token (or bracketed group) appended to `out` (a `$var` may append several).
-    fn parse_value(
-        &mut self,
-        ctx: &mut Ctx,
-        hint: &mut Hint,
-        out: &mut Vec<Value>,
-        in_list: bool,
-    ) -> Result<()> {
+    fn parse_value(&mut self, ctx: &mut Ctx, hint: &mut Hint, out: &mut Vec<Value>) -> Result<()> {
         let c = self.peek().expect("caller checked");
         let start = self.pos;
         match c {
@@ -830,7 +827,7 @@ impl<'a> Parser<'a> {
                 let l = self.loc();
                 let raw = self.scan_variable()?;
                 let name = expand_inner_vars(&ctx.stack, &raw, &l)?;
-                self.expand_variable(ctx, &name, &l, out, in_list)?;
+                self.expand_variable(ctx, &name, &l, out)?;
             }
             b'#' => {
                 if self.s[start..].starts_with(b"#{") {
@@ -951,7 +948,7 @@ impl<'a> Parser<'a> {
             Some(b'}') => {
                 return Err(self.err_at(self.pos, "expected a value in N{value}, found '}'"))
             }
-            _ => self.parse_value(ctx, &mut h, &mut one, true)?,
+            _ => self.parse_value(ctx, &mut h, &mut one)?,
         }
         self.skip_ws()?;
         if self.peek() != Some(b'}') {
@@ -1111,7 +1108,7 @@ impl<'a> Parser<'a> {
                         ),
                     ));
                 }
-                Some(_) => self.parse_value(ctx, &mut h, &mut items, true)?,
+                Some(_) => self.parse_value(ctx, &mut h, &mut items)?,
             }
         }
         let kind = if items.is_empty() {
@@ -1400,7 +1397,7 @@ impl<'a> Parser<'a> {
         let mut vals = Vec::new();
         let mut h = elem_hint;
         self.bare_pending = true;
-        self.parse_value(ctx, &mut h, &mut vals, true)?;
+        self.parse_value(ctx, &mut h, &mut vals)?;
         self.bare_pending = false;
         if hint == Hint::Compact {
             // faceCompactList: offsets list, then labels list.
@@ -1408,7 +1405,7 @@ impl<'a> Parser<'a> {
             if self.peek().is_some() && number_starts(self.s, self.pos) || self.peek() == Some(b'(')
             {
                 let mut h = Hint::Label;
-                self.parse_value(ctx, &mut h, &mut vals, true)?;
+                self.parse_value(ctx, &mut h, &mut vals)?;
             }
             if vals.len() == 2 {
                 let take = |v: &mut Value| match std::mem::replace(&mut v.kind, ValueKind::Int(0)) {
@@ -1503,7 +1500,6 @@ impl<'a> Parser<'a> {
         name: &str,
         l: &Loc,
         out: &mut Vec<Value>,
-        _in_list: bool,
     ) -> Result<()> {
         match lookup_scoped(&ctx.stack, name) {
             Some(e) => match &e.kind {
@@ -1689,7 +1685,7 @@ impl<'a> Parser<'a> {
                         self.err_at(start, "#remove: expected a keyword or a list of keywords")
                     );
                 }
-                self.parse_value(ctx, &mut h, &mut vals, true)?;
+                self.parse_value(ctx, &mut h, &mut vals)?;
                 let mut keys = Vec::new();
                 for v in &vals {
                     match &v.kind {
