@@ -52,7 +52,7 @@ fn mutated_inputs_never_panic() {
                 _ => b.truncate(i),
             }
         }
-        let r = if round % 2 == 0 {
+        let r = if round % 10 == 0 {
             std::fs::write(&path, &b).unwrap();
             Dict::read(&path)
         } else {
