@@ -472,9 +472,12 @@ fn gz_files_and_fallback() {
 
 #[test]
 fn number_before_list_on_one_line_is_not_a_count() {
-    // blockMesh's `arc 2 3 (x y z)`: the 3 is a vertex label.
-    let d =
-        parse("edges ( arc 2 3 (0.1 0.4 0) arc 1 2 (1 2) );\ng 2 (a b);\nh 2\n(a b);\ni 2(a b);\n");
+    // blockMesh's `arc 2 3 (x y z)`: the 3 is a vertex label, also when the point is on the next
+    // line; OpenFOAM's long-list layout `N\n(\n...` and `N(...)` are counts.
+    let d = parse(
+        "edges ( arc 2 3 (0.1 0.4 0) arc 1 2 (1 2) );\ng 2 (a b);\nh 2\n(\na\nb\n);\ni 2(a b);\n\
+         j ( arc 0 3\n    (0 1 0) );\n",
+    );
     let e = d.value("edges").unwrap().as_list().unwrap();
     assert_eq!(e.len(), 8);
     assert_eq!(e[2].as_i64().unwrap(), 3);
@@ -482,6 +485,7 @@ fn number_before_list_on_one_line_is_not_a_count() {
     assert_eq!(vals(&d, "g").len(), 2);
     assert_eq!(vals(&d, "h").len(), 1);
     assert_eq!(vals(&d, "i").len(), 1);
+    assert_eq!(d.value("j").unwrap().as_list().unwrap().len(), 4);
 }
 
 #[test]

@@ -862,10 +862,15 @@ impl<'a> Parser<'a> {
                             if count >= 0 {
                                 let after = self.pos;
                                 self.skip_ws()?;
-                                // `N(` and `N\n(` are counts; `N (` on one line (blockMesh's
-                                // `arc 2 3 (0 1 0)`) is a number before a list.
-                                let counted =
-                                    self.pos == after || self.s[after..self.pos].contains(&b'\n');
+                                // `N(` and OpenFOAM's long-list layout `N\n(\n` are counts;
+                                // otherwise (blockMesh's `arc 2 3 (0 1 0)`, also split over
+                                // lines) it is a number before a list.
+                                let counted = self.pos == after
+                                    || (self.s[after..self.pos].contains(&b'\n')
+                                        && self.s[self.pos + 1..]
+                                            .iter()
+                                            .find(|&&b| b != b' ' && b != b'\t')
+                                            .is_none_or(|&b| b == b'\n' || b == b'\r'));
                                 match self.peek() {
                                     Some(b'(') => {
                                         let h = std::mem::replace(hint, Hint::None);
