@@ -30,13 +30,21 @@ fn binary_sample() -> Vec<u8> {
 fn mutated_inputs_never_panic() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("d");
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(20261213);
+    // FUZZ_ROUNDS / FUZZ_SEED run a longer or different campaign locally.
+    let env = |k: &str, d: u64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let rounds = env("FUZZ_ROUNDS", 3000) as usize;
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(env("FUZZ_SEED", 20261213));
     let specials = b"(){}[];\"$#/*\\\n 0123456789.-+eE";
     let mut inputs: Vec<Vec<u8>> = SAMPLES.iter().map(|s| s.as_bytes().to_vec()).collect();
     inputs.push(binary_sample());
     let mut n_ok = 0;
     let mut n_err = 0;
-    for round in 0..3000 {
+    for round in 0..rounds {
         let mut b = inputs[round % inputs.len()].clone();
         for _ in 0..rng.gen_range(1..4) {
             if b.is_empty() {
@@ -52,7 +60,7 @@ fn mutated_inputs_never_panic() {
                 _ => b.truncate(i),
             }
         }
-        let r = if round % 10 == 0 {
+        let r = if round % 10 == 0 && rounds <= 3000 {
             std::fs::write(&path, &b).unwrap();
             Dict::read(&path)
         } else {

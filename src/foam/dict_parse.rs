@@ -867,7 +867,10 @@ impl<'a> Parser<'a> {
                                 // lines) it is a number before a list.
                                 let counted = self.pos == after
                                     || (self.s[after..self.pos].contains(&b'\n')
-                                        && self.s[self.pos + 1..]
+                                        && self
+                                            .s
+                                            .get(self.pos + 1..)
+                                            .unwrap_or_default()
                                             .iter()
                                             .find(|&&b| b != b' ' && b != b'\t')
                                             .is_none_or(|&b| b == b'\n' || b == b'\r'));
