@@ -523,3 +523,35 @@ fn error_implausible_uniform_count() {
         &["more than 268435456 elements"],
     );
 }
+
+#[test]
+fn conditionals() {
+    let d = parse(
+        "a 1;\nm kEqn;\n#ifeq $m kEqn\n    x 1;\n    #if false\n        y 1;\n    #else\n        y 2;\n    #endif\n\
+         #else\n    x 2;\n#endif\n#if $a // comment\nz yes;\n#elif true\nz no;\n#endif\n\
+         #ifeq $NO_SUCH_ENV_VAR_XYZ plus\nw 1;\n#elif 0\nw 2;\n#else\nw 3;\n#endif\n\
+         sub { #if off\n q \"}\"; #endif\n r 1; }\n",
+    );
+    assert_eq!(
+        d.keys().collect::<Vec<_>>(),
+        ["a", "m", "x", "y", "z", "w", "sub"]
+    );
+    assert_eq!(d.lookup::<i64>("x").unwrap(), 1);
+    assert_eq!(d.lookup::<i64>("y").unwrap(), 2);
+    assert_eq!(d.lookup::<String>("z").unwrap(), "yes");
+    assert_eq!(d.lookup::<i64>("w").unwrap(), 3);
+    assert_eq!(d.sub_dict("sub").unwrap().keys().collect::<Vec<_>>(), ["r"]);
+    assert_err("#if true\na 1;\n", "1:1", &["no #endif"]);
+    assert_err("#if false\na 1;\n", "1:1", &["no matching #endif"]);
+    assert_err("a 1;\n#endif\n", "2:1", &["#endif without an #if"]);
+    assert_err(
+        "#if maybe\n#endif\n",
+        "1:5",
+        &["#if: expected a switch", "word 'maybe'"],
+    );
+    assert_err(
+        "#if #eval \"1\"\n#endif\n",
+        "1:5",
+        &["#eval", "not supported"],
+    );
+}

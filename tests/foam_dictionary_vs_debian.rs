@@ -393,8 +393,8 @@ fn tutorial_dictionaries_match_debian_foam_dictionary() {
 }
 
 /// OpenFOAM's own parser tests (examples/IO/dictionary): the `fatal-*` files must be rejected by
-/// both parsers, the `good-*` ones accepted and equal (the `#if`/`#ifeq` ones excepted: those
-/// conditionals are not supported, and must be refused with a clear error); `missed-ending3` (a
+/// both parsers, the `good-*` ones accepted and equal (the `#if` conditions that need `#eval` or
+/// `#calc` excepted: those must be refused with a clear error); `missed-ending3` (a
 /// stray `{}` OpenFOAM lets through) is an error for us.
 #[test]
 fn openfoam_io_dictionary_parser_tests() {
@@ -422,7 +422,8 @@ fn openfoam_io_dictionary_parser_tests() {
             assert!(theirs.is_ok());
             let e = ours.expect_err(n).to_string();
             assert!(e.contains("unexpected '{'"), "{e}");
-        } else if n.contains("-if") {
+        } else if n.contains("-if") && ours.is_err() {
+            // Conditions that need #eval/#calc.
             let e = ours.expect_err(n).to_string();
             assert!(e.contains("not supported"), "{e}");
         } else {

@@ -248,6 +248,19 @@ pub(crate) fn merge_dict(old: &mut Dict, new: Dict) {
     }
 }
 
+/// Where skipping a conditional branch stopped.
+enum Branch {
+    Else,
+    Elif,
+    Endif,
+}
+
+/// An `#ifeq` operand.
+enum Operand {
+    Num(f64),
+    Text(String),
+}
+
 /// Result of scanning a number.
 enum Num {
     Int(i64),
@@ -332,6 +345,8 @@ struct Parser<'a> {
     bare_pending: bool,
     /// The dictionary stack depth at this file's top level (1, or deeper for an include).
     base_depth: usize,
+    /// Open `#if`/`#ifeq` branches being read: where the `#if` is, and the dictionary depth.
+    conds: Vec<(usize, usize)>,
 }
 
 impl<'a> Parser<'a> {
@@ -353,6 +368,7 @@ impl<'a> Parser<'a> {
             is_top,
             bare_pending: false,
             base_depth: 1,
+            conds: Vec::new(),
         }
     }
 
@@ -558,6 +574,16 @@ impl<'a> Parser<'a> {
     fn parse_entries(&mut self, ctx: &mut Ctx, open: Option<usize>) -> Result<()> {
         loop {
             self.skip_ws()?;
+            if matches!(self.peek(), None | Some(b'}')) {
+                if let Some(&(at, depth)) = self.conds.last() {
+                    if depth == ctx.stack.len() {
+                        return Err(self.err_at(
+                            at,
+                            "this #if/#ifeq has no #endif before the end of its dictionary",
+                        ));
+                    }
+                }
+            }
             let Some(c) = self.peek() else {
                 if let Some(o) = open {
                     return Err(self.err_at(
@@ -1582,19 +1608,12 @@ impl<'a> Parser<'a> {
                          not supported: write the value out"
                     ),
                 ),
-            "if" | "ifeq" | "elif" | "else" | "endif" => self.err_at(
-                at,
-                format!(
-                    "#{name}: the conditionals #if/#ifeq/#else/#endif are not supported; write \
-                     the branch you want out"
-                ),
-            ),
             _ => self.err_at(
                 at,
                 format!(
                     "unknown directive '#{name}'{}; valid directives: #include, \
-                     #includeIfPresent, #sinclude, #includeEtc, #includeFunc, #inputMode, #remove \
-                     (#calc, #codeStream, #eval are refused)",
+                     #includeIfPresent, #sinclude, #includeEtc, #includeFunc, #inputMode, #remove, \
+                     #ifeq, #if, #elif, #else, #endif (#calc, #codeStream, #eval are refused)",
                     if in_value { " in a value" } else { "" }
                 ),
             ),
@@ -1662,6 +1681,36 @@ impl<'a> Parser<'a> {
                 }
                 let e = include_func(ctx, &call, &fl)?;
                 ctx.add(e)?;
+            }
+            "ifeq" | "if" => {
+                let taken = if name == "ifeq" {
+                    self.cond_ifeq(ctx)?
+                } else {
+                    self.cond_if(ctx)?
+                };
+                return self.enter_conditional(ctx, start, taken);
+            }
+            "elif" | "else" => {
+                // The end of a branch that was taken: skip the others up to #endif.
+                match self.conds.last() {
+                    Some(&(_, depth)) if depth == ctx.stack.len() => {}
+                    _ => return Err(self.err_at(start, format!("#{name} without an #if or #ifeq"))),
+                }
+                let (open, _) = self.conds.pop().expect("checked");
+                if name == "elif" {
+                    self.rest_of_line();
+                }
+                self.skip_branch(open, false)?;
+                return Ok(());
+            }
+            "endif" => {
+                match self.conds.last() {
+                    Some(&(_, depth)) if depth == ctx.stack.len() => {
+                        self.conds.pop();
+                    }
+                    _ => return Err(self.err_at(start, "#endif without an #if or #ifeq")),
+                }
+                return Ok(());
             }
             "inputMode" => {
                 self.skip_ws()?;
@@ -1742,6 +1791,171 @@ impl<'a> Parser<'a> {
             self.pos += 1;
         }
         Ok(())
+    }
+
+    /// After a condition: read the taken branch normally (the matching `#else`/`#elif`/`#endif`
+    /// ends it), or skip to the next branch.
+    fn enter_conditional(&mut self, ctx: &mut Ctx, at: usize, taken: bool) -> Result<()> {
+        let mut taken = taken;
+        loop {
+            if taken {
+                self.conds.push((at, ctx.stack.len()));
+                return Ok(());
+            }
+            match self.skip_branch(at, true)? {
+                Branch::Else => taken = true,
+                Branch::Elif => taken = self.cond_if(ctx)?,
+                Branch::Endif => return Ok(()),
+            }
+        }
+    }
+
+    /// Skip tokens up to the `#else`/`#elif` (when `stop_at_else`) or `#endif` that matches the
+    /// conditional opened at `at`; nested conditionals are skipped whole.
+    fn skip_branch(&mut self, at: usize, stop_at_else: bool) -> Result<Branch> {
+        let mut nest = 0usize;
+        loop {
+            self.skip_ws()?;
+            let Some(c) = self.peek() else {
+                return Err(self.err_at(at, "this #if/#ifeq has no matching #endif"));
+            };
+            match c {
+                b'"' => {
+                    self.scan_string()?;
+                }
+                b'#' if self.s[self.pos..].starts_with(b"#{") => {
+                    let p = self.pos;
+                    match verbatim(&self.s[p..]) {
+                        Ok((rest, _)) => self.pos = self.s.len() - rest.len(),
+                        Err(_) => {
+                            return Err(self.err_at(
+                                p,
+                                "unterminated verbatim block: this '#{' has no closing '#}'",
+                            ))
+                        }
+                    }
+                }
+                b'#' => {
+                    self.pos += 1;
+                    match self.scan_word() {
+                        "if" | "ifeq" => nest += 1,
+                        "endif" if nest == 0 => return Ok(Branch::Endif),
+                        "endif" => nest -= 1,
+                        "else" if nest == 0 && stop_at_else => return Ok(Branch::Else),
+                        "elif" if nest == 0 && stop_at_else => return Ok(Branch::Elif),
+                        _ => {}
+                    }
+                }
+                _ => {
+                    let before = self.pos;
+                    self.scan_word();
+                    if self.pos == before {
+                        self.pos += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Skip to the end of the line.
+    fn rest_of_line(&mut self) {
+        while let Some(c) = self.peek() {
+            self.pos += 1;
+            if c == b'\n' {
+                break;
+            }
+        }
+    }
+
+    /// `#if COND`: the rest of the line, expanded, as a switch (true/false, on/off, yes/no, a
+    /// number: non-zero).
+    fn cond_if(&mut self, ctx: &mut Ctx) -> Result<bool> {
+        let at = self.pos;
+        let mut vals = Vec::new();
+        let mut h = Hint::None;
+        loop {
+            while matches!(self.peek(), Some(b' ' | b'\t' | b'\r')) {
+                self.pos += 1;
+            }
+            match self.peek() {
+                None | Some(b'\n') => break,
+                Some(b'/') if matches!(self.s.get(self.pos + 1), Some(b'/' | b'*')) => {
+                    self.skip_ws()?;
+                    break;
+                }
+                Some(b';') => {
+                    self.pos += 1;
+                }
+                Some(_) => self.parse_value(ctx, &mut h, &mut vals)?,
+            }
+        }
+        match vals.as_slice() {
+            [v] => match &v.kind {
+                ValueKind::Int(i) => Ok(*i != 0),
+                ValueKind::Float(x) => Ok(*x != 0.0),
+                _ => <bool as super::dict::FromValue>::from_value(v).map_err(|_| {
+                    FoamError::at(
+                        &v.loc,
+                        format!(
+                            "#if: expected a switch (true/false, on/off, yes/no) or a number, \
+                             found {}",
+                            v.describe()
+                        ),
+                    )
+                }),
+            },
+            _ => Err(self.err_at(
+                at,
+                format!(
+                    "#if: expected one condition value on its line, found {}",
+                    vals.len()
+                ),
+            )),
+        }
+    }
+
+    /// `#ifeq A B`: equal as text (words, strings) or as numbers; a `$var` is the entry's first
+    /// token, else the environment variable, else empty (as OpenFOAM's ifeqEntry does).
+    fn cond_ifeq(&mut self, ctx: &mut Ctx) -> Result<bool> {
+        let a = self.ifeq_operand(ctx)?;
+        let b = self.ifeq_operand(ctx)?;
+        Ok(match (&a, &b) {
+            (Operand::Num(x), Operand::Num(y)) => x == y,
+            (Operand::Text(x), Operand::Text(y)) => x == y,
+            _ => false,
+        })
+    }
+
+    fn ifeq_operand(&mut self, ctx: &mut Ctx) -> Result<Operand> {
+        self.skip_ws()?;
+        let at = self.pos;
+        let from_value = |v: &Value| match &v.kind {
+            ValueKind::Int(i) => Operand::Num(*i as f64),
+            ValueKind::Float(x) => Operand::Num(*x),
+            ValueKind::Word(w) | ValueKind::Str(w) => Operand::Text(w.clone()),
+            _ => Operand::Text(super::dict_write::write_value(v)),
+        };
+        match self.peek() {
+            None => Err(self.err_at(at, "#ifeq: expected two values to compare")),
+            Some(b'$') => {
+                let raw = self.scan_variable()?;
+                let l = self.loc_at(at);
+                let name = expand_inner_vars(&ctx.stack, &raw, &l).unwrap_or(raw);
+                Ok(match lookup_scoped(&ctx.stack, &name).map(|e| &e.kind) {
+                    Some(EntryKind::Value(v)) if !v.is_empty() => from_value(&v[0]),
+                    _ => Operand::Text(std::env::var(&name).unwrap_or_default()),
+                })
+            }
+            Some(_) => {
+                let mut vals = Vec::new();
+                let mut h = Hint::None;
+                self.parse_value(ctx, &mut h, &mut vals)?;
+                match vals.first() {
+                    Some(v) => Ok(from_value(v)),
+                    None => Err(self.err_at(at, "#ifeq: expected a value")),
+                }
+            }
+        }
     }
 
     /// Expand `$VAR`, `<case>`, `<system>`, `<constant>`, `~` in an include file name and make it
