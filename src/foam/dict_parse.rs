@@ -11,9 +11,20 @@
 //!   numeric lists into `Vectors` / `LabelLists`, without a [`Value`] per number.
 //! - Locations are computed lazily from byte offsets (lines counted incrementally).
 //!
-//! `#includeEtc` resolves against `$WM_PROJECT_DIR/etc` (or Debian's `/usr/share/openfoam/etc` when
-//! `WM_PROJECT_DIR` is unset and that directory exists); OpenFOAM's user and site etc directories are
-//! not searched.
+//! Directives: `#include`, `#includeIfPresent`/`#sinclude` (relative to the including file; `$VAR`,
+//! `$FOAM_CASE`, `<case>`, `<system>`, `<constant>`, `~` expanded), `#includeEtc`, `#includeFunc`
+//! (v1912's `functionObjectList::readFunctionObject`: `<case>/system/NAME` or a file NAME under
+//! `etc/caseDicts/postProcessing`, with positional and `key=value` arguments), `#inputMode`,
+//! `#remove`, `#ifeq`/`#if`/`#elif`/`#else`/`#endif`. `#calc`, `#codeStream` (a C++ compiler) and
+//! `#eval` (OpenFOAM's expression evaluator) are refused with an error naming file and line.
+//!
+//! `#includeEtc` and `#includeFunc` resolve against `$WM_PROJECT_DIR/etc` (or Debian's
+//! `/usr/share/openfoam/etc` when `WM_PROJECT_DIR` is unset and that directory exists); OpenFOAM's
+//! user and site etc directories are not searched.
+//!
+//! Where OpenFOAM is lenient we follow it: an undefined `$name` at keyword position is ignored
+//! (with a warning on stderr); a count before a list that does not match, outside typed contexts,
+//! is just a number.
 
 use super::dict::{Dict, Entry, EntryKind, LabelLists, Value, ValueKind};
 use super::error::{FoamError, Loc, Result, SourceFile};
