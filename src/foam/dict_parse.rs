@@ -1105,12 +1105,12 @@ impl<'a> Parser<'a> {
             }
         }
         let body = self.pos;
-        if let Some(kind) = self.try_numeric_list(hint, open)? {
+        if let Some(kind) = self.try_numeric_list(hint, open, count)? {
             self.check_count(count, &kind, open)?;
             return Ok(Value::new(kind, l));
         }
         self.pos = body;
-        if let Some(kind) = self.try_tuple_list(hint, open)? {
+        if let Some(kind) = self.try_tuple_list(hint, open, count)? {
             self.check_count(count, &kind, open)?;
             return Ok(Value::new(kind, l));
         }
@@ -1174,6 +1174,13 @@ impl<'a> Parser<'a> {
         Ok(Value::new(kind, l))
     }
 
+    /// A capacity for a list of `count` elements of at least `min_bytes` each in the input.
+    fn reserve_for(&self, count: Option<usize>, min_bytes: usize) -> usize {
+        count
+            .unwrap_or(0)
+            .min((self.s.len() - self.pos) / min_bytes)
+    }
+
     fn check_count(&mut self, count: Option<usize>, kind: &ValueKind, open: usize) -> Result<()> {
         if let (Some(n), Some(len)) = (count, list_len(kind)) {
             if n != len {
@@ -1188,14 +1195,24 @@ impl<'a> Parser<'a> {
 
     /// A list of plain numbers (at `pos`, just after the `(`), or `None` if something else is in
     /// it (then the caller rewinds).
-    fn try_numeric_list(&mut self, hint: Hint, open: usize) -> Result<Option<ValueKind>> {
+    fn try_numeric_list(
+        &mut self,
+        hint: Hint,
+        open: usize,
+        count: Option<usize>,
+    ) -> Result<Option<ValueKind>> {
         self.skip_ws()?;
         if !number_starts(self.s, self.pos) {
             return Ok(None);
         }
-        let mut ints: Vec<i64> = Vec::new();
-        let mut floats: Vec<f64> = Vec::new();
+        // Reserve from the count (bounded by what the rest of the input can hold).
+        let cap = self.reserve_for(count, 2);
         let mut float_mode = matches!(hint, Hint::Scalar | Hint::Components(_));
+        let (mut ints, mut floats): (Vec<i64>, Vec<f64>) = if float_mode {
+            (Vec::new(), Vec::with_capacity(cap))
+        } else {
+            (Vec::with_capacity(cap), Vec::new())
+        };
         loop {
             self.skip_ws()?;
             match self.peek() {
@@ -1239,7 +1256,12 @@ impl<'a> Parser<'a> {
 
     /// A list whose elements are all numeric lists `(a b c)` / `N(a b ...)`: `LabelLists` (all
     /// integers) or `Vectors` (all of length 3); `None` otherwise.
-    fn try_tuple_list(&mut self, hint: Hint, open: usize) -> Result<Option<ValueKind>> {
+    fn try_tuple_list(
+        &mut self,
+        hint: Hint,
+        open: usize,
+        count: Option<usize>,
+    ) -> Result<Option<ValueKind>> {
         let s = self.s;
         self.skip_ws()?;
         match self.peek() {
@@ -1247,10 +1269,16 @@ impl<'a> Parser<'a> {
             Some(_) if number_starts(s, self.pos) => {}
             _ => return Ok(None),
         }
-        let mut offsets: Vec<usize> = vec![0];
-        let mut ints: Vec<i64> = Vec::new();
-        let mut floats: Vec<f64> = Vec::new();
+        // Reserve from the count: `N(...)` elements of (typically) 3 or 4 numbers.
+        let cap = self.reserve_for(count, 8);
+        let mut offsets: Vec<usize> = Vec::with_capacity(cap + 1);
+        offsets.push(0);
         let mut float_mode = hint == Hint::Vector;
+        let (mut ints, mut floats): (Vec<i64>, Vec<f64>) = if float_mode {
+            (Vec::new(), Vec::with_capacity(3 * cap))
+        } else {
+            (Vec::with_capacity(4 * cap), Vec::new())
+        };
         let mut all3 = true;
         loop {
             self.skip_ws()?;
