@@ -555,3 +555,23 @@ fn conditionals() {
         &["#eval", "not supported"],
     );
 }
+
+#[test]
+fn named_dictionary_lists() {
+    let d = parse("b ( inlet { type patch; } wall { type wall; } );\nc ();\ne ( inlet { } 3 );\n");
+    let l = d.value("b").unwrap().as_named_dicts().unwrap();
+    assert_eq!(l.len(), 2);
+    assert_eq!(l[1].0, "wall");
+    assert_eq!(l[1].1.lookup::<String>("type").unwrap(), "wall");
+    assert!(d.value("c").unwrap().as_named_dicts().unwrap().is_empty());
+    let e = d
+        .value("e")
+        .unwrap()
+        .as_named_dicts()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("test/dict:3:15") && e.contains("expected a name"),
+        "{e}"
+    );
+}

@@ -721,3 +721,36 @@ mod regex {
         n >= lo && k(p)
     }
 }
+
+impl Value {
+    /// A list of `name { ... }` pairs (polyMesh `boundary`, blockMeshDict `boundary`, zones):
+    /// the names and their dictionaries, in order; an error names the first element that is not
+    /// a word followed by a dictionary.
+    pub fn as_named_dicts(&self) -> Result<Vec<(&str, &Dict)>> {
+        let ValueKind::List(l) = &self.kind else {
+            return match &self.kind {
+                ValueKind::Scalars(s) if s.is_empty() => Ok(Vec::new()),
+                ValueKind::Labels(s) if s.is_empty() => Ok(Vec::new()),
+                _ => Err(self.expected("a list of 'name { ... }' entries")),
+            };
+        };
+        let mut out = Vec::with_capacity(l.len() / 2);
+        let mut i = 0;
+        while i < l.len() {
+            let name = l[i].as_text().map_err(|_| {
+                l[i].expected("a name before a dictionary in this list of 'name { ... }' entries")
+            })?;
+            match l.get(i + 1).map(|v| &v.kind) {
+                Some(ValueKind::Dict(d)) => out.push((name, d)),
+                _ => {
+                    return Err(FoamError::at(
+                        &l[i].loc,
+                        format!("expected a dictionary {{ ... }} after '{name}' in this list"),
+                    ))
+                }
+            }
+            i += 2;
+        }
+        Ok(out)
+    }
+}
