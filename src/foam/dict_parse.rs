@@ -11,9 +11,20 @@
 //!   numeric lists into `Vectors` / `LabelLists`, without a [`Value`] per number.
 //! - Locations are computed lazily from byte offsets (lines counted incrementally).
 //!
-//! `#includeEtc` resolves against `$WM_PROJECT_DIR/etc` (or Debian's `/usr/share/openfoam/etc` when
-//! `WM_PROJECT_DIR` is unset and that directory exists); OpenFOAM's user and site etc directories are
-//! not searched.
+//! Directives: `#include`, `#includeIfPresent`/`#sinclude` (relative to the including file; `$VAR`,
+//! `$FOAM_CASE`, `<case>`, `<system>`, `<constant>`, `~` expanded), `#includeEtc`, `#includeFunc`
+//! (v1912's `functionObjectList::readFunctionObject`: `<case>/system/NAME` or a file NAME under
+//! `etc/caseDicts/postProcessing`, with positional and `key=value` arguments), `#inputMode`,
+//! `#remove`, `#ifeq`/`#if`/`#elif`/`#else`/`#endif`. `#calc`, `#codeStream` (a C++ compiler) and
+//! `#eval` (OpenFOAM's expression evaluator) are refused with an error naming file and line.
+//!
+//! `#includeEtc` and `#includeFunc` resolve against `$WM_PROJECT_DIR/etc` (or Debian's
+//! `/usr/share/openfoam/etc` when `WM_PROJECT_DIR` is unset and that directory exists); OpenFOAM's
+//! user and site etc directories are not searched.
+//!
+//! Where OpenFOAM is lenient we follow it: an undefined `$name` at keyword position is ignored
+//! (with a warning on stderr); a count before a list that does not match, outside typed contexts,
+//! is just a number.
 
 use super::dict::{Dict, Entry, EntryKind, LabelLists, Value, ValueKind};
 use super::error::{FoamError, Loc, Result, SourceFile};
@@ -76,10 +87,11 @@ fn parse_bytes(bytes: Vec<u8>, path: &Path) -> Result<Dict> {
             // Binary content: the parser reads the raw bytes; the source text kept for error
             // messages has every non-ascii byte replaced by '?', so offsets stay the same.
             let bytes = e.into_bytes();
-            let text: String = bytes
+            let ascii: Vec<u8> = bytes
                 .iter()
-                .map(|&b| if b < 128 { b as char } else { '?' })
+                .map(|&b| if b < 128 { b } else { b'?' })
                 .collect();
+            let text = String::from_utf8(ascii).expect("ascii is utf-8");
             let file = SourceFile::new(path, text);
             let mut ctx = Ctx::new(Loc::new(file.clone(), 1, 1));
             {
@@ -206,20 +218,16 @@ fn add_entry(d: &mut Dict, e: Entry, mode: InputMode) -> Result<()> {
         return Ok(());
     };
     match mode {
-        InputMode::Merge => {
-            if let (EntryKind::Dict(old), EntryKind::Dict(_)) = (&d.entries[i].kind, &e.kind) {
-                let _ = old;
-                let EntryKind::Dict(new) = e.kind else {
-                    unreachable!()
-                };
-                let EntryKind::Dict(old) = &mut d.entries[i].kind else {
-                    unreachable!()
-                };
-                merge_dict(old, new);
-            } else {
-                d.entries[i] = e;
+        InputMode::Merge => match (&mut d.entries[i].kind, e.kind) {
+            (EntryKind::Dict(old), EntryKind::Dict(new)) => merge_dict(old, new),
+            (_, kind) => {
+                d.entries[i] = Entry {
+                    key: e.key,
+                    key_loc: e.key_loc,
+                    kind,
+                }
             }
-        }
+        },
         InputMode::Overwrite => d.entries[i] = e,
         InputMode::Protect => {}
         InputMode::Warn => {
@@ -249,6 +257,19 @@ pub(crate) fn merge_dict(old: &mut Dict, new: Dict) {
         // Merging never fails in Merge mode.
         let _ = add_entry(old, e, InputMode::Merge);
     }
+}
+
+/// Where skipping a conditional branch stopped.
+enum Branch {
+    Else,
+    Elif,
+    Endif,
+}
+
+/// An `#ifeq` operand.
+enum Operand {
+    Num(f64),
+    Text(String),
 }
 
 /// Result of scanning a number.
@@ -335,6 +356,8 @@ struct Parser<'a> {
     bare_pending: bool,
     /// The dictionary stack depth at this file's top level (1, or deeper for an include).
     base_depth: usize,
+    /// Open `#if`/`#ifeq` branches being read: where the `#if` is, and the dictionary depth.
+    conds: Vec<(usize, usize)>,
 }
 
 impl<'a> Parser<'a> {
@@ -356,6 +379,7 @@ impl<'a> Parser<'a> {
             is_top,
             bare_pending: false,
             base_depth: 1,
+            conds: Vec::new(),
         }
     }
 
@@ -561,6 +585,16 @@ impl<'a> Parser<'a> {
     fn parse_entries(&mut self, ctx: &mut Ctx, open: Option<usize>) -> Result<()> {
         loop {
             self.skip_ws()?;
+            if matches!(self.peek(), None | Some(b'}')) {
+                if let Some(&(at, depth)) = self.conds.last() {
+                    if depth == ctx.stack.len() {
+                        return Err(self.err_at(
+                            at,
+                            "this #if/#ifeq has no #endif before the end of its dictionary",
+                        ));
+                    }
+                }
+            }
             let Some(c) = self.peek() else {
                 if let Some(o) = open {
                     return Err(self.err_at(
@@ -600,11 +634,10 @@ impl<'a> Parser<'a> {
                     self.bare_list(ctx)?
                 }
                 b'"' => {
-                    let kpos = self.pos;
+                    // A pattern keyword keeps its quotes (written back as OpenFOAM writes it).
                     let kl = self.loc();
                     let s = self.scan_string()?;
-                    let _ = kpos;
-                    self.entry_body(ctx, format!("\"{s}\""), kl)?;
+                    self.entry_body(ctx, super::dict_write::quote(&s), kl)?;
                 }
                 b'[' | b'(' => {
                     return Err(self.err_at(
@@ -636,20 +669,28 @@ impl<'a> Parser<'a> {
             let open = self.pos;
             self.pos += 1;
             let dl = self.loc_at(open);
-            ctx.stack.push(Dict::new(dl));
+            ctx.stack.push(Dict::new(dl.clone()));
             let r = self.parse_entries(ctx, Some(open));
             let d = ctx.stack.pop().expect("pushed dictionary");
-            r?;
+            // An unclosed '{' of this sub-dictionary: name it.
+            r.map_err(|e| match &e {
+                FoamError::At { loc, .. } if loc.line == dl.line && loc.col == dl.col => {
+                    e.with_key(&key)
+                }
+                _ => e,
+            })?;
             return self.finish_entry(ctx, key, key_loc, EntryKind::Dict(d));
         }
         let (vals, from_dict_var) = self.parse_values(ctx, &key, &key_loc)?;
+        let mut vals = vals;
         if from_dict_var && vals.len() == 1 {
-            if let ValueKind::Dict(_) = &vals[0].kind {
-                let v = vals.into_iter().next().expect("one value");
-                let ValueKind::Dict(d) = v.kind else {
-                    unreachable!()
-                };
-                return self.finish_entry(ctx, key, key_loc, EntryKind::Dict(d));
+            match vals.pop() {
+                Some(Value {
+                    kind: ValueKind::Dict(d),
+                    ..
+                }) => return self.finish_entry(ctx, key, key_loc, EntryKind::Dict(d)),
+                Some(v) => vals.push(v),
+                None => {}
             }
         }
         self.finish_entry(ctx, key, key_loc, EntryKind::Value(vals))
@@ -775,7 +816,7 @@ impl<'a> Parser<'a> {
                     if c != b'$' {
                         only_var = false;
                     }
-                    self.parse_value(ctx, &mut hint, &mut vals, false)?;
+                    self.parse_value(ctx, &mut hint, &mut vals)?;
                     last_end = self.pos;
                 }
             }
@@ -795,13 +836,7 @@ impl<'a> Parser<'a> {
     }
 
     /// One value token (or bracketed group) appended to `out` (a `$var` may append several).
-    fn parse_value(
-        &mut self,
-        ctx: &mut Ctx,
-        hint: &mut Hint,
-        out: &mut Vec<Value>,
-        in_list: bool,
-    ) -> Result<()> {
+    fn parse_value(&mut self, ctx: &mut Ctx, hint: &mut Hint, out: &mut Vec<Value>) -> Result<()> {
         let c = self.peek().expect("caller checked");
         let start = self.pos;
         match c {
@@ -829,7 +864,7 @@ impl<'a> Parser<'a> {
                 let l = self.loc();
                 let raw = self.scan_variable()?;
                 let name = expand_inner_vars(&ctx.stack, &raw, &l)?;
-                self.expand_variable(ctx, &name, &l, out, in_list)?;
+                self.expand_variable(ctx, &name, &l, out)?;
             }
             b'#' => {
                 if self.s[start..].starts_with(b"#{") {
@@ -864,10 +899,18 @@ impl<'a> Parser<'a> {
                             if count >= 0 {
                                 let after = self.pos;
                                 self.skip_ws()?;
-                                // `N(` and `N\n(` are counts; `N (` on one line (blockMesh's
-                                // `arc 2 3 (0 1 0)`) is a number before a list.
-                                let counted =
-                                    self.pos == after || self.s[after..self.pos].contains(&b'\n');
+                                // `N(` and OpenFOAM's long-list layout `N\n(\n` are counts;
+                                // otherwise (blockMesh's `arc 2 3 (0 1 0)`, also split over
+                                // lines) it is a number before a list.
+                                let counted = self.pos == after
+                                    || (self.s[after..self.pos].contains(&b'\n')
+                                        && self
+                                            .s
+                                            .get(self.pos + 1..)
+                                            .unwrap_or_default()
+                                            .iter()
+                                            .find(|&&b| b != b' ' && b != b'\t')
+                                            .is_none_or(|&b| b == b'\n' || b == b'\r'));
                                 match self.peek() {
                                     Some(b'(') => {
                                         let h = std::mem::replace(hint, Hint::None);
@@ -950,7 +993,7 @@ impl<'a> Parser<'a> {
             Some(b'}') => {
                 return Err(self.err_at(self.pos, "expected a value in N{value}, found '}'"))
             }
-            _ => self.parse_value(ctx, &mut h, &mut one, true)?,
+            _ => self.parse_value(ctx, &mut h, &mut one)?,
         }
         self.skip_ws()?;
         if self.peek() != Some(b'}') {
@@ -1062,12 +1105,12 @@ impl<'a> Parser<'a> {
             }
         }
         let body = self.pos;
-        if let Some(kind) = self.try_numeric_list(hint, open)? {
+        if let Some(kind) = self.try_numeric_list(hint, open, count)? {
             self.check_count(count, &kind, open)?;
             return Ok(Value::new(kind, l));
         }
         self.pos = body;
-        if let Some(kind) = self.try_tuple_list(hint, open)? {
+        if let Some(kind) = self.try_tuple_list(hint, open, count)? {
             self.check_count(count, &kind, open)?;
             return Ok(Value::new(kind, l));
         }
@@ -1110,7 +1153,7 @@ impl<'a> Parser<'a> {
                         ),
                     ));
                 }
-                Some(_) => self.parse_value(ctx, &mut h, &mut items, true)?,
+                Some(_) => self.parse_value(ctx, &mut h, &mut items)?,
             }
         }
         let kind = if items.is_empty() {
@@ -1131,6 +1174,13 @@ impl<'a> Parser<'a> {
         Ok(Value::new(kind, l))
     }
 
+    /// A capacity for a list of `count` elements of at least `min_bytes` each in the input.
+    fn reserve_for(&self, count: Option<usize>, min_bytes: usize) -> usize {
+        count
+            .unwrap_or(0)
+            .min((self.s.len() - self.pos) / min_bytes)
+    }
+
     fn check_count(&mut self, count: Option<usize>, kind: &ValueKind, open: usize) -> Result<()> {
         if let (Some(n), Some(len)) = (count, list_len(kind)) {
             if n != len {
@@ -1145,14 +1195,24 @@ impl<'a> Parser<'a> {
 
     /// A list of plain numbers (at `pos`, just after the `(`), or `None` if something else is in
     /// it (then the caller rewinds).
-    fn try_numeric_list(&mut self, hint: Hint, open: usize) -> Result<Option<ValueKind>> {
+    fn try_numeric_list(
+        &mut self,
+        hint: Hint,
+        open: usize,
+        count: Option<usize>,
+    ) -> Result<Option<ValueKind>> {
         self.skip_ws()?;
         if !number_starts(self.s, self.pos) {
             return Ok(None);
         }
-        let mut ints: Vec<i64> = Vec::new();
-        let mut floats: Vec<f64> = Vec::new();
+        // Reserve from the count (bounded by what the rest of the input can hold).
+        let cap = self.reserve_for(count, 2);
         let mut float_mode = matches!(hint, Hint::Scalar | Hint::Components(_));
+        let (mut ints, mut floats): (Vec<i64>, Vec<f64>) = if float_mode {
+            (Vec::new(), Vec::with_capacity(cap))
+        } else {
+            (Vec::with_capacity(cap), Vec::new())
+        };
         loop {
             self.skip_ws()?;
             match self.peek() {
@@ -1196,7 +1256,12 @@ impl<'a> Parser<'a> {
 
     /// A list whose elements are all numeric lists `(a b c)` / `N(a b ...)`: `LabelLists` (all
     /// integers) or `Vectors` (all of length 3); `None` otherwise.
-    fn try_tuple_list(&mut self, hint: Hint, open: usize) -> Result<Option<ValueKind>> {
+    fn try_tuple_list(
+        &mut self,
+        hint: Hint,
+        open: usize,
+        count: Option<usize>,
+    ) -> Result<Option<ValueKind>> {
         let s = self.s;
         self.skip_ws()?;
         match self.peek() {
@@ -1204,10 +1269,16 @@ impl<'a> Parser<'a> {
             Some(_) if number_starts(s, self.pos) => {}
             _ => return Ok(None),
         }
-        let mut offsets: Vec<usize> = vec![0];
-        let mut ints: Vec<i64> = Vec::new();
-        let mut floats: Vec<f64> = Vec::new();
+        // Reserve from the count: `N(...)` elements of (typically) 3 or 4 numbers.
+        let cap = self.reserve_for(count, 8);
+        let mut offsets: Vec<usize> = Vec::with_capacity(cap + 1);
+        offsets.push(0);
         let mut float_mode = hint == Hint::Vector;
+        let (mut ints, mut floats): (Vec<i64>, Vec<f64>) = if float_mode {
+            (Vec::new(), Vec::with_capacity(3 * cap))
+        } else {
+            (Vec::with_capacity(4 * cap), Vec::new())
+        };
         let mut all3 = true;
         loop {
             self.skip_ws()?;
@@ -1399,7 +1470,7 @@ impl<'a> Parser<'a> {
         let mut vals = Vec::new();
         let mut h = elem_hint;
         self.bare_pending = true;
-        self.parse_value(ctx, &mut h, &mut vals, true)?;
+        self.parse_value(ctx, &mut h, &mut vals)?;
         self.bare_pending = false;
         if hint == Hint::Compact {
             // faceCompactList: offsets list, then labels list.
@@ -1407,11 +1478,22 @@ impl<'a> Parser<'a> {
             if self.peek().is_some() && number_starts(self.s, self.pos) || self.peek() == Some(b'(')
             {
                 let mut h = Hint::Label;
-                self.parse_value(ctx, &mut h, &mut vals, true)?;
+                self.parse_value(ctx, &mut h, &mut vals)?;
             }
             if vals.len() == 2 {
-                let offs = vals[0].as_label_list()?;
-                let labels = vals[1].as_label_list()?;
+                let take = |v: &mut Value| match std::mem::replace(&mut v.kind, ValueKind::Int(0)) {
+                    ValueKind::Labels(l) => Ok(l),
+                    ValueKind::List(l) if l.is_empty() => Ok(Vec::new()),
+                    other => Err(FoamError::at(
+                        &v.loc,
+                        format!(
+                            "a compact list (faceCompactList) holds two label lists; found {}",
+                            Value::new(other, v.loc.clone()).describe()
+                        ),
+                    )),
+                };
+                let offs = take(&mut vals[0])?;
+                let labels = take(&mut vals[1])?;
                 let ok = offs.first() == Some(&0)
                     && offs.windows(2).all(|w| w[0] <= w[1])
                     && offs.last().is_some_and(|&x| x as usize == labels.len());
@@ -1427,7 +1509,7 @@ impl<'a> Parser<'a> {
                     ));
                 }
                 let ll = LabelLists {
-                    offsets: offs.iter().map(|&x| x as usize).collect(),
+                    offsets: offs.into_iter().map(|x| x as usize).collect(),
                     labels,
                 };
                 vals = vec![Value::new(ValueKind::LabelLists(ll), l.clone())];
@@ -1491,7 +1573,6 @@ impl<'a> Parser<'a> {
         name: &str,
         l: &Loc,
         out: &mut Vec<Value>,
-        _in_list: bool,
     ) -> Result<()> {
         match lookup_scoped(&ctx.stack, name) {
             Some(e) => match &e.kind {
@@ -1570,8 +1651,8 @@ impl<'a> Parser<'a> {
                 at,
                 format!(
                     "unknown directive '#{name}'{}; valid directives: #include, \
-                     #includeIfPresent, #sinclude, #includeEtc, #includeFunc, #inputMode, #remove \
-                     (#calc, #codeStream, #eval are refused)",
+                     #includeIfPresent, #sinclude, #includeEtc, #includeFunc, #inputMode, #remove, \
+                     #ifeq, #if, #elif, #else, #endif (#calc, #codeStream, #eval are refused)",
                     if in_value { " in a value" } else { "" }
                 ),
             ),
@@ -1640,6 +1721,36 @@ impl<'a> Parser<'a> {
                 let e = include_func(ctx, &call, &fl)?;
                 ctx.add(e)?;
             }
+            "ifeq" | "if" => {
+                let taken = if name == "ifeq" {
+                    self.cond_ifeq(ctx)?
+                } else {
+                    self.cond_if(ctx)?
+                };
+                return self.enter_conditional(ctx, start, taken);
+            }
+            "elif" | "else" => {
+                // The end of a branch that was taken: skip the others up to #endif.
+                match self.conds.last() {
+                    Some(&(_, depth)) if depth == ctx.stack.len() => {}
+                    _ => return Err(self.err_at(start, format!("#{name} without an #if or #ifeq"))),
+                }
+                let (open, _) = self.conds.pop().expect("checked");
+                if name == "elif" {
+                    self.rest_of_line();
+                }
+                self.skip_branch(open, false)?;
+                return Ok(());
+            }
+            "endif" => {
+                match self.conds.last() {
+                    Some(&(_, depth)) if depth == ctx.stack.len() => {
+                        self.conds.pop();
+                    }
+                    _ => return Err(self.err_at(start, "#endif without an #if or #ifeq")),
+                }
+                return Ok(());
+            }
             "inputMode" => {
                 self.skip_ws()?;
                 let ml = self.pos;
@@ -1670,7 +1781,7 @@ impl<'a> Parser<'a> {
                         self.err_at(start, "#remove: expected a keyword or a list of keywords")
                     );
                 }
-                self.parse_value(ctx, &mut h, &mut vals, true)?;
+                self.parse_value(ctx, &mut h, &mut vals)?;
                 let mut keys = Vec::new();
                 for v in &vals {
                     match &v.kind {
@@ -1719,6 +1830,171 @@ impl<'a> Parser<'a> {
             self.pos += 1;
         }
         Ok(())
+    }
+
+    /// After a condition: read the taken branch normally (the matching `#else`/`#elif`/`#endif`
+    /// ends it), or skip to the next branch.
+    fn enter_conditional(&mut self, ctx: &mut Ctx, at: usize, taken: bool) -> Result<()> {
+        let mut taken = taken;
+        loop {
+            if taken {
+                self.conds.push((at, ctx.stack.len()));
+                return Ok(());
+            }
+            match self.skip_branch(at, true)? {
+                Branch::Else => taken = true,
+                Branch::Elif => taken = self.cond_if(ctx)?,
+                Branch::Endif => return Ok(()),
+            }
+        }
+    }
+
+    /// Skip tokens up to the `#else`/`#elif` (when `stop_at_else`) or `#endif` that matches the
+    /// conditional opened at `at`; nested conditionals are skipped whole.
+    fn skip_branch(&mut self, at: usize, stop_at_else: bool) -> Result<Branch> {
+        let mut nest = 0usize;
+        loop {
+            self.skip_ws()?;
+            let Some(c) = self.peek() else {
+                return Err(self.err_at(at, "this #if/#ifeq has no matching #endif"));
+            };
+            match c {
+                b'"' => {
+                    self.scan_string()?;
+                }
+                b'#' if self.s[self.pos..].starts_with(b"#{") => {
+                    let p = self.pos;
+                    match verbatim(&self.s[p..]) {
+                        Ok((rest, _)) => self.pos = self.s.len() - rest.len(),
+                        Err(_) => {
+                            return Err(self.err_at(
+                                p,
+                                "unterminated verbatim block: this '#{' has no closing '#}'",
+                            ))
+                        }
+                    }
+                }
+                b'#' => {
+                    self.pos += 1;
+                    match self.scan_word() {
+                        "if" | "ifeq" => nest += 1,
+                        "endif" if nest == 0 => return Ok(Branch::Endif),
+                        "endif" => nest -= 1,
+                        "else" if nest == 0 && stop_at_else => return Ok(Branch::Else),
+                        "elif" if nest == 0 && stop_at_else => return Ok(Branch::Elif),
+                        _ => {}
+                    }
+                }
+                _ => {
+                    let before = self.pos;
+                    self.scan_word();
+                    if self.pos == before {
+                        self.pos += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Skip to the end of the line.
+    fn rest_of_line(&mut self) {
+        while let Some(c) = self.peek() {
+            self.pos += 1;
+            if c == b'\n' {
+                break;
+            }
+        }
+    }
+
+    /// `#if COND`: the rest of the line, expanded, as a switch (true/false, on/off, yes/no, a
+    /// number: non-zero).
+    fn cond_if(&mut self, ctx: &mut Ctx) -> Result<bool> {
+        let at = self.pos;
+        let mut vals = Vec::new();
+        let mut h = Hint::None;
+        loop {
+            while matches!(self.peek(), Some(b' ' | b'\t' | b'\r')) {
+                self.pos += 1;
+            }
+            match self.peek() {
+                None | Some(b'\n') => break,
+                Some(b'/') if matches!(self.s.get(self.pos + 1), Some(b'/' | b'*')) => {
+                    self.skip_ws()?;
+                    break;
+                }
+                Some(b';') => {
+                    self.pos += 1;
+                }
+                Some(_) => self.parse_value(ctx, &mut h, &mut vals)?,
+            }
+        }
+        match vals.as_slice() {
+            [v] => match &v.kind {
+                ValueKind::Int(i) => Ok(*i != 0),
+                ValueKind::Float(x) => Ok(*x != 0.0),
+                _ => <bool as super::dict::FromValue>::from_value(v).map_err(|_| {
+                    FoamError::at(
+                        &v.loc,
+                        format!(
+                            "#if: expected a switch (true/false, on/off, yes/no) or a number, \
+                             found {}",
+                            v.describe()
+                        ),
+                    )
+                }),
+            },
+            _ => Err(self.err_at(
+                at,
+                format!(
+                    "#if: expected one condition value on its line, found {}",
+                    vals.len()
+                ),
+            )),
+        }
+    }
+
+    /// `#ifeq A B`: equal as text (words, strings) or as numbers; a `$var` is the entry's first
+    /// token, else the environment variable, else empty (as OpenFOAM's ifeqEntry does).
+    fn cond_ifeq(&mut self, ctx: &mut Ctx) -> Result<bool> {
+        let a = self.ifeq_operand(ctx)?;
+        let b = self.ifeq_operand(ctx)?;
+        Ok(match (&a, &b) {
+            (Operand::Num(x), Operand::Num(y)) => x == y,
+            (Operand::Text(x), Operand::Text(y)) => x == y,
+            _ => false,
+        })
+    }
+
+    fn ifeq_operand(&mut self, ctx: &mut Ctx) -> Result<Operand> {
+        self.skip_ws()?;
+        let at = self.pos;
+        let from_value = |v: &Value| match &v.kind {
+            ValueKind::Int(i) => Operand::Num(*i as f64),
+            ValueKind::Float(x) => Operand::Num(*x),
+            ValueKind::Word(w) | ValueKind::Str(w) => Operand::Text(w.clone()),
+            _ => Operand::Text(super::dict_write::write_value(v)),
+        };
+        match self.peek() {
+            None => Err(self.err_at(at, "#ifeq: expected two values to compare")),
+            Some(b'$') => {
+                let raw = self.scan_variable()?;
+                let l = self.loc_at(at);
+                let name = expand_inner_vars(&ctx.stack, &raw, &l).unwrap_or(raw);
+                Ok(match lookup_scoped(&ctx.stack, &name).map(|e| &e.kind) {
+                    Some(EntryKind::Value(v)) if !v.is_empty() => from_value(&v[0]),
+                    _ => Operand::Text(std::env::var(&name).unwrap_or_default()),
+                })
+            }
+            Some(_) => {
+                let mut vals = Vec::new();
+                let mut h = Hint::None;
+                self.parse_value(ctx, &mut h, &mut vals)?;
+                match vals.first() {
+                    Some(v) => Ok(from_value(v)),
+                    None => Err(self.err_at(at, "#ifeq: expected a value")),
+                }
+            }
+        }
     }
 
     /// Expand `$VAR`, `<case>`, `<system>`, `<constant>`, `~` in an include file name and make it
