@@ -35,33 +35,6 @@ fn strip_zeros(s: &str) -> &str {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::fmt_scalar;
-
-    #[test]
-    fn matches_printf_g() {
-        let cases = [
-            (0.0, 6, "0"),
-            (-0.0, 6, "-0"),
-            (0.1, 6, "0.1"),
-            (1e-5, 6, "1e-05"),
-            (0.0001, 6, "0.0001"),
-            (123456.0, 6, "123456"),
-            (1234567.0, 6, "1.23457e+06"),
-            (-2.5e-7, 6, "-2.5e-07"),
-            (0.30000000000000004, 6, "0.3"),
-            (0.30000000000000004, 17, "0.30000000000000004"),
-            (999999.5, 6, "1e+06"),
-            (1e100, 6, "1e+100"),
-            (3.0, 1, "3"),
-        ];
-        for (x, p, want) in cases {
-            assert_eq!(fmt_scalar(x, p), want, "{x} at precision {p}");
-        }
-    }
-}
-
 /// The banner and `FoamFile` header that OpenFOAM v1912 writes at the top of every file, followed by
 /// the separator line and one blank line. `location` is written quoted when given; a binary file
 /// gets the `arch` entry (`"LSB;label=32;scalar=64"`); `note` is written before `location` as
@@ -110,3 +83,30 @@ const BANNER: &str = r"/*--------------------------------*- C++ -*--------------
 
 const SEPARATOR: &str =
     "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //";
+
+#[cfg(test)]
+mod tests {
+    use super::fmt_scalar;
+
+    #[test]
+    fn matches_printf_g() {
+        let cases = [
+            (0.0, 6, "0"),
+            (-0.0, 6, "-0"),
+            (0.1, 6, "0.1"),
+            (1e-5, 6, "1e-05"),
+            (0.0001, 6, "0.0001"),
+            (123456.0, 6, "123456"),
+            (1234567.0, 6, "1.23457e+06"),
+            (-2.5e-7, 6, "-2.5e-07"),
+            (0.30000000000000004, 6, "0.3"),
+            (0.30000000000000004, 17, "0.30000000000000004"),
+            (999999.5, 6, "1e+06"),
+            (1e100, 6, "1e+100"),
+            (3.0, 1, "3"),
+        ];
+        for (x, p, want) in cases {
+            assert_eq!(fmt_scalar(x, p), want, "{x} at precision {p}");
+        }
+    }
+}
