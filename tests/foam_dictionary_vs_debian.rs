@@ -1,6 +1,7 @@
 //! Cross-check of the parser and `rarefoam foamDictionary` against Debian's OpenFOAM v1912
 //! `/usr/bin/foamDictionary`, over the dictionaries of the tutorials in
-//! /usr/share/doc/openfoam-examples/examples/*/*/*/{system,constant}.
+//! /usr/share/doc/openfoam-examples/examples/*/*/*/{system,constant} (and the initial fields 0*/ of
+//! the discreteMethods and lagrangian tutorials).
 //!
 //! For each dictionary file: Debian's `foamDictionary -expand FILE` (in a copy of the case, with the
 //! `.gz` files gunzipped) is parsed with our parser and compared, as trees (keywords, order, values,
@@ -291,6 +292,15 @@ fn tutorial_dictionaries_match_debian_foam_dictionary() {
         let mut files = Vec::new();
         walk(&case.join("system"), &mut files);
         walk(&case.join("constant"), &mut files);
+        // The initial fields too, for the families this project reads (DSMC, Lagrangian/MPPIC).
+        let rel = case.strip_prefix(EXAMPLES).unwrap_or(case);
+        if rel.starts_with("discreteMethods") || rel.starts_with("lagrangian") {
+            for t in std::fs::read_dir(case).into_iter().flatten().flatten() {
+                if t.file_name().to_string_lossy().starts_with('0') && t.path().is_dir() {
+                    walk(&t.path(), &mut files);
+                }
+            }
+        }
         let dicts: Vec<PathBuf> = files
             .into_iter()
             .filter(|f| read_maybe_gz(f).is_some_and(|b| is_dictionary(&b)))
@@ -380,4 +390,49 @@ fn tutorial_dictionaries_match_debian_foam_dictionary() {
         fails.len()
     );
     assert!(pass >= 300, "only {pass} files compared");
+}
+
+/// OpenFOAM's own parser tests (examples/IO/dictionary): the `fatal-*` files must be rejected by
+/// both parsers, the `good-*` ones accepted and equal (the `#if` conditions that need `#eval` or
+/// `#calc` excepted: those must be refused with a clear error); `missed-ending3` (a
+/// stray `{}` OpenFOAM lets through) is an error for us.
+#[test]
+fn openfoam_io_dictionary_parser_tests() {
+    if !have_debian() {
+        return;
+    }
+    let dir = Path::new(EXAMPLES).join("IO/dictionary");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("IO/dictionary")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".dict"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 15, "{names:?}");
+    let mut checked = 0;
+    for n in &names {
+        let ours = Dict::read(&dir.join(n));
+        let theirs = debian(&dir, &["-expand", n]);
+        if n.starts_with("fatal") {
+            let e = ours.expect_err(n).to_string();
+            assert!(e.starts_with(&format!("{}/{n}:", dir.display())), "{e}");
+            assert!(theirs.is_err(), "{n}: Debian accepts it");
+        } else if n.starts_with("missed") {
+            assert!(theirs.is_ok());
+            let e = ours.expect_err(n).to_string();
+            assert!(e.contains("unexpected '{'"), "{e}");
+        } else if n.contains("-if") && ours.is_err() {
+            // Conditions that need #eval/#calc.
+            let e = ours.expect_err(n).to_string();
+            assert!(e.contains("not supported"), "{e}");
+        } else {
+            let ours = ours.unwrap_or_else(|e| panic!("{n}: {e}"));
+            let t = theirs.unwrap_or_else(|e| panic!("{n}: Debian fails: {e}"));
+            let theirs = Dict::parse_str(&t, Path::new("debian")).unwrap();
+            cmp_dicts(&canon_dict(&ours), &canon_dict(&theirs), n).unwrap();
+        }
+        checked += 1;
+    }
+    println!("{checked} IO/dictionary parser test files checked");
 }
