@@ -260,6 +260,36 @@ impl ControlDict {
         })
     }
 
+    /// A control dictionary built in code: the given time stepping and write control, OpenFOAM's
+    /// defaults for the rest (startTime 0, stopAt endTime, ascii, writePrecision 6, general
+    /// time names with timePrecision 6).
+    pub fn new(
+        delta_t: f64,
+        end_time: f64,
+        write_control: WriteControl,
+        write_interval: f64,
+    ) -> Self {
+        ControlDict {
+            path: PathBuf::from("<built in code>"),
+            application: None,
+            start_from: StartFrom::StartTime,
+            start_time: 0.0,
+            stop_at: StopAt::EndTime,
+            end_time,
+            delta_t,
+            write_control,
+            write_interval,
+            purge_write: 0,
+            write_format: WriteFormat::Ascii,
+            write_precision: 6,
+            write_compression: false,
+            time_format: TimeFormat::General,
+            time_precision: 6,
+            run_time_modifiable: false,
+            warnings: Vec::new(),
+        }
+    }
+
     /// The effective write options (compression is off for binary, as in OpenFOAM).
     pub fn write_options(&self) -> WriteOptions {
         WriteOptions {
