@@ -138,3 +138,105 @@ fn dsmc_foam_ascii_cloud_rewrites_byte_identical() {
 fn dsmc_foam_binary_cloud_rewrites_byte_identical() {
     rewrite_identical("binary", WriteFormat::Binary);
 }
+
+const MPPIC: &str = "/usr/share/doc/openfoam-examples/examples/lagrangian/MPPICFoam/column";
+
+/// MPPICFoam's column tutorial, two steps: the solid-phase cloud files (2873 parcels) read,
+/// rewrite byte-identical, and their coordinates agree with their positions.
+#[test]
+fn mppic_foam_cloud_reads_and_rewrites_byte_identical() {
+    if !openfoam_tool("MPPICFoam") || !openfoam_tool("blockMesh") {
+        return;
+    }
+    if !Path::new(MPPIC).is_dir() {
+        assert!(std::env::var_os("CI").is_none(), "CI: {MPPIC} missing");
+        eprintln!("skipping: {MPPIC} not installed");
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = d.path().join("column");
+    copy_dir(Path::new(MPPIC), &case);
+    let gz = case.join("constant/kinematicCloudPositions.gz");
+    let mut text = String::new();
+    use std::io::Read;
+    flate2::read::GzDecoder::new(fs::File::open(&gz).unwrap())
+        .read_to_string(&mut text)
+        .unwrap();
+    fs::write(case.join("constant/kinematicCloudPositions"), text).unwrap();
+    fs::remove_file(gz).unwrap();
+    let cd = case.join("system/controlDict");
+    let text: String = fs::read_to_string(&cd)
+        .unwrap()
+        .lines()
+        .map(|l| match l.split_whitespace().next() {
+            Some("endTime") => "endTime 4e-4;".to_string(),
+            Some("writeInterval") => "writeInterval 4e-4;".to_string(),
+            _ => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    fs::write(&cd, text).unwrap();
+    run_tool(&case, "blockMesh", &[]);
+    run_tool(&case, "MPPICFoam", &[]);
+    let t = case.join("0.0004");
+    let mesh = rarefoam::foam::mesh_io::PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+    let geo = rarefoam::mesh::geometry::MeshGeometry::new(&mesh);
+    let cloud = Cloud::read(&t, "kinematicCloud", Some((&mesh, &geo.cell_centres)))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(cloud.len(), 2873);
+    assert_eq!(cloud.class, "Cloud<basicKinematicMPPICParcel>");
+    let names: Vec<&str> = cloud.fields.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "U",
+            "UCorrect",
+            "UTurb",
+            "active",
+            "age",
+            "d",
+            "dTarget",
+            "nParticle",
+            "origId",
+            "origProcId",
+            "rho",
+            "tTurb",
+            "typeId"
+        ]
+    );
+    assert_eq!(
+        cloud.field("rho"),
+        Some(&CloudFieldData::Scalar(vec![2526.0; 2873]))
+    );
+    let pos =
+        Cloud::read_geometry(&t, "kinematicCloud", Some(CloudGeometry::Positions), None).unwrap();
+    let worst = cloud
+        .positions
+        .iter()
+        .zip(&pos.positions)
+        .map(|(a, b)| (a - b).abs().max())
+        .fold(0.0, f64::max);
+    // 8 significant digits (writePrecision 8) in a column 0.15 m across and 1 m tall.
+    assert!(worst < 1e-8, "{worst:e}");
+    let opts = WriteOptions {
+        format: WriteFormat::Ascii,
+        precision: 8,
+        compress: false,
+    };
+    let dir = t.join("lagrangian/kinematicCloud");
+    same_bytes(
+        &pos.positions_bytes("0.0004", &opts),
+        &dir.join("positions"),
+    );
+    for f in &cloud.fields {
+        // Not `age`: its 2873 values differ only beyond the 8 digits written, so they read back
+        // equal and are (rightly) written as `2873{0.0006}`.
+        if f.name != "age" {
+            same_bytes(&cloud.field_bytes(f, "0.0004", &opts), &dir.join(&f.name));
+        }
+    }
+    assert_eq!(
+        cloud.field("age"),
+        Some(&CloudFieldData::Scalar(vec![0.0006; 2873]))
+    );
+}
