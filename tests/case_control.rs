@@ -438,3 +438,93 @@ fn a_write_interrupted_by_a_panic_leaves_no_visible_time() {
     assert!(!case.join(".0.5.tmp-99999").exists());
     assert_eq!(fs::read(case.join("0.5/U")).unwrap(), b"complete");
 }
+
+/// adjustableRunTime with a solver that grows its time step (pimpleFoam's setDeltaT with the
+/// Courant number 0 of a fluid at rest: x1.2 a step, up to maxDeltaT): the time steps are
+/// stretched and shrunk to land on the write times exactly as OpenFOAM's Time::adjustDeltaT
+/// does; written times and their uniform/time deltaT compared with Debian's pimpleFoam.
+#[test]
+fn adjustable_run_time_matches_pimple_foam() {
+    if !openfoam_tool("pimpleFoam") || !openfoam_tool("blockMesh") {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = d.path().join("adj");
+    write_box_case(&case, "");
+    write_zero_fields(&case, 0.0);
+    let hdr = |obj: &str| {
+        format!("FoamFile\n{{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object {obj};\n}}\n")
+    };
+    let cd = hdr("controlDict")
+        + "application pimpleFoam;\nstartFrom startTime;\nstartTime 0;\nstopAt endTime;\n\
+           endTime 0.05;\ndeltaT 0.001;\nwriteControl adjustable;\nwriteInterval 0.01;\n\
+           purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\n\
+           timeFormat general;\ntimePrecision 6;\nrunTimeModifiable false;\n\
+           adjustTimeStep yes;\nmaxCo 1;\nmaxDeltaT 0.0042;\n";
+    fs::write(case.join("system/controlDict"), cd).unwrap();
+    fs::write(
+        case.join("system/fvSolution"),
+        hdr("fvSolution")
+            + "solvers\n{\n    p { solver PCG; preconditioner DIC; tolerance 1e-06; relTol 0; }\n    \
+               pFinal { $p; }\n    \"U|UFinal\" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-05; relTol 0; }\n}\n\
+               PIMPLE { nOuterCorrectors 1; nCorrectors 1; nNonOrthogonalCorrectors 0; pRefCell 0; pRefValue 0; }\n",
+    )
+    .unwrap();
+    fs::write(
+        case.join("system/fvSchemes"),
+        hdr("fvSchemes")
+            + "ddtSchemes { default Euler; }\ngradSchemes { default Gauss linear; }\n\
+               divSchemes { default none; div(phi,U) Gauss linear; div((nuEff*dev2(T(grad(U))))) Gauss linear; }\n\
+               laplacianSchemes { default Gauss linear corrected; }\n\
+               interpolationSchemes { default linear; }\nsnGradSchemes { default corrected; }\n",
+    )
+    .unwrap();
+    fs::write(
+        case.join("constant/transportProperties"),
+        hdr("transportProperties") + "transportModel Newtonian;\nnu 0.01;\n",
+    )
+    .unwrap();
+    fs::write(
+        case.join("constant/turbulenceProperties"),
+        hdr("turbulenceProperties") + "simulationType laminar;\n",
+    )
+    .unwrap();
+    run_tool(&case, "blockMesh", &[]);
+    run_tool(&case, "pimpleFoam", &[]);
+
+    let c = Case::open(&case).unwrap();
+    let mut rt = RunTime::new(&c.control, 0.0, 0);
+    let mut ours = Vec::new();
+    while rt.running() {
+        // pimpleFoam's setDeltaT: deltaTFact = min(min(maxCo/SMALL, ...), 1.2) = 1.2.
+        rt.set_delta_t_adjusted((1.2 * rt.delta_t()).min(0.0042));
+        rt.advance();
+        if rt.is_write_time() {
+            ours.push((rt.name().to_string(), rt.index(), rt.delta_t()));
+        }
+    }
+    let mut theirs = Vec::new();
+    for t in list_times(&case)
+        .unwrap()
+        .into_iter()
+        .filter(|t| t.name != "0")
+    {
+        let d = rarefoam::foam::Dict::read(&case.join(&t.name).join("uniform/time")).unwrap();
+        theirs.push((
+            t.name.clone(),
+            d.lookup::<i64>("index").unwrap(),
+            d.lookup::<f64>("deltaT").unwrap(),
+        ));
+    }
+    eprintln!("ours {ours:?}\ntheirs {theirs:?}");
+    assert_eq!(ours.len(), theirs.len(), "ours {ours:?}\ntheirs {theirs:?}");
+    for (o, t) in ours.iter().zip(&theirs) {
+        assert_eq!((&o.0, o.1), (&t.0, t.1), "ours {ours:?}\ntheirs {theirs:?}");
+        // deltaT is written with writePrecision 10.
+        assert!((o.2 - t.2).abs() <= 1e-9 * t.2, "{o:?} vs {t:?}");
+    }
+    assert_eq!(
+        theirs.iter().map(|t| t.0.as_str()).collect::<Vec<_>>(),
+        ["0.01", "0.02", "0.03", "0.04", "0.05"]
+    );
+}

@@ -726,6 +726,29 @@ impl RunTime {
         self.delta_t_changed = true;
     }
 
+    /// `Time::setDeltaT(dt, adjust = true)`: set the time step, then with `adjustableRunTime`
+    /// stretch or shrink it so that a whole number of steps lands on the next write time
+    /// (`Time::adjustDeltaT`: the change is kept within a factor 2 up and 5 down).
+    pub fn set_delta_t_adjusted(&mut self, dt: f64) {
+        self.set_delta_t(dt);
+        if self.write_control != WriteControl::AdjustableRunTime {
+            return;
+        }
+        let to_next_write = (((self.write_time_index + 1) as f64) * self.write_interval
+            - (self.value - self.start_time))
+            .max(0.0);
+        let n_steps = to_next_write / self.delta_t;
+        if n_steps < i32::MAX as f64 {
+            let n = n_steps.round().max(1.0) as i64;
+            let new_dt = to_next_write / n as f64;
+            self.delta_t = if new_dt >= self.delta_t {
+                new_dt.min(2.0 * self.delta_t)
+            } else {
+                new_dt.max(0.2 * self.delta_t)
+            };
+        }
+    }
+
     /// Apply a re-read controlDict as OpenFOAM's `Time::readDict` does: `deltaT` (unless the
     /// solver set its own), `writeControl`/`writeInterval` (the run-time write index is
     /// recomputed when the interval changes), `stopAt`, `endTime`, `purgeWrite`, `timeFormat`,
