@@ -284,7 +284,11 @@ fn error_missing_semicolon() {
 
 #[test]
 fn error_unclosed_brace_points_at_opening() {
-    assert_err("a 1;\nsub\n{\n    b 2;\n", "3:1", &["unclosed '{'"]);
+    assert_err(
+        "a 1;\nsub\n{\n    b 2;\n",
+        "3:1",
+        &["keyword 'sub'", "unclosed '{'"],
+    );
 }
 
 #[test]
@@ -468,9 +472,12 @@ fn gz_files_and_fallback() {
 
 #[test]
 fn number_before_list_on_one_line_is_not_a_count() {
-    // blockMesh's `arc 2 3 (x y z)`: the 3 is a vertex label.
-    let d =
-        parse("edges ( arc 2 3 (0.1 0.4 0) arc 1 2 (1 2) );\ng 2 (a b);\nh 2\n(a b);\ni 2(a b);\n");
+    // blockMesh's `arc 2 3 (x y z)`: the 3 is a vertex label, also when the point is on the next
+    // line; OpenFOAM's long-list layout `N\n(\n...` and `N(...)` are counts.
+    let d = parse(
+        "edges ( arc 2 3 (0.1 0.4 0) arc 1 2 (1 2) );\ng 2 (a b);\nh 2\n(\na\nb\n);\ni 2(a b);\n\
+         j ( arc 0 3\n    (0 1 0) );\n",
+    );
     let e = d.value("edges").unwrap().as_list().unwrap();
     assert_eq!(e.len(), 8);
     assert_eq!(e[2].as_i64().unwrap(), 3);
@@ -478,6 +485,7 @@ fn number_before_list_on_one_line_is_not_a_count() {
     assert_eq!(vals(&d, "g").len(), 2);
     assert_eq!(vals(&d, "h").len(), 1);
     assert_eq!(vals(&d, "i").len(), 1);
+    assert_eq!(d.value("j").unwrap().as_list().unwrap().len(), 4);
 }
 
 #[test]
@@ -513,5 +521,57 @@ fn error_implausible_uniform_count() {
         "a 99999999999{1};\n",
         "1:3",
         &["more than 268435456 elements"],
+    );
+}
+
+#[test]
+fn conditionals() {
+    let d = parse(
+        "a 1;\nm kEqn;\n#ifeq $m kEqn\n    x 1;\n    #if false\n        y 1;\n    #else\n        y 2;\n    #endif\n\
+         #else\n    x 2;\n#endif\n#if $a // comment\nz yes;\n#elif true\nz no;\n#endif\n\
+         #ifeq $NO_SUCH_ENV_VAR_XYZ plus\nw 1;\n#elif 0\nw 2;\n#else\nw 3;\n#endif\n\
+         sub { #if off\n q \"}\"; #endif\n r 1; }\n",
+    );
+    assert_eq!(
+        d.keys().collect::<Vec<_>>(),
+        ["a", "m", "x", "y", "z", "w", "sub"]
+    );
+    assert_eq!(d.lookup::<i64>("x").unwrap(), 1);
+    assert_eq!(d.lookup::<i64>("y").unwrap(), 2);
+    assert_eq!(d.lookup::<String>("z").unwrap(), "yes");
+    assert_eq!(d.lookup::<i64>("w").unwrap(), 3);
+    assert_eq!(d.sub_dict("sub").unwrap().keys().collect::<Vec<_>>(), ["r"]);
+    assert_err("#if true\na 1;\n", "1:1", &["no #endif"]);
+    assert_err("#if false\na 1;\n", "1:1", &["no matching #endif"]);
+    assert_err("a 1;\n#endif\n", "2:1", &["#endif without an #if"]);
+    assert_err(
+        "#if maybe\n#endif\n",
+        "1:5",
+        &["#if: expected a switch", "word 'maybe'"],
+    );
+    assert_err(
+        "#if #eval \"1\"\n#endif\n",
+        "1:5",
+        &["#eval", "not supported"],
+    );
+}
+
+#[test]
+fn named_dictionary_lists() {
+    let d = parse("b ( inlet { type patch; } wall { type wall; } );\nc ();\ne ( inlet { } 3 );\n");
+    let l = d.value("b").unwrap().as_named_dicts().unwrap();
+    assert_eq!(l.len(), 2);
+    assert_eq!(l[1].0, "wall");
+    assert_eq!(l[1].1.lookup::<String>("type").unwrap(), "wall");
+    assert!(d.value("c").unwrap().as_named_dicts().unwrap().is_empty());
+    let e = d
+        .value("e")
+        .unwrap()
+        .as_named_dicts()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("test/dict:3:15") && e.contains("expected a name"),
+        "{e}"
     );
 }

@@ -208,6 +208,76 @@ pub fn parse_check_mesh(text: &str) -> CheckMeshText {
             in_poly = true;
             continue;
         }
+        // The failure forms of the checks.
+        if let Some(rest) = t.strip_prefix("***High aspect ratio cells found, Max aspect ratio: ") {
+            let (a, b) = rest.split_once(", number of cells ").unwrap();
+            r.numbers.push(("max aspect ratio".into(), first_number(a)));
+            r.counts
+                .push(("high aspect ratio cells".into(), first_number(b) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("***Open cells found, max cell openness: ") {
+            let (a, b) = rest.split_once(", number of open cells ").unwrap();
+            r.numbers
+                .push(("max cell openness".into(), first_number(a)));
+            r.counts.push(("open cells".into(), first_number(b) as i64));
+            continue;
+        }
+        if let Some(rest) =
+            t.strip_prefix("***Zero or negative cell volume detected.  Minimum negative volume: ")
+        {
+            let (a, b) = rest
+                .split_once(", Number of negative volume cells: ")
+                .unwrap();
+            r.numbers.push(("min volume".into(), first_number(a)));
+            r.counts
+                .push(("negative volume cells".into(), first_number(b) as i64));
+            continue;
+        }
+        if let Some(rest) =
+            t.strip_prefix("***Zero or negative face area detected.  Minimum area: ")
+        {
+            r.numbers.push(("min face area".into(), first_number(rest)));
+            continue;
+        }
+        if let Some(rest) =
+            t.strip_prefix("*Number of severely non-orthogonal (> 70 degrees) faces: ")
+        {
+            r.counts.push((
+                "severely non-orthogonal faces".into(),
+                first_number(rest) as i64,
+            ));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("***Number of non-orthogonality errors: ") {
+            r.counts
+                .push(("non-orthogonality errors".into(), first_number(rest) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("***Error in face pyramids: ") {
+            r.counts
+                .push(("wrong face pyramids".into(), first_number(rest) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("***Max skewness = ") {
+            let (a, b) = rest.split_once(", ").unwrap();
+            r.numbers.push(("max skewness".into(), first_number(a)));
+            r.counts
+                .push(("highly skew faces".into(), first_number(b) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix(
+            "***Number of edges not aligned with or perpendicular to non-empty directions: ",
+        ) {
+            r.counts
+                .push(("misaligned edges".into(), first_number(rest) as i64));
+            continue;
+        }
+        if let Some(rest) = t.strip_prefix("Failed ") {
+            r.counts
+                .push(("failed checks".into(), first_number(rest) as i64));
+            continue;
+        }
         if let Some((k, v)) = t.split_once(':') {
             if let Ok(n) = v.trim().parse::<i64>() {
                 r.counts.push((k.trim().to_string(), n));
@@ -251,10 +321,7 @@ pub fn parse_check_mesh(text: &str) -> CheckMeshText {
                 .push(("max non-orthogonality".into(), first_number(a)));
             r.numbers
                 .push(("average non-orthogonality".into(), first_number(b)));
-        } else if let Some(rest) = t
-            .strip_prefix("Max skewness = ")
-            .or_else(|| t.strip_prefix("***Max skewness = "))
-        {
+        } else if let Some(rest) = t.strip_prefix("Max skewness = ") {
             r.numbers.push(("max skewness".into(), first_number(rest)));
         } else if let Some(rest) = t.strip_prefix("Number of regions: ") {
             r.counts.push(("regions".into(), first_number(rest) as i64));
@@ -293,4 +360,25 @@ pub fn half_unit(printed: f64, precision: usize) -> f64 {
     }
     let e = printed.abs().log10().floor() as i32;
     0.5 * 10f64.powi(e - precision as i32 + 1)
+}
+
+/// A topoSetDict making a faceZone (with flips), a cellZone and a pointZone in the cavity.
+pub const CAVITY_TOPO_SET: &str = r"FoamFile { version 2.0; format ascii; class dictionary; object topoSetDict; }
+actions
+(
+    { name f0; type faceSet; action new; source boxToFace; box (0.02 0.02 -1) (0.06 0.07 1); }
+    { name fz; type faceZoneSet; action new; source setToFaceZone; faceSet f0; }
+    { name c0; type cellSet; action new; source boxToCell; box (0 0 -1) (0.05 0.05 1); }
+    { name cz; type cellZoneSet; action new; source setToCellZone; set c0; }
+    { name p0; type pointSet; action new; source boxToPoint; box (0 0 -1) (0.03 0.03 1); }
+    { name pz; type pointZoneSet; action new; source setToPointZone; set p0; }
+);
+";
+
+/// The cavity tutorial meshed by Debian's blockMesh, with zones made by Debian's topoSet.
+pub fn cavity_with_zones(dir: &Path, name: &str) -> PathBuf {
+    let case = tutorial_with_mesh(dir, "incompressible/icoFoam/cavity/cavity", name);
+    fs::write(case.join("system/topoSetDict"), CAVITY_TOPO_SET).unwrap();
+    run_tool(&case, "topoSet", &[]);
+    case
 }
