@@ -14,8 +14,7 @@ use super::error::{FoamError, Loc, Result};
 use super::format::{fmt_scalar, foam_header, FOOTER};
 use super::mesh_io::PolyMesh;
 
-/// The FoamFile header as OpenFOAM v1912 writes it: for binary files `arch` comes right after
-/// `class` (`IOobject::writeHeader`); `format::foam_header` puts it before, so it is reordered.
+/// The FoamFile header as OpenFOAM v1912 writes it (see [`foam_header`]).
 pub fn file_header(
     class: &str,
     location: Option<&str>,
@@ -23,22 +22,7 @@ pub fn file_header(
     binary: bool,
     note: Option<&str>,
 ) -> String {
-    let h = foam_header(class, location, object, false, note);
-    if !binary {
-        return h;
-    }
-    let mut out = String::with_capacity(h.len() + 48);
-    for line in h.split_inclusive('\n') {
-        if line.starts_with("    format ") {
-            out.push_str("    format      binary;\n");
-            continue;
-        }
-        out.push_str(line);
-        if line.starts_with("    class ") {
-            out.push_str("    arch        \"LSB;label=32;scalar=64\";\n");
-        }
-    }
-    out
+    foam_header(class, location, object, binary, note)
 }
 use std::path::{Path, PathBuf};
 

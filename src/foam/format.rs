@@ -37,7 +37,7 @@ fn strip_zeros(s: &str) -> &str {
 
 /// The banner and `FoamFile` header that OpenFOAM v1912 writes at the top of every file, followed by
 /// the separator line and one blank line. `location` is written quoted when given; a binary file
-/// gets the `arch` entry (`"LSB;label=32;scalar=64"`); `note` is written before `location` as
+/// gets the `arch` entry (`"LSB;label=32;scalar=64"`) right after `class`, as `IOobject::writeHeader` does; `note` is written before `location` as
 /// OpenFOAM does for `owner`/`neighbour`.
 pub fn foam_header(
     class: &str,
@@ -52,10 +52,10 @@ pub fn foam_header(
         "    format      {};\n",
         if binary { "binary" } else { "ascii" }
     ));
+    s.push_str(&format!("    class       {class};\n"));
     if binary {
         s.push_str("    arch        \"LSB;label=32;scalar=64\";\n");
     }
-    s.push_str(&format!("    class       {class};\n"));
     if let Some(n) = note {
         s.push_str(&format!("    note        \"{n}\";\n"));
     }

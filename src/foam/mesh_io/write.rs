@@ -85,24 +85,8 @@ impl WriteOptions {
 /// OpenFOAM's `UList::writeList` short-list length for `operator<<`.
 const SHORT_LIST_LEN: usize = 10;
 
-/// Header for a file; the binary form puts `arch` after `class` as OpenFOAM v1912 does.
 fn header(class: &str, location: &str, object: &str, binary: bool, note: Option<&str>) -> String {
-    let h = foam_header(class, Some(location), object, false, note);
-    if !binary {
-        return h;
-    }
-    let mut out = String::with_capacity(h.len() + 48);
-    for line in h.split_inclusive('\n') {
-        if line.trim_start().starts_with("format ") {
-            out.push_str("    format      binary;\n");
-            continue;
-        }
-        out.push_str(line);
-        if line.trim_start().starts_with("class ") {
-            out.push_str("    arch        \"LSB;label=32;scalar=64\";\n");
-        }
-    }
-    out
+    foam_header(class, Some(location), object, binary, note)
 }
 
 fn push_label(out: &mut Vec<u8>, v: u32) {
