@@ -49,6 +49,7 @@ fn reads_the_dsmc_tutorial_control_dict() {
     assert_eq!(cd.time_format, TimeFormat::General);
     assert!(!cd.write_compression && cd.run_time_modifiable);
     assert!(cd.warnings.is_empty());
+    assert!(!cd.adjust_time_step && cd.max_co.is_none());
 }
 
 #[test]
@@ -493,6 +494,11 @@ fn adjustable_run_time_matches_pimple_foam() {
     run_tool(&case, "pimpleFoam", &[]);
 
     let c = Case::open(&case).unwrap();
+    assert!(c.control.adjust_time_step);
+    assert_eq!(
+        (c.control.max_co, c.control.max_delta_t),
+        (Some(1.0), Some(0.0042))
+    );
     let mut rt = RunTime::new(&c.control, 0.0, 0);
     let mut ours = Vec::new();
     while rt.running() {

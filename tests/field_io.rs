@@ -200,6 +200,9 @@ fn uniform_time_like_openfoam() {
         time_format: rarefoam::foam::case::TimeFormat::General,
         time_precision: 6,
         run_time_modifiable: true,
+        adjust_time_step: false,
+        max_co: None,
+        max_delta_t: None,
         warnings: vec![],
     };
     let mut rt = RunTime::new(&c, 0.0, 0);

@@ -42,6 +42,9 @@ fn control() -> rarefoam::foam::case::ControlDict {
         time_format: TimeFormat::General,
         time_precision: 6,
         run_time_modifiable: true,
+        adjust_time_step: false,
+        max_co: None,
+        max_delta_t: None,
         warnings: vec![],
     }
 }

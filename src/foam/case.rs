@@ -115,6 +115,12 @@ pub struct ControlDict {
     pub time_format: TimeFormat,
     pub time_precision: usize,
     pub run_time_modifiable: bool,
+    /// `adjustTimeStep` (solvers that adapt their time step): on restart the time step is
+    /// taken from `<start>/uniform/time`, as OpenFOAM does.
+    pub adjust_time_step: bool,
+    /// `maxCo` and `maxDeltaT`, when given (used by solvers that adapt their time step).
+    pub max_co: Option<f64>,
+    pub max_delta_t: Option<f64>,
     /// Notes about settings that were adjusted as OpenFOAM adjusts them (binary + compression).
     pub warnings: Vec<String>,
 }
@@ -239,6 +245,14 @@ impl ControlDict {
         };
         let time_precision = precision_entry(d, "timePrecision", 6, MAX_TIME_PRECISION)?;
         let run_time_modifiable = d.lookup_opt::<bool>("runTimeModifiable")?.unwrap_or(true);
+        let adjust_time_step = d.lookup_opt::<bool>("adjustTimeStep")?.unwrap_or(false);
+        let max_co = d.lookup_opt::<f64>("maxCo")?;
+        let max_delta_t = d.lookup_opt::<f64>("maxDeltaT")?;
+        for (k, v) in [("maxCo", max_co), ("maxDeltaT", max_delta_t)] {
+            if v.is_some_and(|x| !(x.is_finite() && x > 0.0)) {
+                return Err(value_error(d, k, "must be a positive number"));
+            }
+        }
         Ok(ControlDict {
             path: path.to_path_buf(),
             application,
@@ -256,6 +270,9 @@ impl ControlDict {
             time_format,
             time_precision,
             run_time_modifiable,
+            adjust_time_step,
+            max_co,
+            max_delta_t,
             warnings,
         })
     }
@@ -286,6 +303,9 @@ impl ControlDict {
             time_format: TimeFormat::General,
             time_precision: 6,
             run_time_modifiable: false,
+            adjust_time_step: false,
+            max_co: None,
+            max_delta_t: None,
             warnings: Vec::new(),
         }
     }
@@ -630,6 +650,13 @@ impl RunTime {
         let time_dict = case.time_dir(&dir).join("uniform").join("time");
         if time_dict.is_file() || time_dict.with_extension("gz").is_file() {
             let d = Dict::read(&time_dict)?;
+            if c.adjust_time_step {
+                if let Some(dt) = d.lookup_opt::<f64>("deltaT")? {
+                    rt.delta_t = dt;
+                    rt.delta_t_save = dt;
+                    rt.delta_t0 = dt;
+                }
+            }
             if let Some(dt0) = d.lookup_opt::<f64>("deltaT0")? {
                 rt.delta_t0 = dt0;
             }
@@ -1178,6 +1205,9 @@ mod tests {
             time_format: tf,
             time_precision: tp,
             run_time_modifiable: true,
+            adjust_time_step: false,
+            max_co: None,
+            max_delta_t: None,
             warnings: vec![],
         }
     }
