@@ -992,6 +992,12 @@ impl TimeWriter {
                 format!("'{name}' is not a valid time directory name"),
             ));
         }
+        if !root.is_dir() {
+            return Err(FoamError::file(
+                root,
+                "the case directory does not exist: cannot write a time into it",
+            ));
+        }
         // Leftovers of an earlier crashed write of this time (any process) go first.
         let stale_prefix = format!(".{name}.tmp-");
         if let Ok(rd) = fs::read_dir(root) {
@@ -1477,6 +1483,17 @@ mod tests {
             .map(|e| e.unwrap().file_name().into_string().unwrap())
             .collect();
         assert_eq!(visible, ["0.1"]);
+    }
+
+    #[test]
+    fn writer_needs_the_case() {
+        let d = tempfile::tempdir().unwrap();
+        let e = TimeWriter::begin(&d.path().join("missing"), "0.1").unwrap_err();
+        assert!(e.to_string().contains("does not exist"), "{e}");
+        assert!(!d.path().join("missing").exists());
+        for bad in ["", ".hidden", "a/b"] {
+            assert!(TimeWriter::begin(d.path(), bad).is_err(), "{bad:?}");
+        }
     }
 
     #[test]
