@@ -215,3 +215,96 @@ fn binary_and_gzip_writes_read_back_equal() {
         assert_eq!(back.point_zones, mesh.point_zones, "{name}");
     }
 }
+
+/// `faces` may also be an ascii faceCompactList (offsets, then vertex labels).
+#[test]
+fn ascii_face_compact_list_reads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("polyMesh");
+    let mesh = hex_box([3, 2, 1], Vec3::zeros(), Vec3::new(3.0, 2.0, 1.0));
+    mesh.write(&dir, &WriteOptions::ascii()).unwrap();
+    let list = |v: &[u32]| {
+        let body: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+        format!("\n{}\n(\n{}\n)\n", v.len(), body.join("\n"))
+    };
+    let text = format!(
+        "FoamFile\n{{\n    version     2.0;\n    format      ascii;\n    class       faceCompactList;\n    \
+         location    \"constant/polyMesh\";\n    object      faces;\n}}\n\n{}{}\n",
+        list(&mesh.faces.offsets),
+        list(&mesh.faces.labels)
+    );
+    fs::write(dir.join("faces"), text).unwrap();
+    let back = PolyMesh::read(&dir).unwrap();
+    assert!(back == mesh);
+    // A compact list whose offsets do not end at the number of labels is refused.
+    let mut bad = mesh.faces.offsets.clone();
+    *bad.last_mut().unwrap() += 1;
+    let text = format!(
+        "FoamFile {{ version 2.0; format ascii; class faceCompactList; object faces; }}\n{}{}\n",
+        list(&bad),
+        list(&mesh.faces.labels)
+    );
+    fs::write(dir.join("faces"), text).unwrap();
+    let err = PolyMesh::read(&dir).unwrap_err().to_string();
+    assert!(
+        err.contains("polyMesh/faces") && err.contains("offsets"),
+        "{err}"
+    );
+}
+
+/// Zone files written by Debian's topoSet (cellZone, faceZone with flipMap, pointZone) read and
+/// are written back byte for byte.
+#[test]
+fn topo_set_zones_round_trip() {
+    if !openfoam_available("topoSet") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let case = cavity_with_zones(tmp.path(), "cavityZones");
+    let debian = case.join("constant/polyMesh");
+    let mesh = PolyMesh::read(&debian).unwrap();
+    assert_eq!(mesh.cell_zones.len(), 1);
+    assert_eq!(mesh.face_zones.len(), 1);
+    assert_eq!(mesh.point_zones.len(), 1);
+    assert!(mesh.face_zones[0]
+        .flip_map
+        .as_ref()
+        .is_some_and(|f| f.len() == 327));
+    let ours = tmp.path().join("ours/polyMesh");
+    mesh.write(&ours, &WriteOptions::ascii()).unwrap();
+    // topoSet also leaves a sets/ directory, which is not part of the mesh.
+    fs::remove_dir_all(debian.join("sets")).unwrap();
+    assert_same_dirs(&ours, &debian, "cavityZones");
+}
+
+/// Debian's foamFormatConvert output (binary; it writes `inGroups 1 ( wall );`) reads as the mesh.
+#[test]
+fn foam_format_convert_output_reads() {
+    if !openfoam_available("foamFormatConvert") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tutorial_with_mesh(
+        tmp.path(),
+        "incompressible/simpleFoam/pitzDaily",
+        "pitzDaily",
+    );
+    let ascii = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+    set_control(&case, "writeFormat", "binary");
+    run_tool(&case, "foamFormatConvert", &["-constant"]);
+    let text = fs::read(case.join("constant/polyMesh/boundary")).unwrap();
+    assert!(
+        String::from_utf8_lossy(&text).contains("inGroups        1 ( wall );"),
+        "the spaced count form is what this test is about"
+    );
+    let binary = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+    assert_eq!(binary.patches, ascii.patches);
+    assert!(binary.faces == ascii.faces && binary.owner == ascii.owner);
+    // Debian parsed the ascii points through long double: at most one ulp from ours.
+    for (a, b) in ascii.points.iter().zip(&binary.points) {
+        for k in 0..3 {
+            let d = (a[k].to_bits() as i64 - b[k].to_bits() as i64).abs();
+            assert!(d <= 1, "{a:?} vs {b:?}");
+        }
+    }
+}

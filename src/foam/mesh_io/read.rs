@@ -307,7 +307,8 @@ fn read_boundary(path: &Path) -> Result<Vec<Patch>> {
         let in_groups = match pd.get("inGroups") {
             None => Vec::new(),
             Some(_) => {
-                let v = pd.value("inGroups")?;
+                // `inGroups 1(wall);` (v1912) or `inGroups List<word> 1(wall);` (newer versions).
+                let v = typed_list(pd, "inGroups")?;
                 v.as_list()
                     .map_err(|e| e.with_key("inGroups"))?
                     .iter()
@@ -361,6 +362,23 @@ fn typed_list<'a>(d: &'a Dict, key: &str) -> Result<&'a Value> {
     };
     match rest {
         [one] => Ok(one),
+        // `1 ( wall )` as OpenFOAM's foamFormatConvert writes it: a count, then the list.
+        [Value {
+            kind: ValueKind::Int(n),
+            ..
+        }, list]
+            if list.as_list().is_ok() =>
+        {
+            let len = list.as_list()?.len();
+            if *n as usize != len || *n < 0 {
+                return Err(FoamError::at_key(
+                    &list.loc,
+                    key,
+                    format!("the count says {n} elements but the list holds {len}"),
+                ));
+            }
+            Ok(list)
+        }
         [] => Err(FoamError::at_key(
             &e.key_loc,
             key,
@@ -503,6 +521,10 @@ impl PolyMesh {
                     P::FaceTooSmall { .. } | P::PointLabel { .. } => faces_path.into(),
                     P::OwnerLength { .. } => owner_path.into(),
                     P::NeighbourLength { .. } | P::SameCell { .. } => neighbour_path.into(),
+                    P::CellLabel { in_owner: true, .. } => owner_path.into(),
+                    P::CellLabel { .. } => neighbour_path.into(),
+                    // A gap in the cell numbering: owner holds most of the labels.
+                    P::UnusedCell { .. } => owner_path.into(),
                     P::Patches(_) => boundary_path.into(),
                     P::Zone { object, .. } => {
                         mesh_file(dir, object).unwrap_or_else(|| dir.join(object))
