@@ -115,6 +115,12 @@ pub struct ControlDict {
     pub time_format: TimeFormat,
     pub time_precision: usize,
     pub run_time_modifiable: bool,
+    /// `adjustTimeStep` (solvers that adapt their time step): on restart the time step is
+    /// taken from `<start>/uniform/time`, as OpenFOAM does.
+    pub adjust_time_step: bool,
+    /// `maxCo` and `maxDeltaT`, when given (used by solvers that adapt their time step).
+    pub max_co: Option<f64>,
+    pub max_delta_t: Option<f64>,
     /// Notes about settings that were adjusted as OpenFOAM adjusts them (binary + compression).
     pub warnings: Vec<String>,
 }
@@ -239,6 +245,14 @@ impl ControlDict {
         };
         let time_precision = precision_entry(d, "timePrecision", 6, MAX_TIME_PRECISION)?;
         let run_time_modifiable = d.lookup_opt::<bool>("runTimeModifiable")?.unwrap_or(true);
+        let adjust_time_step = d.lookup_opt::<bool>("adjustTimeStep")?.unwrap_or(false);
+        let max_co = d.lookup_opt::<f64>("maxCo")?;
+        let max_delta_t = d.lookup_opt::<f64>("maxDeltaT")?;
+        for (k, v) in [("maxCo", max_co), ("maxDeltaT", max_delta_t)] {
+            if v.is_some_and(|x| !(x.is_finite() && x > 0.0)) {
+                return Err(value_error(d, k, "must be a positive number"));
+            }
+        }
         Ok(ControlDict {
             path: path.to_path_buf(),
             application,
@@ -256,6 +270,9 @@ impl ControlDict {
             time_format,
             time_precision,
             run_time_modifiable,
+            adjust_time_step,
+            max_co,
+            max_delta_t,
             warnings,
         })
     }
@@ -286,6 +303,9 @@ impl ControlDict {
             time_format: TimeFormat::General,
             time_precision: 6,
             run_time_modifiable: false,
+            adjust_time_step: false,
+            max_co: None,
+            max_delta_t: None,
             warnings: Vec::new(),
         }
     }
@@ -630,6 +650,13 @@ impl RunTime {
         let time_dict = case.time_dir(&dir).join("uniform").join("time");
         if time_dict.is_file() || time_dict.with_extension("gz").is_file() {
             let d = Dict::read(&time_dict)?;
+            if c.adjust_time_step {
+                if let Some(dt) = d.lookup_opt::<f64>("deltaT")? {
+                    rt.delta_t = dt;
+                    rt.delta_t_save = dt;
+                    rt.delta_t0 = dt;
+                }
+            }
             if let Some(dt0) = d.lookup_opt::<f64>("deltaT0")? {
                 rt.delta_t0 = dt0;
             }
@@ -965,6 +992,12 @@ impl TimeWriter {
                 format!("'{name}' is not a valid time directory name"),
             ));
         }
+        if !root.is_dir() {
+            return Err(FoamError::file(
+                root,
+                "the case directory does not exist: cannot write a time into it",
+            ));
+        }
         // Leftovers of an earlier crashed write of this time (any process) go first.
         let stale_prefix = format!(".{name}.tmp-");
         if let Ok(rd) = fs::read_dir(root) {
@@ -1178,6 +1211,9 @@ mod tests {
             time_format: tf,
             time_precision: tp,
             run_time_modifiable: true,
+            adjust_time_step: false,
+            max_co: None,
+            max_delta_t: None,
             warnings: vec![],
         }
     }
@@ -1447,6 +1483,17 @@ mod tests {
             .map(|e| e.unwrap().file_name().into_string().unwrap())
             .collect();
         assert_eq!(visible, ["0.1"]);
+    }
+
+    #[test]
+    fn writer_needs_the_case() {
+        let d = tempfile::tempdir().unwrap();
+        let e = TimeWriter::begin(&d.path().join("missing"), "0.1").unwrap_err();
+        assert!(e.to_string().contains("does not exist"), "{e}");
+        assert!(!d.path().join("missing").exists());
+        for bad in ["", ".hidden", "a/b"] {
+            assert!(TimeWriter::begin(d.path(), bad).is_err(), "{bad:?}");
+        }
     }
 
     #[test]
