@@ -153,7 +153,7 @@ fn main() -> ExitCode {
         }
         Command::Check { .. } => not_yet("check", 4),
         Command::Run { .. } => not_yet("run", 4),
-        Command::ToVtk { .. } => not_yet("toVTK", 2),
+        Command::ToVtk { case } => print_report(rarefoam::foam::vtk::command(&case.case)),
         Command::Verify { .. } => not_yet("verify", 4),
     }
 }

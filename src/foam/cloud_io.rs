@@ -22,7 +22,8 @@
 
 use super::case::{keyword_line, TimeWriter, WriteOptions};
 use super::error::{FoamError, Loc, Result, SourceFile};
-use super::field_io::{file_header, push_scalar, write_list};
+use super::field_io::{push_scalar, write_list};
+use super::format::foam_header;
 use super::format::FOOTER;
 use super::mesh_io::{PolyMesh, Vec3};
 use std::fs;
@@ -137,7 +138,7 @@ impl Cloud {
     pub fn positions_bytes(&self, time_name: &str, opts: &WriteOptions) -> Vec<u8> {
         let loc = format!("{time_name}/{}", self.lagrangian_dir());
         let mut out =
-            file_header(&self.class, Some(&loc), "positions", opts.binary(), None).into_bytes();
+            foam_header(&self.class, Some(&loc), "positions", opts.binary(), None).into_bytes();
         out.extend_from_slice(format!("{}\n(\n", self.len()).as_bytes());
         let p = opts.precision;
         if opts.binary() {
@@ -194,7 +195,7 @@ impl Cloud {
         let cells = crate::mesh::topology::CellFaces::new(mesh);
         let loc = format!("{time_name}/{}", self.lagrangian_dir());
         let mut out =
-            file_header(&self.class, Some(&loc), "coordinates", opts.binary(), None).into_bytes();
+            foam_header(&self.class, Some(&loc), "coordinates", opts.binary(), None).into_bytes();
         out.extend_from_slice(format!("{}\n(\n", self.len()).as_bytes());
         let p = opts.precision;
         for (i, (x, &c)) in self.positions.iter().zip(&self.cells).enumerate() {
@@ -264,7 +265,7 @@ impl Cloud {
     pub fn field_bytes(&self, f: &CloudField, time_name: &str, opts: &WriteOptions) -> Vec<u8> {
         let loc = format!("{time_name}/{}", self.lagrangian_dir());
         let mut out =
-            file_header(f.data.class(), Some(&loc), &f.name, opts.binary(), None).into_bytes();
+            foam_header(f.data.class(), Some(&loc), &f.name, opts.binary(), None).into_bytes();
         match &f.data {
             CloudFieldData::Scalar(v) => write_list(&mut out, v, 1, opts),
             CloudFieldData::Vector(v) => {
@@ -285,7 +286,7 @@ impl Cloud {
     /// `cloudProperties` naming the given geometry.
     pub fn cloud_properties_bytes_for(&self, time_name: &str, geometry: CloudGeometry) -> Vec<u8> {
         let loc = format!("{time_name}/uniform/{}", self.lagrangian_dir());
-        let mut s = file_header("dictionary", Some(&loc), "cloudProperties", false, None);
+        let mut s = foam_header("dictionary", Some(&loc), "cloudProperties", false, None);
         let g = match geometry {
             CloudGeometry::Positions => "positions",
             CloudGeometry::Coordinates => "coordinates",

@@ -14,16 +14,6 @@ use super::error::{FoamError, Loc, Result};
 use super::format::{fmt_scalar, foam_header, FOOTER};
 use super::mesh_io::PolyMesh;
 
-/// The FoamFile header as OpenFOAM v1912 writes it (see [`foam_header`]).
-pub fn file_header(
-    class: &str,
-    location: Option<&str>,
-    object: &str,
-    binary: bool,
-    note: Option<&str>,
-) -> String {
-    foam_header(class, location, object, binary, note)
-}
 use std::path::{Path, PathBuf};
 
 /// The element type of a field.
@@ -330,7 +320,7 @@ impl VolField {
 
     /// The file's bytes as OpenFOAM writes them; `time_name` is the header's `location`.
     pub fn to_bytes(&self, time_name: &str, opts: &WriteOptions) -> Vec<u8> {
-        let mut out = file_header(
+        let mut out = foam_header(
             self.kind.vol_class(),
             Some(time_name),
             &self.name,

@@ -85,10 +85,6 @@ impl WriteOptions {
 /// OpenFOAM's `UList::writeList` short-list length for `operator<<`.
 const SHORT_LIST_LEN: usize = 10;
 
-fn header(class: &str, location: &str, object: &str, binary: bool, note: Option<&str>) -> String {
-    foam_header(class, Some(location), object, binary, note)
-}
-
 fn push_label(out: &mut Vec<u8>, v: u32) {
     let mut buf = [0u8; 10];
     let mut i = buf.len();
@@ -544,7 +540,7 @@ impl PolyMesh {
 
         let mut files = Vec::new();
 
-        let mut b = header("vectorField", loc, "points", binary, None).into_bytes();
+        let mut b = foam_header("vectorField", Some(loc), "points", binary, None).into_bytes();
         if binary {
             vectors_binary(&mut b, &self.points);
         } else {
@@ -561,7 +557,7 @@ impl PolyMesh {
         } else {
             "faceList"
         };
-        let mut b = header(class, loc, "faces", binary, None).into_bytes();
+        let mut b = foam_header(class, Some(loc), "faces", binary, None).into_bytes();
         if binary {
             faces_binary(&mut b, self);
         } else {
@@ -574,7 +570,7 @@ impl PolyMesh {
         });
 
         for (name, list) in [("owner", &self.owner), ("neighbour", &self.neighbour)] {
-            let mut b = header("labelList", loc, name, binary, Some(&note)).into_bytes();
+            let mut b = foam_header("labelList", Some(loc), name, binary, Some(&note)).into_bytes();
             if binary {
                 labels_binary(&mut b, list);
             } else {
@@ -587,7 +583,8 @@ impl PolyMesh {
             });
         }
 
-        let mut b = header("polyBoundaryMesh", loc, "boundary", binary, None).into_bytes();
+        let mut b =
+            foam_header("polyBoundaryMesh", Some(loc), "boundary", binary, None).into_bytes();
         b.extend_from_slice(boundary_body(self).as_bytes());
         files.push(OutFile {
             name: "boundary",
@@ -608,7 +605,8 @@ impl PolyMesh {
             if zones.is_empty() && !all_zone_files {
                 continue;
             }
-            let mut b = header("regIOobject", loc, kind.object(), binary, None).into_bytes();
+            let mut b =
+                foam_header("regIOobject", Some(loc), kind.object(), binary, None).into_bytes();
             zones_body(&mut b, zones, kind, binary);
             files.push(OutFile {
                 name: kind.object(),
