@@ -142,12 +142,34 @@ impl Dict {
     /// The entry, or an error naming the dictionary's file and the missing keyword.
     pub fn entry(&self, key: &str) -> Result<&Entry> {
         self.get(key).ok_or_else(|| {
-            FoamError::at_key(
-                &self.loc,
-                key,
-                format!("required keyword '{key}' is missing from this dictionary"),
-            )
+            let msg = format!("required keyword '{key}' is missing from this dictionary");
+            match self.near_miss(key) {
+                // Point at the likely misspelling rather than at the start of the dictionary.
+                Some(near) => FoamError::at_key(
+                    &near.key_loc,
+                    key,
+                    format!("{msg}; found '{}' here: a misspelling?", near.key),
+                ),
+                None => FoamError::at_key(&self.loc, key, msg),
+            }
         })
+    }
+
+    /// The entry whose keyword is closest to `key` (at most two edits, case-insensitive), used to
+    /// point at a misspelt keyword when a required one is missing.
+    fn near_miss(&self, key: &str) -> Option<&Entry> {
+        let want = key.to_ascii_lowercase();
+        self.entries
+            .iter()
+            .filter(|e| e.key != key && e.key != "FoamFile")
+            .map(|e| (strsim::levenshtein(&want, &e.key.to_ascii_lowercase()), e))
+            .filter(|(d, _)| match key.len() {
+                0..=2 => *d == 0, // only a difference of case
+                3..=5 => *d <= 1,
+                _ => *d <= 2,
+            })
+            .min_by_key(|(d, _)| *d)
+            .map(|(_, e)| e)
     }
 
     /// A required sub-dictionary.
@@ -319,8 +341,19 @@ impl Value {
         let mk = |k: ValueKind| Value::new(k, loc.clone());
         match &self.kind {
             ValueKind::List(l) => Ok(Cow::Borrowed(l)),
+            // A compact list does not remember which elements were written as integers; a whole
+            // number comes back as an integer so that `(10 10.5 1)` read as labels reports the
+            // offending 10.5 rather than the 10 (a written `10.0` is taken as the label 10).
             ValueKind::Scalars(s) => Ok(Cow::Owned(
-                s.iter().map(|x| mk(ValueKind::Float(*x))).collect(),
+                s.iter()
+                    .map(|&x| {
+                        if x.fract() == 0.0 && x.abs() < 9.0e15 {
+                            mk(ValueKind::Int(x as i64))
+                        } else {
+                            mk(ValueKind::Float(x))
+                        }
+                    })
+                    .collect(),
             )),
             ValueKind::Labels(s) => Ok(Cow::Owned(
                 s.iter().map(|x| mk(ValueKind::Int(*x))).collect(),
@@ -752,5 +785,45 @@ impl Value {
             i += 2;
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Dict {
+        Dict::parse_str(text, Path::new("test/dict")).expect("parses")
+    }
+
+    #[test]
+    fn missing_keyword_points_at_a_near_misspelling() {
+        let d = parse("scale 1;\nvertice ((0 0 0));\nblocks ();\n");
+        let msg = d.entry("vertices").unwrap_err().to_string();
+        assert!(
+            msg.starts_with("test/dict:2:1: keyword 'vertices'"),
+            "{msg}"
+        );
+        assert!(msg.contains("found 'vertice' here"), "{msg}");
+        // Nothing close: the error points at the dictionary, with no suggestion.
+        let msg = d.entry("convertToMeters").unwrap_err().to_string();
+        assert!(!msg.contains("misspelling"), "{msg}");
+        // Short keywords need a close match: 'U' is not a misspelling of 'T'.
+        let d = parse("U 1;\n");
+        assert!(!d
+            .entry("T")
+            .unwrap_err()
+            .to_string()
+            .contains("misspelling"));
+    }
+
+    #[test]
+    fn labels_in_a_mixed_numeric_list_report_the_non_integer() {
+        let d = parse("n (10 10.5 1);\n");
+        let l = d.value("n").unwrap().as_list().unwrap().into_owned();
+        assert!(l[0].as_i64().is_ok());
+        let msg = l[1].as_i64().unwrap_err().to_string();
+        assert!(msg.contains("found number 10.5"), "{msg}");
+        assert_eq!(l[1].as_f64().unwrap(), 10.5);
     }
 }
