@@ -213,3 +213,30 @@ fn command_files_identical_cyclic_box_turb() {
         "writeFormat ascii; writePrecision 8;",
     );
 }
+
+#[test]
+fn one_collapsed_block_edge_gives_wedge_cells() {
+    // block edge 1-5 collapsed: the cells along it become 7-point wedges
+    check_text(
+        "wedge7",
+        "
+vertices ( (0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 1) (0 1 1) (1 1 1) );
+blocks ( hex (0 1 2 3 4 1 6 5) (3 2 2) simpleGrading (1 1 1) );
+boundary ( );
+defaultPatch { name walls; type wall; }
+",
+    );
+}
+
+#[test]
+fn collapsed_to_pyramid_and_tet_cells() {
+    // the top face of the block collapsed to a point (pyramid-like block) and a corner block
+    check_text(
+        "pyramid",
+        "
+vertices ( (0 0 0) (1 0 0) (1 1 0) (0 1 0) (0.5 0.5 1) );
+blocks ( hex (0 1 2 3 4 4 4 4) (2 2 2) simpleGrading (1 1 1) );
+boundary ( );
+",
+    );
+}
