@@ -55,7 +55,10 @@ fn reads_the_dsmc_tutorial_control_dict() {
 fn unknown_choices_list_the_valid_ones() {
     let e = open_err(&BASE.replace("writeControl    runTime;", "writeControl    runtime;"));
     assert!(e.contains("writeControl") && e.contains("runtime"), "{e}");
-    assert!(e.contains("timeStep, runTime, adjustableRunTime"), "{e}");
+    assert!(
+        e.contains("timeStep, runTime, adjustableRunTime, adjustable, none"),
+        "{e}"
+    );
     assert!(e.contains("controlDict:"), "{e}");
 
     let e = open_err(&BASE.replace("timeFormat      general;", "timeFormat      short;"));
@@ -94,6 +97,29 @@ fn missing_and_bad_values_name_the_key() {
     assert!(e.contains("timePrecision") && e.contains("1 to 18"), "{e}");
     let e = open_err(&BASE.replace("endTime         1e-3;", "endTime         soon;"));
     assert!(e.contains("endTime") && e.contains("number"), "{e}");
+}
+
+#[test]
+fn openfoam_aliases() {
+    // `adjustable` is v1912's short name of adjustableRunTime (176 of the tutorials use it).
+    let (_d, case) =
+        case_with(&BASE.replace("writeControl    runTime;", "writeControl    adjustable;"));
+    assert_eq!(
+        Case::open(&case).unwrap().control.write_control,
+        WriteControl::AdjustableRunTime
+    );
+    let (_d, case) = case_with(&BASE.replace("writeCompression off;", "writeCompression no;"));
+    assert!(!Case::open(&case).unwrap().control.write_compression);
+    let (_d, case) = case_with(&BASE.replace("writeControl    runTime;", "writeControl    none;"));
+    let c = Case::open(&case).unwrap();
+    assert_eq!(c.control.write_control, WriteControl::None);
+    let mut rt = RunTime::new(&c.control, 0.0, 0);
+    let mut writes = 0;
+    while rt.running() {
+        rt.advance();
+        writes += rt.is_write_time() as usize;
+    }
+    assert_eq!(writes, 0);
 }
 
 #[test]
@@ -340,4 +366,165 @@ fn run_time_modifiable_stop_at_write_now() {
     let e = c.reread_control_if_modified().unwrap_err().to_string();
     assert!(e.contains("later") && e.contains("writeNow"), "{e}");
     assert_eq!(c.control.stop_at, StopAt::WriteNow);
+}
+
+#[test]
+fn write_time_is_atomic_and_purges_after_commit() {
+    use rarefoam::foam::field_io::VolField;
+    let (_d, case) = case_with(
+        &BASE
+            .replace("writeControl    runTime;", "writeControl    timeStep;")
+            .replace("writeInterval   1e-4;", "writeInterval   2;")
+            .replace("purgeWrite      0;", "purgeWrite      2;")
+            .replace("endTime         1e-3;", "endTime         1e-5;"),
+    );
+    fs::create_dir_all(case.join("0")).unwrap();
+    let c = Case::open(&case).unwrap();
+    let mut rt = RunTime::new(&c.control, 0.0, 0);
+    let t = VolField::scalar("T", [0., 0., 0., 1., 0., 0., 0.], vec![1.0, 2.0]);
+    let mut written = Vec::new();
+    while rt.running() {
+        rt.advance();
+        if rt.is_write_time() {
+            c.write_time(&mut rt, &[&t], &[]).unwrap();
+            written.push(rt.name().to_string());
+            // Never more than purgeWrite times from this run, and the initial time stays.
+            let names: Vec<_> = list_times(&case)
+                .unwrap()
+                .into_iter()
+                .map(|i| i.name)
+                .collect();
+            assert!(names.len() <= 3, "{names:?}");
+            assert_eq!(names[0], "0");
+            assert_eq!(names.last().unwrap(), rt.name());
+        }
+    }
+    assert_eq!(written, ["2e-06", "4e-06", "6e-06", "8e-06", "1e-05"]);
+    let names: Vec<_> = list_times(&case)
+        .unwrap()
+        .into_iter()
+        .map(|i| i.name)
+        .collect();
+    assert_eq!(names, ["0", "8e-06", "1e-05"]);
+    assert!(case.join("1e-05/T").is_file() && case.join("1e-05/uniform/time").is_file());
+    // No hidden leftovers.
+    let hidden: Vec<_> = fs::read_dir(&case)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+}
+
+#[test]
+fn a_write_interrupted_by_a_panic_leaves_no_visible_time() {
+    let (_d, case) = case_with(BASE);
+    let root = case.clone();
+    let r = std::panic::catch_unwind(move || {
+        let w = TimeWriter::begin(&root, "0.5").unwrap();
+        w.write_file("U", b"partial", false).unwrap();
+        panic!("simulated crash in the middle of writing");
+    });
+    assert!(r.is_err());
+    assert!(!case.join("0.5").exists());
+    assert!(list_times(&case).unwrap().is_empty());
+    // A crashed process (no unwinding) leaves a hidden directory that no reader lists; the next
+    // write of that time clears it.
+    fs::create_dir_all(case.join(".0.5.tmp-99999/lagrangian")).unwrap();
+    assert!(list_times(&case).unwrap().is_empty());
+    let w = TimeWriter::begin(&case, "0.5").unwrap();
+    w.write_file("U", b"complete", false).unwrap();
+    w.commit().unwrap();
+    assert!(!case.join(".0.5.tmp-99999").exists());
+    assert_eq!(fs::read(case.join("0.5/U")).unwrap(), b"complete");
+}
+
+/// adjustableRunTime with a solver that grows its time step (pimpleFoam's setDeltaT with the
+/// Courant number 0 of a fluid at rest: x1.2 a step, up to maxDeltaT): the time steps are
+/// stretched and shrunk to land on the write times exactly as OpenFOAM's Time::adjustDeltaT
+/// does; written times and their uniform/time deltaT compared with Debian's pimpleFoam.
+#[test]
+fn adjustable_run_time_matches_pimple_foam() {
+    if !openfoam_tool("pimpleFoam") || !openfoam_tool("blockMesh") {
+        return;
+    }
+    let d = tempfile::tempdir().unwrap();
+    let case = d.path().join("adj");
+    write_box_case(&case, "");
+    write_zero_fields(&case, 0.0);
+    let hdr = |obj: &str| {
+        format!("FoamFile\n{{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object {obj};\n}}\n")
+    };
+    let cd = hdr("controlDict")
+        + "application pimpleFoam;\nstartFrom startTime;\nstartTime 0;\nstopAt endTime;\n\
+           endTime 0.05;\ndeltaT 0.001;\nwriteControl adjustable;\nwriteInterval 0.01;\n\
+           purgeWrite 0;\nwriteFormat ascii;\nwritePrecision 10;\nwriteCompression off;\n\
+           timeFormat general;\ntimePrecision 6;\nrunTimeModifiable false;\n\
+           adjustTimeStep yes;\nmaxCo 1;\nmaxDeltaT 0.0042;\n";
+    fs::write(case.join("system/controlDict"), cd).unwrap();
+    fs::write(
+        case.join("system/fvSolution"),
+        hdr("fvSolution")
+            + "solvers\n{\n    p { solver PCG; preconditioner DIC; tolerance 1e-06; relTol 0; }\n    \
+               pFinal { $p; }\n    \"U|UFinal\" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-05; relTol 0; }\n}\n\
+               PIMPLE { nOuterCorrectors 1; nCorrectors 1; nNonOrthogonalCorrectors 0; pRefCell 0; pRefValue 0; }\n",
+    )
+    .unwrap();
+    fs::write(
+        case.join("system/fvSchemes"),
+        hdr("fvSchemes")
+            + "ddtSchemes { default Euler; }\ngradSchemes { default Gauss linear; }\n\
+               divSchemes { default none; div(phi,U) Gauss linear; div((nuEff*dev2(T(grad(U))))) Gauss linear; }\n\
+               laplacianSchemes { default Gauss linear corrected; }\n\
+               interpolationSchemes { default linear; }\nsnGradSchemes { default corrected; }\n",
+    )
+    .unwrap();
+    fs::write(
+        case.join("constant/transportProperties"),
+        hdr("transportProperties") + "transportModel Newtonian;\nnu 0.01;\n",
+    )
+    .unwrap();
+    fs::write(
+        case.join("constant/turbulenceProperties"),
+        hdr("turbulenceProperties") + "simulationType laminar;\n",
+    )
+    .unwrap();
+    run_tool(&case, "blockMesh", &[]);
+    run_tool(&case, "pimpleFoam", &[]);
+
+    let c = Case::open(&case).unwrap();
+    let mut rt = RunTime::new(&c.control, 0.0, 0);
+    let mut ours = Vec::new();
+    while rt.running() {
+        // pimpleFoam's setDeltaT: deltaTFact = min(min(maxCo/SMALL, ...), 1.2) = 1.2.
+        rt.set_delta_t_adjusted((1.2 * rt.delta_t()).min(0.0042));
+        rt.advance();
+        if rt.is_write_time() {
+            ours.push((rt.name().to_string(), rt.index(), rt.delta_t()));
+        }
+    }
+    let mut theirs = Vec::new();
+    for t in list_times(&case)
+        .unwrap()
+        .into_iter()
+        .filter(|t| t.name != "0")
+    {
+        let d = rarefoam::foam::Dict::read(&case.join(&t.name).join("uniform/time")).unwrap();
+        theirs.push((
+            t.name.clone(),
+            d.lookup::<i64>("index").unwrap(),
+            d.lookup::<f64>("deltaT").unwrap(),
+        ));
+    }
+    eprintln!("ours {ours:?}\ntheirs {theirs:?}");
+    assert_eq!(ours.len(), theirs.len(), "ours {ours:?}\ntheirs {theirs:?}");
+    for (o, t) in ours.iter().zip(&theirs) {
+        assert_eq!((&o.0, o.1), (&t.0, t.1), "ours {ours:?}\ntheirs {theirs:?}");
+        // deltaT is written with writePrecision 10.
+        assert!((o.2 - t.2).abs() <= 1e-9 * t.2, "{o:?} vs {t:?}");
+    }
+    assert_eq!(
+        theirs.iter().map(|t| t.0.as_str()).collect::<Vec<_>>(),
+        ["0.01", "0.02", "0.03", "0.04", "0.05"]
+    );
 }

@@ -59,6 +59,11 @@ fn compare_case(case: &Path, name: &str) -> Vec<String> {
     let ours = parse_check_mesh(&ours_text);
     let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
     let full = parse_check_mesh(&check::report(&mesh, 17));
+    // The comparison must not pass vacuously: Debian's report parsed into all its figures.
+    assert!(
+        deb.counts.len() >= 16 && deb.numbers.len() >= 17 && !deb.patches.is_empty(),
+        "{name}: Debian's checkMesh output was not parsed: {deb:?}"
+    );
 
     if ours.counts != deb.counts {
         errs.push(format!(
@@ -138,17 +143,42 @@ fn compare_case(case: &Path, name: &str) -> Vec<String> {
 
 /// Mesh tutorials with Debian's blockMesh (and polyDualMesh where `dual`), compare each.
 fn run_cases(cases: &[(&str, &str, bool)]) {
+    run_cases_then(
+        &cases
+            .iter()
+            .map(|&(rel, name, dual)| (rel, name, if dual { Post::Dual } else { Post::None }))
+            .collect::<Vec<_>>(),
+    );
+}
+
+/// What to run on a case after blockMesh.
+#[derive(Clone, Copy)]
+enum Post {
+    None,
+    /// `polyDualMesh 60 -overwrite` (polyhedral cells).
+    Dual,
+    /// `extrudeMesh` with the tutorial's extrudeMeshDict.
+    Extrude,
+}
+
+fn run_cases_then(cases: &[(&str, &str, Post)]) {
     if !openfoam_available("checkMesh") || !openfoam_available("blockMesh") {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
     let mut errs = Vec::new();
     let mut summary = Vec::new();
-    for &(rel, name, dual) in cases {
+    for &(rel, name, post) in cases {
         let t0 = std::time::Instant::now();
         let case = tutorial_with_mesh(tmp.path(), rel, name);
-        if dual {
-            run_tool(&case, "polyDualMesh", &["60", "-overwrite"]);
+        match post {
+            Post::None => {}
+            Post::Dual => {
+                run_tool(&case, "polyDualMesh", &["60", "-overwrite"]);
+            }
+            Post::Extrude => {
+                run_tool(&case, "extrudeMesh", &[]);
+            }
         }
         let e = compare_case(&case, name);
         summary.push(format!(
@@ -228,6 +258,12 @@ fn wedge_and_dsmc_tutorials() {
             "freeSpacePeriodic",
             false,
         ),
+        (
+            "incompressible/pimpleFoam/LES/channel395",
+            "channel395",
+            false,
+        ),
+        ("incompressible/simpleFoam/pipeCyclic", "pipeCyclic", false),
     ]);
 }
 
@@ -251,6 +287,39 @@ fn curved_three_dimensional_and_polyhedral_meshes() {
 
 /// Values of a field (scalars in the first component).
 type Values = Vec<[f64; 3]>;
+
+/// Zones made by Debian's topoSet: the faceZone topology and cellZone addressing sections.
+#[test]
+fn cell_face_and_point_zones() {
+    if !openfoam_available("topoSet") || !openfoam_available("checkMesh") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let case = cavity_with_zones(tmp.path(), "cavityZones");
+    let errs = compare_case(&case, "cavityZones");
+    assert!(errs.is_empty(), "{}", errs.join("\n"));
+    let ours = check::command(&case).unwrap();
+    assert!(
+        ours.contains("    fz                  327      198      multiply connected (shared edge)"),
+        "{ours}"
+    );
+    assert!(
+        ours.contains("CellZone            Cells        Points       Volume       BoundingBox"),
+        "{ours}"
+    );
+}
+
+#[test]
+fn an_extruded_wedge_mesh() {
+    if !openfoam_available("extrudeMesh") {
+        return;
+    }
+    run_cases_then(&[(
+        "multiphase/compressibleInterFoam/laminar/climbingRod",
+        "climbingRodExtruded",
+        Post::Extrude,
+    )]);
+}
 
 /// Read a `nonuniform List<...>` field's values: the internal field and each patch's `value`.
 fn field_values(path: &Path) -> (Values, Vec<(String, Values)>) {
@@ -298,6 +367,76 @@ fn field_values(path: &Path) -> (Values, Vec<(String, Values)>) {
     (internal, patches)
 }
 
+/// Compare our geometry of the mesh in `case` with Debian's postProcess output there; returns the
+/// largest relative difference (cell volumes relative to themselves, centres to the domain size).
+fn compare_geometry(case: &Path, name: &str, tolerance: f64) -> f64 {
+    set_control(case, "writePrecision", "17"); // Debian's values are written exactly
+    set_control(case, "startFrom", "startTime");
+    set_control(case, "startTime", "0");
+    std::fs::create_dir_all(case.join("0")).unwrap();
+    run_tool(
+        case,
+        "postProcess",
+        &["-funcs", "(writeCellCentres writeCellVolumes)"],
+    );
+    let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+    let geo = MeshGeometry::new(&mesh);
+    let (vols, _) = field_values(&case.join("0/V"));
+    let (ctrs, patch_ctrs) = field_values(&case.join("0/C"));
+    assert_eq!(vols.len(), mesh.n_cells(), "{name}: V");
+    assert_eq!(ctrs.len(), mesh.n_cells(), "{name}: C");
+    assert!(!patch_ctrs.is_empty(), "{name}: no patch face centres in C");
+    let rel_err = |a: f64, b: f64, scale: f64| (a - b).abs() / scale.max(1e-300);
+    let bb = mesh.points.iter().fold(0.0f64, |m, p| {
+        m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs())
+    });
+    let mut worst = 0.0f64;
+    for c in 0..mesh.n_cells() {
+        let e = rel_err(geo.cell_volumes[c], vols[c][0], vols[c][0].abs());
+        worst = worst.max(e);
+        assert!(
+            e <= tolerance,
+            "{name}: cell {c} volume ours {:e} Debian {:e}",
+            geo.cell_volumes[c],
+            vols[c][0]
+        );
+        for k in 0..3 {
+            let e = rel_err(geo.cell_centres[c][k], ctrs[c][k], bb);
+            worst = worst.max(e);
+            assert!(
+                e <= tolerance,
+                "{name}: cell {c} centre ours {:?} Debian {:?}",
+                geo.cell_centres[c],
+                ctrs[c]
+            );
+        }
+    }
+    for (pname, vals) in patch_ctrs {
+        let p = mesh.patches.iter().find(|p| p.name == pname).unwrap();
+        assert_eq!(vals.len(), p.n_faces, "{name}: patch {pname}");
+        for (i, v) in vals.iter().enumerate() {
+            let f = p.start_face + i;
+            for k in 0..3 {
+                let e = rel_err(geo.face_centres[f][k], v[k], bb);
+                worst = worst.max(e);
+                assert!(
+                    e <= tolerance,
+                    "{name}: face {f} centre ours {:?} Debian {v:?}",
+                    geo.face_centres[f]
+                );
+            }
+        }
+    }
+    worst
+}
+
+/// Cell volumes and centres, and patch face centres, against Debian's postProcess.
+///
+/// On the ascii meshes Debian's blockMesh writes they agree to 1e-10 relative (in practice
+/// ~6e-15): Debian reads ascii numbers through long double, and rounding twice makes a few
+/// near-halfway decimals (2 of 75036 coordinates in pitzDaily) one ulp away from the nearest
+/// double, which our reader returns. Given the same doubles (the mesh written in binary by our
+/// writer), the geometry is bit-identical.
 #[test]
 fn geometry_matches_debian_postprocess() {
     if !openfoam_available("postProcess") || !openfoam_available("blockMesh") {
@@ -320,64 +459,21 @@ fn geometry_matches_debian_postprocess() {
         if dual {
             run_tool(&case, "polyDualMesh", &["60", "-overwrite"]);
         }
-        // 17 significant digits: Debian's values are written exactly.
-        set_control(&case, "writePrecision", "17");
-        set_control(&case, "startFrom", "startTime");
-        set_control(&case, "startTime", "0");
-        std::fs::create_dir_all(case.join("0")).unwrap();
-        run_tool(
-            &case,
-            "postProcess",
-            &["-funcs", "(writeCellCentres writeCellVolumes)"],
-        );
-        let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
-        let geo = MeshGeometry::new(&mesh);
-        let (vols, _) = field_values(&case.join("0/V"));
-        let (ctrs, patch_ctrs) = field_values(&case.join("0/C"));
-        assert_eq!(vols.len(), mesh.n_cells(), "{name}: V");
-        assert_eq!(ctrs.len(), mesh.n_cells(), "{name}: C");
-        let rel_err = |a: f64, b: f64, scale: f64| (a - b).abs() / scale.max(1e-300);
-        let bb = mesh.points.iter().fold(0.0f64, |m, p| {
-            m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs())
-        });
-        for c in 0..mesh.n_cells() {
-            let e = rel_err(geo.cell_volumes[c], vols[c][0], vols[c][0].abs());
-            worst = worst.max(e);
-            assert!(
-                e <= 1e-10,
-                "{name}: cell {c} volume ours {} Debian {}",
-                geo.cell_volumes[c],
-                vols[c][0]
-            );
-            for k in 0..3 {
-                let e = rel_err(geo.cell_centres[c][k], ctrs[c][k], bb);
-                worst = worst.max(e);
-                assert!(
-                    e <= 1e-10,
-                    "{name}: cell {c} centre ours {:?} Debian {:?}",
-                    geo.cell_centres[c],
-                    ctrs[c]
-                );
-            }
-        }
-        for (pname, vals) in patch_ctrs {
-            let p = mesh.patches.iter().find(|p| p.name == pname).unwrap();
-            assert_eq!(vals.len(), p.n_faces, "{name}: patch {pname}");
-            for (i, v) in vals.iter().enumerate() {
-                let f = p.start_face + i;
-                for k in 0..3 {
-                    let e = rel_err(geo.face_centres[f][k], v[k], bb);
-                    worst = worst.max(e);
-                    assert!(
-                        e <= 1e-10,
-                        "{name}: face {f} centre ours {:?} Debian {v:?}",
-                        geo.face_centres[f]
-                    );
-                }
-            }
-        }
+        // The same mesh in binary, written by us: Debian reads exactly our doubles.
+        let bin = tmp.path().join(format!("{name}-binary"));
+        copy_case(&case.join("system"), &bin.join("system"));
+        PolyMesh::read(&case.join("constant/polyMesh"))
+            .unwrap()
+            .write(
+                &bin.join("constant/polyMesh"),
+                &rarefoam::foam::mesh_io::WriteOptions::binary(),
+            )
+            .unwrap();
+        worst = worst.max(compare_geometry(&case, name, 1e-10));
+        let exact = compare_geometry(&bin, &format!("{name} (binary)"), 0.0);
+        assert_eq!(exact, 0.0);
     }
-    eprintln!("largest relative difference from Debian's postProcess: {worst:e}");
+    eprintln!("largest relative difference from Debian's postProcess on ascii meshes: {worst:e}");
 }
 
 /// Meshes written by our writer (ascii, binary, gzipped) are read by Debian's checkMesh, which
@@ -435,5 +531,99 @@ fn the_lunar_plume_tutorial_mesh() {
     );
     run_tool(&case, "blockMesh", &[]);
     let errs = compare_case(&case, "axisymmetricPlume");
+    assert!(errs.is_empty(), "{}", errs.join("\n"));
+}
+
+/// Given the same doubles (the tutorial mesh written in binary by our writer) and 17 printed
+/// digits, our report is Debian's, line for line: the figures are computed bit for bit alike.
+/// (`<<Writing ... to set` lines are Debian's only; on cyclic meshes the coupled-point mismatch
+/// and skewness noise are left out, see the module notes of `rarefoam::mesh::check`.)
+#[test]
+fn reports_are_identical_to_17_digits_on_binary_meshes() {
+    if !openfoam_available("checkMesh") || !openfoam_available("blockMesh") {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let mut errs = Vec::new();
+    for (rel, name, post) in [
+        (
+            "incompressible/simpleFoam/pitzDaily",
+            "pitzDaily",
+            Post::None,
+        ),
+        (
+            "lagrangian/reactingParcelFoam/cylinder",
+            "cylinder",
+            Post::None,
+        ),
+        (
+            "incompressible/pimpleFoam/laminar/movingCone",
+            "movingCone",
+            Post::None,
+        ),
+        ("mesh/blockMesh/sphere", "sphere", Post::None),
+        ("mesh/blockMesh/pipe", "pipeDual", Post::Dual),
+        (
+            "incompressible/icoFoam/cavity/cavity",
+            "cavityDual",
+            Post::Dual,
+        ),
+        (
+            "discreteMethods/dsmcFoam/freeSpacePeriodic",
+            "freeSpacePeriodic",
+            Post::None,
+        ),
+    ] {
+        let case = tutorial_with_mesh(tmp.path(), rel, name);
+        if let Post::Dual = post {
+            run_tool(&case, "polyDualMesh", &["60", "-overwrite"]);
+        }
+        let bin = tmp.path().join(format!("{name}-binary"));
+        copy_case(&case.join("system"), &bin.join("system"));
+        set_control(&bin, "writePrecision", "17");
+        PolyMesh::read(&case.join("constant/polyMesh"))
+            .unwrap()
+            .write(
+                &bin.join("constant/polyMesh"),
+                &rarefoam::foam::mesh_io::WriteOptions::binary(),
+            )
+            .unwrap();
+        let keep = |l: &&str| {
+            let t = l.trim_start();
+            !t.starts_with("<<Writing")
+                && !t.starts_with("Note:")
+                && !(name == "freeSpacePeriodic"
+                    && (t.starts_with("Max skewness")
+                        || t.starts_with("Coupled point location match")))
+        };
+        let section = |text: &str| -> Vec<String> {
+            let s = text.find("Mesh stats").unwrap();
+            text[s..]
+                .lines()
+                .take_while(|l| !l.starts_with("End"))
+                .filter(keep)
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+                .join("\n")
+                .trim_end()
+                .lines()
+                .map(str::to_string)
+                .collect()
+        };
+        let deb = section(&run_tool(&bin, "checkMesh", &[]));
+        let ours = section(&check::command(&bin).unwrap());
+        if deb != ours {
+            let at = deb
+                .iter()
+                .zip(&ours)
+                .position(|(a, b)| a != b)
+                .unwrap_or(deb.len().min(ours.len()));
+            errs.push(format!(
+                "{name}: line {at}:\n Debian {:?}\n ours   {:?}",
+                deb.get(at),
+                ours.get(at)
+            ));
+        }
+    }
     assert!(errs.is_empty(), "{}", errs.join("\n"));
 }

@@ -44,6 +44,8 @@ pub enum StopAt {
 /// every machine).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WriteControl {
+    /// `none`: the write control never asks for a write (`writeNow` still does).
+    None,
     TimeStep,
     RunTime,
     AdjustableRunTime,
@@ -123,6 +125,8 @@ const WRITE_CONTROL: &[&str] = &[
     "timeStep",
     "runTime",
     "adjustableRunTime",
+    "adjustable",
+    "none",
     "clockTime",
     "cpuTime",
 ];
@@ -174,7 +178,8 @@ impl ControlDict {
         let write_control = match opt_choice(d, "writeControl", WRITE_CONTROL)? {
             None | Some("timeStep") => WriteControl::TimeStep,
             Some("runTime") => WriteControl::RunTime,
-            Some("adjustableRunTime") => WriteControl::AdjustableRunTime,
+            Some("adjustableRunTime" | "adjustable") => WriteControl::AdjustableRunTime,
+            Some("none") => WriteControl::None,
             Some(other) => {
                 return Err(value_error(
                     d,
@@ -253,6 +258,36 @@ impl ControlDict {
             run_time_modifiable,
             warnings,
         })
+    }
+
+    /// A control dictionary built in code: the given time stepping and write control, OpenFOAM's
+    /// defaults for the rest (startTime 0, stopAt endTime, ascii, writePrecision 6, general
+    /// time names with timePrecision 6).
+    pub fn new(
+        delta_t: f64,
+        end_time: f64,
+        write_control: WriteControl,
+        write_interval: f64,
+    ) -> Self {
+        ControlDict {
+            path: PathBuf::from("<built in code>"),
+            application: None,
+            start_from: StartFrom::StartTime,
+            start_time: 0.0,
+            stop_at: StopAt::EndTime,
+            end_time,
+            delta_t,
+            write_control,
+            write_interval,
+            purge_write: 0,
+            write_format: WriteFormat::Ascii,
+            write_precision: 6,
+            write_compression: false,
+            time_format: TimeFormat::General,
+            time_precision: 6,
+            run_time_modifiable: false,
+            warnings: Vec::new(),
+        }
     }
 
     /// The effective write options (compression is off for binary, as in OpenFOAM).
@@ -691,6 +726,29 @@ impl RunTime {
         self.delta_t_changed = true;
     }
 
+    /// `Time::setDeltaT(dt, adjust = true)`: set the time step, then with `adjustableRunTime`
+    /// stretch or shrink it so that a whole number of steps lands on the next write time
+    /// (`Time::adjustDeltaT`: the change is kept within a factor 2 up and 5 down).
+    pub fn set_delta_t_adjusted(&mut self, dt: f64) {
+        self.set_delta_t(dt);
+        if self.write_control != WriteControl::AdjustableRunTime {
+            return;
+        }
+        let to_next_write = (((self.write_time_index + 1) as f64) * self.write_interval
+            - (self.value - self.start_time))
+            .max(0.0);
+        let n_steps = to_next_write / self.delta_t;
+        if n_steps < i32::MAX as f64 {
+            let n = n_steps.round().max(1.0) as i64;
+            let new_dt = to_next_write / n as f64;
+            self.delta_t = if new_dt >= self.delta_t {
+                new_dt.min(2.0 * self.delta_t)
+            } else {
+                new_dt.max(0.2 * self.delta_t)
+            };
+        }
+    }
+
     /// Apply a re-read controlDict as OpenFOAM's `Time::readDict` does: `deltaT` (unless the
     /// solver set its own), `writeControl`/`writeInterval` (the run-time write index is
     /// recomputed when the interval changes), `stopAt`, `endTime`, `purgeWrite`, `timeFormat`,
@@ -750,6 +808,7 @@ impl RunTime {
         }
         self.write_time = false;
         match self.write_control {
+            WriteControl::None => {}
             WriteControl::TimeStep => {
                 let every = self.write_interval as i64;
                 self.write_time = self.index % every == 0;
@@ -906,10 +965,17 @@ impl TimeWriter {
                 format!("'{name}' is not a valid time directory name"),
             ));
         }
-        let tmp = root.join(format!(".{name}.tmp-{}", std::process::id()));
-        if tmp.exists() {
-            fs::remove_dir_all(&tmp).map_err(|e| FoamError::io(&tmp, e))?;
+        // Leftovers of an earlier crashed write of this time (any process) go first.
+        let stale_prefix = format!(".{name}.tmp-");
+        if let Ok(rd) = fs::read_dir(root) {
+            for e in rd.flatten() {
+                if e.file_name().to_string_lossy().starts_with(&stale_prefix) {
+                    let p = e.path();
+                    fs::remove_dir_all(&p).map_err(|err| FoamError::io(&p, err))?;
+                }
+            }
         }
+        let tmp = root.join(format!(".{name}.tmp-{}", std::process::id()));
         fs::create_dir_all(&tmp).map_err(|e| FoamError::io(&tmp, e))?;
         Ok(TimeWriter {
             root: root.to_path_buf(),
@@ -1042,6 +1108,35 @@ pub fn write_file_maybe_gz(path: &Path, bytes: &[u8], compress: bool) -> Result<
     } else {
         fs::write(path, bytes).map_err(|e| FoamError::io(path, e))?;
         Ok(path.to_path_buf())
+    }
+}
+
+impl Case {
+    /// Write the current time of `rt` atomically: the volume fields, the clouds and
+    /// `uniform/time`, with the controlDict's write options; then, once the new directory is in
+    /// place, remove the times that `purgeWrite` no longer keeps. Returns the time directory.
+    pub fn write_time(
+        &self,
+        rt: &mut RunTime,
+        fields: &[&super::field_io::VolField],
+        clouds: &[&super::cloud_io::Cloud],
+    ) -> Result<PathBuf> {
+        let opts = self.control.write_options();
+        let w = TimeWriter::begin(&self.root, rt.name())?;
+        for f in fields {
+            f.write(&w, &opts)?;
+        }
+        for c in clouds {
+            c.write(&w, &opts)?;
+        }
+        write_time_dict(&w, rt, opts.precision)?;
+        let dir = w.commit()?;
+        for old in rt.record_write() {
+            if old != rt.name() {
+                self.remove_time(&old)?;
+            }
+        }
+        Ok(dir)
     }
 }
 

@@ -8,6 +8,24 @@
 //! Directives (`#include`, `#includeEtc`, `#inputMode`, `#remove`) and `$macro` substitution are
 //! expanded while parsing, so the resulting tree is the expanded dictionary, as OpenFOAM's
 //! `foamDictionary -expand` shows it. `#calc`, `#eval`, `#codeStream` are refused with an error.
+//!
+//! How the parser represents what it reads (see `dict_parse.rs` for the details):
+//! - A list of plain numbers is always compact: `Labels` when all are integers, else `Scalars`
+//!   (`(1 0 0)` is `Labels`; [`Value::as_vector`] and friends accept every list form). A list whose
+//!   elements are all numeric lists is `LabelLists` when all are integers, else `Vectors` when all
+//!   have 3 elements (else a generic `List`). A preceding `List<scalar|label|vector>` word, or the
+//!   header `class` of a polyMesh file, fixes the compact type. `()` is an empty `List` (or the
+//!   typed empty compact list in those contexts).
+//! - A count prefix is part of the list, never a separate token: `3(1 2 3)` and `3\n(1 2 3)` are
+//!   one list; in typed contexts a wrong count is an error. `N (` on one line is a number and then
+//!   a list (blockMesh's `arc 2 3 (0 1 0)`), unless a `List<T>` word precedes.
+//! - `N{v}` is expanded into N elements (compact for numbers and vectors).
+//! - A quoted keyword is a pattern; its [`Entry::key`] keeps the quotes (`"(inlet|outlet)"`), see
+//!   [`Dict::get_matching`]. A `#{ ... #}` verbatim block is a `Str`.
+//! - A bare top-level list (polyMesh `points`, `faces`, `owner`, `boundary`) is the entry with the
+//!   empty keyword `""`; a binary `faceCompactList` becomes one `LabelLists`.
+//! - Repeated keywords follow `#inputMode` (default merge: a sub-dictionary given twice is merged,
+//!   any other repeated keyword replaces the earlier entry in place), so no duplicates remain.
 
 use super::error::{FoamError, Loc, Result};
 use std::path::Path;
@@ -355,6 +373,12 @@ impl Value {
     pub fn as_vector_list(&self) -> Result<Vec<[f64; 3]>> {
         match &self.kind {
             ValueKind::Vectors(s) => Ok(s.clone()),
+            // A list of integer triples (`((0 0 0) (1 0 0))`) is parsed as label lists.
+            ValueKind::LabelLists(l) if l.offsets.windows(2).all(|w| w[1] - w[0] == 3) => Ok(l
+                .labels
+                .chunks_exact(3)
+                .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64])
+                .collect()),
             _ => self.as_list()?.iter().map(|v| v.as_vector()).collect(),
         }
     }
@@ -695,5 +719,38 @@ mod regex {
             return true;
         }
         n >= lo && k(p)
+    }
+}
+
+impl Value {
+    /// A list of `name { ... }` pairs (polyMesh `boundary`, blockMeshDict `boundary`, zones):
+    /// the names and their dictionaries, in order; an error names the first element that is not
+    /// a word followed by a dictionary.
+    pub fn as_named_dicts(&self) -> Result<Vec<(&str, &Dict)>> {
+        let ValueKind::List(l) = &self.kind else {
+            return match &self.kind {
+                ValueKind::Scalars(s) if s.is_empty() => Ok(Vec::new()),
+                ValueKind::Labels(s) if s.is_empty() => Ok(Vec::new()),
+                _ => Err(self.expected("a list of 'name { ... }' entries")),
+            };
+        };
+        let mut out = Vec::with_capacity(l.len() / 2);
+        let mut i = 0;
+        while i < l.len() {
+            let name = l[i].as_text().map_err(|_| {
+                l[i].expected("a name before a dictionary in this list of 'name { ... }' entries")
+            })?;
+            match l.get(i + 1).map(|v| &v.kind) {
+                Some(ValueKind::Dict(d)) => out.push((name, d)),
+                _ => {
+                    return Err(FoamError::at(
+                        &l[i].loc,
+                        format!("expected a dictionary {{ ... }} after '{name}' in this list"),
+                    ))
+                }
+            }
+            i += 2;
+        }
+        Ok(out)
     }
 }

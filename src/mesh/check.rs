@@ -4,9 +4,11 @@
 //! `polyMeshCheck.C`, `checkTopology.C`, `checkGeometry.C`), computed from the same geometry
 //! ([`MeshGeometry`]) in the same order, so the figures agree with Debian's `checkMesh`. The report
 //! keeps Debian's layout; numbers are printed with the case's `writePrecision` (6 by default), as
-//! OpenFOAM does. Coupled patches: `cyclic` patches with a translation are coupled as in OpenFOAM;
-//! `cyclicAMI`, rotational `cyclic` and `processor` patches are treated as plain boundaries
-//! (a note in the report says so).
+//! OpenFOAM does. Sets are not written (Debian's `<<Writing ... to set` lines have no counterpart).
+//! Coupled patches: `cyclic` patches with a translation are coupled as in OpenFOAM (non-orthogonality,
+//! skewness and regions across them); `cyclicAMI`, rotational `cyclic` and `processor` patches are
+//! treated as plain boundaries (a note in the report says so). Rounding-noise figures on coupled
+//! meshes (skewness ~1e-14, coupled point mismatch ~1e-17) can differ from Debian's in their digits.
 
 use super::geometry::{cross, dot, mag, MeshGeometry, ROOTVSMALL, VSMALL};
 use super::topology::CellFaces;
@@ -27,6 +29,16 @@ const SKEW_THRESHOLD: f64 = 4.0;
 const SMALL: f64 = 1.0e-15;
 const VGREAT: f64 = 1.0e300;
 const GREAT: f64 = 1.0e15;
+
+/// OpenFOAM's `radToDeg`: `rad*180.0/pi`, in that order (Rust's `to_degrees` rounds differently).
+fn rad_to_deg(rad: f64) -> f64 {
+    rad * 180.0 / std::f64::consts::PI
+}
+
+/// OpenFOAM's `degToRad`: `deg*pi/180.0`.
+fn deg_to_rad(deg: f64) -> f64 {
+    deg * std::f64::consts::PI / 180.0
+}
 
 /// Run the command on `<case>/constant/polyMesh`; returns the report to print.
 pub fn command(case: &Path) -> Result<String> {
@@ -80,8 +92,10 @@ pub struct CellTypes {
     pub polyhedra_by_faces: BTreeMap<usize, usize>,
 }
 
-/// Classify cells as OpenFOAM's cell matchers do (by the number of faces, their sizes and the
-/// number of vertices), in checkMesh's order: hex, tet, pyramid, prism, wedge, tetWedge.
+/// Classify cells in checkMesh's order (hex, tet, pyramid, prism, wedge, tetWedge, else
+/// polyhedron) by the shape signature OpenFOAM's cell matchers test first: the number of faces,
+/// how many are triangles and quads, and the number of vertices. (The matchers then also check the
+/// vertex ordering, which a closed cell with that signature satisfies.)
 pub fn cell_types(mesh: &PolyMesh, cells: &CellFaces) -> CellTypes {
     let mut t = CellTypes::default();
     let mut verts: Vec<u32> = Vec::new();
@@ -193,13 +207,79 @@ fn coupling(mesh: &PolyMesh, geo: &MeshGeometry) -> Coupling {
         }
         c.coupled[pi] = true;
         c.owner_side[pi] = pi < ni;
+        let sep = separation(mesh, geo, p, q);
         for i in 0..p.n_faces {
             let (f, g) = (p.start_face + i, q.start_face + i);
             c.partner[f - n_int] = Some(g as u32);
-            c.shift[f - n_int] = geo.face_centres[f] - geo.face_centres[g];
+            // transformPosition on this side subtracts the separation.
+            let s = match sep.len() {
+                0 => Vec3::zeros(),
+                1 => sep[0],
+                _ => sep[i],
+            };
+            c.shift[f - n_int] = -s;
         }
     }
     c
+}
+
+/// `coupledPolyPatch::calcFaceTol`: a typical size of each face of a patch.
+fn face_tolerances(mesh: &PolyMesh, geo: &MeshGeometry, p: &Patch) -> Vec<f64> {
+    (p.start_face..p.start_face + p.n_faces)
+        .map(|f| {
+            let cc = geo.face_centres[f];
+            let mut max_len_sqr = -GREAT;
+            let mut max_cmpt = -GREAT;
+            for &pt in mesh.faces.get(f) {
+                let x = mesh.points[pt as usize];
+                let d = x - cc;
+                max_len_sqr = max_len_sqr.max(d.x * d.x + d.y * d.y + d.z * d.z);
+                max_cmpt = max_cmpt.max(x.x.abs().max(x.y.abs()).max(x.z.abs()));
+            }
+            SMALL.max((SMALL * max_cmpt).max(max_len_sqr.sqrt()))
+        })
+        .collect()
+}
+
+/// The separation of a translational cyclic patch `p` from its neighbour `q`, as
+/// `coupledPolyPatch::calcTransformTensors` computes it: `(n & (Cr - Cf))*n` per face, collapsed
+/// to one vector when all agree within the match tolerance, and to none when that one is smaller
+/// than the tolerance (collocated halves).
+fn separation(mesh: &PolyMesh, geo: &MeshGeometry, p: &Patch, q: &Patch) -> Vec<Vec3> {
+    let match_tol = p
+        .extra
+        .iter()
+        .find(|(k, _)| k == "matchTolerance")
+        .and_then(|(_, v)| v.parse::<f64>().ok())
+        .unwrap_or(1.0e-4);
+    let tols: Vec<f64> = face_tolerances(mesh, geo, p)
+        .into_iter()
+        .map(|t| match_tol * t)
+        .collect();
+    let mut sep: Vec<Vec3> = (0..p.n_faces)
+        .map(|i| {
+            let (f, g) = (p.start_face + i, q.start_face + i);
+            let a = &geo.face_areas[f];
+            let m = mag(a);
+            let n = Vec3::new(a.x / m, a.y / m, a.z / m);
+            let d = dot(&n, &(geo.face_centres[g] - geo.face_centres[f]));
+            Vec3::new(d * n.x, d * n.y, d * n.z)
+        })
+        .collect();
+    if sep.is_empty() {
+        return sep;
+    }
+    let same = sep.iter().zip(&tols).all(|(s, t)| {
+        let d = s - sep[0];
+        d.x * d.x + d.y * d.y + d.z * d.z <= t * t
+    });
+    if same {
+        sep.truncate(1);
+        if mag(&sep[0]) < tols[0] {
+            sep.clear();
+        }
+    }
+    sep
 }
 
 /// Numbers checkMesh reports.
@@ -236,6 +316,19 @@ fn fmt_vec(v: &Vec3, p: usize) -> String {
         fmt_scalar(v.y, p),
         fmt_scalar(v.z, p)
     )
+}
+
+/// Columns as C++ `setw` writes them: padded to the width (never cut), left or right aligned.
+fn cols(items: &[(&str, usize)], right: bool) -> String {
+    let mut s = String::new();
+    for (text, w) in items {
+        if right {
+            let _ = write!(s, "{text:>w$}");
+        } else {
+            let _ = write!(s, "{text:<w$}");
+        }
+    }
+    s
 }
 
 /// `primitiveMesh::calcPointOrder`: the number of internal points when the points are ordered
@@ -583,6 +676,11 @@ fn upper_triangular(mesh: &PolyMesh, cells: &CellFaces) -> (bool, usize) {
 
 /// The full checkMesh report for a mesh, numbers printed with `precision` significant digits.
 pub fn report(mesh: &PolyMesh, precision: usize) -> String {
+    // The checks index points and cells by the labels: an inconsistent mesh (which
+    // PolyMesh::read never returns) gets its problem reported instead.
+    if let Err(m) = mesh.validate() {
+        return format!("Mesh stats\n    the mesh is inconsistent: {m}\n\nFailed 1 mesh checks.\n");
+    }
     let p = precision;
     let g = |x: f64| fmt_scalar(x, p);
     let a = analyse(mesh);
@@ -718,20 +816,31 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
         out,
         "Checking patch topology for multiply connected surfaces..."
     );
+    // Debian's Info stream keeps the right alignment the polyhedra breakdown switched on.
+    let right = t.polyhedra > 0;
     let _ = writeln!(
         out,
-        "    {:<20}{:<9}{:<9}{:<34}",
-        "Patch", "Faces", "Points", "Surface topology"
+        "    {}",
+        cols(
+            &[
+                ("Patch", 20),
+                ("Faces", 9),
+                ("Points", 9),
+                ("Surface topology", 34)
+            ],
+            right
+        )
     );
     for pa in &mesh.patches {
         if pa.patch_type == "processor" {
             continue;
         }
         let (np, topo) = patch_topology(mesh, pa.start_face, pa.n_faces);
+        let (nf, np) = (pa.n_faces.to_string(), np.to_string());
         let _ = writeln!(
             out,
-            "    {:<20}{:<9}{:<9}{:<34}",
-            pa.name, pa.n_faces, np, topo
+            "    {}",
+            cols(&[(&pa.name, 20), (&nf, 9), (&np, 9), (topo, 34)], right)
         );
     }
     let _ = writeln!(out);
@@ -744,8 +853,16 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
     } else {
         let _ = writeln!(
             out,
-            "    {:<20}{:<9}{:<9}{:<34}",
-            "FaceZone", "Faces", "Points", "Surface topology"
+            "    {}",
+            cols(
+                &[
+                    ("FaceZone", 20),
+                    ("Faces", 9),
+                    ("Points", 9),
+                    ("Surface topology", 34)
+                ],
+                right
+            )
         );
         for z in &mesh.face_zones {
             let sub = PolyMesh {
@@ -760,13 +877,11 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
                 ..Default::default()
             };
             let (np, topo) = patch_topology(&sub, 0, sub.faces.len());
+            let (nf, np) = (z.labels.len().to_string(), np.to_string());
             let _ = writeln!(
                 out,
-                "    {:<20}{:<9}{:<9}{:<34}",
-                z.name,
-                z.labels.len(),
-                np,
-                topo
+                "    {}",
+                cols(&[(&z.name, 20), (&nf, 9), (&np, 9), (topo, 34)], right)
             );
         }
     }
@@ -777,8 +892,16 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
     } else {
         let _ = writeln!(
             out,
-            "    {:<20}{:<13}{:<13}{:<13}BoundingBox",
-            "CellZone", "Cells", "Points", "Volume"
+            "    {}BoundingBox",
+            cols(
+                &[
+                    ("CellZone", 20),
+                    ("Cells", 13),
+                    ("Points", 13),
+                    ("Volume", 13)
+                ],
+                right
+            )
         );
         let mut is_zone_point = vec![false; mesh.n_points()];
         for z in &mesh.cell_zones {
@@ -800,13 +923,14 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
                     }
                 }
             }
+            let (nc, np, vol) = (z.labels.len().to_string(), npts.to_string(), g(v));
             let _ = writeln!(
                 out,
-                "    {:<19} {:<12} {:<12} {:<12} {} {}",
-                z.name,
-                z.labels.len(),
-                npts,
-                g(v),
+                "    {} {} {} {} {} {}",
+                cols(&[(&z.name, 19)], right),
+                cols(&[(&nc, 12)], right),
+                cols(&[(&np, 12)], right),
+                cols(&[(&vol, 12)], right),
                 fmt_vec(&lo, p),
                 fmt_vec(&hi, p)
             );
@@ -855,7 +979,7 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
                 .collect();
             for (i, w) in &wedges {
                 let pa = &mesh.patches[*i];
-                let angle = w.cos_angle.clamp(-1.0, 1.0).acos().to_degrees();
+                let angle = rad_to_deg(w.cos_angle.acos());
                 let _ = writeln!(out, "    Wedge {} with angle {} degrees", pa.name, g(angle));
                 let opposite = wedges.iter().find(|(j, o)| {
                     j != i
@@ -994,7 +1118,7 @@ pub fn report(mesh: &PolyMesh, precision: usize) -> String {
             g(q.total_volume)
         );
     }
-    let severe_cos = NON_ORTH_THRESHOLD.to_radians().cos();
+    let severe_cos = deg_to_rad(NON_ORTH_THRESHOLD).cos();
     let severe = a
         .ortho
         .iter()
@@ -1306,7 +1430,8 @@ struct Analysis {
     q: MeshQuality,
 }
 
-/// The figures checkMesh reports for a mesh.
+/// The figures checkMesh reports for a mesh (which must be consistent, as [`PolyMesh::read`]
+/// returns it; see [`PolyMesh::validate`]).
 pub fn quality(mesh: &PolyMesh) -> MeshQuality {
     analyse(mesh).q
 }
@@ -1328,13 +1453,11 @@ fn analyse(mesh: &PolyMesh) -> Analysis {
     }
     let (solution_d, geometric_d) = directions(mesh, &geo);
 
-    // checkClosedBoundary: uncoupled boundary faces, in face order.
+    // checkClosedBoundary: all boundary faces in face order (Debian's v1912 includes cyclic
+    // faces: on freeSpacePeriodic, whose patches are all cyclic, it reports a non-zero openness).
     let mut sum_closed = Vec3::zeros();
     let mut sum_mag = 0.0;
     for f in n_int..mesh.n_faces() {
-        if cpl.partner[f - n_int].is_some() {
-            continue;
-        }
         sum_closed += geo.face_areas[f];
         sum_mag += mag(&geo.face_areas[f]);
     }
@@ -1372,7 +1495,7 @@ fn analyse(mesh: &PolyMesh) -> Analysis {
             n_summed += 1;
         }
     }
-    let to_deg = |c: f64| c.clamp(-1.0, 1.0).acos().to_degrees();
+    let to_deg = |c: f64| rad_to_deg(c.clamp(-1.0, 1.0).acos());
     let (max_non_orthogonality, average_non_orthogonality) = if n_summed > 0 {
         (to_deg(min_ddots), to_deg(sum_ddots / n_summed as f64))
     } else {
