@@ -64,6 +64,37 @@ fn ours(case: &Path, rel: &Path) -> Result<rarefoam::foam::mesh_io::PolyMesh, St
     generate_with(&d, &GenerateOptions { precision: 17 }).map_err(|e| e.to_string())
 }
 
+/// helmholtzResonance's Allrun links one of two block/boundary sets into place
+/// (`blockMeshDict.caseBlocks`, `blockMeshDict.caseBoundary`) and meshes each.
+fn helmholtz_variant(case: &Path, variant: &str) -> Result<(), String> {
+    let sys = case.join("system");
+    for part in ["Blocks", "Boundary"] {
+        let src = sys.join(format!("blockMeshDict.{variant}{part}"));
+        let dst = sys.join(format!("blockMeshDict.case{part}"));
+        std::fs::copy(&src, &dst).map_err(|e| format!("{}: {e}", src.display()))?;
+    }
+    Ok(())
+}
+
+/// Run Debian's blockMesh and ours on a prepared case and compare.
+fn compare_with_debian(case: &Path, rel: &Path) -> Outcome {
+    if let Err(e) = run_debian(case, rel) {
+        return Outcome::Failed(format!("Debian's blockMesh failed: {e}"));
+    }
+    let deb = match read_ascii_mesh(&case.join("constant/polyMesh")) {
+        Ok(m) => m,
+        Err(e) => return Outcome::Failed(format!("cannot read Debian's mesh: {e}")),
+    };
+    match std::panic::catch_unwind(|| ours(case, rel)) {
+        Ok(Ok(m)) => match compare(&m, &deb, TOL) {
+            Ok(()) => Outcome::Identical,
+            Err(e) => Outcome::Failed(format!("differs: {e}")),
+        },
+        Ok(Err(e)) => Outcome::Failed(format!("rarefoam failed: {e}")),
+        Err(_) => Outcome::Failed("rarefoam panicked".into()),
+    }
+}
+
 fn one(dict: &Path, rel_name: &str, skip: Option<&String>, work: &Path) -> Outcome {
     let case = work.join(rel_name.replace('/', "_"));
     let rel = match prepare_case(dict, &case) {
@@ -99,6 +130,12 @@ fn one(dict: &Path, rel_name: &str, skip: Option<&String>, work: &Path) -> Outco
     } else {
         rel
     };
+    let helmholtz = rel_name.ends_with("helmholtzResonance/system/blockMeshDict.gz");
+    if helmholtz {
+        if let Err(e) = helmholtz_variant(&case, "resolved") {
+            return Outcome::Failed(e);
+        }
+    }
     let large = std::env::var_os("BLOCKMESH_LARGE").is_some();
     let skip = skip.filter(|r| !(large && r.starts_with("too large for CI")));
     let out = match skip {
@@ -114,20 +151,23 @@ fn one(dict: &Path, rel_name: &str, skip: Option<&String>, work: &Path) -> Outco
             }
         }
         None => {
-            if let Err(e) = run_debian(&case, &rel) {
-                return Outcome::Failed(format!("Debian's blockMesh failed: {e}"));
-            }
-            let deb = match read_ascii_mesh(&case.join("constant/polyMesh")) {
-                Ok(m) => m,
-                Err(e) => return Outcome::Failed(format!("cannot read Debian's mesh: {e}")),
-            };
-            match std::panic::catch_unwind(|| ours(&case, &rel)) {
-                Ok(Ok(m)) => match compare(&m, &deb, TOL) {
-                    Ok(()) => Outcome::Identical,
-                    Err(e) => Outcome::Failed(format!("differs: {e}")),
-                },
-                Ok(Err(e)) => Outcome::Failed(format!("rarefoam failed: {e}")),
-                Err(_) => Outcome::Failed("rarefoam panicked".into()),
+            // helmholtzResonance: its Allrun links one of two block/boundary sets into place
+            // (`blockMeshDict.caseBlocks`, `blockMeshDict.caseBoundary`) and meshes each
+            if helmholtz {
+                let mut out = Outcome::Identical;
+                for variant in ["resolved", "modelled"] {
+                    if let Err(e) = helmholtz_variant(&case, variant) {
+                        return Outcome::Failed(e);
+                    }
+                    let _ = std::fs::remove_dir_all(case.join("constant/polyMesh"));
+                    if let Outcome::Failed(e) = compare_with_debian(&case, &rel) {
+                        out = Outcome::Failed(format!("{variant}: {e}"));
+                        break;
+                    }
+                }
+                out
+            } else {
+                compare_with_debian(&case, &rel)
             }
         }
     };
