@@ -199,12 +199,25 @@ impl BlockMeshSpec {
                 }
             }
         }
-        let scale = if dict.contains("convertToMeters") {
-            dict.lookup::<f64>("convertToMeters")?
-        } else if dict.contains("scale") {
-            dict.lookup::<f64>("scale")?
-        } else {
-            1.0
+        // `convertToMeters` wins over `scale` as in v1912; neither given means 1 (OpenFOAM's default).
+        let scale_key = ["convertToMeters", "scale"]
+            .into_iter()
+            .find(|k| dict.contains(k));
+        let scale = match scale_key {
+            Some(key) => {
+                let s = dict.lookup::<f64>(key)?;
+                // A negative factor mirrors the mesh and turns every block inside out; zero
+                // collapses it: neither is what a user means.
+                if !(s.is_finite() && s > 0.0) {
+                    return Err(err(
+                        &dict.value(key)?.loc,
+                        key,
+                        format!("the scale factor must be positive, found {s}"),
+                    ));
+                }
+                s
+            }
+            None => 1.0,
         };
         let fast_merge = dict.lookup_opt::<bool>("fastMerge")?.unwrap_or(false);
         let check_face_correspondence = dict
