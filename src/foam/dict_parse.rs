@@ -1207,12 +1207,7 @@ impl<'a> Parser<'a> {
         }
         // Reserve from the count (bounded by what the rest of the input can hold).
         let cap = self.reserve_for(count, 2);
-        let mut float_mode = matches!(hint, Hint::Scalar | Hint::Components(_));
-        let (mut ints, mut floats): (Vec<i64>, Vec<f64>) = if float_mode {
-            (Vec::new(), Vec::with_capacity(cap))
-        } else {
-            (Vec::with_capacity(cap), Vec::new())
-        };
+        let mut nums = NumBuf::new(matches!(hint, Hint::Scalar | Hint::Components(_)), cap);
         loop {
             self.skip_ws()?;
             match self.peek() {
@@ -1227,30 +1222,16 @@ impl<'a> Parser<'a> {
                     ))
                 }
                 Some(_) if number_starts(self.s, self.pos) => match self.scan_number()? {
-                    Some(Num::Int(i)) => {
-                        if float_mode {
-                            floats.push(i as f64)
-                        } else {
-                            ints.push(i)
-                        }
-                    }
-                    Some(Num::Float(x)) => {
-                        if !float_mode {
-                            float_mode = true;
-                            floats = ints.iter().map(|&i| i as f64).collect();
-                            ints = Vec::new();
-                        }
-                        floats.push(x)
-                    }
+                    Some(n) => nums.push(n),
                     None => return Ok(None),
                 },
                 Some(_) => return Ok(None),
             }
         }
-        Ok(Some(if float_mode {
-            ValueKind::Scalars(floats)
+        Ok(Some(if nums.float_mode {
+            ValueKind::Scalars(nums.floats)
         } else {
-            ValueKind::Labels(ints)
+            ValueKind::Labels(nums.ints)
         }))
     }
 
@@ -1273,12 +1254,8 @@ impl<'a> Parser<'a> {
         let cap = self.reserve_for(count, 8);
         let mut offsets: Vec<usize> = Vec::with_capacity(cap + 1);
         offsets.push(0);
-        let mut float_mode = hint == Hint::Vector;
-        let (mut ints, mut floats): (Vec<i64>, Vec<f64>) = if float_mode {
-            (Vec::new(), Vec::with_capacity(3 * cap))
-        } else {
-            (Vec::with_capacity(4 * cap), Vec::new())
-        };
+        let vector_hint = hint == Hint::Vector;
+        let mut nums = NumBuf::new(vector_hint, if vector_hint { 3 * cap } else { 4 * cap });
         let mut all3 = true;
         loop {
             self.skip_ws()?;
@@ -1308,7 +1285,7 @@ impl<'a> Parser<'a> {
             }
             let sub_open = self.pos;
             self.pos += 1;
-            let before = if float_mode { floats.len() } else { ints.len() };
+            let before = nums.len();
             loop {
                 // Inner loop: numbers up to ')'.
                 while self.pos < s.len() && is_ws(s[self.pos]) {
@@ -1332,27 +1309,13 @@ impl<'a> Parser<'a> {
                         ))
                     }
                     Some(_) if number_starts(s, self.pos) => match self.scan_number()? {
-                        Some(Num::Int(i)) => {
-                            if float_mode {
-                                floats.push(i as f64)
-                            } else {
-                                ints.push(i)
-                            }
-                        }
-                        Some(Num::Float(x)) => {
-                            if !float_mode {
-                                float_mode = true;
-                                floats = ints.iter().map(|&i| i as f64).collect();
-                                ints = Vec::new();
-                            }
-                            floats.push(x)
-                        }
+                        Some(n) => nums.push(n),
                         None => return Ok(None),
                     },
                     Some(_) => return Ok(None),
                 }
             }
-            let now = if float_mode { floats.len() } else { ints.len() };
+            let now = nums.len();
             let len = now - before;
             if let Some(n) = cnt {
                 if n != len {
@@ -1367,13 +1330,14 @@ impl<'a> Parser<'a> {
             }
             offsets.push(now);
         }
-        if !float_mode && hint != Hint::Vector {
+        if !nums.float_mode && !vector_hint {
             return Ok(Some(ValueKind::LabelLists(LabelLists {
                 offsets,
-                labels: ints,
+                labels: nums.ints,
             })));
         }
         if all3 {
+            let floats = nums.into_floats();
             let v: Vec<[f64; 3]> = floats.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
             return Ok(Some(ValueKind::Vectors(v)));
         }
@@ -2481,4 +2445,60 @@ fn find_function_file(case_dir: &Path, name: &str) -> Option<PathBuf> {
             .find_map(|d| search(d, name))
     }
     search(&etc_dir()?.join("caseDicts/postProcessing"), name)
+}
+
+/// The numbers of a compact list as they are scanned: integers while every number is one, then
+/// (from the first number with a decimal point or exponent, or from the start when the context
+/// says so) doubles.
+struct NumBuf {
+    float_mode: bool,
+    ints: Vec<i64>,
+    floats: Vec<f64>,
+}
+
+impl NumBuf {
+    fn new(float_mode: bool, cap: usize) -> Self {
+        let (ints, floats) = if float_mode {
+            (Vec::new(), Vec::with_capacity(cap))
+        } else {
+            (Vec::with_capacity(cap), Vec::new())
+        };
+        NumBuf {
+            float_mode,
+            ints,
+            floats,
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, n: Num) {
+        match n {
+            Num::Int(i) if !self.float_mode => self.ints.push(i),
+            Num::Int(i) => self.floats.push(i as f64),
+            Num::Float(x) => {
+                if !self.float_mode {
+                    self.float_mode = true;
+                    self.floats = self.ints.iter().map(|&i| i as f64).collect();
+                    self.ints = Vec::new();
+                }
+                self.floats.push(x)
+            }
+        }
+    }
+
+    fn len(&self) -> usize {
+        if self.float_mode {
+            self.floats.len()
+        } else {
+            self.ints.len()
+        }
+    }
+
+    fn into_floats(self) -> Vec<f64> {
+        if self.float_mode {
+            self.floats
+        } else {
+            self.ints.into_iter().map(|i| i as f64).collect()
+        }
+    }
 }

@@ -11,6 +11,7 @@
 use super::dict::{Dict, EntryKind};
 use super::dict_write::{write_dict_block, write_entries, write_entry, write_values};
 use super::error::{FoamError, Result};
+use super::format::{BANNER, SEPARATOR};
 use std::path::Path;
 
 /// Options of the command, as OpenFOAM's foamDictionary takes them.
@@ -20,18 +21,6 @@ pub struct Options {
     pub value: bool,
     pub keywords: bool,
 }
-
-const BANNER: &str = r"/*--------------------------------*- C++ -*----------------------------------*\
-| =========                 |                                                 |
-| \\      /  F ield         | OpenFOAM: The Open Source CFD Toolbox           |
-|  \\    /   O peration     | Version:                                        |
-|   \\  /    A nd           | Website:  www.openfoam.com                      |
-|    \\/     M anipulation  |                                                 |
-\*---------------------------------------------------------------------------*/
-";
-
-const SEPARATOR: &str =
-    "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //\n";
 
 /// Run the command: returns the text to print.
 pub fn command(file: &Path, opts: &Options) -> Result<String> {
@@ -52,7 +41,7 @@ pub fn render(d: &Dict, file: &Path, opts: &Options) -> Result<String> {
             ));
         }
         return Ok(format!(
-            "{BANNER}//\n// \"{}\"\n//\n{}{SEPARATOR}",
+            "{BANNER}//\n// \"{}\"\n//\n{}{SEPARATOR}\n",
             file.display(),
             write_entries(d, 0)
         ));
