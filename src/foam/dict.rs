@@ -826,4 +826,18 @@ mod tests {
         assert!(msg.contains("found number 10.5"), "{msg}");
         assert_eq!(l[1].as_f64().unwrap(), 10.5);
     }
+
+    #[test]
+    fn pathological_nesting_is_an_error_not_a_stack_overflow() {
+        for text in [
+            format!("x {}1{};", "(".repeat(20_000), ")".repeat(20_000)),
+            format!("{}{}", "a { ".repeat(20_000), "} ".repeat(20_000)),
+        ] {
+            let e = Dict::parse_str(&text, Path::new("deep")).unwrap_err();
+            assert!(e.to_string().contains("nested more than"), "{e}");
+        }
+        // 200 levels are fine.
+        let text = format!("x {}1{};", "(".repeat(200), ")".repeat(200));
+        assert!(Dict::parse_str(&text, Path::new("deep")).is_ok());
+    }
 }

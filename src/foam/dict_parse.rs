@@ -339,6 +339,9 @@ fn verbatim(i: &[u8]) -> IResult<&[u8], &[u8]> {
     Ok((i, body))
 }
 
+/// Deepest nesting of lists and dictionaries accepted; real dictionaries stay below ten.
+const MAX_NESTING: usize = 256;
+
 struct Parser<'a> {
     s: &'a [u8],
     pos: usize,
@@ -358,6 +361,8 @@ struct Parser<'a> {
     base_depth: usize,
     /// Open `#if`/`#ifeq` branches being read: where the `#if` is, and the dictionary depth.
     conds: Vec<(usize, usize)>,
+    /// Current depth of nested lists and dictionaries (see [`MAX_NESTING`]).
+    nesting: usize,
 }
 
 impl<'a> Parser<'a> {
@@ -379,6 +384,7 @@ impl<'a> Parser<'a> {
             is_top,
             bare_pending: false,
             base_depth: 1,
+            nesting: 0,
             conds: Vec::new(),
         }
     }
@@ -583,6 +589,16 @@ impl<'a> Parser<'a> {
     /// Parse entries into the current dictionary (`ctx.stack.last()`) until `}` (when `open` is
     /// the position of the `{`) or the end of the input.
     fn parse_entries(&mut self, ctx: &mut Ctx, open: Option<usize>) -> Result<()> {
+        let Some(at) = open else {
+            return self.parse_entries_body(ctx, open);
+        };
+        self.enter(at)?;
+        let r = self.parse_entries_body(ctx, open);
+        self.nesting -= 1;
+        r
+    }
+
+    fn parse_entries_body(&mut self, ctx: &mut Ctx, open: Option<usize>) -> Result<()> {
         loop {
             self.skip_ws()?;
             if matches!(self.peek(), None | Some(b'}')) {
@@ -1090,6 +1106,32 @@ impl<'a> Parser<'a> {
 
     /// A list starting at `(` (at `open`), with an optional count prefix.
     fn list(
+        &mut self,
+        ctx: &mut Ctx,
+        count: Option<usize>,
+        hint: Hint,
+        open: usize,
+    ) -> Result<Value> {
+        self.enter(open)?;
+        let r = self.list_body(ctx, count, hint, open);
+        self.nesting -= 1;
+        r
+    }
+
+    /// One more level of `(` or `{` nesting; refused past [`MAX_NESTING`] so that a pathological
+    /// file gives an error instead of overflowing the stack of this recursive parser.
+    fn enter(&mut self, open: usize) -> Result<()> {
+        if self.nesting >= MAX_NESTING {
+            return Err(self.err_at(
+                open,
+                format!("lists and dictionaries nested more than {MAX_NESTING} deep"),
+            ));
+        }
+        self.nesting += 1;
+        Ok(())
+    }
+
+    fn list_body(
         &mut self,
         ctx: &mut Ctx,
         count: Option<usize>,

@@ -131,15 +131,60 @@ fn render_located(loc: &Loc, key: Option<&str>, message: &str) -> String {
     }
     s.push_str(message);
     if let Some(text) = loc.file.line_text(loc.line) {
+        let (shown, caret) = excerpt(text, loc.col.saturating_sub(1) as usize);
         let gutter = format!("{}", loc.line);
         s.push_str(&format!(
-            "\n {gutter} | {text}\n {} | ",
+            "\n {gutter} | {shown}\n {} | ",
             " ".repeat(gutter.len())
         ));
-        s.push_str(&" ".repeat(loc.col.saturating_sub(1) as usize));
+        s.push_str(&" ".repeat(caret));
         s.push('^');
     }
     s
 }
 
+/// At most 100 characters of a long line, around byte column `col`, with `...` where the line is
+/// cut; returns the text and the caret's offset (in characters) in it.
+fn excerpt(text: &str, col: usize) -> (String, usize) {
+    const EXCERPT: usize = 100;
+    let chars: Vec<char> = text.chars().collect();
+    let col = text.char_indices().take_while(|(i, _)| *i < col).count();
+    if chars.len() <= EXCERPT {
+        return (text.to_string(), col);
+    }
+    let start = col.saturating_sub(EXCERPT / 2).min(chars.len() - EXCERPT);
+    let end = start + EXCERPT;
+    let mut out = String::new();
+    let mut caret = col - start;
+    if start > 0 {
+        out.push_str("...");
+        caret += 3;
+    }
+    out.extend(&chars[start..end]);
+    if end < chars.len() {
+        out.push_str("...");
+    }
+    (out, caret)
+}
+
 pub type Result<T, E = FoamError> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::excerpt;
+
+    #[test]
+    fn long_lines_are_cut_around_the_column() {
+        let line = format!("{}X{}", "a".repeat(500), "b".repeat(500));
+        let (shown, caret) = excerpt(&line, 500);
+        assert!(
+            shown.starts_with("...") && shown.ends_with("..."),
+            "{shown}"
+        );
+        assert_eq!(shown.chars().nth(caret), Some('X'));
+        assert_eq!(excerpt("short", 2), ("short".to_string(), 2));
+        // Multi-byte characters before the column keep the caret under the right character.
+        let (shown, caret) = excerpt("\u{e9} = 1;", 5);
+        assert_eq!(shown.chars().nth(caret), Some('1'));
+    }
+}
