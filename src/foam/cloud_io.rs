@@ -403,6 +403,22 @@ impl Cloud {
         match geometry {
             CloudGeometry::Positions => {
                 let (p, c) = file.parse_positions()?;
+                if let Some((mesh, _)) = mesh {
+                    let n_cells = mesh.n_cells();
+                    if let Some((i, bad)) = c
+                        .iter()
+                        .enumerate()
+                        .find(|(_, &cell)| cell < 0 || cell as usize >= n_cells)
+                    {
+                        return Err(FoamError::file(
+                            &pos_path,
+                            format!(
+                                "parcel {i} (counting from 0) is in cell {bad}, but the mesh has \
+                                 {n_cells} cells"
+                            ),
+                        ));
+                    }
+                }
                 cloud.positions = p;
                 cloud.cells = c;
             }

@@ -295,13 +295,44 @@ fn peek_class(path: &Path) -> Option<String> {
 /// the report to print.
 pub fn command(case_dir: &Path) -> Result<String> {
     let case = Case::open(case_dir)?;
+    // Everything is written into a staging folder first and moved into VTK/ only when every time
+    // has converted, so an error leaves the case as it was.
+    let final_dir = case_dir.join("VTK");
+    let out_dir = case_dir.join(format!(".VTK.tmp-{}", std::process::id()));
+    let r = convert_all(&case, case_dir, &out_dir);
+    let moved = r.and_then(|report| {
+        move_tree(&out_dir, &final_dir)?;
+        Ok(report.replace(
+            &out_dir.display().to_string(),
+            &final_dir.display().to_string(),
+        ))
+    });
+    let _ = fs::remove_dir_all(&out_dir);
+    moved
+}
+
+/// Move every file under `from` to the same place under `to` (replacing files of the same name).
+fn move_tree(from: &Path, to: &Path) -> Result<()> {
+    fs::create_dir_all(to).map_err(|e| FoamError::io(to, e))?;
+    for e in fs::read_dir(from).map_err(|e| FoamError::io(from, e))? {
+        let e = e.map_err(|e| FoamError::io(from, e))?;
+        let (src, dst) = (e.path(), to.join(e.file_name()));
+        if src.is_dir() {
+            move_tree(&src, &dst)?;
+        } else {
+            fs::rename(&src, &dst).map_err(|e| FoamError::io(&dst, e))?;
+        }
+    }
+    Ok(())
+}
+
+fn convert_all(case: &Case, case_dir: &Path, out_dir: &Path) -> Result<String> {
     let mesh = PolyMesh::read(&case.poly_mesh_dir())?;
     let mut centres: Option<Vec<super::mesh_io::Vec3>> = None;
     let case_name = fs::canonicalize(case_dir)
         .ok()
         .and_then(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
         .unwrap_or_else(|| "case".to_string());
-    let out_dir = case_dir.join("VTK");
     let mut report = format!(
         "Mesh: {} points, {} cells, {} patches\n",
         mesh.n_points(),
@@ -335,7 +366,7 @@ pub fn command(case_dir: &Path) -> Result<String> {
         }
         let refs: Vec<&VolField> = fields.iter().collect();
         let text = unstructured_grid(&mesh, &refs, &case_name, t.value)?;
-        fs::create_dir_all(&out_dir).map_err(|e| FoamError::io(&out_dir, e))?;
+        fs::create_dir_all(out_dir).map_err(|e| FoamError::io(out_dir, e))?;
         let path = out_dir.join(format!("{case_name}_{index}.vtk"));
         write_file_maybe_gz(&path, text.as_bytes(), false)?;
         let names: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
