@@ -1,7 +1,10 @@
 //! Geometry and topology of a polyMesh: face and cell centres, volumes, quality, point location and
 //! particle tracking.
 
+pub mod boundary;
 pub mod check;
 pub mod generate;
 pub mod geometry;
+pub mod locate;
 pub mod topology;
+pub mod track;
