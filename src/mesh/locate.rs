@@ -43,7 +43,6 @@ fn tet_margin(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3, x: &Vec3) -> Option<f64> {
     if vol == 0.0 || !vol.is_finite() {
         return None;
     }
-    let s = vol.signum();
     // Face opposite each vertex, written as (p, q, r) with the opposite vertex o.
     let faces: [(&Vec3, &Vec3, &Vec3); 4] = [(b, c, d), (a, c, d), (a, b, d), (a, b, c)];
     let opposite: [&Vec3; 4] = [a, b, c, d];
@@ -58,7 +57,6 @@ fn tet_margin(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3, x: &Vec3) -> Option<f64> {
         }
         let vx = Matrix3::from_columns(&[e1, e2, x - p]).determinant();
         let vo = Matrix3::from_columns(&[e1, e2, opposite[k] - p]).determinant();
-        let _ = s;
         // Same sign as the opposite vertex means inside.
         let dist = vx * vo.signum() / area2;
         if dist < min {
@@ -99,6 +97,18 @@ pub fn point_in_cell(
     x: &Vec3,
 ) -> Option<(Tet, f64)> {
     let tol = LOCATE_TOL * cell_length(mesh, cells, cell);
+    point_in_cell_tol(mesh, cells, geom, cell, x, tol)
+}
+
+/// As [`point_in_cell`] with the absolute tolerance given.
+pub fn point_in_cell_tol(
+    mesh: &PolyMesh,
+    cells: &CellFaces,
+    geom: &MeshGeometry,
+    cell: usize,
+    x: &Vec3,
+    tol: f64,
+) -> Option<(Tet, f64)> {
     let cc = &geom.cell_centres[cell];
     let mut best: Option<(Tet, f64)> = None;
     for &f in cells.get(cell) {
@@ -278,7 +288,10 @@ impl Locator {
             if (0..3).any(|d| x[d] < lo[d] || x[d] > hi[d]) {
                 continue;
             }
-            if let Some((t, m)) = point_in_cell(mesh, cells, geom, c as usize, x) {
+            // The padded box is the cell's box grown by 2 LOCATE_TOL of its extent on each side.
+            let len = (hi - lo).max() / (1.0 + 4.0 * LOCATE_TOL);
+            let tol = LOCATE_TOL * len;
+            if let Some((t, m)) = point_in_cell_tol(mesh, cells, geom, c as usize, x, tol) {
                 if m > 0.0 {
                     return Some(t);
                 }

@@ -1,6 +1,6 @@
 //! Shared helpers for the tracking and location tests: meshes from Debian's OpenFOAM tools and
 //! from the generator, the soak driver, the chi-square quantile.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;

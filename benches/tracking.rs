@@ -1,0 +1,227 @@
+//! Tracking benchmark: particle moves and tet crossings per second on a ~1M-cell hex box and on a
+//! polyhedral mesh (Debian's polyDualMesh of a blockMesh box), single thread and two threads; and
+//! the time to locate 1e6 random points in the 1M-cell mesh.
+//!
+//! `cargo bench --bench tracking`. Knobs (environment): `TRACKING_BENCH_CELLS` (cells per side of
+//! the hex box, default 100), `TRACKING_BENCH_N` (particles, default 5e6), `TRACKING_BENCH_STEPS`
+//! (default 4), `TRACKING_BENCH_CFL` (displacement per step in cell sizes, default 0.5: DSMC keeps
+//! it below one), `TRACKING_BENCH_DUAL` (blockMesh cells per side before polyDualMesh, default 40;
+//! 0 skips it), `TRACKING_BENCH_THREADS` (comma-separated, default "1,2").
+
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use rarefoam::foam::mesh_io::{PolyMesh, Vec3};
+use rarefoam::mesh::generate::hex_box;
+use rarefoam::mesh::track::{Outcome, Particles, TrackMesh};
+use rayon::prelude::*;
+use std::time::Instant;
+
+fn env<T: std::str::FromStr>(key: &str, default: T) -> T {
+    std::env::var(key)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+fn bbox(mesh: &PolyMesh) -> (Vec3, Vec3) {
+    let mut lo = Vec3::repeat(f64::INFINITY);
+    let mut hi = Vec3::repeat(f64::NEG_INFINITY);
+    for p in &mesh.points {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    (lo, hi)
+}
+
+fn particles(tm: &TrackMesh, n: usize, speed: f64, seed: u64) -> Particles {
+    let (lo, hi) = bbox(&tm.mesh);
+    let chunk = 1 << 16;
+    let (pos, vel): (Vec<Vec3>, Vec<Vec3>) = (0..n.div_ceil(chunk))
+        .into_par_iter()
+        .flat_map_iter(|c| {
+            let mut rng = Pcg64::seed_from_u64(seed ^ (c as u64).wrapping_mul(0x9E37_79B9));
+            let m = chunk.min(n - c * chunk);
+            let mut v = Vec::with_capacity(m);
+            while v.len() < m {
+                let x = Vec3::new(
+                    rng.gen_range(lo.x..hi.x),
+                    rng.gen_range(lo.y..hi.y),
+                    rng.gen_range(lo.z..hi.z),
+                );
+                if tm.locate(&x).is_err() {
+                    continue;
+                }
+                let u = Vec3::new(
+                    rng.gen_range(-1.0..1.0),
+                    rng.gen_range(-1.0..1.0),
+                    rng.gen_range(-1.0..1.0),
+                ) * speed;
+                v.push((x, u));
+            }
+            v
+        })
+        .unzip();
+    let mut p = Particles::default();
+    tm.place(&mut p, &pos, &vel).unwrap();
+    p
+}
+
+fn bench_mesh(name: &str, mut tm: TrackMesh, n: usize, steps: usize, cfl: f64, threads: &[usize]) {
+    for k in tm.boundary.kinds.iter_mut() {
+        *k = rarefoam::mesh::boundary::PatchKind::Symmetry;
+    }
+    let vol: f64 = tm.geom.cell_volumes.iter().sum();
+    let h = (vol / tm.n_cells() as f64).cbrt();
+    // |u| averages ~0.96 for u uniform in [-1,1]^3: dt = cfl * h.
+    let dt = cfl * h;
+    let t = Instant::now();
+    let base = particles(&tm, n, 1.0, 7);
+    println!(
+        "{name}: {} cells, {n} particles placed in {:.2} s",
+        tm.n_cells(),
+        t.elapsed().as_secs_f64()
+    );
+    let mut reference: Option<Vec<Vec3>> = None;
+    for &th in threads {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(th)
+            .build()
+            .unwrap();
+        let mut p = base.clone();
+        let mut o = vec![Outcome::Done; p.len()];
+        let (secs, crossings) = pool.install(|| {
+            // One warm-up step (not timed).
+            tm.move_all(&mut p, dt, &mut o).unwrap();
+            let t = Instant::now();
+            let mut c = 0;
+            for _ in 0..steps {
+                c += tm.move_all(&mut p, dt, &mut o).unwrap();
+            }
+            (t.elapsed().as_secs_f64(), c)
+        });
+        let moves = (n * steps) as f64;
+        println!(
+            "{name}: {th} thread(s): {:.3e} moves/s ({:.3e} per core), {:.3e} tet crossings/s, \
+             {:.2} tet crossings per move, {:.2} s for {steps} steps",
+            moves / secs,
+            moves / secs / th as f64,
+            crossings as f64 / secs,
+            crossings as f64 / moves,
+            secs
+        );
+        match &reference {
+            None => reference = Some(p.position.clone()),
+            Some(r) => assert!(*r == p.position, "results differ between thread counts"),
+        }
+    }
+}
+
+fn main() {
+    let side: usize = env("TRACKING_BENCH_CELLS", 100);
+    let n: usize = env("TRACKING_BENCH_N", 5_000_000);
+    let steps: usize = env("TRACKING_BENCH_STEPS", 4);
+    let cfl: f64 = env("TRACKING_BENCH_CFL", 0.5);
+    let dual: usize = env("TRACKING_BENCH_DUAL", 40);
+    let threads: Vec<usize> = env("TRACKING_BENCH_THREADS", "1,2".to_string())
+        .split(',')
+        .filter_map(|s| s.trim().parse().ok())
+        .collect();
+
+    let t = Instant::now();
+    let mut mesh = hex_box([side; 3], Vec3::zeros(), Vec3::repeat(1.0));
+    for p in mesh.patches.iter_mut() {
+        p.patch_type = "symmetryPlane".into();
+    }
+    let tm = TrackMesh::new(mesh).unwrap();
+    println!(
+        "hex box {side}^3: {} cells, TrackMesh built in {:.2} s",
+        tm.n_cells(),
+        t.elapsed().as_secs_f64()
+    );
+    // Point location: 1e6 random points.
+    let mut rng = Pcg64::seed_from_u64(1);
+    let pts: Vec<Vec3> = (0..1_000_000)
+        .map(|_| Vec3::new(rng.gen(), rng.gen(), rng.gen()))
+        .collect();
+    for &th in &threads {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(th)
+            .build()
+            .unwrap();
+        let t = Instant::now();
+        let found = pool.install(|| pts.par_iter().filter(|x| tm.locate(x).is_ok()).count());
+        println!(
+            "locate 1e6 random points in {} cells, {th} thread(s): {:.2} s ({found} found)",
+            tm.n_cells(),
+            t.elapsed().as_secs_f64()
+        );
+        assert_eq!(found, pts.len());
+    }
+    bench_mesh(&format!("hex box {side}^3"), tm, n, steps, cfl, &threads);
+
+    if dual > 0 {
+        if !std::path::Path::new("/usr/bin/polyDualMesh").exists() {
+            println!("polyDualMesh not installed: polyhedral benchmark skipped");
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let case = dir.path();
+        std::fs::create_dir_all(case.join("system")).unwrap();
+        std::fs::write(
+            case.join("system/controlDict"),
+            "FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }\n\
+             application blockMesh; startFrom startTime; startTime 0; stopAt endTime; endTime 1;\n\
+             deltaT 1; writeControl timeStep; writeInterval 1; writeFormat binary;\n\
+             writePrecision 17; writeCompression off; timeFormat general; timePrecision 6;\n",
+        )
+        .unwrap();
+        std::fs::write(
+            case.join("system/fvSchemes"),
+            "FoamFile { version 2.0; format ascii; class dictionary; object fvSchemes; }\n\
+             ddtSchemes { default Euler; } gradSchemes { default Gauss linear; }\n\
+             divSchemes { default none; } laplacianSchemes { default Gauss linear corrected; }\n\
+             interpolationSchemes { default linear; } snGradSchemes { default corrected; }\n",
+        )
+        .unwrap();
+        std::fs::write(
+            case.join("system/fvSolution"),
+            "FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }\n",
+        )
+        .unwrap();
+        std::fs::write(
+            case.join("system/blockMeshDict"),
+            format!(
+                "FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}\n\
+                 convertToMeters 1;\n\
+                 vertices ( (0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 1) (1 0 1) (1 1 1) (0 1 1) );\n\
+                 blocks ( hex (0 1 2 3 4 5 6 7) ({dual} {dual} {dual}) simpleGrading (1 1 1) );\n\
+                 edges (); boundary ( walls {{ type wall; faces ( (0 4 7 3) (1 2 6 5) (0 1 5 4)\n\
+                 (3 7 6 2) (0 3 2 1) (4 5 6 7) ); }} ); mergePatchPairs ();\n"
+            ),
+        )
+        .unwrap();
+        for (tool, args) in [
+            ("blockMesh", vec![]),
+            ("polyDualMesh", vec!["80", "-overwrite"]),
+        ] {
+            let out = std::process::Command::new(format!("/usr/bin/{tool}"))
+                .args(&args)
+                .current_dir(case)
+                .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+                .output()
+                .unwrap();
+            assert!(out.status.success(), "{tool} failed");
+        }
+        let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+        let tm = TrackMesh::new(mesh).unwrap();
+        let n_dual = (n / 5).max(1);
+        bench_mesh(
+            &format!("polyDualMesh of {dual}^3"),
+            tm,
+            n_dual,
+            steps,
+            cfl,
+            &threads,
+        );
+    }
+}
