@@ -7,6 +7,9 @@
 //! (default 4), `TRACKING_BENCH_CFL` (displacement per step in cell sizes, default 0.5: DSMC keeps
 //! it below one), `TRACKING_BENCH_DUAL` (blockMesh cells per side before polyDualMesh, default 40;
 //! 0 skips it), `TRACKING_BENCH_THREADS` (comma-separated, default "1,2").
+//!
+//! The particles are sorted by cell before every step (the DSMC time step sorts them by cell for
+//! the collisions); only the moves are timed.
 
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -36,37 +39,65 @@ fn bbox(mesh: &PolyMesh) -> (Vec3, Vec3) {
 fn particles(tm: &TrackMesh, n: usize, speed: f64, seed: u64) -> Particles {
     let (lo, hi) = bbox(&tm.mesh);
     let chunk = 1 << 16;
-    let (pos, vel): (Vec<Vec3>, Vec<Vec3>) = (0..n.div_ceil(chunk))
+    // Candidates uniform in the bounding box; those outside the mesh are dropped below.
+    let cand: Vec<(Vec3, Vec3)> = (0..n.div_ceil(chunk))
         .into_par_iter()
         .flat_map_iter(|c| {
             let mut rng = Pcg64::seed_from_u64(seed ^ (c as u64).wrapping_mul(0x9E37_79B9));
             let m = chunk.min(n - c * chunk);
-            let mut v = Vec::with_capacity(m);
-            while v.len() < m {
-                let x = Vec3::new(
-                    rng.gen_range(lo.x..hi.x),
-                    rng.gen_range(lo.y..hi.y),
-                    rng.gen_range(lo.z..hi.z),
-                );
-                if tm.locate(&x).is_err() {
-                    continue;
-                }
-                let u = Vec3::new(
-                    rng.gen_range(-1.0..1.0),
-                    rng.gen_range(-1.0..1.0),
-                    rng.gen_range(-1.0..1.0),
-                ) * speed;
-                v.push((x, u));
-            }
-            v
+            (0..m)
+                .map(|_| {
+                    let x = Vec3::new(
+                        rng.gen_range(lo.x..hi.x),
+                        rng.gen_range(lo.y..hi.y),
+                        rng.gen_range(lo.z..hi.z),
+                    );
+                    let u = Vec3::new(
+                        rng.gen_range(-1.0..1.0),
+                        rng.gen_range(-1.0..1.0),
+                        rng.gen_range(-1.0..1.0),
+                    ) * speed;
+                    (x, u)
+                })
+                .collect::<Vec<_>>()
         })
-        .unzip();
+        .collect();
+    // Sort by a 64^3 bin of the bounding box (z, y, x major to minor) before locating, then by
+    // cell: a DSMC step sorts its particles by cell, which gives the tracking its memory locality.
+    let key = |x: &Vec3| -> u64 {
+        let b = |d: usize| (((x[d] - lo[d]) / (hi[d] - lo[d]) * 64.0) as u64).min(63);
+        (b(2) << 12) | (b(1) << 6) | b(0)
+    };
+    let mut cand = cand;
+    cand.par_sort_unstable_by_key(|(x, _)| key(x));
+    let inside: Vec<(Vec3, Vec3)> = cand
+        .into_par_iter()
+        .filter(|(x, _)| tm.locate(x).is_ok())
+        .collect();
+    let (pos, vel): (Vec<Vec3>, Vec<Vec3>) = inside.into_iter().unzip();
     let mut p = Particles::default();
     tm.place(&mut p, &pos, &vel).unwrap();
+    sort_by_cell(&mut p);
     p
 }
 
-fn bench_mesh(name: &str, mut tm: TrackMesh, n: usize, steps: usize, cfl: f64, threads: &[usize]) {
+/// Counting sort of the particles by cell (what the time step does after the move).
+fn sort_by_cell(p: &mut Particles) {
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.par_sort_by_key(|&i| p.tet[i].cell);
+    p.position = order.iter().map(|&i| p.position[i]).collect();
+    p.velocity = order.iter().map(|&i| p.velocity[i]).collect();
+    p.tet = order.iter().map(|&i| p.tet[i]).collect();
+}
+
+fn bench_mesh(
+    name: &str,
+    mut tm: TrackMesh,
+    n_candidates: usize,
+    steps: usize,
+    cfl: f64,
+    threads: &[usize],
+) {
     for k in tm.boundary.kinds.iter_mut() {
         *k = rarefoam::mesh::boundary::PatchKind::Symmetry;
     }
@@ -75,10 +106,12 @@ fn bench_mesh(name: &str, mut tm: TrackMesh, n: usize, steps: usize, cfl: f64, t
     // |u| averages ~0.96 for u uniform in [-1,1]^3: dt = cfl * h.
     let dt = cfl * h;
     let t = Instant::now();
-    let base = particles(&tm, n, 1.0, 7);
+    let base = particles(&tm, n_candidates, 1.0, 7);
+    let n = base.len();
     println!(
-        "{name}: {} cells, {n} particles placed in {:.2} s",
+        "{name}: {} cells, {n} particles (of {} candidates in the bounding box) placed in {:.2} s",
         tm.n_cells(),
+        n_candidates,
         t.elapsed().as_secs_f64()
     );
     let mut reference: Option<Vec<Vec3>> = None;
@@ -92,12 +125,15 @@ fn bench_mesh(name: &str, mut tm: TrackMesh, n: usize, steps: usize, cfl: f64, t
         let (secs, crossings) = pool.install(|| {
             // One warm-up step (not timed).
             tm.move_all(&mut p, dt, &mut o).unwrap();
-            let t = Instant::now();
+            let mut secs = 0.0;
             let mut c = 0;
             for _ in 0..steps {
+                sort_by_cell(&mut p);
+                let t = Instant::now();
                 c += tm.move_all(&mut p, dt, &mut o).unwrap();
+                secs += t.elapsed().as_secs_f64();
             }
-            (t.elapsed().as_secs_f64(), c)
+            (secs, c)
         });
         let moves = (n * steps) as f64;
         println!(

@@ -134,3 +134,19 @@ fn soak_cyclic_box_conserves_count() {
     let s = run("cyclic box", tm, 6);
     assert_eq!(s.wall_hits, 0, "no walls in the cyclic box");
 }
+
+#[test]
+fn soak_extruded_triangular_prisms() {
+    if !openfoam_available("extrudeMesh") {
+        return;
+    }
+    let (_case, dir) = extruded_prism_case(12, 8);
+    let mesh = rarefoam::foam::mesh_io::PolyMesh::read(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let tm = TrackMesh::new(mesh).unwrap();
+    assert!(
+        (0..tm.n_cells()).all(|c| tm.cells.get(c).len() == 5),
+        "extrudeMesh of triangles gives prisms only"
+    );
+    let s = run("extruded prisms (extrudeMesh)", tm, 9);
+    assert!(s.wall_hits > 0);
+}

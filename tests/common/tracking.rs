@@ -418,3 +418,63 @@ pub fn chi2_quantile_upper(dof: f64, p: f64) -> f64 {
     }
     0.5 * (lo + hi)
 }
+
+/// A prism mesh: Debian's extrudeMesh of a triangulated unit square (interior vertices moved
+/// randomly, so the triangles are irregular), 5 layers with expansion ratio 1.2. Returns the case
+/// and the polyMesh directory (`constant/region0/polyMesh`, where v1912's extrudeMesh writes it).
+pub fn extruded_prism_case(n: usize, seed: u64) -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path();
+    fs::create_dir_all(case.join("system")).unwrap();
+    fs::create_dir_all(case.join("constant")).unwrap();
+    fs::write(case.join("system/controlDict"), CONTROL_DICT).unwrap();
+    fs::write(
+        case.join("system/extrudeMeshDict"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object extrudeMeshDict; }\n\
+         constructFrom surface; surface \"surface.stl\"; flipNormals false;\n\
+         extrudeModel linearNormal; nLayers 5; expansionRatio 1.2;\n\
+         linearNormalCoeffs { thickness 0.4; } mergeFaces false; mergeTol 0;\n",
+    )
+    .unwrap();
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let mut p = vec![[0.0f64; 3]; (n + 1) * (n + 1)];
+    for i in 0..=n {
+        for j in 0..=n {
+            let (mut x, mut y) = (i as f64 / n as f64, j as f64 / n as f64);
+            if i > 0 && i < n && j > 0 && j < n {
+                x += rng.gen_range(-0.25..0.25) / n as f64;
+                y += rng.gen_range(-0.25..0.25) / n as f64;
+            }
+            p[i * (n + 1) + j] = [x, y, 0.0];
+        }
+    }
+    let id = |i: usize, j: usize| i * (n + 1) + j;
+    let mut stl = String::from("solid s\n");
+    for i in 0..n {
+        for j in 0..n {
+            for t in [
+                [id(i, j), id(i + 1, j), id(i + 1, j + 1)],
+                [id(i, j), id(i + 1, j + 1), id(i, j + 1)],
+            ] {
+                stl.push_str(" facet normal 0 0 1\n  outer loop\n");
+                for v in t {
+                    stl.push_str(&format!(
+                        "   vertex {:e} {:e} {:e}\n",
+                        p[v][0], p[v][1], p[v][2]
+                    ));
+                }
+                stl.push_str("  endloop\n endfacet\n");
+            }
+        }
+    }
+    stl.push_str("endsolid s\n");
+    fs::write(case.join("surface.stl"), stl).unwrap();
+    run_tool(case, "extrudeMesh", &[]);
+    let mesh_dir = case.join("constant/region0/polyMesh");
+    let mesh_dir = if mesh_dir.is_dir() {
+        mesh_dir
+    } else {
+        case.join("constant/polyMesh")
+    };
+    (dir, mesh_dir)
+}
