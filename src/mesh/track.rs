@@ -209,13 +209,14 @@ impl TrackMesh {
         &self.mesh.points[label as usize]
     }
 
-    /// The edge `(a, b)` of tet `t` as point labels.
+    /// The edge `(a, b)` of tet `t` as point labels, and the number of points of its face.
     #[inline]
-    fn edge(&self, t: &Tet) -> (u32, u32) {
+    fn edge(&self, t: &Tet) -> (u32, u32, u32) {
         let f = self.mesh.faces.get(t.face as usize);
         let n = f.len();
         let i = t.pt as usize;
-        (f[i], f[(i + 1) % n])
+        let j = if i + 1 == n { 0 } else { i + 1 };
+        (f[i], f[j], n as u32)
     }
 
     /// The other face of `cell` holding the edge `(a, b)`, and the edge index in it.
@@ -261,7 +262,7 @@ impl TrackMesh {
                 return Ok((Outcome::Done, crossings));
             }
             let cell = tet.cell as usize;
-            let (ia, ib) = self.edge(tet);
+            let (ia, ib, nf) = self.edge(tet);
             let cc = &self.geom.cell_centres[cell];
             let fc = &self.geom.face_centres[tet.face as usize];
             let a = self.point(ia);
@@ -327,14 +328,13 @@ impl TrackMesh {
                     position: *x,
                 });
             }
-            let nf = self.mesh.faces.get(tet.face as usize).len() as u32;
             match best_k {
                 2 => {
-                    tet.pt = (tet.pt + 1) % nf;
+                    tet.pt = if tet.pt + 1 == nf { 0 } else { tet.pt + 1 };
                     entered = 3;
                 }
                 3 => {
-                    tet.pt = (tet.pt + nf - 1) % nf;
+                    tet.pt = if tet.pt == 0 { nf - 1 } else { tet.pt - 1 };
                     entered = 2;
                 }
                 1 => {
