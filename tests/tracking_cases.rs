@@ -293,3 +293,39 @@ fn crossing_limit_is_an_error_naming_particle_and_cell() {
         "{s}"
     );
 }
+
+#[test]
+fn outflow_removes_particles_and_accounts_for_every_one() {
+    let mut m = distorted_box([8, 7, 6], 0.3, 13);
+    for p in m.patches.iter_mut() {
+        p.patch_type = "patch".into();
+    }
+    let tm = TrackMesh::new(m).unwrap();
+    let mut parts = random_particles(&tm, 5000, 1.0, 14);
+    let n0 = parts.len();
+    let mut left = 0;
+    let mut outcome = vec![Outcome::Done; parts.len()];
+    for _ in 0..40 {
+        outcome.resize(parts.len(), Outcome::Done);
+        tm.move_all(&mut parts, 0.05, &mut outcome).unwrap();
+        let mut i = 0;
+        while i < parts.len() {
+            if let Outcome::Left { face, fraction, .. } = outcome[i] {
+                // On the boundary face it left through (the box faces are planes).
+                let x = parts.position[i];
+                let fc = tm.geom.face_centres[face as usize];
+                let a = tm.geom.face_areas[face as usize];
+                assert!(((x - fc).dot(&a) / a.norm()).abs() < 1e-12);
+                assert!((0.0..=1.0).contains(&fraction));
+                parts.swap_remove(i);
+                outcome.swap_remove(i);
+                left += 1;
+            } else {
+                assert!(tm.is_in_cell(parts.tet[i].cell as usize, &parts.position[i]));
+                i += 1;
+            }
+        }
+    }
+    assert_eq!(left + parts.len(), n0);
+    assert!(left > n0 / 2, "only {left} of {n0} left in 40 steps");
+}
