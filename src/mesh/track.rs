@@ -269,23 +269,33 @@ impl TrackMesh {
             let b = self.point(ib);
             // Planes: 0 (fc,a,b) opposite cc: the cell face; 1 (cc,a,b) opposite fc: the other face
             // on the edge; 2 (cc,fc,b) opposite a: next edge; 3 (cc,fc,a) opposite b: previous edge.
-            let planes: [(&Vec3, &Vec3, &Vec3, &Vec3); 4] = [
-                (fc, a, b, cc),
-                (cc, a, b, fc),
-                (cc, fc, b, a),
-                (cc, fc, a, b),
+            // With the tet's orientation s = sign(det[fc-cc, a-cc, b-cc]) (that determinant
+            // equals ((a-fc)x(b-fc)).(fc-cc)), the outward normals are s (q-p)x(r-p) for planes
+            // 0 and 2 and -s (q-p)x(r-p) for planes 1 and 3 (vertex order as listed).
+            let c0 = cross(&(a - fc), &(b - fc));
+            let s = if dot(&c0, &(fc - cc)) < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            let planes: [(&Vec3, &Vec3, &Vec3, f64); 4] = [
+                (fc, a, b, s),
+                (cc, a, b, -s),
+                (cc, fc, b, s),
+                (cc, fc, a, -s),
             ];
             let mut best = f64::INFINITY;
             let mut best_k = 4usize;
             let mut best_n = Vec3::zeros();
-            for (k, &(p, q, r, o)) in planes.iter().enumerate() {
+            for (k, &(p, q, r, sk)) in planes.iter().enumerate() {
                 if k == entered {
                     continue;
                 }
-                let mut n = cross(&(q - p), &(r - p));
-                if dot(&n, &(o - p)) > 0.0 {
-                    n = -n;
-                }
+                let n = if k == 0 {
+                    c0 * sk
+                } else {
+                    cross(&(q - p), &(r - p)) * sk
+                };
                 let nd = dot(&n, &d);
                 if nd <= 0.0 {
                     continue;
