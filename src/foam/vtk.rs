@@ -328,7 +328,7 @@ fn move_tree(from: &Path, to: &Path) -> Result<()> {
 
 fn convert_all(case: &Case, case_dir: &Path, out_dir: &Path) -> Result<String> {
     let mesh = PolyMesh::read(&case.poly_mesh_dir())?;
-    let mut centres: Option<Vec<super::mesh_io::Vec3>> = None;
+    let mut shapes = None;
     let case_name = fs::canonicalize(case_dir)
         .ok()
         .and_then(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
@@ -391,11 +391,14 @@ fn convert_all(case: &Case, case_dir: &Path, out_dir: &Path) -> Result<String> {
                 .collect();
             clouds.sort();
             for name in clouds {
-                if centres.is_none() {
-                    centres = Some(crate::mesh::geometry::MeshGeometry::new(&mesh).cell_centres);
-                }
-                let cc = centres.as_deref().unwrap_or(&[]);
-                let cloud = Cloud::read(&tdir, &name, Some((&mesh, cc)))?;
+                let (geom, cells) = shapes.get_or_insert_with(|| {
+                    (
+                        crate::mesh::geometry::MeshGeometry::new(&mesh),
+                        crate::mesh::topology::CellFaces::new(&mesh),
+                    )
+                });
+                let cloud = Cloud::read(&tdir, &name, Some((&mesh, &geom.cell_centres)))?;
+                check_parcels_in_cells(&cloud, &tdir, &mesh, cells, geom)?;
                 let dir = out_dir.join("lagrangian").join(&name);
                 fs::create_dir_all(&dir).map_err(|e| FoamError::io(&dir, e))?;
                 let path = dir.join(format!("{name}_{index}.vtk"));
@@ -410,6 +413,40 @@ fn convert_all(case: &Case, case_dir: &Path, out_dir: &Path) -> Result<String> {
         }
     }
     Ok(report)
+}
+
+/// Every parcel must lie in the cell it records (OpenFOAM's foamToVTK only warns about a parcel
+/// outside the mesh and silently moves one recorded in the wrong cell).
+fn check_parcels_in_cells(
+    cloud: &Cloud,
+    tdir: &Path,
+    mesh: &PolyMesh,
+    cells: &crate::mesh::topology::CellFaces,
+    geom: &crate::mesh::geometry::MeshGeometry,
+) -> Result<()> {
+    use crate::mesh::locate::{is_in_cell, Locator};
+    let bad = cloud
+        .positions
+        .iter()
+        .zip(&cloud.cells)
+        .enumerate()
+        .find(|(_, (x, &c))| !is_in_cell(mesh, cells, geom, c as usize, x));
+    let Some((i, (x, &c))) = bad else {
+        return Ok(());
+    };
+    let found = Locator::new(mesh, cells).locate(mesh, cells, geom, x);
+    let where_ = match found {
+        Some(t) => format!("it lies in cell {}", t.cell),
+        None => "it lies outside the mesh".to_string(),
+    };
+    Err(FoamError::file(
+        tdir.join("lagrangian").join(&cloud.name).join("positions"),
+        format!(
+            "parcel {i} (counting from 0) at ({} {} {}) is not inside the cell it records ({c}): \
+             {where_}",
+            x.x, x.y, x.z
+        ),
+    ))
 }
 
 fn read_time_index(tdir: &Path) -> Result<Option<i64>> {
