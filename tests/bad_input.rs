@@ -312,9 +312,14 @@ fn bad_input_bases_are_valid() {
             a.starts_with("{case}/") && !bases.join(&base).join(&a["{case}/".len()..]).exists()
         });
         if !uses_case_file {
+            // foamDictionary: the whole file (a case may ask for an entry the base lacks).
+            let mut args = ex.args;
+            if args[0] == "foamDictionary" {
+                args.truncate(2);
+            }
             let v = cmds.entry(base).or_default();
-            if !v.contains(&ex.args) {
-                v.push(ex.args);
+            if !v.contains(&args) {
+                v.push(args);
             }
         }
     }
