@@ -339,6 +339,9 @@ fn verbatim(i: &[u8]) -> IResult<&[u8], &[u8]> {
     Ok((i, body))
 }
 
+/// Deepest nesting of lists and dictionaries accepted; real dictionaries stay below ten.
+const MAX_NESTING: usize = 256;
+
 struct Parser<'a> {
     s: &'a [u8],
     pos: usize,
@@ -358,6 +361,8 @@ struct Parser<'a> {
     base_depth: usize,
     /// Open `#if`/`#ifeq` branches being read: where the `#if` is, and the dictionary depth.
     conds: Vec<(usize, usize)>,
+    /// Current depth of nested lists and dictionaries (see [`MAX_NESTING`]).
+    nesting: usize,
 }
 
 impl<'a> Parser<'a> {
@@ -379,6 +384,7 @@ impl<'a> Parser<'a> {
             is_top,
             bare_pending: false,
             base_depth: 1,
+            nesting: 0,
             conds: Vec::new(),
         }
     }
@@ -583,6 +589,16 @@ impl<'a> Parser<'a> {
     /// Parse entries into the current dictionary (`ctx.stack.last()`) until `}` (when `open` is
     /// the position of the `{`) or the end of the input.
     fn parse_entries(&mut self, ctx: &mut Ctx, open: Option<usize>) -> Result<()> {
+        let Some(at) = open else {
+            return self.parse_entries_body(ctx, open);
+        };
+        self.enter(at)?;
+        let r = self.parse_entries_body(ctx, open);
+        self.nesting -= 1;
+        r
+    }
+
+    fn parse_entries_body(&mut self, ctx: &mut Ctx, open: Option<usize>) -> Result<()> {
         loop {
             self.skip_ws()?;
             if matches!(self.peek(), None | Some(b'}')) {
@@ -1096,6 +1112,32 @@ impl<'a> Parser<'a> {
         hint: Hint,
         open: usize,
     ) -> Result<Value> {
+        self.enter(open)?;
+        let r = self.list_body(ctx, count, hint, open);
+        self.nesting -= 1;
+        r
+    }
+
+    /// One more level of `(` or `{` nesting; refused past [`MAX_NESTING`] so that a pathological
+    /// file gives an error instead of overflowing the stack of this recursive parser.
+    fn enter(&mut self, open: usize) -> Result<()> {
+        if self.nesting >= MAX_NESTING {
+            return Err(self.err_at(
+                open,
+                format!("lists and dictionaries nested more than {MAX_NESTING} deep"),
+            ));
+        }
+        self.nesting += 1;
+        Ok(())
+    }
+
+    fn list_body(
+        &mut self,
+        ctx: &mut Ctx,
+        count: Option<usize>,
+        hint: Hint,
+        open: usize,
+    ) -> Result<Value> {
         let l = self.loc_at(open);
         self.pos = open + 1;
         if let (Some(arch), Some(n)) = (self.binary, count) {
@@ -1207,12 +1249,7 @@ impl<'a> Parser<'a> {
         }
         // Reserve from the count (bounded by what the rest of the input can hold).
         let cap = self.reserve_for(count, 2);
-        let mut float_mode = matches!(hint, Hint::Scalar | Hint::Components(_));
-        let (mut ints, mut floats): (Vec<i64>, Vec<f64>) = if float_mode {
-            (Vec::new(), Vec::with_capacity(cap))
-        } else {
-            (Vec::with_capacity(cap), Vec::new())
-        };
+        let mut nums = NumBuf::new(matches!(hint, Hint::Scalar | Hint::Components(_)), cap);
         loop {
             self.skip_ws()?;
             match self.peek() {
@@ -1227,30 +1264,16 @@ impl<'a> Parser<'a> {
                     ))
                 }
                 Some(_) if number_starts(self.s, self.pos) => match self.scan_number()? {
-                    Some(Num::Int(i)) => {
-                        if float_mode {
-                            floats.push(i as f64)
-                        } else {
-                            ints.push(i)
-                        }
-                    }
-                    Some(Num::Float(x)) => {
-                        if !float_mode {
-                            float_mode = true;
-                            floats = ints.iter().map(|&i| i as f64).collect();
-                            ints = Vec::new();
-                        }
-                        floats.push(x)
-                    }
+                    Some(n) => nums.push(n),
                     None => return Ok(None),
                 },
                 Some(_) => return Ok(None),
             }
         }
-        Ok(Some(if float_mode {
-            ValueKind::Scalars(floats)
+        Ok(Some(if nums.float_mode {
+            ValueKind::Scalars(nums.floats)
         } else {
-            ValueKind::Labels(ints)
+            ValueKind::Labels(nums.ints)
         }))
     }
 
@@ -1273,12 +1296,8 @@ impl<'a> Parser<'a> {
         let cap = self.reserve_for(count, 8);
         let mut offsets: Vec<usize> = Vec::with_capacity(cap + 1);
         offsets.push(0);
-        let mut float_mode = hint == Hint::Vector;
-        let (mut ints, mut floats): (Vec<i64>, Vec<f64>) = if float_mode {
-            (Vec::new(), Vec::with_capacity(3 * cap))
-        } else {
-            (Vec::with_capacity(4 * cap), Vec::new())
-        };
+        let vector_hint = hint == Hint::Vector;
+        let mut nums = NumBuf::new(vector_hint, if vector_hint { 3 * cap } else { 4 * cap });
         let mut all3 = true;
         loop {
             self.skip_ws()?;
@@ -1308,7 +1327,7 @@ impl<'a> Parser<'a> {
             }
             let sub_open = self.pos;
             self.pos += 1;
-            let before = if float_mode { floats.len() } else { ints.len() };
+            let before = nums.len();
             loop {
                 // Inner loop: numbers up to ')'.
                 while self.pos < s.len() && is_ws(s[self.pos]) {
@@ -1332,27 +1351,13 @@ impl<'a> Parser<'a> {
                         ))
                     }
                     Some(_) if number_starts(s, self.pos) => match self.scan_number()? {
-                        Some(Num::Int(i)) => {
-                            if float_mode {
-                                floats.push(i as f64)
-                            } else {
-                                ints.push(i)
-                            }
-                        }
-                        Some(Num::Float(x)) => {
-                            if !float_mode {
-                                float_mode = true;
-                                floats = ints.iter().map(|&i| i as f64).collect();
-                                ints = Vec::new();
-                            }
-                            floats.push(x)
-                        }
+                        Some(n) => nums.push(n),
                         None => return Ok(None),
                     },
                     Some(_) => return Ok(None),
                 }
             }
-            let now = if float_mode { floats.len() } else { ints.len() };
+            let now = nums.len();
             let len = now - before;
             if let Some(n) = cnt {
                 if n != len {
@@ -1367,13 +1372,14 @@ impl<'a> Parser<'a> {
             }
             offsets.push(now);
         }
-        if !float_mode && hint != Hint::Vector {
+        if !nums.float_mode && !vector_hint {
             return Ok(Some(ValueKind::LabelLists(LabelLists {
                 offsets,
-                labels: ints,
+                labels: nums.ints,
             })));
         }
         if all3 {
+            let floats = nums.into_floats();
             let v: Vec<[f64; 3]> = floats.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
             return Ok(Some(ValueKind::Vectors(v)));
         }
@@ -2481,4 +2487,60 @@ fn find_function_file(case_dir: &Path, name: &str) -> Option<PathBuf> {
             .find_map(|d| search(d, name))
     }
     search(&etc_dir()?.join("caseDicts/postProcessing"), name)
+}
+
+/// The numbers of a compact list as they are scanned: integers while every number is one, then
+/// (from the first number with a decimal point or exponent, or from the start when the context
+/// says so) doubles.
+struct NumBuf {
+    float_mode: bool,
+    ints: Vec<i64>,
+    floats: Vec<f64>,
+}
+
+impl NumBuf {
+    fn new(float_mode: bool, cap: usize) -> Self {
+        let (ints, floats) = if float_mode {
+            (Vec::new(), Vec::with_capacity(cap))
+        } else {
+            (Vec::with_capacity(cap), Vec::new())
+        };
+        NumBuf {
+            float_mode,
+            ints,
+            floats,
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, n: Num) {
+        match n {
+            Num::Int(i) if !self.float_mode => self.ints.push(i),
+            Num::Int(i) => self.floats.push(i as f64),
+            Num::Float(x) => {
+                if !self.float_mode {
+                    self.float_mode = true;
+                    self.floats = self.ints.iter().map(|&i| i as f64).collect();
+                    self.ints = Vec::new();
+                }
+                self.floats.push(x)
+            }
+        }
+    }
+
+    fn len(&self) -> usize {
+        if self.float_mode {
+            self.floats.len()
+        } else {
+            self.ints.len()
+        }
+    }
+
+    fn into_floats(self) -> Vec<f64> {
+        if self.float_mode {
+            self.floats
+        } else {
+            self.ints.into_iter().map(|i| i as f64).collect()
+        }
+    }
 }
