@@ -17,9 +17,6 @@
 //! says: blockMeshDict:23:            # stderr must contain this (one or more lines)
 //! ```
 //!
-//! Cases that the current code does not pass yet live in `tests/bad_input_pending/` (same layout),
-//! which the main test ignores; `cargo test --test bad_input -- --ignored` runs them.
-//!
 //! A control test runs the same commands on each base case unbroken and requires success, so a
 //! base that is itself broken cannot make every case "pass".
 
@@ -275,19 +272,6 @@ fn bad_input_corpus() {
     assert!(
         failed.is_empty(),
         "{} of {n} bad-input cases failed:\n{}",
-        failed.len(),
-        failed.join("\n")
-    );
-}
-
-/// The cases that fail with today's code (reported, to be moved into tests/bad_input/ once fixed).
-#[test]
-#[ignore]
-fn bad_input_pending() {
-    let (n, failed) = run_corpus(&root().join("bad_input_pending"), "bad_input_pending");
-    assert!(
-        failed.is_empty(),
-        "{} of {n} pending cases fail:\n{}",
         failed.len(),
         failed.join("\n")
     );

@@ -935,7 +935,16 @@ impl FoamFile {
         c.expect(b'(')?;
         let mut pos = Vec::with_capacity(n);
         let mut cells = Vec::with_capacity(n);
-        for _ in 0..n {
+        for i in 0..n {
+            if !self.binary {
+                c.skip_ws();
+                if c.peek() == Some(b')') {
+                    return Err(self.err_at(
+                        c.pos,
+                        format!("the list's count says {n} parcels but it holds {i}"),
+                    ));
+                }
+            }
             if self.binary {
                 c.expect(b'(')?;
                 let v = c.raw_scalars(3)?;

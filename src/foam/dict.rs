@@ -840,4 +840,14 @@ mod tests {
         let text = format!("x {}1{};", "(".repeat(200), ")".repeat(200));
         assert!(Dict::parse_str(&text, Path::new("deep")).is_ok());
     }
+
+    #[test]
+    fn a_device_or_directory_is_refused_not_read_forever() {
+        for p in ["/dev/zero", "/"] {
+            let e = Dict::read(Path::new(p)).unwrap_err().to_string();
+            assert!(e.contains("not a regular file"), "{e}");
+        }
+        let e = Dict::parse_str("#include \"/dev/zero\"\n", Path::new("d")).unwrap_err();
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+    }
 }

@@ -68,6 +68,13 @@ pub(crate) fn read_bytes(path: &Path) -> Result<(PathBuf, Vec<u8>)> {
             ));
         }
     };
+    // A device or fifo (`#include "/dev/zero"`) would be read forever; a directory cannot be read.
+    if !real.is_file() {
+        return Err(FoamError::file(
+            &real,
+            "not a regular file: only files can be read as dictionaries",
+        ));
+    }
     let raw = std::fs::read(&real).map_err(|e| FoamError::io(&real, e))?;
     if real.extension().is_some_and(|e| e == "gz") || raw.starts_with(&[0x1f, 0x8b]) {
         let mut out = Vec::with_capacity(raw.len() * 4);

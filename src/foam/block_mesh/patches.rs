@@ -304,7 +304,14 @@ pub fn make_patch(
         }
         return Ok(p);
     }
-    // a type Debian's blockMesh does not know: genericPolyPatch writes every other entry back
+    // a type Debian's blockMesh does not know: genericPolyPatch writes every other entry back.
+    // Debian accepts it silently; a typo (`patchy`) would then surface only in the solver, so say so.
+    eprintln!(
+        "rarefoam blockMesh: warning: {}: patch '{name}' has type '{ty}', which is not one of {}; \
+         it is written back as given (as OpenFOAM's genericPatch does)",
+        loc,
+        [SIMPLE, COUPLED].concat().join(", ")
+    );
     for e in &d.entries {
         if matches!(
             e.key.as_str(),
