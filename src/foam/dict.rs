@@ -850,4 +850,11 @@ mod tests {
         let e = Dict::parse_str("#include \"/dev/zero\"\n", Path::new("d")).unwrap_err();
         assert!(e.to_string().contains("not a regular file"), "{e}");
     }
+
+    #[test]
+    fn a_number_beyond_the_double_range_is_an_error() {
+        let e = Dict::parse_str("x 1e999;\n", Path::new("d")).unwrap_err();
+        assert!(e.to_string().contains("out of the range"), "{e}");
+        assert!(Dict::parse_str("x 1e300;\n", Path::new("d")).is_ok());
+    }
 }

@@ -505,6 +505,11 @@ impl<'a> Parser<'a> {
             }
         }
         match txt.parse::<f64>() {
+            // A written number too large for a double (`1e999`) must not become inf silently.
+            Ok(x) if x.is_infinite() => Err(self.err_at(
+                start,
+                format!("number '{txt}' is out of the range of a double (about 1.8e308)"),
+            )),
             Ok(x) => {
                 self.pos = j;
                 Ok(Some(Num::Float(x)))
