@@ -10,51 +10,7 @@ use rarefoam::foam::cloud_io::{Cloud, CloudGeometry, TetDecomposition};
 use rarefoam::foam::mesh_io::PolyMesh;
 use rarefoam::mesh::geometry::MeshGeometry;
 use std::fs;
-use std::path::{Path, PathBuf};
-
-const TUTORIAL: &str =
-    "/usr/share/doc/openfoam-examples/examples/discreteMethods/dsmcFoam/freeSpacePeriodic";
-
-fn copy_dir(from: &Path, to: &Path) {
-    fs::create_dir_all(to).unwrap();
-    for e in fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let p = e.path();
-        if p.is_dir() {
-            copy_dir(&p, &to.join(e.file_name()));
-        } else {
-            fs::copy(&p, to.join(e.file_name())).unwrap();
-        }
-    }
-}
-
-fn dsmc_one_step(format: &str) -> Option<(tempfile::TempDir, PathBuf)> {
-    for t in ["blockMesh", "dsmcInitialise", "dsmcFoam"] {
-        if !openfoam_tool(t) {
-            return None;
-        }
-    }
-    let d = tempfile::tempdir().unwrap();
-    let case = d.path().join("fsp");
-    copy_dir(Path::new(TUTORIAL), &case);
-    let cd = case.join("system/controlDict");
-    let text: String = fs::read_to_string(&cd)
-        .unwrap()
-        .lines()
-        .map(|l| match l.split_whitespace().next() {
-            Some("endTime") => "endTime 1e-6;".to_string(),
-            Some("writeInterval") => "writeInterval 1e-6;".to_string(),
-            Some("writeFormat") => format!("writeFormat {format};"),
-            _ => l.to_string(),
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
-    fs::write(&cd, text).unwrap();
-    run_tool(&case, "blockMesh", &[]);
-    run_tool(&case, "dsmcInitialise", &[]);
-    run_tool(&case, "dsmcFoam", &[]);
-    Some((d, case))
-}
+use std::path::Path;
 
 fn check(format: &str, tol: f64) {
     let Some((_d, case)) = dsmc_one_step(format) else {

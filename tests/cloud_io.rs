@@ -9,63 +9,7 @@ use fields_common::*;
 use rarefoam::foam::case::{WriteFormat, WriteOptions};
 use rarefoam::foam::cloud_io::{Cloud, CloudFieldData, CloudGeometry};
 use std::fs;
-use std::path::{Path, PathBuf};
-
-const TUTORIAL: &str =
-    "/usr/share/doc/openfoam-examples/examples/discreteMethods/dsmcFoam/freeSpacePeriodic";
-
-fn copy_dir(from: &Path, to: &Path) {
-    fs::create_dir_all(to).unwrap();
-    for e in fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let p = e.path();
-        if p.is_dir() {
-            copy_dir(&p, &to.join(e.file_name()));
-        } else {
-            fs::copy(&p, to.join(e.file_name())).unwrap();
-        }
-    }
-}
-
-/// The tutorial run for one step of 1e-6 s; returns (tempdir, case).
-fn dsmc_one_step(format: &str) -> Option<(tempfile::TempDir, PathBuf)> {
-    for t in ["blockMesh", "dsmcInitialise", "dsmcFoam"] {
-        if !openfoam_tool(t) {
-            return None;
-        }
-    }
-    if !Path::new(TUTORIAL).is_dir() {
-        assert!(std::env::var_os("CI").is_none(), "CI: {TUTORIAL} missing");
-        eprintln!("skipping: {TUTORIAL} not installed");
-        return None;
-    }
-    let d = tempfile::tempdir().unwrap();
-    let case = d.path().join("fsp");
-    copy_dir(Path::new(TUTORIAL), &case);
-    let cd = case.join("system/controlDict");
-    let text = fs::read_to_string(&cd).unwrap();
-    let text: String = text
-        .lines()
-        .map(|l| {
-            if l.starts_with("endTime ") {
-                "endTime         1e-6;".to_string()
-            } else if l.starts_with("writeInterval ") {
-                "writeInterval   1e-6;".to_string()
-            } else if l.starts_with("writeFormat ") {
-                format!("writeFormat     {format};")
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
-    fs::write(&cd, text).unwrap();
-    run_tool(&case, "blockMesh", &[]);
-    run_tool(&case, "dsmcInitialise", &[]);
-    run_tool(&case, "dsmcFoam", &[]);
-    assert!(case.join("1e-06/lagrangian/dsmc/positions").is_file());
-    Some((d, case))
-}
+use std::path::Path;
 
 fn same_bytes(ours: &[u8], path: &Path) {
     let theirs = fs::read(path).unwrap();

@@ -17,19 +17,6 @@ use std::path::Path;
 const TUTORIAL: &str =
     "/usr/share/doc/openfoam-examples/examples/compressible/rhoCentralFoam/LadenburgJet60psi";
 
-fn copy_dir(from: &Path, to: &Path) {
-    fs::create_dir_all(to).unwrap();
-    for e in fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let p = e.path();
-        if p.is_dir() {
-            copy_dir(&p, &to.join(e.file_name()));
-        } else {
-            fs::copy(&p, to.join(e.file_name())).unwrap();
-        }
-    }
-}
-
 /// Orientation as VTK wants it: hexahedron and pyramid bases point to the top/apex, the
 /// wedge's first triangle points away from the second.
 fn vtk_oriented(t: u8, v: &[u32], pts: &[[f64; 3]]) -> bool {
