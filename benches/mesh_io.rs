@@ -15,37 +15,22 @@ fn reset_peak() {
     let _ = fs::write("/proc/self/clear_refs", "5");
 }
 
+/// A `/proc/self/status` memory entry (`VmHWM`, `VmRSS`) in MiB.
+fn status_mib(key: &str) -> f64 {
+    let s = fs::read_to_string("/proc/self/status").unwrap_or_default();
+    s.lines()
+        .find_map(|l| l.strip_prefix(key)?.strip_prefix(':'))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        .map_or(f64::NAN, |kb| kb / 1024.0)
+}
+
 /// Peak resident set size (MiB) since the last reset.
 fn peak_mib() -> f64 {
-    let s = fs::read_to_string("/proc/self/status").unwrap_or_default();
-    for line in s.lines() {
-        if let Some(v) = line.strip_prefix("VmHWM:") {
-            let kb: f64 = v
-                .trim()
-                .trim_end_matches("kB")
-                .trim()
-                .parse()
-                .unwrap_or(0.0);
-            return kb / 1024.0;
-        }
-    }
-    f64::NAN
+    status_mib("VmHWM")
 }
 
 fn rss_mib() -> f64 {
-    let s = fs::read_to_string("/proc/self/status").unwrap_or_default();
-    for line in s.lines() {
-        if let Some(v) = line.strip_prefix("VmRSS:") {
-            let kb: f64 = v
-                .trim()
-                .trim_end_matches("kB")
-                .trim()
-                .parse()
-                .unwrap_or(0.0);
-            return kb / 1024.0;
-        }
-    }
-    f64::NAN
+    status_mib("VmRSS")
 }
 
 fn phase<T>(name: &str, f: impl FnOnce() -> T) -> T {

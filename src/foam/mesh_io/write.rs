@@ -222,27 +222,38 @@ fn ascii_contiguous_list(
         }
         out.push(b')');
     } else {
-        out.push(b'\n');
-        push_label(out, len as u32);
-        out.extend_from_slice(b"\n(\n");
-        // Format in parallel chunks, concatenated in order (the output does not depend on threads).
-        const CHUNK: usize = 1 << 14;
-        let chunks: Vec<Vec<u8>> = (0..len.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let mut buf = Vec::with_capacity(CHUNK * 8);
-                for i in c * CHUNK..((c + 1) * CHUNK).min(len) {
-                    item(&mut buf, i);
-                    buf.push(b'\n');
-                }
-                buf
-            })
-            .collect();
-        for c in chunks {
-            out.extend_from_slice(&c);
-        }
-        out.extend_from_slice(b")\n");
+        long_list(out, len, 8, item);
     }
+}
+
+/// The long-list layout `\nN\n(\n` one element per line `)\n`. The lines are formatted in
+/// parallel chunks and concatenated in order, so the output does not depend on the thread count;
+/// `bytes_per_item` only sizes the chunk buffers.
+fn long_list(
+    out: &mut Vec<u8>,
+    len: usize,
+    bytes_per_item: usize,
+    item: impl Fn(&mut Vec<u8>, usize) + Sync,
+) {
+    out.push(b'\n');
+    push_label(out, len as u32);
+    out.extend_from_slice(b"\n(\n");
+    const CHUNK: usize = 1 << 14;
+    let chunks: Vec<Vec<u8>> = (0..len.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut buf = Vec::with_capacity(CHUNK * bytes_per_item);
+            for i in c * CHUNK..((c + 1) * CHUNK).min(len) {
+                item(&mut buf, i);
+                buf.push(b'\n');
+            }
+            buf
+        })
+        .collect();
+    for c in chunks {
+        out.extend_from_slice(&c);
+    }
+    out.extend_from_slice(b")\n");
 }
 
 /// Binary `UList<T>::writeList`: `\nN\n(` raw bytes `)`, or `\n0\n` for an empty list.
@@ -313,25 +324,7 @@ fn faces_ascii(out: &mut Vec<u8>, mesh: &PolyMesh) {
         out.push(b')');
         return;
     }
-    out.push(b'\n');
-    push_label(out, n as u32);
-    out.extend_from_slice(b"\n(\n");
-    const CHUNK: usize = 1 << 14;
-    let chunks: Vec<Vec<u8>> = (0..n.div_ceil(CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let mut buf = Vec::with_capacity(CHUNK * 20);
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                face_ascii(&mut buf, faces.get(i));
-                buf.push(b'\n');
-            }
-            buf
-        })
-        .collect();
-    for c in chunks {
-        out.extend_from_slice(&c);
-    }
-    out.extend_from_slice(b")\n");
+    long_list(out, n, 20, |buf, i| face_ascii(buf, faces.get(i)));
 }
 
 /// Binary faceCompactList: the offsets list then the labels list.
