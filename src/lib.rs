@@ -3,3 +3,5 @@
 
 pub mod foam;
 pub mod mesh;
+pub mod rng;
+pub mod scene;

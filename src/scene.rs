@@ -1,0 +1,84 @@
+//! The scene: the mesh and the engines (phases) a case switches on, built once from the case.
+//!
+//! A phase is the gas (DSMC, `src/dsmc/`) or the solid cloud (`src/solid/`). Each module offers a
+//! `build` function that looks at the case and returns `None` when the case does not use it (no
+//! `constant/dsmcProperties`: no gas), so a scene holds only what it needs and the time loop
+//! (`src/run.rs`) asks the scene, never flags. Coupling between phases goes through
+//! [`Phase::as_any_mut`] (the solid phase finds the gas phase by type).
+
+use crate::foam::case::{RunTime, TimeWriter, WriteOptions};
+use crate::foam::error::FoamError;
+use crate::mesh::track::TrackMesh;
+use std::any::Any;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// Errors while running: case errors, and numerical failures caught by the watchdog.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Foam(#[from] FoamError),
+    #[error("{0}")]
+    Track(#[from] crate::mesh::track::TrackError),
+    /// The watchdog: a NaN/inf, a particle outside its cell, an exploding pair count...
+    #[error(
+        "{phase} phase stopped at time {time} (step {step}): {message}\n  likely cause: {cause}\n  \
+         the last complete time directory is left untouched"
+    )]
+    Watchdog {
+        phase: &'static str,
+        time: f64,
+        step: u64,
+        message: String,
+        cause: String,
+    },
+    #[error("{0}")]
+    Other(String),
+}
+
+pub type RunResult<T> = std::result::Result<T, RunError>;
+
+/// What a phase needs to advance one step.
+#[derive(Clone, Copy, Debug)]
+pub struct StepContext {
+    /// Run seed (controlDict or phase dictionary), the root of every random stream (`crate::rng`).
+    pub seed: u64,
+    /// Index of the step being taken (the time index after the step).
+    pub step: u64,
+    /// Time at the start of the step, s.
+    pub time: f64,
+    /// Time step, s.
+    pub dt: f64,
+}
+
+/// Where and how a phase writes its part of a time directory.
+pub struct WriteContext<'a> {
+    pub writer: &'a TimeWriter,
+    pub options: WriteOptions,
+    pub run_time: &'a RunTime,
+}
+
+/// One engine of the scene.
+pub trait Phase: Send + Any {
+    /// "gas", "solid": used in the log and in watchdog messages.
+    fn name(&self) -> &'static str;
+    /// Particles (gas simulators or parcels) now in the phase.
+    fn particle_count(&self) -> usize;
+    /// Advance one step. `others` are the other phases of the scene (for coupling).
+    fn step(&mut self, ctx: &StepContext, others: &mut [Box<dyn Phase>]) -> RunResult<()>;
+    /// Write the phase's fields, clouds and restart state into the time directory being written.
+    fn write(&mut self, ctx: &WriteContext) -> RunResult<()>;
+    /// Lines for `rarefoam check` and for the start of the log: models switched on, quality
+    /// estimates, warnings.
+    fn report(&self) -> Vec<String>;
+    /// Wall time spent in each named part of the step since the start of the run.
+    fn timings(&self) -> Vec<(&'static str, Duration)>;
+    fn as_any(&self) -> &dyn Any;
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+}
+
+/// The mesh and the phases of a case.
+pub struct Scene {
+    pub mesh: Arc<TrackMesh>,
+    pub phases: Vec<Box<dyn Phase>>,
+}
