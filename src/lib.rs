@@ -5,3 +5,4 @@ pub mod foam;
 pub mod mesh;
 pub mod rng;
 pub mod scene;
+pub mod verify;
