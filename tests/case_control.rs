@@ -534,3 +534,53 @@ fn adjustable_run_time_matches_pimple_foam() {
         ["0.01", "0.02", "0.03", "0.04", "0.05"]
     );
 }
+
+#[test]
+fn rewriting_a_time_swaps_it_in_whole() {
+    let (_d, case) = case_with(BASE);
+    let w = TimeWriter::begin(&case, "0.001").unwrap();
+    w.write_file("a", b"old a", false).unwrap();
+    w.write_file("b", b"old b", false).unwrap();
+    w.commit().unwrap();
+    let w = TimeWriter::begin(&case, "0.001").unwrap();
+    w.write_file("a", b"new a", false).unwrap();
+    w.commit().unwrap();
+    assert_eq!(fs::read(case.join("0.001/a")).unwrap(), b"new a");
+    // Files not rewritten are carried over, as OpenFOAM keeps them.
+    assert_eq!(fs::read(case.join("0.001/b")).unwrap(), b"old b");
+    let hidden: Vec<_> = fs::read_dir(&case)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "staging left behind: {hidden:?}");
+}
+
+#[test]
+fn a_run_recovers_what_a_killed_write_left() {
+    let (_d, case) = case_with(BASE);
+    // Killed between the two renames of a rewrite: the old copy of 0.002 is all there is.
+    fs::create_dir_all(case.join(".0.002.old-999999")).unwrap();
+    fs::write(case.join(".0.002.old-999999/rhoN"), "x").unwrap();
+    // Killed while staging 0.003: nothing visible, a staging folder left.
+    fs::create_dir_all(case.join(".0.003.tmp-999998")).unwrap();
+    // Killed after the swap, before removing the old copy.
+    fs::create_dir_all(case.join("0.004")).unwrap();
+    fs::create_dir_all(case.join(".0.004.old-999997")).unwrap();
+    // Not ours: left alone.
+    fs::create_dir_all(case.join(".git.old-1")).unwrap();
+    let c = Case::open(&case).unwrap();
+    // Reading the case changes nothing.
+    assert!(case.join(".0.002.old-999999").is_dir());
+    let notes = c.recover_interrupted_writes().unwrap();
+    assert_eq!(notes.len(), 3, "{notes:?}");
+    assert_eq!(fs::read(case.join("0.002/rhoN")).unwrap(), b"x");
+    assert!(!case.join(".0.003.tmp-999998").exists());
+    assert!(case.join("0.004").is_dir() && !case.join(".0.004.old-999997").exists());
+    assert!(case.join(".git.old-1").is_dir());
+    // RunTime::start does the same and reports it among its warnings.
+    fs::create_dir_all(case.join(".0.005.tmp-999996")).unwrap();
+    let mut rt = RunTime::start(&Case::open(&case).unwrap()).unwrap();
+    let w = rt.take_warnings();
+    assert!(w.iter().any(|l| l.contains(".0.005.tmp-999996")), "{w:?}");
+}

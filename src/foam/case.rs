@@ -456,6 +456,46 @@ impl Case {
         Ok(true)
     }
 
+    /// Undo what a killed write left behind: a time directory swapped out (`.NAME.old-PID`)
+    /// whose replacement never arrived is put back; staging directories (`.NAME.tmp-PID`) of
+    /// dead writes and old copies whose time is present are removed. Returns one line per
+    /// action, for the log. Called at the start of a run, never by read-only commands.
+    pub fn recover_interrupted_writes(&self) -> Result<Vec<String>> {
+        let mut done = Vec::new();
+        let me = std::process::id().to_string();
+        let rd = fs::read_dir(&self.root).map_err(|e| FoamError::io(&self.root, e))?;
+        let mut entries: Vec<(String, PathBuf)> = rd
+            .flatten()
+            .map(|e| (e.file_name().to_string_lossy().to_string(), e.path()))
+            .collect();
+        entries.sort();
+        for (name, path) in entries {
+            let Some(rest) = name.strip_prefix('.') else {
+                continue;
+            };
+            for tag in [".old-", ".tmp-"] {
+                let Some(pos) = rest.rfind(tag) else {
+                    continue;
+                };
+                let (time, pid) = (&rest[..pos], &rest[pos + tag.len()..]);
+                if parse_time_name(time).is_none() || pid == me || !path.is_dir() {
+                    continue;
+                }
+                let fin = self.root.join(time);
+                if tag == ".old-" && !fin.exists() {
+                    fs::rename(&path, &fin).map_err(|e| FoamError::io(&path, e))?;
+                    done.push(format!(
+                        "restored time {time} from {name} (a write of it was interrupted)"
+                    ));
+                } else {
+                    fs::remove_dir_all(&path).map_err(|e| FoamError::io(&path, e))?;
+                    done.push(format!("removed {name}, left by an interrupted write"));
+                }
+            }
+        }
+        Ok(done)
+    }
+
     /// A case with a control dictionary built in code (tests, tools).
     pub fn with_control(dir: &Path, control: ControlDict) -> Case {
         Case {
@@ -611,9 +651,11 @@ impl RunTime {
     /// name is the existing directory's (with a higher precision if that is how it was written);
     /// `index` and `deltaT0` come from `<start>/uniform/time` when it exists.
     pub fn start(case: &Case) -> Result<RunTime> {
+        let recovered = case.recover_interrupted_writes()?;
         let c = &case.control;
         let start = case.start_time_value()?;
         let mut rt = RunTime::new(c, start, 0);
+        rt.warnings.extend(recovered);
         // Find the directory of the start time if it was written with a higher precision.
         let old_precision = rt.precision;
         let mut required = None;
@@ -1054,6 +1096,15 @@ impl TimeWriter {
         let fin = self.final_dir();
         if fin.is_dir() {
             carry_over(&fin, &self.tmp)?;
+            // One atomic exchange where the file system offers it: at no moment is the time
+            // missing, whatever kills the process.
+            if exchange(&self.tmp, &fin) {
+                self.committed = true;
+                fs::remove_dir_all(&self.tmp).map_err(|e| FoamError::io(&self.tmp, e))?;
+                return Ok(fin);
+            }
+            // Otherwise two renames; a kill between them leaves `.NAME.old-PID`, which
+            // `Case::recover_interrupted_writes` puts back at the start of the next run.
             let old = self
                 .root
                 .join(format!(".{}.old-{}", self.name, std::process::id()));
@@ -1087,6 +1138,38 @@ impl Drop for TimeWriter {
         if !self.committed {
             let _ = fs::remove_dir_all(&self.tmp);
         }
+    }
+}
+
+/// Swap two directories atomically (Linux `renameat2(RENAME_EXCHANGE)`); false where the system
+/// or the file system does not offer it.
+fn exchange(a: &Path, b: &Path) -> bool {
+    #[cfg(target_os = "linux")]
+    {
+        use std::ffi::CString;
+        use std::os::unix::ffi::OsStrExt;
+        let (Ok(ca), Ok(cb)) = (
+            CString::new(a.as_os_str().as_bytes()),
+            CString::new(b.as_os_str().as_bytes()),
+        ) else {
+            return false;
+        };
+        // SAFETY: both paths are valid NUL-terminated strings that outlive the call.
+        let rc = unsafe {
+            libc::renameat2(
+                libc::AT_FDCWD,
+                ca.as_ptr(),
+                libc::AT_FDCWD,
+                cb.as_ptr(),
+                libc::RENAME_EXCHANGE,
+            )
+        };
+        rc == 0
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        let _ = (a, b);
+        false
     }
 }
 
