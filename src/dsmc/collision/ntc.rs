@@ -1,0 +1,190 @@
+//! Bird's no-time-counter (NTC) selection of collision pairs in one cell, as dsmcFoam v1912's
+//! `NoTimeCounter::collide`:
+//!
+//! - `N_sel = R + 1/2 N (N - 1) (F_N RWF / V) (sigma_T c_r)_max dt`; `floor(N_sel)` candidate pairs,
+//!   the fraction `R` carried to the next step;
+//! - the first molecule uniform over the cell; its partner uniform over the molecules of the same
+//!   octant about the cell centre when that octant holds another one, else over the whole cell
+//!   (never the molecule itself);
+//! - a pair collides with probability `sigma_T c_r / (sigma_T c_r)_max`, with the maximum of the
+//!   start of the step; a larger `sigma_T c_r` raises the cell's stored maximum for the next step.
+//!
+//! Scratch memory: a thread-local buffer (octant of each molecule and the molecules sorted by
+//! octant) that grows to the largest cell a thread has seen and is then reused, so a call does not
+//! allocate.
+
+use super::{CellCollisionState, CellParticles, CollisionModel, Molecule};
+use crate::dsmc::species::SpeciesTable;
+use crate::rng::Rng;
+use rand::Rng as _;
+use std::cell::RefCell;
+
+#[derive(Default)]
+struct Scratch {
+    octant: Vec<u8>,
+    order: Vec<u32>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
+/// Two distinct mutable elements of a slice.
+#[inline]
+fn two_mut<T>(s: &mut [T], i: usize, j: usize) -> (&mut T, &mut T) {
+    debug_assert!(i != j);
+    if i < j {
+        let (a, b) = s.split_at_mut(j);
+        (&mut a[i], &mut b[0])
+    } else {
+        let (a, b) = s.split_at_mut(i);
+        (&mut b[0], &mut a[j])
+    }
+}
+
+/// Two distinct chunks of `stride` elements.
+#[inline]
+fn two_chunks_mut<T>(s: &mut [T], stride: usize, i: usize, j: usize) -> (&mut [T], &mut [T]) {
+    if stride == 0 {
+        return (&mut [], &mut []);
+    }
+    if i < j {
+        let (a, b) = s.split_at_mut(j * stride);
+        (&mut a[i * stride..(i + 1) * stride], &mut b[..stride])
+    } else {
+        let (a, b) = s.split_at_mut(i * stride);
+        (&mut b[..stride], &mut a[j * stride..(j + 1) * stride])
+    }
+}
+
+impl CollisionModel {
+    /// Collide the molecules of one cell for one step of `dt` seconds. `weight_over_volume` is
+    /// `nEquivalentParticles * RWF / V_cell` (1/m^3). Returns the number of accepted collisions.
+    ///
+    /// A cell whose stored `sigma_tc_r_max` is not positive (a cell never initialised) starts from
+    /// the largest `sigma_T c_r` of its neighbouring pairs (i, i+1), so that it can collide at all.
+    pub fn collide_cell(
+        &self,
+        table: &SpeciesTable,
+        cell: CellParticles,
+        weight_over_volume: f64,
+        dt: f64,
+        state: &mut CellCollisionState,
+        rng: &mut Rng,
+    ) -> u64 {
+        if self.is_none() {
+            return 0;
+        }
+        let n = cell.velocity.len();
+        assert!(
+            cell.position.len() == n
+                && cell.erot.len() == n
+                && cell.species.len() == n
+                && cell.vib.len() == n * cell.vib_stride,
+            "collide_cell: the particle columns of a cell must have the same length"
+        );
+        if n < 2 {
+            return 0;
+        }
+        if state.sigma_tc_r_max.is_nan() || state.sigma_tc_r_max <= 0.0 {
+            let mut m = 0.0f64;
+            for i in 0..n - 1 {
+                let g2 = (cell.velocity[i] - cell.velocity[i + 1]).norm_squared();
+                m = m.max(self.sigma_tc_r(
+                    cell.species[i] as usize,
+                    cell.species[i + 1] as usize,
+                    g2,
+                ));
+            }
+            state.sigma_tc_r_max = m;
+            if m.is_nan() || m <= 0.0 {
+                return 0;
+            }
+        }
+        let sigma_max = state.sigma_tc_r_max;
+        let nf = n as f64;
+        let selected =
+            state.remainder + 0.5 * nf * (nf - 1.0) * weight_over_volume * sigma_max * dt;
+        let candidates = selected.floor();
+        state.remainder = selected - candidates;
+        if candidates < 1.0 {
+            return 0;
+        }
+        let candidates = candidates as u64;
+        SCRATCH.with(|scratch| {
+            let mut scratch = scratch.borrow_mut();
+            let Scratch { octant, order } = &mut *scratch;
+            // Octants about the cell centre (dsmcFoam: pos0(x) + 2 pos0(y) + 4 pos0(z)), and the
+            // molecules sorted by octant (counting sort).
+            octant.clear();
+            let mut start = [0u32; 9];
+            for x in cell.position {
+                let r = x - cell.cell_centre;
+                let o = (r.x >= 0.0) as u8 + 2 * (r.y >= 0.0) as u8 + 4 * (r.z >= 0.0) as u8;
+                octant.push(o);
+                start[o as usize + 1] += 1;
+            }
+            for k in 0..8 {
+                start[k + 1] += start[k];
+            }
+            order.clear();
+            order.resize(n, 0);
+            let mut fill = start;
+            for (i, &o) in octant.iter().enumerate() {
+                order[fill[o as usize] as usize] = i as u32;
+                fill[o as usize] += 1;
+            }
+            let stride = cell.vib_stride;
+            let mut accepted = 0u64;
+            for _ in 0..candidates {
+                let p = rng.gen_range(0..n);
+                let o = octant[p] as usize;
+                let (lo, hi) = (start[o] as usize, start[o + 1] as usize);
+                let q = if hi - lo > 1 {
+                    loop {
+                        let q = order[rng.gen_range(lo..hi)] as usize;
+                        if q != p {
+                            break q;
+                        }
+                    }
+                } else {
+                    loop {
+                        let q = rng.gen_range(0..n);
+                        if q != p {
+                            break q;
+                        }
+                    }
+                };
+                let (sp, sq) = (cell.species[p] as usize, cell.species[q] as usize);
+                let g2 = (cell.velocity[p] - cell.velocity[q]).norm_squared();
+                let sig = self.sigma_tc_r(sp, sq, g2);
+                if sig > state.sigma_tc_r_max {
+                    state.sigma_tc_r_max = sig;
+                }
+                if sig > rng.gen::<f64>() * sigma_max {
+                    let (vp, vq) = two_mut(cell.velocity, p, q);
+                    let (ep, eq) = two_mut(cell.erot, p, q);
+                    let (ip, iq) = two_chunks_mut(cell.vib, stride, p, q);
+                    self.collide_pair(
+                        table,
+                        Molecule {
+                            species: sp,
+                            velocity: vp,
+                            erot: ep,
+                            vib: ip,
+                        },
+                        Molecule {
+                            species: sq,
+                            velocity: vq,
+                            erot: eq,
+                            vib: iq,
+                        },
+                        rng,
+                    );
+                    accepted += 1;
+                }
+            }
+            accepted
+        })
+    }
+}
