@@ -1,12 +1,18 @@
-//! Tracking benchmark: particle moves and tet crossings per second on a ~1M-cell hex box and on a
-//! polyhedral mesh (Debian's polyDualMesh of a blockMesh box), single thread and two threads; and
-//! the time to locate 1e6 random points in the 1M-cell mesh.
+//! Tracking benchmark: particle moves and crossings per second on a ~1M-cell axis-aligned hex box,
+//! the same box rotated (a general hex mesh: planar faces, not axis-aligned), SPARTA's
+//! free-molecular box (40 x 50 x 50 cells, 1e6 particles, specular walls) and a polyhedral mesh
+//! (Debian's polyDualMesh of a blockMesh box), single thread and two threads, for each tracking
+//! path (`auto`: boxes, face planes, tets as the cells allow; `planar`: face planes and tets;
+//! `off`: tets only); and the time to locate 1e6 random points in the 1M-cell mesh.
 //!
 //! `cargo bench --bench tracking`. Knobs (environment): `TRACKING_BENCH_CELLS` (cells per side of
 //! the hex box, default 100), `TRACKING_BENCH_N` (particles, default 5e6), `TRACKING_BENCH_STEPS`
 //! (default 4), `TRACKING_BENCH_CFL` (displacement per step in cell sizes, default 0.5: DSMC keeps
 //! it below one), `TRACKING_BENCH_DUAL` (blockMesh cells per side before polyDualMesh, default 40;
-//! 0 skips it), `TRACKING_BENCH_THREADS` (comma-separated, default "1,2").
+//! 0 skips it), `TRACKING_BENCH_THREADS` (comma-separated, default "1,2"), `TRACKING_BENCH_PATHS`
+//! (comma-separated of auto, planar, off; default "auto,planar,off"), `TRACKING_BENCH_MESHES`
+//! (comma-separated of box, rotated, sparta, dual; default all), `TRACKING_BENCH_SPARTA_N`
+//! (particles in the SPARTA box, default 1e6).
 //!
 //! The particles are sorted by cell before every step (the DSMC time step sorts them by cell for
 //! the collisions); only the moves are timed.
@@ -14,6 +20,7 @@
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use rarefoam::foam::mesh_io::{PolyMesh, Vec3};
+use rarefoam::mesh::fast::FastPath;
 use rarefoam::mesh::generate::hex_box;
 use rarefoam::mesh::track::{Outcome, Particles, TrackMesh};
 use rayon::prelude::*;
@@ -97,6 +104,7 @@ fn bench_mesh(
     steps: usize,
     cfl: f64,
     threads: &[usize],
+    paths: &[FastPath],
 ) {
     for k in tm.boundary.kinds.iter_mut() {
         *k = rarefoam::mesh::boundary::PatchKind::Symmetry;
@@ -114,40 +122,45 @@ fn bench_mesh(
         n_candidates,
         t.elapsed().as_secs_f64()
     );
-    let mut reference: Option<Vec<Vec3>> = None;
-    for &th in threads {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(th)
-            .build()
-            .unwrap();
-        let mut p = base.clone();
-        let mut o = vec![Outcome::Done; p.len()];
-        let (secs, crossings) = pool.install(|| {
-            // One warm-up step (not timed).
-            tm.move_all(&mut p, dt, &mut o).unwrap();
-            let mut secs = 0.0;
-            let mut c = 0;
-            for _ in 0..steps {
-                sort_by_cell(&mut p);
-                let t = Instant::now();
-                c += tm.move_all(&mut p, dt, &mut o).unwrap();
-                secs += t.elapsed().as_secs_f64();
+    for &path in paths {
+        tm.set_fast_path(path);
+        let mut reference: Option<Vec<Vec3>> = None;
+        for &th in threads {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(th)
+                .build()
+                .unwrap();
+            let mut p = base.clone();
+            let mut o = vec![Outcome::Done; p.len()];
+            let (secs, crossings) = pool.install(|| {
+                // One warm-up step (not timed).
+                tm.move_all(&mut p, dt, &mut o).unwrap();
+                let mut secs = 0.0;
+                let mut c = 0;
+                for _ in 0..steps {
+                    sort_by_cell(&mut p);
+                    let t = Instant::now();
+                    c += tm.move_all(&mut p, dt, &mut o).unwrap();
+                    secs += t.elapsed().as_secs_f64();
+                }
+                (secs, c)
+            });
+            let moves = (n * steps) as f64;
+            println!(
+                "{name}: path {path:?} (tet/planar/box cells {:?}): {th} thread(s): {:.3e} moves/s \
+                 ({:.3e} per core), {:.3e} crossings/s, {:.2} crossings per move, {:.2} s for \
+                 {steps} steps",
+                tm.fast.counts,
+                moves / secs,
+                moves / secs / th as f64,
+                crossings as f64 / secs,
+                crossings as f64 / moves,
+                secs
+            );
+            match &reference {
+                None => reference = Some(p.position.clone()),
+                Some(r) => assert!(*r == p.position, "results differ between thread counts"),
             }
-            (secs, c)
-        });
-        let moves = (n * steps) as f64;
-        println!(
-            "{name}: {th} thread(s): {:.3e} moves/s ({:.3e} per core), {:.3e} tet crossings/s, \
-             {:.2} tet crossings per move, {:.2} s for {steps} steps",
-            moves / secs,
-            moves / secs / th as f64,
-            crossings as f64 / secs,
-            crossings as f64 / moves,
-            secs
-        );
-        match &reference {
-            None => reference = Some(p.position.clone()),
-            Some(r) => assert!(*r == p.position, "results differ between thread counts"),
         }
     }
 }
@@ -162,40 +175,107 @@ fn main() {
         .split(',')
         .filter_map(|s| s.trim().parse().ok())
         .collect();
-
-    let t = Instant::now();
-    let mut mesh = hex_box([side; 3], Vec3::zeros(), Vec3::repeat(1.0));
-    for p in mesh.patches.iter_mut() {
-        p.patch_type = "symmetryPlane".into();
-    }
-    let tm = TrackMesh::new(mesh).unwrap();
-    println!(
-        "hex box {side}^3: {} cells, TrackMesh built in {:.2} s",
-        tm.n_cells(),
-        t.elapsed().as_secs_f64()
-    );
-    // Point location: 1e6 random points.
-    let mut rng = Pcg64::seed_from_u64(1);
-    let pts: Vec<Vec3> = (0..1_000_000)
-        .map(|_| Vec3::new(rng.gen(), rng.gen(), rng.gen()))
+    let paths: Vec<FastPath> = env("TRACKING_BENCH_PATHS", "auto,planar,off".to_string())
+        .split(',')
+        .map(|s| match s.trim() {
+            "auto" => FastPath::Auto,
+            "planar" => FastPath::Planar,
+            "off" => FastPath::Off,
+            other => panic!("TRACKING_BENCH_PATHS: unknown path '{other}' (auto, planar, off)"),
+        })
         .collect();
-    for &th in &threads {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(th)
-            .build()
-            .unwrap();
+    let meshes: String = env(
+        "TRACKING_BENCH_MESHES",
+        "box,rotated,sparta,dual".to_string(),
+    );
+    let meshes: Vec<&str> = meshes.split(',').map(|s| s.trim()).collect();
+    let sparta_n: usize = env("TRACKING_BENCH_SPARTA_N", 1_000_000);
+
+    if meshes.contains(&"box") || meshes.contains(&"rotated") {
         let t = Instant::now();
-        let found = pool.install(|| pts.par_iter().filter(|x| tm.locate(x).is_ok()).count());
+        let mut mesh = hex_box([side; 3], Vec3::zeros(), Vec3::repeat(1.0));
+        for p in mesh.patches.iter_mut() {
+            p.patch_type = "symmetryPlane".into();
+        }
+        let tm = TrackMesh::new(mesh.clone()).unwrap();
         println!(
-            "locate 1e6 random points in {} cells, {th} thread(s): {:.2} s ({found} found)",
+            "hex box {side}^3: {} cells, TrackMesh built in {:.2} s",
             tm.n_cells(),
             t.elapsed().as_secs_f64()
         );
-        assert_eq!(found, pts.len());
+        // Point location: 1e6 random points.
+        let mut rng = Pcg64::seed_from_u64(1);
+        let pts: Vec<Vec3> = (0..1_000_000)
+            .map(|_| Vec3::new(rng.gen(), rng.gen(), rng.gen()))
+            .collect();
+        for &th in &threads {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(th)
+                .build()
+                .unwrap();
+            let t = Instant::now();
+            let found = pool.install(|| pts.par_iter().filter(|x| tm.locate(x).is_ok()).count());
+            println!(
+                "locate 1e6 random points in {} cells, {th} thread(s): {:.2} s ({found} found)",
+                tm.n_cells(),
+                t.elapsed().as_secs_f64()
+            );
+            assert_eq!(found, pts.len());
+        }
+        if meshes.contains(&"box") {
+            bench_mesh(
+                &format!("hex box {side}^3"),
+                tm,
+                n,
+                steps,
+                cfl,
+                &threads,
+                &paths,
+            );
+        } else {
+            drop(tm);
+        }
+        if meshes.contains(&"rotated") {
+            // The same box rotated about (1, 2, 3) by 0.7 rad: every face planar, none
+            // axis-aligned (a general hex mesh for the face-plane path).
+            let r = nalgebra::Rotation3::from_axis_angle(
+                &nalgebra::Unit::new_normalize(Vec3::new(1.0, 2.0, 3.0)),
+                0.7,
+            );
+            for p in mesh.points.iter_mut() {
+                *p = r * *p;
+            }
+            let tm = TrackMesh::new(mesh).unwrap();
+            bench_mesh(
+                &format!("rotated hex box {side}^3"),
+                tm,
+                n,
+                steps,
+                cfl,
+                &threads,
+                &paths,
+            );
+        }
     }
-    bench_mesh(&format!("hex box {side}^3"), tm, n, steps, cfl, &threads);
+    if meshes.contains(&"sparta") {
+        // SPARTA's free-molecular benchmark box: 40 x 50 x 50 cells, specular walls.
+        let mut mesh = hex_box([40, 50, 50], Vec3::zeros(), Vec3::new(0.8, 1.0, 1.0));
+        for p in mesh.patches.iter_mut() {
+            p.patch_type = "symmetryPlane".into();
+        }
+        let tm = TrackMesh::new(mesh).unwrap();
+        bench_mesh(
+            "SPARTA free-molecular box 40x50x50",
+            tm,
+            sparta_n,
+            steps,
+            cfl,
+            &threads,
+            &paths,
+        );
+    }
 
-    if dual > 0 {
+    if dual > 0 && meshes.contains(&"dual") {
         if !std::path::Path::new("/usr/bin/polyDualMesh").exists() {
             println!("polyDualMesh not installed: polyhedral benchmark skipped");
             return;
@@ -258,6 +338,7 @@ fn main() {
             steps,
             cfl,
             &threads,
+            &paths,
         );
     }
 }

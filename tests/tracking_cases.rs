@@ -90,7 +90,13 @@ fn symmetry_reflects_specularly_and_continues() {
     assert_eq!(o, Outcome::Done);
     assert!(close(x, Vec3::new(0.5, 0.6, 0.6)), "{x:?}");
     assert!(close(u, Vec3::new(-1.0, -0.9, 0.1)), "{u:?}");
-    assert_eq!(Some(cell), tm.locate(&x).ok().map(|t| t.cell));
+    // x = 0.5 is the face between two cells: either may record it (`one` checks that the recorded
+    // cell contains x by the point-in-cell test); it must be one of the two.
+    let xs: Vec<u32> = [-1e-9, 1e-9]
+        .iter()
+        .map(|dx| tm.locate(&(x + Vec3::new(*dx, 0.0, 0.0))).unwrap().cell)
+        .collect();
+    assert!(xs.contains(&cell), "cell {cell}, cells beside x: {xs:?}");
 }
 
 #[test]
@@ -284,7 +290,8 @@ fn crossing_limit_is_an_error_naming_particle_and_cell() {
     let mut tm = TrackMesh::new(unit_box(&[("xMax", "symmetry"), ("xMin", "symmetry")])).unwrap();
     tm.max_crossings = 50;
     let mut x = Vec3::new(0.1, 0.5, 0.5);
-    let mut u = Vec3::new(10.0, 0.0, 0.0);
+    // 400 cell widths: beyond the limit on the fast (face) path and on the tet path.
+    let mut u = Vec3::new(100.0, 0.0, 0.0);
     let mut t = tm.locate(&x).unwrap();
     let e = tm.track(&mut x, &mut u, &mut t, 1.0, 1.0, 42).unwrap_err();
     let s = e.to_string();

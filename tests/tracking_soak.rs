@@ -29,9 +29,10 @@ fn run(name: &str, mut tm: TrackMesh, seed: u64) -> SoakStats {
     let mut parts = random_particles(&tm, n_particles(), 1.0, seed);
     let stats = soak(&mut tm, &mut parts, n_steps(), 1.5 * h);
     eprintln!(
-        "{name}: {} cells, {} particles x {} steps: {} moves, {} tet crossings, {} wall hits, {} \
-         lost, {} outside their cell",
+        "{name}: {} cells (tet/planar/box tracked: {:?}), {} particles x {} steps: {} moves, {} \
+         crossings, {} wall hits, {} lost, {} outside their cell",
         tm.n_cells(),
+        tm.fast.counts,
         parts.len(),
         n_steps(),
         stats.moves,

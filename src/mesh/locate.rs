@@ -29,11 +29,35 @@ pub const LOCATE_TOL: f64 = 1e-8;
 
 /// A tet of the decomposition: cell, face of the cell, and the index `pt` of the face edge
 /// `(f[pt], f[(pt+1) % n])`.
+///
+/// The tracker's fast paths (cells tracked by their face planes, see [`super::fast`]) only keep
+/// the cell: they set `face` to [`Tet::UNRESOLVED`] (and `pt` to 0), meaning "somewhere in `cell`";
+/// the tet path resolves such a state with the point-in-cell test when the particle next moves in a
+/// tet-tracked cell. Both states are valid tracking states for [`super::track::TrackMesh::track`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Tet {
     pub cell: u32,
     pub face: u32,
     pub pt: u32,
+}
+
+impl Tet {
+    /// `face` of a state that records the cell only.
+    pub const UNRESOLVED: u32 = u32::MAX;
+
+    /// A state recording only the cell.
+    pub fn in_cell(cell: u32) -> Tet {
+        Tet {
+            cell,
+            face: Tet::UNRESOLVED,
+            pt: 0,
+        }
+    }
+
+    /// Whether the tet within the cell is known.
+    pub fn is_resolved(&self) -> bool {
+        self.face != Tet::UNRESOLVED
+    }
 }
 
 /// Signed distances (positive inside) of `x` from the four faces of tet `(a, b, c, d)`, and the

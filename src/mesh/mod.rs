@@ -3,6 +3,7 @@
 
 pub mod boundary;
 pub mod check;
+pub mod fast;
 pub mod generate;
 pub mod geometry;
 pub mod locate;

@@ -27,7 +27,8 @@
 //! depends only on the particle's own state, so the results are identical for any thread count.
 
 use super::boundary::{Boundary, BoundaryError, PatchKind};
-use super::geometry::{cross, dot, MeshGeometry};
+use super::fast::{CellKind, FastCells, FastPath, NO_CELL};
+use super::geometry::{cross, dot, mag, MeshGeometry};
 use super::locate::{point_in_cell, Locator, Tet};
 use super::topology::CellFaces;
 use crate::foam::mesh_io::{PolyMesh, Vec3};
@@ -121,12 +122,36 @@ pub struct TrackMesh {
     pub geom: MeshGeometry,
     pub boundary: Boundary,
     pub locator: Locator,
-    /// Bound on tet crossings in one move.
+    /// Per-cell data of the fast paths (face planes, box bounds) and each cell's tracking kind.
+    pub fast: FastCells,
+    /// Bound on crossings in one move.
     pub max_crossings: usize,
 }
 
 /// Crossings after which a move that has not advanced is relocated.
 const STALL_CROSSINGS: usize = 64;
+
+/// The state of one move shared by the tet walk and the fast paths.
+struct MoveState {
+    /// Fraction of the step left.
+    f: f64,
+    crossings: usize,
+    /// Crossings in a row that did not advance the particle.
+    stalled: usize,
+    relocated: bool,
+}
+
+/// How one leg of a move (in cells of one tracking kind) ended.
+enum Leg {
+    End(Outcome),
+    /// In a tet-tracked cell, on a resolved tet; `entered` is the tet plane the particle is on
+    /// (0: the cell face; 4: none).
+    Tet {
+        entered: usize,
+    },
+    /// In a fast cell (`tet.cell`).
+    Fast,
+}
 
 impl TrackMesh {
     /// Build the tracking mesh; checks that the mesh files agree, that every cell is closed (each
@@ -149,14 +174,25 @@ impl TrackMesh {
         let geom = MeshGeometry::with_cells(&mesh, &cells);
         let boundary = Boundary::new(&mesh, &geom)?;
         let locator = Locator::new(&mesh, &cells);
+        let fast = FastCells::new(&mesh, &cells, &geom, FastPath::Auto);
         Ok(TrackMesh {
             mesh,
             cells,
             geom,
             boundary,
             locator,
+            fast,
             max_crossings: 100_000,
         })
+    }
+
+    /// Choose the fast paths (the default is [`FastPath::Auto`]; [`FastPath::Off`] tracks every
+    /// cell through its tets, the reference the fast paths are tested against). Particles keep
+    /// valid states across the change: a cell-only state is resolved when needed.
+    pub fn set_fast_path(&mut self, mode: FastPath) {
+        if self.fast.mode != mode {
+            self.fast = FastCells::new(&self.mesh, &self.cells, &self.geom, mode);
+        }
     }
 
     pub fn n_cells(&self) -> usize {
@@ -239,7 +275,13 @@ impl TrackMesh {
 
     /// Move one particle by `u dt` times `fraction` (1 for a whole step). `id` names the particle in
     /// errors. On return `x`, `u` (reflected by symmetry/wedge/empty faces) and `tet` are updated;
-    /// the second value is the number of tet crossings.
+    /// the second value is the number of crossings (tet faces in tet-tracked cells, cell faces in
+    /// fast cells, reflections included).
+    ///
+    /// Each cell is tracked by its kind ([`super::fast`]): axis-aligned boxes by their bounds,
+    /// convex planar cells by their face planes, the others through their tets; a move goes from
+    /// one kind to another at the faces. `tet` may be a resolved tet or a cell-only state
+    /// ([`Tet::UNRESOLVED`]); on return it is cell-only when the move ended in a fast cell.
     pub fn track(
         &self,
         x: &mut Vec3,
@@ -249,17 +291,304 @@ impl TrackMesh {
         fraction: f64,
         id: usize,
     ) -> Result<(Outcome, usize), TrackError> {
-        let mut f = fraction;
-        // Index (0..4) of the tet plane the particle came in through, 4 for none.
+        let mut st = MoveState {
+            f: fraction,
+            crossings: 0,
+            stalled: 0,
+            relocated: false,
+        };
         let mut entered = 4usize;
-        let mut crossings = 0usize;
-        let mut stalled = 0usize;
-        let mut relocated = false;
         loop {
+            if self.fast.kind(tet.cell as usize) != CellKind::Tet {
+                match self.track_fast(x, u, tet, dt, &mut st, id)? {
+                    Leg::End(o) => return Ok((o, st.crossings)),
+                    Leg::Tet { entered: e } => entered = e,
+                    Leg::Fast => continue,
+                }
+            } else if !tet.is_resolved() {
+                let f = st.f;
+                let mut d = *u * (dt * f);
+                self.boundary.constrain(&mut d);
+                if f <= 0.0 || d == Vec3::zeros() {
+                    return Ok((Outcome::Done, st.crossings));
+                }
+                *tet = self.resolve(tet.cell as usize, x, id)?;
+                entered = 4;
+                continue;
+            }
+            match self.track_tets(x, u, tet, dt, &mut st, entered, id)? {
+                Leg::End(o) => return Ok((o, st.crossings)),
+                Leg::Tet { entered: e } => entered = e,
+                Leg::Fast => {}
+            }
+        }
+    }
+
+    /// The tet of `cell` holding `x` (deepest inside), or, should `x` be outside the cell beyond
+    /// the tolerance, the tet found by point location.
+    fn resolve(&self, cell: usize, x: &Vec3, id: usize) -> Result<Tet, TrackError> {
+        if let Some((t, _)) = point_in_cell(&self.mesh, &self.cells, &self.geom, cell, x) {
+            return Ok(t);
+        }
+        self.locator
+            .locate(&self.mesh, &self.cells, &self.geom, x)
+            .ok_or(TrackError::Outside {
+                point: *x,
+                particle: Some(id),
+            })
+    }
+
+    /// The edge index of the tet of (`cell`, `face`) holding `x`, a point on the face: the wedge
+    /// about the line from the cell centre to the face centre that `x` is deepest inside.
+    fn tet_on_face(&self, cell: usize, face: u32, x: &Vec3) -> u32 {
+        let cc = &self.geom.cell_centres[cell];
+        let fc = &self.geom.face_centres[face as usize];
+        let pts = self.mesh.faces.get(face as usize);
+        let n = pts.len();
+        let axis = fc - cc;
+        let side = |p: &Vec3, o: &Vec3| -> f64 {
+            // Signed distance of x from the plane (cc, fc, p), positive on the side of o.
+            let m = cross(&axis, &(p - cc));
+            let mm = mag(&m);
+            if mm == 0.0 {
+                return f64::NEG_INFINITY;
+            }
+            let so = dot(&m, &(o - cc));
+            dot(&m, &(x - cc)) * so.signum() / mm
+        };
+        let mut best = f64::NEG_INFINITY;
+        let mut best_i = 0u32;
+        for i in 0..n {
+            let a = self.point(pts[i]);
+            let b = self.point(pts[(i + 1) % n]);
+            let m = side(b, a).min(side(a, b));
+            if m > best {
+                best = m;
+                best_i = i as u32;
+            }
+        }
+        best_i
+    }
+
+    /// Count a crossing that advanced the particle by `advance` (0 for none); error or relocate
+    /// when the move goes on too long or stalls. Returns a relocated tet, if any.
+    #[inline]
+    fn count_crossing(
+        &self,
+        st: &mut MoveState,
+        advanced: bool,
+        x: &Vec3,
+        cell: usize,
+        id: usize,
+    ) -> Result<Option<Tet>, TrackError> {
+        st.crossings += 1;
+        if advanced {
+            st.stalled = 0;
+        } else {
+            st.stalled += 1;
+        }
+        if st.crossings > self.max_crossings || st.stalled > STALL_CROSSINGS {
+            if !st.relocated && st.stalled > STALL_CROSSINGS {
+                // Round-off loop round an edge: relocate from scratch.
+                st.relocated = true;
+                st.stalled = 0;
+                if let Some(t) = self.locator.locate(&self.mesh, &self.cells, &self.geom, x) {
+                    return Ok(Some(t));
+                }
+            }
+            return Err(TrackError::TooManyCrossings {
+                particle: id,
+                cell,
+                crossings: st.crossings,
+                limit: self.max_crossings,
+                position: *x,
+            });
+        }
+        Ok(None)
+    }
+
+    /// The face-plane tracking of fast cells (see [`super::fast`]), from `tet.cell` (a fast cell)
+    /// on, until the move ends or enters a tet-tracked cell. Time-based: the particle moves along
+    /// `x + ue t` (`ue` the velocity with the empty components removed) for the time left,
+    /// `tau = f dt`.
+    fn track_fast(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        st: &mut MoveState,
+        id: usize,
+    ) -> Result<Leg, TrackError> {
+        let mut ue = *u;
+        self.boundary.constrain(&mut ue);
+        let mut tau = dt * st.f;
+        if st.f <= 0.0 || !(tau > 0.0) || ue == Vec3::zeros() {
+            return Ok(Leg::End(Outcome::Done));
+        }
+        let fast = &self.fast;
+        let mut cell = tet.cell as usize;
+        // Face last crossed (to resolve the tet on entering a tet cell).
+        let mut via = u32::MAX;
+        loop {
+            let slot = fast.slots[cell];
+            // The exit: time, face, outward unit normal, neighbour.
+            let (t, face, n, next) = match slot.kind {
+                CellKind::AxisBox => {
+                    let bc = &fast.boxes[slot.start as usize];
+                    let mut tmin = tau;
+                    let mut side = 6usize;
+                    for k in 0..3 {
+                        let v = ue[k];
+                        if v != 0.0 {
+                            let s = if v > 0.0 { k + 3 } else { k };
+                            let t = ((bc.b[s] - x[k]) / v).max(0.0);
+                            if t < tmin {
+                                tmin = t;
+                                side = s;
+                            }
+                        }
+                    }
+                    if side == 6 {
+                        *x += ue * tau;
+                        *tet = Tet::in_cell(cell as u32);
+                        return Ok(Leg::End(Outcome::Done));
+                    }
+                    *x += ue * tmin;
+                    let k = side % 3;
+                    // On the side exactly.
+                    x[k] = bc.b[side];
+                    let mut n = Vec3::zeros();
+                    n[k] = if side >= 3 { 1.0 } else { -1.0 };
+                    (
+                        tmin,
+                        fast.box_face[slot.start as usize][side],
+                        n,
+                        bc.next[side],
+                    )
+                }
+                CellKind::Planar => {
+                    let s = slot.start as usize;
+                    let planes = &fast.planes[s..s + slot.n as usize];
+                    let mut tmin = tau;
+                    let mut best = usize::MAX;
+                    for (k, p) in planes.iter().enumerate() {
+                        let nd = p.n[0] * ue.x + p.n[1] * ue.y + p.n[2] * ue.z;
+                        if nd > 0.0 {
+                            let gap = p.w - (p.n[0] * x.x + p.n[1] * x.y + p.n[2] * x.z);
+                            let t = gap.max(0.0) / nd;
+                            if t < tmin {
+                                tmin = t;
+                                best = k;
+                            }
+                        }
+                    }
+                    if best == usize::MAX {
+                        *x += ue * tau;
+                        *tet = Tet::in_cell(cell as u32);
+                        return Ok(Leg::End(Outcome::Done));
+                    }
+                    *x += ue * tmin;
+                    let p = &planes[best];
+                    (
+                        tmin,
+                        fast.face[s + best],
+                        Vec3::new(p.n[0], p.n[1], p.n[2]),
+                        fast.next[s + best],
+                    )
+                }
+                CellKind::Tet => {
+                    // Entered a tet cell through `via`.
+                    let pt = self.tet_on_face(cell, via, x);
+                    *tet = Tet {
+                        cell: cell as u32,
+                        face: via,
+                        pt,
+                    };
+                    st.f = tau / dt;
+                    return Ok(Leg::Tet { entered: 0 });
+                }
+            };
+            tau -= t;
+            if let Some(r) = self.count_crossing(st, t > 0.0, x, cell, id)? {
+                st.f = tau / dt;
+                *tet = r;
+                if fast.kind(r.cell as usize) == CellKind::Tet {
+                    return Ok(Leg::Tet { entered: 4 });
+                }
+                cell = r.cell as usize;
+                continue;
+            }
+            via = face;
+            if next != NO_CELL {
+                cell = next as usize;
+                continue;
+            }
+            let fi = face as usize;
+            let patch = self
+                .boundary
+                .patch_of(fi)
+                .ok_or_else(|| TrackError::Mesh(format!("face {fi} is in no patch")))?;
+            match &self.boundary.kinds[patch] {
+                PatchKind::Wall | PatchKind::Outflow => {
+                    *tet = Tet::in_cell(cell as u32);
+                    st.f = tau / dt;
+                    let (patch, face, fraction) = (patch as u32, face, st.f);
+                    return Ok(Leg::End(
+                        if self.boundary.kinds[patch as usize] == PatchKind::Wall {
+                            Outcome::Wall {
+                                patch,
+                                face,
+                                fraction,
+                            }
+                        } else {
+                            Outcome::Left {
+                                patch,
+                                face,
+                                fraction,
+                            }
+                        },
+                    ));
+                }
+                PatchKind::Symmetry | PatchKind::Wedge | PatchKind::Empty => {
+                    *u -= n * (2.0 * dot(&n, u));
+                    ue = *u;
+                    self.boundary.constrain(&mut ue);
+                }
+                PatchKind::Cyclic {
+                    neighbour,
+                    translation,
+                } => {
+                    let g = self.boundary.starts[*neighbour] + (fi - self.boundary.starts[patch]);
+                    *x += translation;
+                    cell = self.mesh.owner[g] as usize;
+                    via = g as u32;
+                }
+            }
+        }
+    }
+
+    /// The tet walk, from the resolved tet `tet` (in a tet-tracked cell) on, until the move ends
+    /// or enters a fast cell.
+    #[allow(clippy::too_many_arguments)]
+    fn track_tets(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        st: &mut MoveState,
+        entered: usize,
+        id: usize,
+    ) -> Result<Leg, TrackError> {
+        // Index (0..4) of the tet plane the particle came in through, 4 for none.
+        let mut entered = entered;
+        loop {
+            let f = st.f;
             let mut d = *u * (dt * f);
             self.boundary.constrain(&mut d);
             if f <= 0.0 || d == Vec3::zeros() {
-                return Ok((Outcome::Done, crossings));
+                return Ok(Leg::End(Outcome::Done));
             }
             let cell = tet.cell as usize;
             let (ia, ib, nf) = self.edge(tet);
@@ -309,35 +638,19 @@ impl TrackMesh {
             }
             if best_k == 4 || best >= 1.0 {
                 *x += d;
-                return Ok((Outcome::Done, crossings));
+                return Ok(Leg::End(Outcome::Done));
             }
             *x += d * best;
-            f *= 1.0 - best;
-            crossings += 1;
-            if best == 0.0 {
-                stalled += 1;
-            } else {
-                stalled = 0;
-            }
-            if crossings > self.max_crossings || stalled > STALL_CROSSINGS {
-                if !relocated && stalled > STALL_CROSSINGS {
-                    // Round-off loop round an edge: relocate from scratch.
-                    relocated = true;
-                    stalled = 0;
-                    if let Some(t) = self.locator.locate(&self.mesh, &self.cells, &self.geom, x) {
-                        *tet = t;
-                        entered = 4;
-                        continue;
-                    }
+            st.f = f * (1.0 - best);
+            if let Some(t) = self.count_crossing(st, best > 0.0, x, cell, id)? {
+                *tet = t;
+                if self.fast.kind(t.cell as usize) != CellKind::Tet {
+                    return Ok(Leg::Fast);
                 }
-                return Err(TrackError::TooManyCrossings {
-                    particle: id,
-                    cell,
-                    crossings,
-                    limit: self.max_crossings,
-                    position: *x,
-                });
+                entered = 4;
+                continue;
             }
+            let f = st.f;
             match best_k {
                 2 => {
                     tet.pt = if tet.pt + 1 == nf { 0 } else { tet.pt + 1 };
@@ -370,6 +683,9 @@ impl TrackMesh {
                         } else {
                             own
                         };
+                        if self.fast.kind(tet.cell as usize) != CellKind::Tet {
+                            return Ok(Leg::Fast);
+                        }
                         entered = 0;
                         continue;
                     }
@@ -379,24 +695,18 @@ impl TrackMesh {
                         .ok_or_else(|| TrackError::Mesh(format!("face {face} is in no patch")))?;
                     match &self.boundary.kinds[patch] {
                         PatchKind::Wall => {
-                            return Ok((
-                                Outcome::Wall {
-                                    patch: patch as u32,
-                                    face: face as u32,
-                                    fraction: f,
-                                },
-                                crossings,
-                            ))
+                            return Ok(Leg::End(Outcome::Wall {
+                                patch: patch as u32,
+                                face: face as u32,
+                                fraction: f,
+                            }))
                         }
                         PatchKind::Outflow => {
-                            return Ok((
-                                Outcome::Left {
-                                    patch: patch as u32,
-                                    face: face as u32,
-                                    fraction: f,
-                                },
-                                crossings,
-                            ))
+                            return Ok(Leg::End(Outcome::Left {
+                                patch: patch as u32,
+                                face: face as u32,
+                                fraction: f,
+                            }))
                         }
                         PatchKind::Symmetry | PatchKind::Wedge | PatchKind::Empty => {
                             let n = best_n / dot(&best_n, &best_n).sqrt();
@@ -409,6 +719,11 @@ impl TrackMesh {
                         } => {
                             let i = face - self.boundary.starts[patch];
                             let g = self.boundary.starts[*neighbour] + i;
+                            *x += translation;
+                            tet.cell = self.mesh.owner[g];
+                            if self.fast.kind(tet.cell as usize) != CellKind::Tet {
+                                return Ok(Leg::Fast);
+                            }
                             let ta = a + translation;
                             let tb = b + translation;
                             let pts = self.mesh.faces.get(g);
@@ -425,8 +740,6 @@ impl TrackMesh {
                                     best_j = j;
                                 }
                             }
-                            *x += translation;
-                            tet.cell = self.mesh.owner[g];
                             tet.face = g as u32;
                             tet.pt = best_j as u32;
                             entered = 0;
