@@ -1,8 +1,10 @@
 //! rarefoam: rarefied multiphase flow (DSMC gas, Lagrangian regolith parcels, MPPIC) in OpenFOAM
 //! case directories. See `docs/architecture.md`.
 
+pub mod dsmc;
 pub mod foam;
 pub mod mesh;
 pub mod rng;
+pub mod run;
 pub mod scene;
 pub mod verify;

@@ -82,6 +82,18 @@ enum Command {
     Verify {
         /// Names of the verification cases (default: all).
         names: Vec<String>,
+        /// The short ladder (CI).
+        #[arg(long)]
+        quick: bool,
+        /// List the cases and exit.
+        #[arg(long)]
+        list: bool,
+    },
+    /// Fill the start time with gas from system/dsmcInitialiseDict (as dsmcFoam's dsmcInitialise).
+    #[command(name = "dsmcInitialise")]
+    DsmcInitialise {
+        #[command(flatten)]
+        case: CaseArg,
     },
 }
 
@@ -107,11 +119,67 @@ fn openfoam_style_args(args: impl Iterator<Item = String>) -> Vec<String> {
         .collect()
 }
 
-fn not_yet(what: &str, issue: u32) -> ExitCode {
-    eprintln!(
-        "rarefoam {what}: not available in this version: its engine is planned in issue {issue}; nothing was run"
-    );
-    ExitCode::from(2)
+/// Print a run's text, or its error, and exit accordingly.
+fn run_report(r: rarefoam::scene::RunResult<String>) -> ExitCode {
+    match r {
+        Ok(text) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("rarefoam: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// `rarefoam verify [NAME...]`: run the registered cases, one JSON report per line.
+fn verify(names: &[String], quick: bool, list: bool) -> ExitCode {
+    let reg = rarefoam::verify::registry();
+    if list {
+        for (n, d, _) in &reg {
+            println!("{n}: {d}");
+        }
+        return ExitCode::SUCCESS;
+    }
+    for n in names {
+        if !reg.iter().any(|(r, _, _)| r == n) {
+            eprintln!(
+                "rarefoam verify: unknown case '{n}'; valid cases: {}",
+                reg.iter().map(|r| r.0).collect::<Vec<_>>().join(", ")
+            );
+            return ExitCode::FAILURE;
+        }
+    }
+    let mut ok = true;
+    for (n, _, f) in &reg {
+        if !names.is_empty() && !names.iter().any(|x| x == n) {
+            continue;
+        }
+        match f(quick) {
+            Ok(reports) => {
+                for r in reports {
+                    ok &= r.pass;
+                    match serde_json::to_string(&r) {
+                        Ok(s) => println!("{s}"),
+                        Err(e) => {
+                            eprintln!("rarefoam verify: {n}: {e}");
+                            ok = false;
+                        }
+                    }
+                }
+            }
+            Err(e) => {
+                eprintln!("rarefoam verify: {n}: error: {e}");
+                ok = false;
+            }
+        }
+    }
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
 }
 
 /// Print an error and exit non-zero; never a panic on user input.
@@ -151,10 +219,18 @@ fn main() -> ExitCode {
             };
             print_report(rarefoam::foam::foam_dictionary::command(&file, &opts))
         }
-        Command::Check { .. } => not_yet("check", 4),
-        Command::Run { .. } => not_yet("run", 4),
+        Command::Check { case } => run_report(rarefoam::run::check_case(&case.case)),
+        Command::Run { case, threads } => {
+            let opts = rarefoam::run::RunOptions {
+                threads,
+                quiet: false,
+            };
+            let mut out = std::io::stdout();
+            run_report(rarefoam::run::run_case(&case.case, &opts, &mut out).map(|_| String::new()))
+        }
+        Command::DsmcInitialise { case } => run_report(rarefoam::dsmc::init::command(&case.case)),
         Command::ToVtk { case } => print_report(rarefoam::foam::vtk::command(&case.case)),
-        Command::Verify { .. } => not_yet("verify", 4),
+        Command::Verify { names, quick, list } => verify(&names, quick, list),
     }
 }
 

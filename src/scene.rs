@@ -82,3 +82,52 @@ pub struct Scene {
     pub mesh: Arc<TrackMesh>,
     pub phases: Vec<Box<dyn Phase>>,
 }
+
+/// Read constant/polyMesh of a case and prepare it for tracking.
+pub fn read_mesh(case: &crate::foam::case::Case) -> RunResult<TrackMesh> {
+    let pm = crate::foam::mesh_io::PolyMesh::read(&case.poly_mesh_dir())?;
+    Ok(TrackMesh::new(pm)?)
+}
+
+/// An engine's constructor: `None` when the case does not use the engine.
+pub type PhaseBuilder =
+    fn(&crate::foam::case::Case, &Arc<TrackMesh>, &RunTime) -> RunResult<Option<Box<dyn Phase>>>;
+
+/// Every engine, in the order they step: (name for the log, builder).
+pub fn engines() -> Vec<(&'static str, PhaseBuilder)> {
+    vec![
+        ("gas (DSMC)", crate::dsmc::build as PhaseBuilder),
+        // ("solid (Lagrangian parcels)", crate::solid::build as PhaseBuilder),
+    ]
+}
+
+impl Scene {
+    /// Read the mesh and build every engine the case switches on, from the start time of
+    /// `run_time`.
+    pub fn build(case: &crate::foam::case::Case, run_time: &RunTime) -> RunResult<Scene> {
+        let mesh = Arc::new(read_mesh(case)?);
+        let mut phases = Vec::new();
+        for (_, build) in engines() {
+            if let Some(p) = build(case, &mesh, run_time)? {
+                phases.push(p);
+            }
+        }
+        Ok(Scene { mesh, phases })
+    }
+
+    /// Particles of every phase.
+    pub fn particle_count(&self) -> usize {
+        self.phases.iter().map(|p| p.particle_count()).sum()
+    }
+
+    /// Advance every phase by one step, in order; each sees the others for coupling.
+    pub fn step(&mut self, ctx: &StepContext) -> RunResult<()> {
+        for i in 0..self.phases.len() {
+            let mut p = self.phases.remove(i);
+            let r = p.step(ctx, &mut self.phases);
+            self.phases.insert(i, p);
+            r?;
+        }
+        Ok(())
+    }
+}

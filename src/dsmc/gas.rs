@@ -1,0 +1,781 @@
+//! The DSMC gas phase: one step is dsmcFoam's `DSMCCloud::evolve`:
+//! inflow (FreeStream) -> move (walls, outflow) -> sort by cell -> collisions (NTC) -> sample.
+//!
+//! Random numbers: inflow face `f` draws from `stream(seed, step, GasInflow, f)`; the move of
+//! the particles `[k*CHUNK, (k+1)*CHUNK)` (in the sorted order of the start of the step) from
+//! `stream(seed, step, GasWall, k)`; the collisions of cell `c` from
+//! `stream(seed, step, GasCollide, c)`. Every loop that runs in parallel writes only its own
+//! particles or cells, and sums that cross threads (wall fluxes, counters) are added in a fixed
+//! order, so the result is the same for any number of threads.
+
+use super::models::{CellCollisionState, CellParticles, CollisionModel, SpeciesTable, KB};
+use super::particles::{Particles, SortScratch, GONE};
+use super::props::{BoundaryData, DsmcProperties, WallModel};
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::boundary::PatchKind;
+use crate::mesh::geometry::{cross, dot};
+use crate::mesh::locate::Tet;
+use crate::mesh::track::{Outcome, TrackMesh};
+use crate::rng::{stream, Purpose, Rng};
+use crate::scene::{RunError, RunResult, StepContext};
+use rand::Rng as _;
+use rand_distr::{Distribution, StandardNormal};
+use rayon::prelude::*;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Particles per random stream of the move.
+pub const CHUNK: usize = 2048;
+/// Wall hits allowed to one particle in one step before the watchdog stops the run.
+const MAX_WALL_HITS: usize = 1000;
+
+/// One wall interaction, recorded by the move and added to the wall fields afterwards.
+#[derive(Clone, Copy, Debug)]
+struct WallHit {
+    bface: u32,
+    dq: f64,
+    dfd: Vec3,
+}
+
+/// Per-cell sums of one step (or summed over the steps of an averaging window).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CellSum {
+    pub n: f64,
+    pub mass: f64,
+    pub mom: Vec3,
+    pub lke: f64,
+    pub erot: f64,
+    pub idof: f64,
+    pub evib: f64,
+}
+
+impl CellSum {
+    fn add(&mut self, o: &CellSum) {
+        self.n += o.n;
+        self.mass += o.mass;
+        self.mom += o.mom;
+        self.lke += o.lke;
+        self.erot += o.erot;
+        self.idof += o.idof;
+        self.evib += o.evib;
+    }
+}
+
+/// Time averages: sums over the steps of the current window.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Accumulators {
+    pub steps: u64,
+    /// Simulated time summed (fieldAverage's `totalTime`).
+    pub time: f64,
+    pub cells: Vec<CellSum>,
+    /// Particles of each species per cell (`cell * n_species + s`).
+    pub species: Vec<f64>,
+    /// Accepted collisions per cell.
+    pub collisions: Vec<f64>,
+    /// Wall heat flux and force density per boundary face.
+    pub q: Vec<f64>,
+    pub fd: Vec<Vec3>,
+}
+
+impl Accumulators {
+    pub fn new(n_cells: usize, n_species: usize, n_bfaces: usize) -> Self {
+        Accumulators {
+            steps: 0,
+            time: 0.0,
+            cells: vec![CellSum::default(); n_cells],
+            species: vec![0.0; n_cells * n_species],
+            collisions: vec![0.0; n_cells],
+            q: vec![0.0; n_bfaces],
+            fd: vec![Vec3::zeros(); n_bfaces],
+        }
+    }
+    pub fn reset(&mut self) {
+        self.steps = 0;
+        self.time = 0.0;
+        self.cells.fill(CellSum::default());
+        self.species.fill(0.0);
+        self.collisions.fill(0.0);
+        self.q.fill(0.0);
+        self.fd.fill(Vec3::zeros());
+    }
+}
+
+/// Averaging windows (fieldAverage's `periodicRestart`/`restartPeriod`, `restartTime`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Averaging {
+    pub restart_period: Option<f64>,
+    pub restart_time: Option<f64>,
+}
+
+/// Wall time by part of the step.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Timings {
+    pub inflow: Duration,
+    pub moving: Duration,
+    pub sort: Duration,
+    pub collide: Duration,
+    pub sample: Duration,
+    pub write: Duration,
+}
+
+/// The gas phase.
+pub struct Gas {
+    pub mesh: Arc<TrackMesh>,
+    pub props: DsmcProperties,
+    pub bdata: BoundaryData,
+    pub p: Particles,
+    pub cell_start: Vec<u32>,
+    pub coll: Vec<CellCollisionState>,
+    /// Inflow faces (global face labels) and the flux accumulators (`face * n_species + s`).
+    pub inflow_faces: Vec<u32>,
+    pub inflow_acc: Vec<f64>,
+    /// Instantaneous per-cell sums of the last step.
+    pub inst: Vec<CellSum>,
+    /// Instantaneous wall fluxes of the last step, per boundary face.
+    pub wall_q: Vec<f64>,
+    pub wall_fd: Vec<Vec3>,
+    pub acc: Accumulators,
+    pub averaging: Averaging,
+    /// Index of the next averaging period (periodicRestart).
+    pub period_index: u64,
+    pub restart_time_done: bool,
+    pub last_collisions: u64,
+    pub last_candidates_per_cell_max: u64,
+    pub total_collisions: u64,
+    pub timings: Timings,
+    /// Time step of the last step, s.
+    pub last_dt: f64,
+    /// Cell size for the quality fields: the largest extent of the cell's bounding box along
+    /// the solution directions (empty directions of 2-D meshes left out), m.
+    pub cell_size: Vec<f64>,
+    hits: Vec<Vec<WallHit>>,
+    sort: SortScratch,
+    inserted: Particles,
+    step_collisions: Vec<u64>,
+}
+
+impl Gas {
+    pub fn new(
+        mesh: Arc<TrackMesh>,
+        props: DsmcProperties,
+        bdata: BoundaryData,
+        p: Particles,
+        coll: Vec<CellCollisionState>,
+        averaging: Averaging,
+    ) -> Gas {
+        let n_cells = mesh.n_cells();
+        let n_int = mesh.mesh.n_internal_faces();
+        let nb = mesh.mesh.n_faces() - n_int;
+        let ns = props.species.species.len();
+        let mut inflow_faces = Vec::new();
+        if props.inflow.is_some() {
+            for (pi, patch) in mesh.mesh.patches.iter().enumerate() {
+                if mesh.boundary.kinds[pi] == PatchKind::Outflow {
+                    inflow_faces.extend(
+                        (patch.start_face..patch.start_face + patch.n_faces).map(|f| f as u32),
+                    );
+                }
+            }
+        }
+        let n_in = inflow_faces.len();
+        let stride = props.species.vib_stride;
+        let mut g = Gas {
+            mesh,
+            bdata,
+            p,
+            cell_start: Vec::new(),
+            coll,
+            inflow_faces,
+            inflow_acc: vec![0.0; n_in * ns],
+            inst: vec![CellSum::default(); n_cells],
+            wall_q: vec![0.0; nb],
+            wall_fd: vec![Vec3::zeros(); nb],
+            acc: Accumulators::new(n_cells, ns, nb),
+            averaging,
+            period_index: 1,
+            restart_time_done: false,
+            last_collisions: 0,
+            last_candidates_per_cell_max: 0,
+            total_collisions: 0,
+            timings: Timings::default(),
+            last_dt: 0.0,
+            cell_size: Vec::new(),
+            hits: Vec::new(),
+            sort: SortScratch::default(),
+            inserted: Particles::new(stride),
+            step_collisions: Vec::new(),
+            props,
+        };
+        g.cell_size = cell_sizes(&g.mesh);
+        g.p.sort_by_cell(n_cells, &mut g.cell_start, &mut g.sort);
+        g
+    }
+
+    pub fn n_species(&self) -> usize {
+        self.props.species.species.len()
+    }
+
+    /// One step of dsmcFoam's `evolve`.
+    pub fn evolve(&mut self, ctx: &StepContext) -> RunResult<()> {
+        let t0 = Instant::now();
+        self.last_dt = ctx.dt;
+        self.inflow(ctx)?;
+        let t1 = Instant::now();
+        self.move_particles(ctx)?;
+        let t2 = Instant::now();
+        let n_cells = self.mesh.n_cells();
+        self.p
+            .sort_by_cell(n_cells, &mut self.cell_start, &mut self.sort);
+        let t3 = Instant::now();
+        self.collide(ctx);
+        let t4 = Instant::now();
+        self.sample(ctx)?;
+        let t5 = Instant::now();
+        self.timings.inflow += t1 - t0;
+        self.timings.moving += t2 - t1;
+        self.timings.sort += t3 - t2;
+        self.timings.collide += t4 - t3;
+        self.timings.sample += t5 - t4;
+        Ok(())
+    }
+
+    /// FreeStream inflow (dsmcFoam's `FreeStream::inflow`, Bird 1994 eqs 4.22 and 12.5): the
+    /// number flux of each species through every face of every `patch` patch is accumulated and
+    /// its whole part inserted on the face, with the fractional part inserted with that
+    /// probability; the new particles are moved with the others in this step.
+    fn inflow(&mut self, ctx: &StepContext) -> RunResult<()> {
+        let Some(fs) = &self.props.inflow else {
+            return Ok(());
+        };
+        let mesh = &*self.mesh;
+        let n_int = mesh.mesh.n_internal_faces();
+        let ns = self.props.species.species.len();
+        let sqrt_pi = std::f64::consts::PI.sqrt();
+        self.inserted.clear();
+        for (k, &f) in self.inflow_faces.iter().enumerate() {
+            let f = f as usize;
+            let b = f - n_int;
+            let area_v = mesh.geom.face_areas[f];
+            let fa = area_v.norm();
+            if fa <= 0.0 {
+                continue;
+            }
+            let n_in = -area_v / fa;
+            let temp = self.bdata.t[b];
+            let uf = self.bdata.u[b];
+            let mut rng = stream(ctx.seed, ctx.step, Purpose::GasInflow, f as u64);
+            let fc = mesh.geom.face_centres[f];
+            let pts = mesh.mesh.faces.get(f);
+            let t1v = fc - mesh.mesh.points[pts[0] as usize];
+            let t1 = t1v / t1v.norm();
+            let t2v = cross(&n_in, &t1);
+            let t2 = t2v / t2v.norm();
+            // Triangle (fc, p_i, p_i+1) area fractions, cumulative: the tets of the tracker.
+            let nt = pts.len();
+            let owner = mesh.mesh.owner[f];
+            for &(s, nd) in &fs.densities {
+                let sp = &self.props.species.species[s];
+                let mps = (2.0 * KB * temp / sp.mass).sqrt();
+                let s_cos = dot(&uf, &n_in) / mps;
+                let acc = &mut self.inflow_acc[k * ns + s];
+                *acc += fa
+                    * nd
+                    * ctx.dt
+                    * mps
+                    * ((-s_cos * s_cos).exp() + sqrt_pi * s_cos * (1.0 + erf(s_cos)))
+                    / (2.0 * sqrt_pi)
+                    / self.props.n_equivalent;
+                let mut ni = acc.max(0.0).floor();
+                if *acc - ni > rng.gen::<f64>() {
+                    ni += 1.0;
+                }
+                *acc -= ni;
+                let ca = s_cos + (s_cos * s_cos + 2.0).sqrt();
+                let cb = 0.5 * (1.0 + s_cos * (s_cos - (s_cos * s_cos + 2.0).sqrt()));
+                let scaling = if s_cos < -3.0 { s_cos.abs() + 1.0 } else { 3.0 };
+                let stride = self.props.species.vib_stride;
+                let mut vib = [0u16; 16];
+                for _ in 0..ni as u64 {
+                    // Triangle by area.
+                    let sel = rng.gen::<f64>();
+                    let mut cum = 0.0;
+                    let mut tri = nt - 1;
+                    for i in 0..nt {
+                        let a = mesh.mesh.points[pts[i] as usize];
+                        let c = mesh.mesh.points[pts[(i + 1) % nt] as usize];
+                        cum += 0.5 * cross(&(a - fc), &(c - fc)).norm() / fa;
+                        if cum >= sel {
+                            tri = i;
+                            break;
+                        }
+                    }
+                    let a = mesh.mesh.points[pts[tri] as usize];
+                    let c = mesh.mesh.points[pts[(tri + 1) % nt] as usize];
+                    let s1 = rng.gen::<f64>().sqrt();
+                    let t = rng.gen::<f64>();
+                    let x = fc * (1.0 - s1) + a * (s1 * (1.0 - t)) + c * (s1 * t);
+                    let un = loop {
+                        let th = scaling * (2.0 * rng.gen::<f64>() - 1.0);
+                        let un = th + s_cos;
+                        let p = if un < 0.0 {
+                            -1.0
+                        } else {
+                            2.0 * un / ca * (cb - th * th).exp()
+                        };
+                        if p >= rng.gen::<f64>() {
+                            break un;
+                        }
+                    };
+                    let sig = (KB * temp / sp.mass).sqrt();
+                    let g1: f64 = StandardNormal.sample(&mut rng);
+                    let g2: f64 = StandardNormal.sample(&mut rng);
+                    let u = (t1 * g1 + t2 * g2) * sig
+                        + t1 * dot(&t1, &uf)
+                        + t2 * dot(&t2, &uf)
+                        + n_in * (mps * un);
+                    let erot = sp.sample_rotational_energy(temp, &mut rng);
+                    sp.sample_vibrational_levels(temp, &mut rng, &mut vib[..stride]);
+                    self.inserted.push(
+                        x,
+                        u,
+                        Tet {
+                            cell: owner,
+                            face: f as u32,
+                            pt: tri as u32,
+                        },
+                        s as u16,
+                        erot,
+                        &vib[..stride],
+                    );
+                }
+            }
+        }
+        self.p.append(&self.inserted);
+        Ok(())
+    }
+
+    /// Move every particle for one step: walls per the wall model, `patch` faces remove it.
+    fn move_particles(&mut self, ctx: &StepContext) -> RunResult<()> {
+        let n = self.p.len();
+        let n_chunks = n.div_ceil(CHUNK);
+        if self.hits.len() < n_chunks {
+            self.hits.resize_with(n_chunks, Vec::new);
+        }
+        let mesh = &*self.mesh;
+        let species = &self.props.species;
+        let wall = self.props.wall;
+        let bdata = &self.bdata;
+        let n_int = mesh.mesh.n_internal_faces();
+        let weight = self.props.n_equivalent / ctx.dt;
+        let stride = species.vib_stride;
+        let p = &mut self.p;
+        let vib_chunks: Vec<&mut [u16]> = if stride > 0 {
+            p.vib.chunks_mut(CHUNK * stride).collect()
+        } else {
+            (0..n_chunks).map(|_| &mut [][..]).collect()
+        };
+        let res: RunResult<()> = p
+            .position
+            .par_chunks_mut(CHUNK)
+            .zip(p.velocity.par_chunks_mut(CHUNK))
+            .zip(p.tet.par_chunks_mut(CHUNK))
+            .zip(p.species.par_chunks(CHUNK))
+            .zip(p.erot.par_chunks_mut(CHUNK))
+            .zip(vib_chunks.into_par_iter())
+            .zip(self.hits[..n_chunks].par_iter_mut())
+            .enumerate()
+            .try_for_each(|(k, ((((((xs, us), tets), sps), ers), vibs), hits))| {
+                hits.clear();
+                let mut rng = stream(ctx.seed, ctx.step, Purpose::GasWall, k as u64);
+                for i in 0..xs.len() {
+                    let id = k * CHUNK + i;
+                    let mut frac = 1.0;
+                    let mut n_hits = 0usize;
+                    loop {
+                        let (out, _) =
+                            mesh.track(&mut xs[i], &mut us[i], &mut tets[i], ctx.dt, frac, id)?;
+                        match out {
+                            Outcome::Done => break,
+                            Outcome::Left { .. } => {
+                                tets[i].cell = GONE;
+                                break;
+                            }
+                            Outcome::Wall { face, fraction, .. } => {
+                                n_hits += 1;
+                                if n_hits > MAX_WALL_HITS {
+                                    return Err(RunError::Watchdog {
+                                        phase: "gas",
+                                        time: ctx.time,
+                                        step: ctx.step,
+                                        message: format!(
+                                            "particle {id} hit walls {n_hits} times in one step \
+                                             near ({} {} {}) (face {face})",
+                                            xs[i].x, xs[i].y, xs[i].z
+                                        ),
+                                        cause: "a wall face that is not planar or a corner \
+                                                that traps the particle; check the mesh"
+                                            .into(),
+                                    });
+                                }
+                                frac = fraction;
+                                let f = face as usize;
+                                let b = f - n_int;
+                                let sp = &species.species[sps[i] as usize];
+                                let av = mesh.geom.face_areas[f];
+                                let fa = av.norm();
+                                let nw = av / fa;
+                                let v = &mut vibs[i * stride..(i + 1) * stride];
+                                let pre_e = 0.5 * sp.mass * us[i].norm_squared()
+                                    + ers[i]
+                                    + sp.vibrational_energy(v);
+                                let pre_m = us[i] * sp.mass;
+                                let diffuse = match wall {
+                                    WallModel::MaxwellianThermal => true,
+                                    WallModel::Specular => false,
+                                    WallModel::Mixed { diffuse_fraction } => {
+                                        diffuse_fraction > rng.gen::<f64>()
+                                    }
+                                };
+                                if diffuse {
+                                    let tw = bdata.t[b];
+                                    let (t1, t2) = tangents(&nw);
+                                    let sig = (KB * tw / sp.mass).sqrt();
+                                    let g1: f64 = StandardNormal.sample(&mut rng);
+                                    let g2: f64 = StandardNormal.sample(&mut rng);
+                                    let un =
+                                        (-2.0 * (1.0 - rng.gen::<f64>()).max(1e-300).ln()).sqrt();
+                                    us[i] = (t1 * g1 + t2 * g2 - nw * un) * sig + bdata.u[b];
+                                    ers[i] = sp.sample_rotational_energy(tw, &mut rng);
+                                    sp.sample_vibrational_levels(tw, &mut rng, v);
+                                } else {
+                                    let un = dot(&us[i], &nw);
+                                    if un > 0.0 {
+                                        us[i] -= nw * (2.0 * un);
+                                    }
+                                }
+                                let post_e = 0.5 * sp.mass * us[i].norm_squared()
+                                    + ers[i]
+                                    + sp.vibrational_energy(v);
+                                let post_m = us[i] * sp.mass;
+                                let w = weight / fa;
+                                hits.push(WallHit {
+                                    bface: b as u32,
+                                    dq: w * (pre_e - post_e),
+                                    dfd: (pre_m - post_m) * w,
+                                });
+                            }
+                        }
+                    }
+                }
+                Ok(())
+            });
+        res?;
+        self.wall_q.fill(0.0);
+        self.wall_fd.fill(Vec3::zeros());
+        for h in self.hits[..n_chunks].iter().flatten() {
+            self.wall_q[h.bface as usize] += h.dq;
+            self.wall_fd[h.bface as usize] += h.dfd;
+        }
+        Ok(())
+    }
+
+    /// NTC collisions in every cell, in parallel over blocks of cells.
+    fn collide(&mut self, ctx: &StepContext) {
+        if matches!(self.props.collision, CollisionModel::None) {
+            self.last_collisions = 0;
+            return;
+        }
+        let n_cells = self.mesh.n_cells();
+        let cs = &self.cell_start;
+        // Blocks of whole cells with about 8192 particles each.
+        let mut bounds: Vec<usize> = vec![0];
+        let mut acc = 0u32;
+        for c in 0..n_cells {
+            acc += cs[c + 1] - cs[c];
+            if acc >= 8192 {
+                bounds.push(c + 1);
+                acc = 0;
+            }
+        }
+        if *bounds.last().unwrap_or(&0) != n_cells {
+            bounds.push(n_cells);
+        }
+        let stride = self.p.vib_stride;
+        struct Block<'a> {
+            c0: usize,
+            pos: &'a [Vec3],
+            vel: &'a mut [Vec3],
+            er: &'a mut [f64],
+            vib: &'a mut [u16],
+            sp: &'a [u16],
+            st: &'a mut [CellCollisionState],
+            ncoll: &'a mut u64,
+        }
+        let nb = bounds.len() - 1;
+        self.step_collisions.clear();
+        self.step_collisions.resize(nb, 0);
+        let mut blocks: Vec<Block> = Vec::with_capacity(nb);
+        {
+            let mut pos: &[Vec3] = &self.p.position;
+            let mut vel: &mut [Vec3] = &mut self.p.velocity;
+            let mut er: &mut [f64] = &mut self.p.erot;
+            let mut vib: &mut [u16] = &mut self.p.vib;
+            let mut sp: &[u16] = &self.p.species;
+            let mut st: &mut [CellCollisionState] = &mut self.coll;
+            let mut nc: &mut [u64] = &mut self.step_collisions;
+            for w in bounds.windows(2) {
+                let (c0, c1) = (w[0], w[1]);
+                let np = (cs[c1] - cs[c0]) as usize;
+                let (a, r) = pos.split_at(np);
+                pos = r;
+                let (b, r) = std::mem::take(&mut vel).split_at_mut(np);
+                vel = r;
+                let (e, r) = std::mem::take(&mut er).split_at_mut(np);
+                er = r;
+                let (v, r) = std::mem::take(&mut vib).split_at_mut(np * stride);
+                vib = r;
+                let (s, r) = sp.split_at(np);
+                sp = r;
+                let (t, r) = std::mem::take(&mut st).split_at_mut(c1 - c0);
+                st = r;
+                let (n1, r) = std::mem::take(&mut nc).split_at_mut(1);
+                nc = r;
+                blocks.push(Block {
+                    c0,
+                    pos: a,
+                    vel: b,
+                    er: e,
+                    vib: v,
+                    sp: s,
+                    st: t,
+                    ncoll: &mut n1[0],
+                });
+            }
+        }
+        let model = &self.props.collision;
+        let species = &self.props.species;
+        let fnum = self.props.n_equivalent;
+        let vols = &self.mesh.geom.cell_volumes;
+        let centres = &self.mesh.geom.cell_centres;
+        blocks.into_par_iter().for_each(|b| {
+            let base = cs[b.c0] as usize;
+            let mut total = 0u64;
+            for (j, state) in b.st.iter_mut().enumerate() {
+                let c = b.c0 + j;
+                let lo = cs[c] as usize - base;
+                let hi = cs[c + 1] as usize - base;
+                if hi - lo < 2 {
+                    continue;
+                }
+                let mut rng: Rng = stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64);
+                let cell = CellParticles {
+                    position: &b.pos[lo..hi],
+                    velocity: &mut b.vel[lo..hi],
+                    erot: &mut b.er[lo..hi],
+                    vib: &mut b.vib[lo * stride..hi * stride],
+                    vib_stride: stride,
+                    species: &b.sp[lo..hi],
+                    cell_centre: centres[c],
+                };
+                total += model.collide_cell(species, cell, fnum / vols[c], ctx.dt, state, &mut rng);
+            }
+            *b.ncoll = total;
+        });
+        self.last_collisions = self.step_collisions.iter().sum();
+        self.total_collisions += self.last_collisions;
+        // Per-cell collision counts for the collision-time quality field are not kept per
+        // cell by the models; the mean collision time is estimated from the rate instead.
+    }
+
+    /// The per-cell sums of the particles as they are now (`inst`), without averaging them.
+    pub fn sample_now(&mut self) {
+        let cs = &self.cell_start;
+        let p = &self.p;
+        let species = &self.props.species;
+        let stride = p.vib_stride;
+
+        self.inst
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(c, s)| {
+                let mut a = CellSum::default();
+                for i in cs[c] as usize..cs[c + 1] as usize {
+                    let sp = &species.species[p.species[i] as usize];
+                    let u = p.velocity[i];
+                    a.n += 1.0;
+                    a.mass += sp.mass;
+                    a.mom += u * sp.mass;
+                    a.lke += 0.5 * sp.mass * u.norm_squared();
+                    a.erot += p.erot[i];
+                    a.idof += sp.internal_dof();
+                    if stride > 0 {
+                        a.evib += sp.vibrational_energy(&p.vib[i * stride..(i + 1) * stride]);
+                    }
+                }
+                *s = a;
+            });
+    }
+
+    /// Sample the per-cell sums of this step and add them to the averages.
+    fn sample(&mut self, ctx: &StepContext) -> RunResult<()> {
+        self.sample_now();
+        let cs = &self.cell_start;
+        let p = &self.p;
+        let ns = self.props.species.species.len();
+        // Watchdog: a NaN or infinite value anywhere shows in the cell sums.
+        if let Some((c, _)) = self
+            .inst
+            .iter()
+            .enumerate()
+            .find(|(_, s)| !(s.lke.is_finite() && s.erot.is_finite() && s.evib.is_finite()))
+        {
+            let i = (self.cell_start[c] as usize..self.cell_start[c + 1] as usize)
+                .find(|&i| {
+                    !self.p.velocity[i].norm_squared().is_finite() || !self.p.erot[i].is_finite()
+                })
+                .unwrap_or(self.cell_start[c] as usize);
+            return Err(RunError::Watchdog {
+                phase: "gas",
+                time: ctx.time + ctx.dt,
+                step: ctx.step,
+                message: format!(
+                    "cell {c}: particle {i} has a non-finite velocity or energy ({:?}, {})",
+                    self.p.velocity.get(i),
+                    self.p.erot.get(i).copied().unwrap_or(f64::NAN)
+                ),
+                cause: "a collision or wall model produced an invalid state, or the time step is \
+                        far too large"
+                    .into(),
+            });
+        }
+        // Averaging windows.
+        let t_now = ctx.time + ctx.dt;
+        if let Some(rt) = self.averaging.restart_time {
+            if !self.restart_time_done && t_now > rt {
+                self.acc.reset();
+                self.restart_time_done = true;
+            }
+        }
+        if let Some(per) = self.averaging.restart_period {
+            if t_now > per * self.period_index as f64 {
+                self.acc.reset();
+                while t_now > per * self.period_index as f64 {
+                    self.period_index += 1;
+                }
+            }
+        }
+        self.acc.steps += 1;
+        self.acc.time += ctx.dt;
+        let inst = &self.inst;
+        self.acc
+            .cells
+            .par_iter_mut()
+            .zip(inst.par_iter())
+            .with_min_len(1024)
+            .for_each(|(a, s)| a.add(s));
+        let acc_sp = &mut self.acc.species;
+        if ns > 0 {
+            acc_sp
+                .par_chunks_mut(ns)
+                .enumerate()
+                .with_min_len(256)
+                .for_each(|(c, out)| {
+                    for i in cs[c] as usize..cs[c + 1] as usize {
+                        out[p.species[i] as usize] += 1.0;
+                    }
+                });
+        }
+        for (a, q) in self.acc.q.iter_mut().zip(&self.wall_q) {
+            *a += q;
+        }
+        for (a, f) in self.acc.fd.iter_mut().zip(&self.wall_fd) {
+            *a += f;
+        }
+        Ok(())
+    }
+
+    /// Particles in the phase.
+    pub fn len(&self) -> usize {
+        self.p.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.p.is_empty()
+    }
+
+    /// The species table.
+    pub fn species(&self) -> &SpeciesTable {
+        &self.props.species
+    }
+}
+
+/// The cell sizes of [`Gas::cell_size`].
+pub fn cell_sizes(mesh: &TrackMesh) -> Vec<f64> {
+    let empty = &mesh.boundary.empty_directions;
+    (0..mesh.n_cells())
+        .map(|c| {
+            let mut lo = Vec3::repeat(f64::INFINITY);
+            let mut hi = Vec3::repeat(f64::NEG_INFINITY);
+            for &f in mesh.cells.get(c) {
+                for &pt in mesh.mesh.faces.get(f as usize) {
+                    let x = mesh.mesh.points[pt as usize];
+                    lo = lo.inf(&x);
+                    hi = hi.sup(&x);
+                }
+            }
+            let e = hi - lo;
+            let axes = [Vec3::x(), Vec3::y(), Vec3::z()];
+            let mut size: f64 = 0.0;
+            for (k, a) in axes.iter().enumerate() {
+                if empty.iter().any(|d| dot(d, a).abs() > 0.9) {
+                    continue;
+                }
+                size = size.max(e[k]);
+            }
+            if size == 0.0 {
+                e.x.max(e.y).max(e.z)
+            } else {
+                size
+            }
+        })
+        .collect()
+}
+
+/// Two unit tangents of the plane normal to the unit vector `n`.
+#[inline]
+pub fn tangents(n: &Vec3) -> (Vec3, Vec3) {
+    let a = if n.x.abs() < 0.6 {
+        Vec3::new(1.0, 0.0, 0.0)
+    } else if n.y.abs() < 0.6 {
+        Vec3::new(0.0, 1.0, 0.0)
+    } else {
+        Vec3::new(0.0, 0.0, 1.0)
+    };
+    let t1 = cross(n, &a);
+    let t1 = t1 / t1.norm();
+    let t2 = cross(n, &t1);
+    (t1, t2)
+}
+
+/// The error function (W. J. Cody's rational approximations as in Numerical Recipes `erfc`
+/// Chebyshev fit, fractional error < 1.2e-7 everywhere).
+pub fn erf(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let r = t
+        * (-z * z - 1.265_512_23
+            + t * (1.000_023_68
+                + t * (0.374_091_96
+                    + t * (0.096_784_18
+                        + t * (-0.186_288_06
+                            + t * (0.278_868_07
+                                + t * (-1.135_203_98
+                                    + t * (1.488_515_87
+                                        + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
+            .exp();
+    if x >= 0.0 {
+        1.0 - r
+    } else {
+        r - 1.0
+    }
+}

@@ -1,0 +1,256 @@
+//! `rarefoam dsmcInitialise`: fill the mesh with gas as Debian's dsmcInitialise does
+//! (`DSMCCloud::initialise`): for every tet of every cell (the tracker's decomposition) and every
+//! species of `numberDensities`, `n V / nEquivalentParticles` particles (the fractional part
+//! inserted with that probability), uniformly in the tet, Maxwellian at `temperature` drifting
+//! with `velocity`, internal energy in equilibrium; `dsmcSigmaTcRMax` = sigma_T of the most
+//! abundant species times its most probable speed (Bird 1994 pp. 222-223), and the NTC
+//! remainders uniform in [0, 1) as dsmcFoam starts them.
+
+use super::gas::{Averaging, Gas};
+use super::models::{CellCollisionState, KB};
+use super::particles::Particles;
+use super::props::{BoundaryData, DsmcProperties};
+use crate::foam::case::{write_time_dict, Case, RunTime, TimeWriter};
+use crate::foam::dict::Dict;
+use crate::foam::error::{FoamError, Result};
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::locate::Tet;
+use crate::mesh::track::TrackMesh;
+use crate::rng::{stream, Purpose};
+use crate::scene::{RunError, RunResult};
+use rand::Rng as _;
+use rand_distr::{Distribution, StandardNormal};
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// `system/dsmcInitialiseDict`.
+pub struct InitialiseDict {
+    pub temperature: f64,
+    pub velocity: Vec3,
+    /// (species index, number density m^-3), in the file's order.
+    pub densities: Vec<(usize, f64)>,
+}
+
+impl InitialiseDict {
+    pub fn read(case: &Case, props: &DsmcProperties) -> Result<InitialiseDict> {
+        let path = case.system_dir().join("dsmcInitialiseDict");
+        let d = Dict::read(&path)?;
+        let temperature: f64 = d.lookup("temperature")?;
+        if !(temperature > 0.0 && temperature.is_finite()) {
+            return Err(FoamError::at_key(
+                &d.entry("temperature")?.key_loc,
+                "temperature",
+                format!("the temperature must be positive (K), not {temperature}"),
+            ));
+        }
+        let v = d
+            .value("velocity")?
+            .as_vector()
+            .map_err(|e| e.with_key("velocity"))?;
+        let nd = d.sub_dict("numberDensities")?;
+        let mut densities = Vec::new();
+        for e in &nd.entries {
+            let Some(s) = props.species.index_of(&e.key) else {
+                return Err(FoamError::at_key(
+                    &e.key_loc,
+                    &e.key,
+                    format!(
+                        "molecule type '{}' is not in typeIdList of {} ({})",
+                        e.key,
+                        props.path.display(),
+                        props
+                            .species
+                            .species
+                            .iter()
+                            .map(|s| s.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            };
+            let n: f64 = nd.lookup(&e.key)?;
+            if !(n >= 0.0 && n.is_finite()) {
+                return Err(FoamError::at_key(
+                    &e.key_loc,
+                    &e.key,
+                    format!("the number density must not be negative, not {n}"),
+                ));
+            }
+            densities.push((s, n));
+        }
+        if densities.is_empty() {
+            return Err(FoamError::at_key(
+                &nd.loc,
+                "numberDensities",
+                "no species given",
+            ));
+        }
+        Ok(InitialiseDict {
+            temperature,
+            velocity: Vec3::new(v[0], v[1], v[2]),
+            densities,
+        })
+    }
+}
+
+/// A uniformly distributed point in the tet (a, b, c, d): OpenFOAM's `tetrahedron::randomPoint`
+/// (Rocchini & Cignoni 2000, "Generating random points in a tetrahedron").
+pub fn random_point_in_tet(
+    a: &Vec3,
+    b: &Vec3,
+    c: &Vec3,
+    d: &Vec3,
+    rng: &mut crate::rng::Rng,
+) -> Vec3 {
+    let mut s: f64 = rng.gen();
+    let mut t: f64 = rng.gen();
+    let mut u: f64 = rng.gen();
+    if s + t > 1.0 {
+        s = 1.0 - s;
+        t = 1.0 - t;
+    }
+    if t + u > 1.0 {
+        let tmp = u;
+        u = 1.0 - s - t;
+        t = 1.0 - tmp;
+    } else if s + t + u > 1.0 {
+        let tmp = u;
+        u = s + t + u - 1.0;
+        s = 1.0 - t - tmp;
+    }
+    a * (1.0 - s - t - u) + b * s + c * t + d * u
+}
+
+/// Fill the mesh; returns the particles and the per-cell collision state.
+pub fn fill(
+    mesh: &TrackMesh,
+    props: &DsmcProperties,
+    init: &InitialiseDict,
+    seed: u64,
+    step: u64,
+) -> (Particles, Vec<CellCollisionState>) {
+    let n_cells = mesh.n_cells();
+    let stride = props.species.vib_stride;
+    const BLOCK: usize = 256;
+    let blocks: Vec<Particles> = (0..n_cells.div_ceil(BLOCK))
+        .into_par_iter()
+        .map(|b| {
+            let mut out = Particles::new(stride);
+            let mut vib = vec![0u16; stride];
+            for c in b * BLOCK..((b + 1) * BLOCK).min(n_cells) {
+                let mut rng = stream(seed, step, Purpose::Initialise, c as u64);
+                let cc = mesh.geom.cell_centres[c];
+                for &f in mesh.cells.get(c) {
+                    let fc = mesh.geom.face_centres[f as usize];
+                    let pts = mesh.mesh.faces.get(f as usize);
+                    let n = pts.len();
+                    for i in 0..n {
+                        let pa = mesh.mesh.points[pts[i] as usize];
+                        let pb = mesh.mesh.points[pts[(i + 1) % n] as usize];
+                        let vol = ((fc - cc).cross(&(pa - cc))).dot(&(pb - cc)).abs() / 6.0;
+                        for &(s, nd) in &init.densities {
+                            let sp = &props.species.species[s];
+                            let required = nd / props.n_equivalent * vol;
+                            let mut k = required.floor();
+                            if required - k > rng.gen::<f64>() {
+                                k += 1.0;
+                            }
+                            let sig = (KB * init.temperature / sp.mass).sqrt();
+                            for _ in 0..k as u64 {
+                                let x = random_point_in_tet(&cc, &fc, &pa, &pb, &mut rng);
+                                let g: [f64; 3] = [
+                                    StandardNormal.sample(&mut rng),
+                                    StandardNormal.sample(&mut rng),
+                                    StandardNormal.sample(&mut rng),
+                                ];
+                                let u = Vec3::new(g[0], g[1], g[2]) * sig + init.velocity;
+                                let erot = sp.sample_rotational_energy(init.temperature, &mut rng);
+                                sp.sample_vibrational_levels(init.temperature, &mut rng, &mut vib);
+                                out.push(
+                                    x,
+                                    u,
+                                    Tet {
+                                        cell: c as u32,
+                                        face: f,
+                                        pt: i as u32,
+                                    },
+                                    s as u16,
+                                    erot,
+                                    &vib,
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    let mut p = Particles::new(stride);
+    p.reserve(blocks.iter().map(|b| b.len()).sum());
+    for b in &blocks {
+        p.append(b);
+    }
+    // sigmaTcRMax: the most abundant species (first of equals, as findMax).
+    let mut best = 0;
+    for (k, &(_, n)) in init.densities.iter().enumerate() {
+        if n > init.densities[best].1 {
+            best = k;
+        }
+    }
+    let sp = &props.species.species[init.densities[best].0];
+    let sigma =
+        std::f64::consts::PI * sp.d_ref * sp.d_ref * (2.0 * KB * init.temperature / sp.mass).sqrt();
+    let coll = (0..n_cells)
+        .map(|c| CellCollisionState {
+            sigma_tc_r_max: sigma,
+            remainder: stream(seed, step, Purpose::Initialise, (n_cells + c) as u64).gen(),
+        })
+        .collect();
+    (p, coll)
+}
+
+/// The `dsmcInitialise` command: fill the start time of the case and write it.
+pub fn command(case_dir: &std::path::Path) -> RunResult<String> {
+    let case = Case::open(case_dir)?;
+    let Some(props) = DsmcProperties::read_case(case.root())? else {
+        return Err(RunError::Foam(FoamError::file(
+            case.constant_dir().join("dsmcProperties"),
+            "dsmcInitialise needs constant/dsmcProperties",
+        )));
+    };
+    let seed = crate::run::run_seed(&case)?;
+    let mesh = Arc::new(crate::scene::read_mesh(&case)?);
+    let init = InitialiseDict::read(&case, &props)?;
+    let rt = RunTime::start(&case)?;
+    let start_dir = case.time_dir(rt.start_dir().unwrap_or(rt.name()));
+    let bdata = BoundaryData::read(&start_dir, &mesh)?;
+    super::check_memory_for(&props, &mesh, &init)?;
+    let (p, coll) = fill(&mesh, &props, &init, seed, rt.index().max(0) as u64);
+    let n = p.len();
+    let mut gas = Gas::new(mesh.clone(), props, bdata, p, coll, Averaging::default());
+    gas.sample_now();
+    let opts = case.control.write_options();
+    let w = TimeWriter::begin(case.root(), rt.name())?;
+    super::io::write(&gas, &w, &opts, rt.index(), false)?;
+    write_time_dict(&w, &rt, opts.precision)?;
+    w.commit()?;
+    let mut msg = String::new();
+    msg.push_str(&format!(
+        "dsmcInitialise: time {}: {n} particles ({:.6e} molecules), temperature {} K, \
+         velocity ({} {} {})\n",
+        rt.name(),
+        n as f64 * gas.props.n_equivalent,
+        init.temperature,
+        init.velocity.x,
+        init.velocity.y,
+        init.velocity.z
+    ));
+    for (s, nd) in &init.densities {
+        msg.push_str(&format!(
+            "    {:<12} number density {nd:e} m^-3\n",
+            gas.props.species.species[*s].name
+        ));
+    }
+    Ok(msg)
+}

@@ -1,0 +1,415 @@
+//! The DSMC gas engine, compatible with dsmcFoam v1912 cases (`constant/dsmcProperties`,
+//! `system/dsmcInitialiseDict`, `boundaryT`, `boundaryU`, `lagrangian/dsmc`). See `docs/dsmc.md`.
+
+pub mod gas;
+pub mod init;
+pub mod io;
+pub mod models;
+pub mod particles;
+pub mod props;
+
+use crate::foam::case::{Case, RunTime};
+use crate::foam::dict::{Dict, EntryKind};
+use crate::foam::error::{FoamError, Result};
+use crate::mesh::boundary::PatchKind;
+use crate::mesh::track::TrackMesh;
+use crate::rng::{stream, Purpose};
+use crate::scene::{Phase, RunError, RunResult, StepContext, WriteContext};
+use gas::{Averaging, Gas};
+use models::{CellCollisionState, KB};
+use particles::Particles;
+use props::{BoundaryData, DsmcProperties, WallModel};
+use rand::Rng as _;
+use std::any::Any;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// Peak bytes per particle of a run: the stored state (70 B plus 2 B per vibrational mode), the
+/// sort scratch (28 B) and the transient copies made while the cloud is written (about 150 B).
+pub const PEAK_BYTES_PER_PARTICLE: usize = 256;
+
+/// The gas phase as the scene sees it.
+pub struct GasPhase {
+    pub gas: Gas,
+}
+
+/// The averaging windows of the case: the first `fieldAverage` function object of
+/// system/controlDict with `periodicRestart yes; restartPeriod T;` or `restartTime T;`
+/// (OpenFOAM's keywords; without them the averages run from the start of the run, as
+/// dsmcFoam's tutorials have them).
+pub fn read_averaging(case: &Case) -> Result<Averaging> {
+    let path = case.system_dir().join("controlDict");
+    let d = Dict::read(&path)?;
+    let mut a = Averaging::default();
+    let Some(funcs) = d.opt_sub_dict("functions")? else {
+        return Ok(a);
+    };
+    for e in &funcs.entries {
+        let EntryKind::Dict(f) = &e.kind else {
+            continue;
+        };
+        if f.lookup_opt::<String>("type")?.as_deref() != Some("fieldAverage") {
+            continue;
+        }
+        if f.lookup_opt::<bool>("periodicRestart")?.unwrap_or(false) {
+            let p: f64 = f.lookup("restartPeriod")?;
+            if !(p > 0.0) {
+                return Err(FoamError::at_key(
+                    &f.entry("restartPeriod")?.key_loc,
+                    "restartPeriod",
+                    format!("must be positive, not {p}"),
+                ));
+            }
+            a.restart_period = Some(p);
+        }
+        a.restart_time = f.lookup_opt::<f64>("restartTime")?;
+        break;
+    }
+    Ok(a)
+}
+
+/// Bytes of memory available (`MemAvailable` of /proc/meminfo), if it can be read.
+pub fn mem_available() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = s.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Refuse a run that would need more memory than the machine has.
+pub fn check_memory(n_particles: f64, mesh: &TrackMesh, what: &std::path::Path) -> Result<()> {
+    let need = n_particles * PEAK_BYTES_PER_PARTICLE as f64 + mesh.n_cells() as f64 * 400.0;
+    if let Some(avail) = mem_available() {
+        if need > avail as f64 {
+            return Err(FoamError::file(
+                what,
+                format!(
+                    "the case needs about {:.1} GiB ({:.3e} particles at {} bytes each at peak) \
+                     but only {:.1} GiB of memory is available; raise nEquivalentParticles or \
+                     coarsen the case",
+                    need / 1073741824.0,
+                    n_particles,
+                    PEAK_BYTES_PER_PARTICLE,
+                    avail as f64 / 1073741824.0
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The memory check of dsmcInitialise: the number of particles it would create.
+pub fn check_memory_for(
+    props: &DsmcProperties,
+    mesh: &TrackMesh,
+    init: &init::InitialiseDict,
+) -> Result<()> {
+    let vol: f64 = mesh.geom.cell_volumes.iter().sum();
+    let n: f64 = init.densities.iter().map(|(_, n)| n).sum::<f64>() * vol / props.n_equivalent;
+    check_memory(n, mesh, &props.path)
+}
+
+/// Particles of the start directory, read from the header of its state or its cloudProperties.
+fn particles_in(dir: &std::path::Path) -> Option<f64> {
+    if let Ok(b) = std::fs::read(dir.join(io::STATE_FILE)) {
+        if b.len() > 29 {
+            let m = b"rarefoam dsmcState 1\n".len();
+            return Some(u64::from_le_bytes(b[m..m + 8].try_into().ok()?) as f64);
+        }
+    }
+    let p = dir.join("uniform/lagrangian/dsmc/cloudProperties");
+    let d = Dict::read(&p).ok()?;
+    let sub = d.opt_sub_dict("processor0").ok()??;
+    sub.lookup_opt::<f64>("particleCount").ok()?
+}
+
+/// Build the gas phase of a case, or `None` when it has no constant/dsmcProperties.
+pub fn build(
+    case: &Case,
+    mesh: &Arc<TrackMesh>,
+    run_time: &RunTime,
+) -> RunResult<Option<Box<dyn Phase>>> {
+    Ok(build_gas(case, mesh, run_time)?.map(|g| Box::new(GasPhase { gas: g }) as Box<dyn Phase>))
+}
+
+/// As [`build`], the concrete type.
+pub fn build_gas(case: &Case, mesh: &Arc<TrackMesh>, run_time: &RunTime) -> RunResult<Option<Gas>> {
+    let Some(props) = DsmcProperties::read_case(case.root())? else {
+        return Ok(None);
+    };
+    let seed = crate::run::run_seed(case)?;
+    let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
+    if !dir.is_dir() {
+        return Err(RunError::Foam(FoamError::file(
+            &dir,
+            "the start time directory does not exist (run dsmcInitialise first?)",
+        )));
+    }
+    let bdata = BoundaryData::read(&dir, mesh)?;
+    let averaging = read_averaging(case)?;
+    let ns = props.species.species.len();
+    let stride = props.species.vib_stride;
+    let n_inflow = if props.inflow.is_some() {
+        mesh.mesh
+            .patches
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| mesh.boundary.kinds[*i] == PatchKind::Outflow)
+            .map(|(_, p)| p.n_faces)
+            .sum::<usize>()
+            * ns
+    } else {
+        0
+    };
+    if let Some(n) = particles_in(&dir) {
+        check_memory(n, mesh, &dir)?;
+    }
+    let n_cells = mesh.n_cells();
+    let g = if let Some(st) = io::read_state(&dir, mesh, ns, stride, n_inflow)? {
+        let mut g = Gas::new(mesh.clone(), props, bdata, st.particles, st.coll, averaging);
+        g.inflow_acc = st.inflow_acc;
+        g.acc = st.acc;
+        g.inst = st.inst;
+        g.wall_q = st.wall_q;
+        g.wall_fd = st.wall_fd;
+        g.period_index = st.period_index;
+        g.restart_time_done = st.restart_time_done;
+        g.total_collisions = st.total_collisions;
+        g.last_dt = st.last_dt;
+        g
+    } else {
+        let p: Particles = io::read_cloud(&dir, mesh, ns, stride)?;
+        let Some(sigma) = io::read_sigma_tcr_max(&dir, n_cells)? else {
+            return Err(RunError::Foam(FoamError::file(
+                dir.join("dsmcSigmaTcRMax"),
+                "missing: the start time has no dsmcSigmaTcRMax (nor rarefoam's uniform/dsmcState); \
+                 run `rarefoam dsmcInitialise` (or Debian's dsmcInitialise) first",
+            )));
+        };
+        let step = run_time.index().max(0) as u64;
+        let coll = (0..n_cells)
+            .map(|c| CellCollisionState {
+                sigma_tc_r_max: sigma[c],
+                remainder: stream(seed, step, Purpose::Initialise, (n_cells + c) as u64).gen(),
+            })
+            .collect();
+        let mut g = Gas::new(mesh.clone(), props, bdata, p, coll, averaging);
+        g.sample_now();
+        g
+    };
+    let mut g = g;
+    if g.last_dt == 0.0 {
+        g.last_dt = run_time.delta_t();
+    }
+    Ok(Some(g))
+}
+
+/// Estimates for `rarefoam check`: per-cell mean free path, mean collision time and particles
+/// per cell from the gas as it is (or from the inflow conditions for an empty domain).
+pub struct Estimates {
+    pub lines: Vec<String>,
+    pub warnings: Vec<String>,
+}
+
+fn quantiles(v: &mut [f64]) -> (f64, f64, f64) {
+    if v.is_empty() {
+        return (0.0, 0.0, 0.0);
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    (v[0], v[v.len() / 2], v[v.len() - 1])
+}
+
+pub fn estimates(g: &Gas) -> Estimates {
+    let mut lines = Vec::new();
+    let mut warnings = Vec::new();
+    let sp = &g.props.species.species;
+    let fnum = g.props.n_equivalent;
+    let dt = g.last_dt;
+    let vols = &g.mesh.geom.cell_volumes;
+    // Gas-wide mixture properties by number.
+    let mut counts = vec![0.0; sp.len()];
+    for &s in &g.p.species {
+        counts[s as usize] += 1.0;
+    }
+    let tot: f64 = counts.iter().sum();
+    let (mut mbar, mut dbar, mut wbar) = (0.0, 0.0, 0.0);
+    let weights: Vec<f64> = if tot > 0.0 {
+        counts.iter().map(|c| c / tot).collect()
+    } else if let Some(fs) = &g.props.inflow {
+        let t: f64 = fs.densities.iter().map(|d| d.1).sum();
+        let mut w = vec![0.0; sp.len()];
+        for &(s, n) in &fs.densities {
+            w[s] = n / t;
+        }
+        w
+    } else {
+        vec![1.0 / sp.len() as f64; sp.len()]
+    };
+    for (s, w) in sp.iter().zip(&weights) {
+        mbar += s.mass * w;
+        dbar += s.d_ref * w;
+        wbar += s.omega * w;
+    }
+    let mut lam = Vec::new();
+    let mut tau = Vec::new();
+    let mut ppc = Vec::new();
+    let mut big_cells = 0usize;
+    let mut long_dt = 0usize;
+    let mut few = 0usize;
+    let mut occupied = 0usize;
+    for (c, s) in g.inst.iter().enumerate() {
+        ppc.push(s.n);
+        if s.n < 10.0 {
+            few += 1;
+        }
+        if s.n < 2.0 {
+            continue;
+        }
+        occupied += 1;
+        let n = s.n * fnum / vols[c];
+        let u = s.mom / s.mass;
+        let t = (2.0 / (3.0 * KB * s.n) * (s.lke - 0.5 * s.mass * u.norm_squared())).max(1e-3);
+        let tref = g.props.t_ref.unwrap_or(t);
+        let l = (t / tref).powf(wbar - 0.5)
+            / (std::f64::consts::SQRT_2 * std::f64::consts::PI * dbar * dbar * n);
+        let nu = 4.0
+            * dbar
+            * dbar
+            * n
+            * (std::f64::consts::PI * KB * tref / mbar).sqrt()
+            * (t / tref).powf(1.0 - wbar);
+        lam.push(l);
+        tau.push(1.0 / nu);
+        if g.cell_size[c] > l {
+            big_cells += 1;
+        }
+        if dt > 1.0 / nu {
+            long_dt += 1;
+        }
+    }
+    let n_cells = g.inst.len();
+    let (l0, l1, l2) = quantiles(&mut lam);
+    let (t0, t1, t2) = quantiles(&mut tau);
+    let (p0, p1, p2) = quantiles(&mut ppc);
+    let bytes = g.p.len() * (Particles::bytes_per_particle(g.p.vib_stride) + 28);
+    lines.push(format!(
+        "estimates over {occupied} of {n_cells} cells holding particles (min / median / max):"
+    ));
+    lines.push(format!(
+        "  mean free path        {l0:.3e} / {l1:.3e} / {l2:.3e} m"
+    ));
+    lines.push(format!(
+        "  mean collision time   {t0:.3e} / {t1:.3e} / {t2:.3e} s (deltaT {dt:e} s)"
+    ));
+    lines.push(format!(
+        "  particles per cell    {p0:.1} / {p1:.1} / {p2:.1}"
+    ));
+    lines.push(format!(
+        "  memory                {:.1} MiB for {} particles ({} B each incl. sort scratch), peak \
+         while writing about {:.1} MiB",
+        bytes as f64 / 1048576.0,
+        g.p.len(),
+        Particles::bytes_per_particle(g.p.vib_stride) + 28,
+        (g.p.len() * PEAK_BYTES_PER_PARTICLE) as f64 / 1048576.0
+    ));
+    if big_cells > 0 {
+        warnings.push(format!(
+            "{big_cells} cells are larger than the local mean free path (DSMC wants cells below \
+             about a third of it)"
+        ));
+    }
+    if long_dt > 0 {
+        warnings.push(format!(
+            "deltaT {dt:e} s is longer than the mean collision time in {long_dt} cells"
+        ));
+    }
+    if few > 0 {
+        warnings.push(format!(
+            "{few} of {n_cells} cells hold fewer than 10 particles (collision statistics suffer; \
+             lower nEquivalentParticles)"
+        ));
+    }
+    Estimates { lines, warnings }
+}
+
+impl Phase for GasPhase {
+    fn name(&self) -> &'static str {
+        "gas"
+    }
+    fn particle_count(&self) -> usize {
+        self.gas.len()
+    }
+    fn step(&mut self, ctx: &StepContext, _others: &mut [Box<dyn Phase>]) -> RunResult<()> {
+        self.gas.evolve(ctx)
+    }
+    fn write(&mut self, ctx: &WriteContext) -> RunResult<()> {
+        let t = std::time::Instant::now();
+        io::write(
+            &self.gas,
+            ctx.writer,
+            &ctx.options,
+            ctx.run_time.index(),
+            true,
+        )?;
+        self.gas.timings.write += t.elapsed();
+        Ok(())
+    }
+    fn report(&self) -> Vec<String> {
+        let g = &self.gas;
+        let p = &g.props;
+        let mut out = vec![format!(
+            "gas (DSMC, dsmcFoam-compatible): {} particles, nEquivalentParticles {:e}",
+            g.len(),
+            p.n_equivalent
+        )];
+        for s in &p.species.species {
+            out.push(format!(
+                "  species {:<8} mass {:e} kg, d_ref {:e} m, omega {}, rotational dof {}, {} vibrational modes",
+                s.name, s.mass, s.d_ref, s.omega, s.rot_dof, s.vib_theta.len()
+            ));
+        }
+        out.push(format!("  BinaryCollisionModel {}", p.collision_name));
+        out.push(format!(
+            "  WallInteractionModel {}",
+            match p.wall {
+                WallModel::MaxwellianThermal => "MaxwellianThermal".to_string(),
+                WallModel::Specular => "SpecularReflection".to_string(),
+                WallModel::Mixed { diffuse_fraction } =>
+                    format!("MixedDiffuseSpecular (diffuseFraction {diffuse_fraction})"),
+            }
+        ));
+        match &p.inflow {
+            None => out.push("  InflowBoundaryModel none".into()),
+            Some(fs) => out.push(format!(
+                "  InflowBoundaryModel FreeStream on {} faces: {}",
+                g.inflow_faces.len(),
+                fs.densities
+                    .iter()
+                    .map(|(s, n)| format!("{} {n:e} m^-3", p.species.species[*s].name))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
+        }
+        let e = estimates(g);
+        out.extend(e.lines);
+        out.extend(e.warnings.into_iter().map(|w| format!("warning: {w}")));
+        out
+    }
+    fn timings(&self) -> Vec<(&'static str, Duration)> {
+        let t = &self.gas.timings;
+        vec![
+            ("inflow", t.inflow),
+            ("move", t.moving),
+            ("sort", t.sort),
+            ("collide", t.collide),
+            ("sample", t.sample),
+            ("write", t.write),
+        ]
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}

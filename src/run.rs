@@ -1,0 +1,320 @@
+//! The time loop of `rarefoam run`, and `rarefoam check`.
+//!
+//! As OpenFOAM's solvers: open the case, start at `startFrom`, build the scene (mesh and
+//! engines) from the start time, then for every step: re-read system/controlDict when
+//! `runTimeModifiable` and it changed, step every phase, advance the time (`writeControl`,
+//! `stopAt`), and at a write time write every phase and `uniform/time` into one time directory
+//! that appears atomically, then purge per `purgeWrite`. SIGINT or SIGTERM finishes the step,
+//! writes the current time and ends the run normally (`stopAt writeNow`).
+//!
+//! The run seed is the optional `seed` keyword of system/controlDict (an integer, default 1):
+//! the root of every random stream (`crate::rng`), not a physical parameter; the same case and
+//! seed give the same result for any number of threads.
+
+use crate::foam::case::{write_time_dict, Case, RunTime, StopAt, TimeWriter};
+use crate::foam::dict::Dict;
+use crate::foam::error::{FoamError, Result};
+use crate::scene::{RunError, RunResult, Scene, StepContext, WriteContext};
+use std::io::Write;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// The run seed: `seed` in system/controlDict, 1 when absent.
+pub fn run_seed(case: &Case) -> Result<u64> {
+    let path = case.system_dir().join("controlDict");
+    let d = Dict::read(&path)?;
+    match d.lookup_opt::<i64>("seed")? {
+        None => Ok(1),
+        Some(s) if s >= 0 => Ok(s as u64),
+        Some(s) => Err(FoamError::at_key(
+            &d.entry("seed")?.key_loc,
+            "seed",
+            format!("the run seed must be a non-negative integer, not {s}"),
+        )),
+    }
+}
+
+/// Options of a run.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// Threads (None: rayon's default, which honours RAYON_NUM_THREADS).
+    pub threads: Option<usize>,
+    /// Print no progress lines (tests).
+    pub quiet: bool,
+}
+
+/// What a run did.
+#[derive(Clone, Debug, Default)]
+pub struct RunSummary {
+    pub steps: u64,
+    pub particle_steps: f64,
+    pub wall: Duration,
+    pub end_time: f64,
+    pub written: Vec<String>,
+    pub stopped_by_signal: bool,
+}
+
+/// A thread pool of `threads` threads (rayon's default size when None).
+pub fn pool(threads: Option<usize>) -> RunResult<rayon::ThreadPool> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(RunError::Other("--threads must be at least 1".into()));
+        }
+        b = b.num_threads(n);
+    }
+    b.build()
+        .map_err(|e| RunError::Other(format!("cannot start the thread pool: {e}")))
+}
+
+fn fmt_duration(s: f64) -> String {
+    if !s.is_finite() {
+        return "?".into();
+    }
+    let s = s.max(0.0);
+    if s < 60.0 {
+        format!("{s:.1}s")
+    } else if s < 3600.0 {
+        format!("{}m{:02}s", (s / 60.0) as u64, (s % 60.0) as u64)
+    } else {
+        format!(
+            "{}h{:02}m",
+            (s / 3600.0) as u64,
+            ((s % 3600.0) / 60.0) as u64
+        )
+    }
+}
+
+/// Write the current time of `rt`: every phase, then `uniform/time`, committed at once; then
+/// purge per `purgeWrite`.
+pub fn write_now(case: &Case, rt: &mut RunTime, scene: &mut Scene) -> RunResult<String> {
+    let opts = case.control.write_options();
+    let w = TimeWriter::begin(case.root(), rt.name())?;
+    for p in scene.phases.iter_mut() {
+        p.write(&WriteContext {
+            writer: &w,
+            options: opts,
+            run_time: rt,
+        })?;
+    }
+    write_time_dict(&w, rt, opts.precision)?;
+    w.commit()?;
+    let name = rt.name().to_string();
+    for old in rt.record_write() {
+        if old != name {
+            case.remove_time(&old)?;
+        }
+    }
+    Ok(name)
+}
+
+/// Run the case at `dir`; progress goes to `log`.
+pub fn run_case(
+    dir: &Path,
+    opts: &RunOptions,
+    log: &mut (dyn Write + Send),
+) -> RunResult<RunSummary> {
+    let pool = pool(opts.threads)?;
+    pool.install(|| run_in_pool(dir, opts, log))
+}
+
+fn run_in_pool(
+    dir: &Path,
+    opts: &RunOptions,
+    log: &mut (dyn Write + Send),
+) -> RunResult<RunSummary> {
+    let start_wall = Instant::now();
+    let mut case = Case::open(dir)?;
+    let seed = run_seed(&case)?;
+    let mut rt = RunTime::start(&case)?;
+    for w in rt.take_warnings() {
+        let _ = writeln!(log, "warning: {w}");
+    }
+    let mut scene = Scene::build(&case, &rt)?;
+    if scene.phases.is_empty() {
+        return Err(RunError::Foam(FoamError::file(
+            case.constant_dir(),
+            "no engine is switched on: the case needs constant/dsmcProperties (gas) or \
+             constant/kinematicCloudProperties (solid)",
+        )));
+    }
+    let _ = writeln!(
+        log,
+        "rarefoam run: case {}, start time {} (index {}), deltaT {:e}, endTime {:e}, seed {seed}, \
+         {} threads",
+        dir.display(),
+        rt.name(),
+        rt.index(),
+        rt.delta_t(),
+        rt.end_time(),
+        rayon::current_num_threads()
+    );
+    for p in &scene.phases {
+        for l in p.report() {
+            let _ = writeln!(log, "  {l}");
+        }
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    let mut sig_ids = Vec::new();
+    for s in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        if let Ok(id) = signal_hook::flag::register(s, stop.clone()) {
+            sig_ids.push(id);
+        }
+    }
+    let mut summary = RunSummary::default();
+    let loop_start = Instant::now();
+    let mut last_print = Instant::now() - Duration::from_secs(10);
+    let mut recent = Duration::ZERO;
+    let mut recent_steps = 0u64;
+    let result = (|| -> RunResult<()> {
+        while rt.running() {
+            match case.reread_control_if_modified() {
+                Ok(true) => {
+                    rt.apply_control(&case.control);
+                    let _ = writeln!(log, "re-read system/controlDict");
+                }
+                Ok(false) => {}
+                Err(e) => {
+                    let _ = writeln!(
+                        log,
+                        "warning: system/controlDict changed but cannot be read; the old \
+                         settings stay: {e}"
+                    );
+                }
+            }
+            let t_step = Instant::now();
+            let ctx = StepContext {
+                seed,
+                step: (rt.index() + 1) as u64,
+                time: rt.value(),
+                dt: rt.delta_t(),
+            };
+            let n_before = scene.particle_count();
+            scene.step(&ctx)?;
+            summary.particle_steps += n_before as f64;
+            summary.steps += 1;
+            if stop.load(Ordering::Relaxed) {
+                summary.stopped_by_signal = true;
+                rt.set_stop_at(StopAt::WriteNow);
+            }
+            rt.advance();
+            for w in rt.take_warnings() {
+                let _ = writeln!(log, "warning: {w}");
+            }
+            if rt.is_write_time() {
+                let name = write_now(&case, &mut rt, &mut scene)?;
+                summary.written.push(name);
+            }
+            let dt_wall = t_step.elapsed();
+            recent += dt_wall;
+            recent_steps += 1;
+            let last = !rt.running();
+            if !opts.quiet
+                && (last_print.elapsed() >= Duration::from_secs(2) || last || rt.is_write_time())
+            {
+                let per_step = recent.as_secs_f64() / recent_steps.max(1) as f64;
+                let left_steps = ((rt.end_time() - rt.value()) / rt.delta_t()).max(0.0);
+                let counts: Vec<String> = scene
+                    .phases
+                    .iter()
+                    .map(|p| format!("{} {}", p.name(), p.particle_count()))
+                    .collect();
+                let _ = writeln!(
+                    log,
+                    "Time = {} step {}  particles: {}  {:.3e} s/step  {}  left {}{}",
+                    rt.name(),
+                    rt.index(),
+                    counts.join(", "),
+                    per_step,
+                    fmt_duration(loop_start.elapsed().as_secs_f64()),
+                    fmt_duration(per_step * left_steps),
+                    if rt.is_write_time() {
+                        "  (written)"
+                    } else {
+                        ""
+                    }
+                );
+                last_print = Instant::now();
+                recent = Duration::ZERO;
+                recent_steps = 0;
+            }
+        }
+        Ok(())
+    })();
+    for id in sig_ids {
+        signal_hook::low_level::unregister(id);
+    }
+    result?;
+    summary.wall = start_wall.elapsed();
+    summary.end_time = rt.value();
+    let loop_wall = loop_start.elapsed().as_secs_f64();
+    let _ = writeln!(
+        log,
+        "End: {} steps, {:.4e} particle-steps in {:.2} s: {:.3e} particle-steps/s ({:.3e} per \
+         thread){}",
+        summary.steps,
+        summary.particle_steps,
+        loop_wall,
+        summary.particle_steps / loop_wall.max(1e-12),
+        summary.particle_steps / loop_wall.max(1e-12) / rayon::current_num_threads() as f64,
+        if summary.stopped_by_signal {
+            " (stopped by a signal; the current time was written)"
+        } else {
+            ""
+        }
+    );
+    for p in &scene.phases {
+        let t = p.timings();
+        let tot: f64 = t.iter().map(|(_, d)| d.as_secs_f64()).sum();
+        let parts: Vec<String> = t
+            .iter()
+            .map(|(n, d)| {
+                format!(
+                    "{n} {:.2}s ({:.0}%)",
+                    d.as_secs_f64(),
+                    100.0 * d.as_secs_f64() / tot.max(1e-12)
+                )
+            })
+            .collect();
+        let _ = writeln!(log, "  {} time: {}", p.name(), parts.join(", "));
+    }
+    Ok(summary)
+}
+
+/// `rarefoam check`: the engines the case switches on and each one's report.
+pub fn check_case(dir: &Path) -> RunResult<String> {
+    let case = Case::open(dir)?;
+    let rt = RunTime::start(&case)?;
+    let scene = Scene::build(&case, &rt)?;
+    let mut s = format!(
+        "case {}: start time {}, deltaT {:e}, endTime {:e}, mesh {} cells\n",
+        dir.display(),
+        rt.name(),
+        rt.delta_t(),
+        rt.end_time(),
+        scene.mesh.n_cells()
+    );
+    if scene.phases.is_empty() {
+        s.push_str(
+            "engines: none (no constant/dsmcProperties, no constant/kinematicCloudProperties)\n",
+        );
+    } else {
+        s.push_str(&format!(
+            "engines: {}\n",
+            scene
+                .phases
+                .iter()
+                .map(|p| p.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    for p in &scene.phases {
+        for l in p.report() {
+            s.push_str(&format!("  {l}\n"));
+        }
+    }
+    Ok(s)
+}
