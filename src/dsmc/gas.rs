@@ -8,7 +8,7 @@
 //! particles or cells, and sums that cross threads (wall fluxes, counters) are added in a fixed
 //! order, so the result is the same for any number of threads.
 
-use super::models::{CellCollisionState, CellParticles, CollisionModel, SpeciesTable, KB};
+use super::models::{CellCollisionState, CellParticles, SpeciesTable, KB};
 use super::particles::{Particles, SortScratch, GONE};
 use super::props::{BoundaryData, DsmcProperties, WallModel};
 use crate::foam::mesh_io::Vec3;
@@ -481,7 +481,7 @@ impl Gas {
 
     /// NTC collisions in every cell, in parallel over blocks of cells.
     fn collide(&mut self, ctx: &StepContext) {
-        if matches!(self.props.collision, CollisionModel::None) {
+        if self.props.collision.is_none() {
             self.last_collisions = 0;
             return;
         }

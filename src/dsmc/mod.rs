@@ -1,12 +1,14 @@
 //! The DSMC gas engine, compatible with dsmcFoam v1912 cases (`constant/dsmcProperties`,
 //! `system/dsmcInitialiseDict`, `boundaryT`, `boundaryU`, `lagrangian/dsmc`). See `docs/dsmc.md`.
 
+pub mod collision;
 pub mod gas;
 pub mod init;
 pub mod io;
 pub mod models;
 pub mod particles;
 pub mod props;
+pub mod species;
 
 use crate::foam::case::{Case, RunTime};
 use crate::foam::dict::{Dict, EntryKind};

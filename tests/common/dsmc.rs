@@ -8,7 +8,7 @@ use std::process::Command;
 pub const BIN: &str = env!("CARGO_BIN_EXE_rarefoam");
 
 /// The collision model the small cases use.
-pub const COLLISION: &str = "none";
+pub const COLLISION: &str = "VariableHardSphere";
 
 pub fn header(class: &str, location: &str, object: &str) -> String {
     format!(
