@@ -1,0 +1,3 @@
+//! The solid (regolith parcel) phase.
+
+pub mod mppic;

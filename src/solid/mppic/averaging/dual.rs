@@ -1,0 +1,210 @@
+//! `averagingMethod dual` (OpenFOAM `AveragingMethods/Dual`): a field has one value per cell and one
+//! per mesh point; a parcel's deposit and the value read back at it are linear in its tet.
+//!
+//! OpenFOAM decomposes a cell into tets (cell centre, three mesh points of a face triangle); our
+//! tracker's tets are (cell centre, face centre, two points of a face edge) (`mesh::track`). The
+//! face centre is not a mesh point, so its weight is shared equally among the face's points (the
+//! face-centre value is the mean of the point values, exact for a linear field on a parallelogram
+//! face). A parcel with barycentric coordinates (b_c, b_f, b_a, b_b) adds `b_c v` to its cell,
+//! `b_f v / n` to each of the `n` points of the face, and `b_a v`, `b_b v` to the edge's points; the
+//! value read back is the same weighted sum of the slot values (interpolation is the transpose of
+//! the deposit), and the gradient is the constant gradient of that linear field in the tet.
+//!
+//! Slot measures: a cell's is a quarter of its volume; a point's is a quarter of the sum over tets
+//! touching it of the tet volume times the point's share of the tet (1 for an edge point, 1/n via
+//! the face centre). For any tet the shares are 1/4 each on average over the tet (a uniform
+//! distribution of parcels gives a uniform field), and the measures sum to the mesh volume: the
+//! integral of a deposited field equals the sum of the deposits exactly.
+
+use super::Stencil;
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::locate::Tet;
+use crate::mesh::track::TrackMesh;
+use nalgebra::Matrix3;
+
+#[derive(Clone, Debug)]
+pub struct Dual {
+    pub n_cells: usize,
+    pub measure: Vec<f64>,
+    pub inv_measure: Vec<f64>,
+}
+
+/// Edge points of tet `t`.
+#[inline]
+fn edge(mesh: &TrackMesh, t: &Tet) -> (u32, u32) {
+    let f = mesh.mesh.faces.get(t.face as usize);
+    let i = t.pt as usize;
+    let j = if i + 1 == f.len() { 0 } else { i + 1 };
+    (f[i], f[j])
+}
+
+impl Dual {
+    pub fn new(mesh: &TrackMesh) -> Dual {
+        let n_cells = mesh.n_cells();
+        let n_points = mesh.mesh.points.len();
+        let mut measure = vec![0.0; n_cells + n_points];
+        let g = &mesh.geom;
+        for c in 0..n_cells {
+            measure[c] = 0.25 * g.cell_volumes[c];
+            let cc = g.cell_centres[c];
+            for &f in mesh.cells.get(c) {
+                let pts = mesh.mesh.faces.get(f as usize);
+                let n = pts.len();
+                let fc = g.face_centres[f as usize];
+                for i in 0..n {
+                    let a = pts[i] as usize;
+                    let b = pts[(i + 1) % n] as usize;
+                    let pa = mesh.mesh.points[a];
+                    let pb = mesh.mesh.points[b];
+                    let v = Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc])
+                        .determinant()
+                        .abs()
+                        / 6.0;
+                    measure[n_cells + a] += 0.25 * v;
+                    measure[n_cells + b] += 0.25 * v;
+                    let share = 0.25 * v / n as f64;
+                    for &p in pts {
+                        measure[n_cells + p as usize] += share;
+                    }
+                }
+            }
+        }
+        let inv_measure = measure
+            .iter()
+            .map(|m| if *m > 0.0 { 1.0 / m } else { 0.0 })
+            .collect();
+        Dual {
+            n_cells,
+            measure,
+            inv_measure,
+        }
+    }
+
+    /// Edge matrix of the tet (columns: face centre, a, b minus the cell centre).
+    #[inline]
+    fn edges(mesh: &TrackMesh, t: &Tet) -> (Vec3, Matrix3<f64>, u32, u32) {
+        let (a, b) = edge(mesh, t);
+        let cc = mesh.geom.cell_centres[t.cell as usize];
+        let fc = mesh.geom.face_centres[t.face as usize];
+        let pa = mesh.mesh.points[a as usize];
+        let pb = mesh.mesh.points[b as usize];
+        (cc, Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc]), a, b)
+    }
+
+    #[inline]
+    pub fn stencil(&self, mesh: &TrackMesh, x: &Vec3, t: &Tet) -> Stencil {
+        let (cc, e, a, b) = Self::edges(mesh, t);
+        let w = match e.try_inverse() {
+            Some(inv) => {
+                let l = inv * (x - cc);
+                [1.0 - l.x - l.y - l.z, l.x, l.y, l.z]
+            }
+            // A degenerate tet holds no volume: give the deposit to the cell.
+            None => [1.0, 0.0, 0.0, 0.0],
+        };
+        Stencil {
+            cell: t.cell,
+            face: t.face,
+            a,
+            b,
+            w,
+        }
+    }
+
+    #[inline]
+    pub fn scatter<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        v: [f64; K],
+        data: &mut [[f64; K]],
+    ) {
+        let nc = self.n_cells;
+        let add = |d: &mut [f64; K], w: f64| {
+            for k in 0..K {
+                d[k] += w * v[k];
+            }
+        };
+        add(&mut data[s.cell as usize], s.w[0]);
+        let pts = mesh.mesh.faces.get(s.face as usize);
+        let wf = s.w[1] / pts.len() as f64;
+        for &p in pts {
+            add(&mut data[nc + p as usize], wf);
+        }
+        add(&mut data[nc + s.a as usize], s.w[2]);
+        add(&mut data[nc + s.b as usize], s.w[3]);
+    }
+
+    /// Mean of the face's point values.
+    #[inline]
+    fn face_value<const K: usize>(&self, mesh: &TrackMesh, face: u32, data: &[[f64; K]]) -> [f64; K] {
+        let nc = self.n_cells;
+        let pts = mesh.mesh.faces.get(face as usize);
+        let mut r = [0.0; K];
+        for &p in pts {
+            let d = &data[nc + p as usize];
+            for k in 0..K {
+                r[k] += d[k];
+            }
+        }
+        let inv = 1.0 / pts.len() as f64;
+        for x in r.iter_mut() {
+            *x *= inv;
+        }
+        r
+    }
+
+    #[inline]
+    pub fn gather<const K: usize>(&self, mesh: &TrackMesh, s: &Stencil, data: &[[f64; K]]) -> [f64; K] {
+        let nc = self.n_cells;
+        let fv = self.face_value(mesh, s.face, data);
+        let c = &data[s.cell as usize];
+        let pa = &data[nc + s.a as usize];
+        let pb = &data[nc + s.b as usize];
+        let mut r = [0.0; K];
+        for k in 0..K {
+            r[k] = s.w[0] * c[k] + s.w[1] * fv[k] + s.w[2] * pa[k] + s.w[3] * pb[k];
+        }
+        r
+    }
+
+    /// Gradient of component `k` of the linear field in the parcel's tet.
+    #[inline]
+    pub fn grad<const K: usize>(&self, mesh: &TrackMesh, s: &Stencil, data: &[[f64; K]], k: usize) -> Vec3 {
+        let t = Tet {
+            cell: s.cell,
+            face: s.face,
+            pt: 0,
+        };
+        let nc = self.n_cells;
+        let cc = mesh.geom.cell_centres[s.cell as usize];
+        let fc = mesh.geom.face_centres[t.face as usize];
+        let pa = mesh.mesh.points[s.a as usize];
+        let pb = mesh.mesh.points[s.b as usize];
+        let e = Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc]);
+        let Some(inv) = e.try_inverse() else {
+            return Vec3::zeros();
+        };
+        let phi_c = data[s.cell as usize][k];
+        let d = Vec3::new(
+            self.face_value(mesh, s.face, data)[k] - phi_c,
+            data[nc + s.a as usize][k] - phi_c,
+            data[nc + s.b as usize][k] - phi_c,
+        );
+        // phi(x) = phi_c + d . (E^-1 (x - cc))  =>  grad phi = E^-T d.
+        inv.transpose() * d
+    }
+}
+
+/// Barycentric coordinates (cell centre, face centre, a, b) of `x` in tet `t`.
+#[inline]
+pub fn barycentric(mesh: &TrackMesh, x: &Vec3, t: &Tet) -> [f64; 4] {
+    let (cc, e, _, _) = Dual::edges(mesh, t);
+    match e.try_inverse() {
+        Some(inv) => {
+            let l = inv * (x - cc);
+            [1.0 - l.x - l.y - l.z, l.x, l.y, l.z]
+        }
+        None => [1.0, 0.0, 0.0, 0.0],
+    }
+}

@@ -1,0 +1,189 @@
+//! Averaging methods: how parcel values become mesh fields and how those fields are read back at
+//! a parcel (`solution { averagingMethod basic | dual; }`, OpenFOAM's `AveragingMethods`).
+//!
+//! A field lives on "slots": the cells for `basic`; the cells followed by the mesh points for
+//! `dual`. Each slot has a measure (a volume) such that the sum over slots of measure x value is
+//! the integral of the field; the deposit of a parcel is split over the slots of its tet with
+//! weights that sum to one, so the integral of an averaged field is exactly the sum of the parcel
+//! values (mass is conserved exactly, up to round-off).
+//!
+//! Every parcel's weights are computed once per averaging update ([`Stencil`]), then the deposits
+//! and interpolations of all fields reuse them. Deposits run serially in parcel order (a fixed
+//! order of sums: the same result for any number of threads); per-parcel work runs in parallel.
+
+pub mod basic;
+pub mod dual;
+
+use crate::foam::dict::Dict;
+use crate::foam::error::Result;
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::locate::Tet;
+use crate::mesh::track::TrackMesh;
+
+/// OpenFOAM's `SMALL` (double precision).
+pub const SMALL: f64 = 1.0e-15;
+
+/// The keywords of `averagingMethod`.
+pub const METHODS: &[&str] = &["basic", "dual"];
+
+/// Where a parcel's deposit goes and with which weights (barycentric in its tet for `dual`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stencil {
+    pub cell: u32,
+    pub face: u32,
+    pub a: u32,
+    pub b: u32,
+    /// Weights of the cell centre, the face centre, point `a`, point `b` (sum 1).
+    pub w: [f64; 4],
+}
+
+/// The averaging method of a cloud (a closed set).
+#[derive(Clone, Debug)]
+pub enum Averaging {
+    Basic(basic::Basic),
+    Dual(dual::Dual),
+}
+
+impl Averaging {
+    /// `averagingMethod` from the cloud's `solution` dictionary (the only string match).
+    pub fn from_dict(solution: &Dict, mesh: &TrackMesh) -> Result<Averaging> {
+        Ok(
+            match solution.lookup_choice("averagingMethod", METHODS)? {
+                "basic" => Averaging::Basic(basic::Basic::new(mesh)),
+                _ => Averaging::Dual(dual::Dual::new(mesh)),
+            },
+        )
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Averaging::Basic(_) => "basic",
+            Averaging::Dual(_) => "dual",
+        }
+    }
+
+    /// Number of slots of a field.
+    pub fn n_slots(&self) -> usize {
+        match self {
+            Averaging::Basic(b) => b.inv_measure.len(),
+            Averaging::Dual(d) => d.inv_measure.len(),
+        }
+    }
+
+    /// Slot measures (volumes, m^3).
+    pub fn measure(&self) -> &[f64] {
+        match self {
+            Averaging::Basic(b) => &b.measure,
+            Averaging::Dual(d) => &d.measure,
+        }
+    }
+
+    /// 1 / measure of every slot.
+    pub fn inv_measure(&self) -> &[f64] {
+        match self {
+            Averaging::Basic(b) => &b.inv_measure,
+            Averaging::Dual(d) => &d.inv_measure,
+        }
+    }
+
+    /// The weights of a parcel at `x` in tet `tet`.
+    #[inline]
+    pub fn stencil(&self, mesh: &TrackMesh, x: &Vec3, tet: &Tet) -> Stencil {
+        match self {
+            Averaging::Basic(_) => Stencil {
+                cell: tet.cell,
+                face: tet.face,
+                a: 0,
+                b: 0,
+                w: [1.0, 0.0, 0.0, 0.0],
+            },
+            Averaging::Dual(d) => d.stencil(mesh, x, tet),
+        }
+    }
+
+    /// Add `v` (K components) with the parcel's weights into `data` (raw sums, not yet divided).
+    #[inline]
+    pub fn scatter<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        v: [f64; K],
+        data: &mut [[f64; K]],
+    ) {
+        match self {
+            Averaging::Basic(_) => {
+                let d = &mut data[s.cell as usize];
+                for k in 0..K {
+                    d[k] += v[k];
+                }
+            }
+            Averaging::Dual(dl) => dl.scatter(mesh, s, v, data),
+        }
+    }
+
+    /// The field's value at the parcel.
+    #[inline]
+    pub fn gather<const K: usize>(&self, mesh: &TrackMesh, s: &Stencil, data: &[[f64; K]]) -> [f64; K] {
+        match self {
+            Averaging::Basic(_) => data[s.cell as usize],
+            Averaging::Dual(dl) => dl.gather(mesh, s, data),
+        }
+    }
+
+    /// Gradient of scalar component `k` of `data` at the parcel at `x`. For `basic` it is the cell's
+    /// Gauss gradient, which [`Averaging::cell_gradients`] must have filled into `cell_grad`.
+    #[inline]
+    pub fn grad<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        data: &[[f64; K]],
+        k: usize,
+        cell_grad: &[Vec3],
+    ) -> Vec3 {
+        match self {
+            Averaging::Basic(_) => cell_grad[s.cell as usize],
+            Averaging::Dual(dl) => dl.grad(mesh, s, data, k),
+        }
+    }
+
+    /// For `basic`: the Gauss gradient (linear face interpolation, zero-gradient boundaries) of
+    /// component `k` of `data` into `out` (resized to the number of cells). Nothing for `dual`.
+    pub fn cell_gradients<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        data: &[[f64; K]],
+        k: usize,
+        out: &mut Vec<Vec3>,
+    ) {
+        if let Averaging::Basic(b) = self {
+            b.gauss_grad(mesh, data, k, out);
+        }
+    }
+
+    /// Divide raw sums by the slot measures (OpenFOAM's `average()`).
+    pub fn average<const K: usize>(&self, data: &mut [[f64; K]]) {
+        for (d, im) in data.iter_mut().zip(self.inv_measure()) {
+            for x in d.iter_mut() {
+                *x *= im;
+            }
+        }
+    }
+}
+
+/// Divide every component by `max(weight, SMALL)` (OpenFOAM's `average(weight)`, the weight an
+/// already averaged field).
+pub fn divide_by<const K: usize>(data: &mut [[f64; K]], weight: &[f64]) {
+    for (d, w) in data.iter_mut().zip(weight) {
+        let iw = 1.0 / w.max(SMALL);
+        for x in d.iter_mut() {
+            *x *= iw;
+        }
+    }
+}
+
+/// Zero a field of `n` slots, reusing its allocation.
+pub fn reset<const K: usize>(data: &mut Vec<[f64; K]>, n: usize) {
+    data.clear();
+    data.resize(n, [0.0; K]);
+}

@@ -1,0 +1,177 @@
+//! Stochastic return to isotropy (O'Rourke & Snider 2012, Chem. Eng. Sci. 80, 39; OpenFOAM
+//! `IsotropyModels/Stochastic`):
+//!
+//! 1. slot field `X = exp(-dt / tau)` from the time-scale model;
+//! 2. each parcel with `X(x_p) < U` (U uniform on [0, 1)) takes a new velocity
+//!    `u_mean + xi sqrt(uSqr / 3)`, xi a standard normal 3-vector;
+//! 3. conservation: with the mass-weighted mean u~ and mean-square fluctuation u~Sqr of the new
+//!    velocities (averaged like every other field), every parcel gets
+//!    `u_mean + (u_p - u~) sqrt(uSqr) / max(sqrt(u~Sqr), SMALL)`: the mean and the granular energy
+//!    of before the step are restored (exactly per cell with `basic` averaging).
+//!
+//! Random numbers: one stream per cell, `rng::stream(seed, step, Purpose::Mppic, cell)`, drawn for
+//! the cell's parcels in parcel order: the same result for any number of threads.
+//!
+//! Keywords: `stochasticCoeffs { timeScaleModel { type ...; alphaPacked ...; e ...; } }`.
+
+use crate::foam::dict::Dict;
+use crate::foam::error::Result;
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::track::TrackMesh;
+use crate::rng::{stream, Purpose};
+use crate::solid::mppic::averaging::{reset, Averaging, SMALL};
+use crate::solid::mppic::damping::relaxation::fill_one_by_tau;
+use crate::solid::mppic::time_scale::TimeScale;
+use crate::solid::mppic::{parcel_volume, velocity_average, Averages, ParcelsView, SyncPtr, MIN_LEN};
+use rand::Rng;
+use rand_distr::StandardNormal;
+use rayon::prelude::*;
+
+#[derive(Clone, Debug)]
+pub struct Stochastic {
+    pub time_scale: TimeScale,
+    x: Vec<[f64; 1]>,
+    /// Parcels sorted by cell (counting sort, parcel order within a cell) and the cell starts.
+    order: Vec<u32>,
+    start: Vec<u32>,
+    u_tilde: Vec<[f64; 4]>,
+    u_tilde_sqr: Vec<[f64; 1]>,
+    scratch: Vec<f64>,
+    /// Parcels resampled in the last step.
+    pub resampled: usize,
+}
+
+impl Stochastic {
+    pub fn new(time_scale: TimeScale) -> Stochastic {
+        Stochastic {
+            time_scale,
+            x: Vec::new(),
+            order: Vec::new(),
+            start: Vec::new(),
+            u_tilde: Vec::new(),
+            u_tilde_sqr: Vec::new(),
+            scratch: Vec::new(),
+            resampled: 0,
+        }
+    }
+
+    pub fn from_dict(d: &Dict) -> Result<Stochastic> {
+        Ok(Stochastic::new(TimeScale::from_dict(d.sub_dict("timeScaleModel")?)?))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply(
+        &mut self,
+        method: &Averaging,
+        a: &Averages,
+        mesh: &TrackMesh,
+        p: &ParcelsView,
+        out: &mut [Vec3],
+        dt: f64,
+        seed: u64,
+        step: u64,
+    ) {
+        let n = p.len();
+        fill_one_by_tau(&self.time_scale, a, &mut self.x);
+        for x in self.x.iter_mut() {
+            x[0] = (-dt * x[0]).exp();
+        }
+        // Parcels by cell.
+        let nc = mesh.n_cells();
+        self.start.clear();
+        self.start.resize(nc + 1, 0);
+        for t in p.tet {
+            self.start[t.cell as usize + 1] += 1;
+        }
+        for c in 0..nc {
+            self.start[c + 1] += self.start[c];
+        }
+        self.order.resize(n, 0);
+        {
+            let mut cursor: Vec<u32> = self.start[..nc].to_vec();
+            for (i, t) in p.tet.iter().enumerate() {
+                let c = t.cell as usize;
+                self.order[cursor[c] as usize] = i as u32;
+                cursor[c] += 1;
+            }
+        }
+        // Resample.
+        let ptr = SyncPtr(out.as_mut_ptr());
+        let (order, start, xs) = (&self.order, &self.start, &self.x);
+        let resampled: usize = (0..nc)
+            .into_par_iter()
+            .with_min_len(64)
+            .map(|c| {
+                let (s, e) = (start[c] as usize, start[c + 1] as usize);
+                if s == e {
+                    return 0;
+                }
+                let mut rng = stream(seed, step, Purpose::Mppic, c as u64);
+                let mut count = 0;
+                for &i in &order[s..e] {
+                    let i = i as usize;
+                    let st = &a.stencil[i];
+                    let x = method.gather(mesh, st, xs)[0];
+                    let u01: f64 = rng.gen();
+                    let v = if x < u01 {
+                        count += 1;
+                        let g = method.gather(mesh, st, &a.au);
+                        let u_rms = method.gather(mesh, st, &a.u_sqr)[0].max(0.0).sqrt();
+                        let xi = Vec3::new(
+                            rng.sample(StandardNormal),
+                            rng.sample(StandardNormal),
+                            rng.sample(StandardNormal),
+                        );
+                        Vec3::new(g[1], g[2], g[3]) + xi * (u_rms * (1.0f64 / 3.0).sqrt())
+                    } else {
+                        p.velocity[i]
+                    };
+                    // SAFETY: every parcel index appears once in `order`, so each element of `out`
+                    // is written by one task only, and `out` outlives the parallel loop.
+                    unsafe { *ptr.get().add(i) = v };
+                }
+                count
+            })
+            .sum();
+        self.resampled = resampled;
+        // Conservation correction.
+        velocity_average(method, mesh, p, a, out, &mut self.u_tilde);
+        self.scratch.resize(n, 0.0);
+        {
+            let ut = &self.u_tilde;
+            let outr: &[Vec3] = out;
+            self.scratch
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .for_each(|(i, s)| {
+                    let g = method.gather(mesh, &a.stencil[i], ut);
+                    let m = p.n_particle[i] * parcel_volume(p.d[i]) * p.rho[i];
+                    *s = m * (outr[i] - Vec3::new(g[1], g[2], g[3])).norm_squared();
+                });
+        }
+        reset(&mut self.u_tilde_sqr, method.n_slots());
+        for i in 0..n {
+            method.scatter(mesh, &a.stencil[i], [self.scratch[i]], &mut self.u_tilde_sqr);
+        }
+        method.average(&mut self.u_tilde_sqr);
+        for (x, m) in self.u_tilde_sqr.iter_mut().zip(&a.mass) {
+            x[0] /= m.max(SMALL);
+        }
+        let (ut, uts) = (&self.u_tilde, &self.u_tilde_sqr);
+        out[..n]
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, o)| {
+                let st = &a.stencil[i];
+                let g = method.gather(mesh, st, &a.au);
+                let u_rms = method.gather(mesh, st, &a.u_sqr)[0].max(0.0).sqrt();
+                let t = method.gather(mesh, st, ut);
+                let t_rms = method.gather(mesh, st, uts)[0].max(0.0).sqrt();
+                let u_mean = Vec3::new(g[1], g[2], g[3]);
+                let u_tilde = Vec3::new(t[1], t[2], t[3]);
+                *o = u_mean + (*o - u_tilde) * (u_rms / t_rms.max(SMALL));
+            });
+    }
+}

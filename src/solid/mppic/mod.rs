@@ -1,0 +1,527 @@
+//! MPPIC (multiphase particle-in-cell) for dense regolith: the sub-models of OpenFOAM's
+//! `MPPICCloud`, with MPPICFoam's keywords (`constant/kinematicCloudProperties`):
+//!
+//! ```text
+//! solution  { averagingMethod basic | dual; }
+//! subModels
+//! {
+//!     packingModel   none | explicit | implicit;    explicitCoeffs { ... }  implicitCoeffs { ... }
+//!     dampingModel   none | relaxation;             relaxationCoeffs { timeScaleModel { ... } }
+//!     isotropyModel  none | stochastic;             stochasticCoeffs { timeScaleModel { ... } }
+//! }
+//! ```
+//!
+//! The solid engine (`src/solid/`) moves the parcels and calls this module per step as OpenFOAM's
+//! `MPPICCloud::motion` does: after the normal move, [`Mppic::update_averages`] then
+//! [`Mppic::damping_correction`] (the engine moves every parcel by `u_corr dt` with walls and adds
+//! `u_corr` to its velocity), [`Mppic::update_averages`] then [`Mppic::packing_correction`] (same),
+//! [`Mppic::update_averages`] then [`Mppic::isotropy`] (velocities replaced, no move).
+//!
+//! Every family is a closed enum with one `from_dict` that holds the only string match; an unknown
+//! keyword lists the valid ones; a model selected without its coefficients dictionary is an error
+//! at the model keyword naming the missing dictionary. Physical parameters have no defaults.
+//! See `docs/mppic.md`.
+
+pub mod averaging;
+pub mod column;
+pub mod damping;
+pub mod isotropy;
+pub mod packing;
+pub mod particle_stress;
+pub mod time_scale;
+pub mod verify;
+
+use crate::foam::dict::{Dict, EntryKind};
+use crate::foam::error::{FoamError, Result};
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::locate::Tet;
+use crate::mesh::track::TrackMesh;
+use averaging::{divide_by, reset, Averaging, Stencil, SMALL};
+use damping::Damping;
+use isotropy::Isotropy;
+use packing::Packing;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// The parcels, column-wise, as the solid engine holds them.
+#[derive(Clone, Copy, Debug)]
+pub struct ParcelsView<'a> {
+    pub position: &'a [Vec3],
+    pub tet: &'a [Tet],
+    pub velocity: &'a [Vec3],
+    /// Particle diameter, m.
+    pub d: &'a [f64],
+    /// Particle density, kg/m3.
+    pub rho: &'a [f64],
+    /// Real particles per parcel.
+    pub n_particle: &'a [f64],
+}
+
+impl ParcelsView<'_> {
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+}
+
+/// Which averages the selected models read.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Needs {
+    pub u_sqr: bool,
+    pub radius: bool,
+    pub frequency: bool,
+}
+
+/// The averaged fields of the cloud (OpenFOAM's `volumeAverage`, `massAverage`, `rhoAverage`,
+/// `uAverage`, `uSqrAverage`, `radiusAverage`, `frequencyAverage`), one value per slot of the
+/// averaging method, and every parcel's stencil.
+#[derive(Clone, Debug, Default)]
+pub struct Averages {
+    pub stencil: Vec<Stencil>,
+    /// (alpha, u_x, u_y, u_z): volume fraction and mass-weighted mean velocity.
+    pub au: Vec<[f64; 4]>,
+    /// Mass per unit volume, kg/m3.
+    pub mass: Vec<f64>,
+    /// Mass-weighted particle density, kg/m3.
+    pub rho: Vec<[f64; 1]>,
+    /// Mass-weighted mean-square velocity fluctuation |u - u_mean|^2, m2/s2.
+    pub u_sqr: Vec<[f64; 1]>,
+    /// OpenFOAM's radius average sum(N V) / sum(N V^(2/3)) (= (pi/6)^(1/3) d for one size).
+    pub radius: Vec<[f64; 1]>,
+    /// Collision-frequency average sum(N f^2) / sum(N f), 1/s.
+    pub frequency: Vec<[f64; 1]>,
+    /// Cell volume fraction sum(N V) / V_cell (what MPPICFoam reports and writes).
+    pub cell_alpha: Vec<f64>,
+    pub max_alpha: f64,
+    /// Per-parcel scratch.
+    scratch: Vec<[f64; 2]>,
+    sums6: Vec<[f64; 6]>,
+    sums2: Vec<[f64; 2]>,
+}
+
+/// The MPPIC sub-models of a cloud and their working fields.
+#[derive(Clone, Debug)]
+pub struct Mppic {
+    pub averaging: Averaging,
+    pub packing: Option<Packing>,
+    pub damping: Option<Damping>,
+    pub isotropy: Option<Isotropy>,
+    pub needs: Needs,
+    pub avg: Averages,
+    /// Gravity (m/s2) and carrier density (kg/m3) for the implicit model's gravity flux.
+    pub gravity: Option<(Vec3, f64)>,
+    time: [Duration; 4],
+}
+
+/// `packingModel`, `dampingModel`, `isotropyModel` keywords.
+pub const PACKING: &[&str] = &["none", "explicit", "implicit"];
+pub const DAMPING: &[&str] = &["none", "relaxation"];
+pub const ISOTROPY: &[&str] = &["none", "stochastic"];
+
+/// The coefficients dictionary `<model>Coeffs` of the model selected by `key` in `sub_models`;
+/// an error at the model keyword naming the missing dictionary when it is absent.
+pub fn coeffs<'a>(sub_models: &'a Dict, key: &str, model: &str) -> Result<&'a Dict> {
+    let name = format!("{model}Coeffs");
+    match sub_models.get(&name) {
+        Some(e) => match &e.kind {
+            EntryKind::Dict(d) => Ok(d),
+            EntryKind::Value(_) => Err(FoamError::at_key(
+                &e.key_loc,
+                &name,
+                format!("expected a sub-dictionary {name} {{ ... }}, found a value"),
+            )),
+        },
+        None => {
+            let loc = sub_models.value(key)?.loc.clone();
+            Err(FoamError::at_key(
+                &loc,
+                key,
+                format!(
+                    "{key} {model} needs its coefficients dictionary '{name} {{ ... }}' in \
+                     subModels; it is missing"
+                ),
+            ))
+        }
+    }
+}
+
+/// A required number > 0 (and finite).
+pub fn read_positive(d: &Dict, key: &str) -> Result<f64> {
+    let x: f64 = d.lookup(key)?;
+    if !(x > 0.0 && x.is_finite()) {
+        return Err(FoamError::at_key(
+            &d.value(key)?.loc,
+            key,
+            format!("must be a finite number > 0; found {x}"),
+        ));
+    }
+    Ok(x)
+}
+
+/// A required volume fraction strictly between 0 and 1.
+pub fn read_fraction(d: &Dict, key: &str) -> Result<f64> {
+    let x: f64 = d.lookup(key)?;
+    if !(x > 0.0 && x < 1.0) {
+        return Err(FoamError::at_key(
+            &d.value(key)?.loc,
+            key,
+            format!("a volume fraction must lie in (0, 1); found {x}"),
+        ));
+    }
+    Ok(x)
+}
+
+/// A required coefficient of restitution in [0, 1].
+pub fn read_restitution(d: &Dict, key: &str) -> Result<f64> {
+    let x: f64 = d.lookup(key)?;
+    if !(0.0..=1.0).contains(&x) {
+        return Err(FoamError::at_key(
+            &d.value(key)?.loc,
+            key,
+            format!("a coefficient of restitution must lie in [0, 1]; found {x}"),
+        ));
+    }
+    Ok(x)
+}
+
+impl Mppic {
+    /// The MPPIC models of `constant/kinematicCloudProperties` (its root dictionary); `None` when
+    /// packing, damping and isotropy are all `none`.
+    pub fn from_dict(cloud_properties: &Dict, mesh: &TrackMesh) -> Result<Option<Mppic>> {
+        let sub = cloud_properties.sub_dict("subModels")?;
+        let packing = match sub.lookup_choice("packingModel", PACKING)? {
+            "none" => None,
+            m => Some(Packing::from_dict(m, coeffs(sub, "packingModel", m)?, mesh)?),
+        };
+        let damping = match sub.lookup_choice("dampingModel", DAMPING)? {
+            "none" => None,
+            m => Some(Damping::from_dict(m, coeffs(sub, "dampingModel", m)?)?),
+        };
+        let isotropy = match sub.lookup_choice("isotropyModel", ISOTROPY)? {
+            "none" => None,
+            m => Some(Isotropy::from_dict(m, coeffs(sub, "isotropyModel", m)?)?),
+        };
+        if packing.is_none() && damping.is_none() && isotropy.is_none() {
+            return Ok(None);
+        }
+        let solution = cloud_properties.sub_dict("solution")?;
+        let averaging = Averaging::from_dict(solution, mesh)?;
+        Ok(Some(Mppic::new(averaging, packing, damping, isotropy)))
+    }
+
+    /// Assemble from models built in code.
+    pub fn new(
+        averaging: Averaging,
+        packing: Option<Packing>,
+        damping: Option<Damping>,
+        isotropy: Option<Isotropy>,
+    ) -> Mppic {
+        let mut needs = Needs::default();
+        let mut ts = Vec::new();
+        if let Some(d) = &damping {
+            ts.push(d.time_scale());
+        }
+        if let Some(i) = &isotropy {
+            ts.push(i.time_scale());
+            needs.u_sqr = true;
+        }
+        if damping.is_some() {
+            needs.u_sqr = true;
+        }
+        for t in ts {
+            if t.needs_frequency() {
+                needs.frequency = true;
+                needs.radius = true;
+            } else {
+                needs.radius = true;
+                needs.u_sqr = true;
+            }
+        }
+        if let Some(p) = &packing {
+            if p.needs_usqr() {
+                needs.u_sqr = true;
+            }
+        }
+        Mppic {
+            averaging,
+            packing,
+            damping,
+            isotropy,
+            needs,
+            avg: Averages::default(),
+            gravity: None,
+            time: [Duration::ZERO; 4],
+        }
+    }
+
+    /// Gravity and carrier density for the implicit model's `applyGravity` (the solid engine sets
+    /// them from `constant/g` and the gas; 0 carrier density in vacuum).
+    pub fn set_gravity(&mut self, g: Vec3, rho_carrier: f64) {
+        self.gravity = Some((g, rho_carrier));
+    }
+
+    /// Lines for the log and `rarefoam check`.
+    pub fn report(&self) -> Vec<String> {
+        let mut v = vec![format!("MPPIC: averagingMethod {}", self.averaging.name())];
+        if let Some(p) = &self.packing {
+            v.push(format!("MPPIC: packingModel {}", p.describe()));
+        }
+        if let Some(d) = &self.damping {
+            v.push(format!("MPPIC: dampingModel relaxation ({})", d.time_scale().name()));
+        }
+        if let Some(i) = &self.isotropy {
+            v.push(format!("MPPIC: isotropyModel stochastic ({})", i.time_scale().name()));
+        }
+        v
+    }
+
+    /// Recompute every average from the parcels (OpenFOAM's `updateAverages`).
+    pub fn update_averages(&mut self, mesh: &TrackMesh, p: &ParcelsView) {
+        let t0 = Instant::now();
+        update_averages(&self.averaging, self.needs, mesh, p, &mut self.avg);
+        self.time[0] += t0.elapsed();
+    }
+
+    /// Damping correction velocities into `out` (one per parcel); false when there is no damping
+    /// model. Call after [`Mppic::update_averages`].
+    pub fn damping_correction(
+        &mut self,
+        mesh: &TrackMesh,
+        p: &ParcelsView,
+        dt: f64,
+        out: &mut [Vec3],
+    ) -> bool {
+        let Some(d) = &mut self.damping else {
+            return false;
+        };
+        let t0 = Instant::now();
+        d.correct(&self.averaging, &self.avg, mesh, p, dt, out);
+        self.time[2] += t0.elapsed();
+        true
+    }
+
+    /// Packing correction velocities into `out`; false when there is no packing model.
+    pub fn packing_correction(
+        &mut self,
+        mesh: &TrackMesh,
+        p: &ParcelsView,
+        dt: f64,
+        out: &mut [Vec3],
+    ) -> bool {
+        let Some(pk) = &mut self.packing else {
+            return false;
+        };
+        let t0 = Instant::now();
+        pk.correct(&self.averaging, &self.avg, mesh, p, dt, self.gravity, out);
+        self.time[1] += t0.elapsed();
+        true
+    }
+
+    /// New velocities of every parcel after the return to isotropy into `velocity_out`; false (and
+    /// `velocity_out` untouched) when there is no isotropy model.
+    #[allow(clippy::too_many_arguments)]
+    pub fn isotropy(
+        &mut self,
+        mesh: &TrackMesh,
+        p: &ParcelsView,
+        velocity_out: &mut [Vec3],
+        dt: f64,
+        seed: u64,
+        step: u64,
+    ) -> bool {
+        let Some(iso) = &mut self.isotropy else {
+            return false;
+        };
+        let t0 = Instant::now();
+        iso.apply(&self.averaging, &self.avg, mesh, p, velocity_out, dt, seed, step);
+        self.time[3] += t0.elapsed();
+        true
+    }
+
+    /// Cell volume fraction sum(N V) / V_cell of the last averaging update.
+    pub fn alpha(&self) -> &[f64] {
+        &self.avg.cell_alpha
+    }
+
+    /// The largest cell volume fraction of the last averaging update.
+    pub fn max_alpha(&self) -> f64 {
+        self.avg.max_alpha
+    }
+
+    /// Wall time spent in averaging, packing, damping and isotropy since the start.
+    pub fn timings(&self) -> Vec<(&'static str, Duration)> {
+        vec![
+            ("averaging", self.time[0]),
+            ("packing", self.time[1]),
+            ("damping", self.time[2]),
+            ("isotropy", self.time[3]),
+        ]
+    }
+}
+
+/// Parcel mass and volume.
+#[inline]
+pub fn parcel_volume(d: f64) -> f64 {
+    std::f64::consts::PI / 6.0 * d * d * d
+}
+
+/// Minimum parcels per rayon task.
+pub(crate) const MIN_LEN: usize = 2048;
+
+fn update_averages(
+    method: &Averaging,
+    needs: Needs,
+    mesh: &TrackMesh,
+    p: &ParcelsView,
+    a: &mut Averages,
+) {
+    let n = p.len();
+    let ns = method.n_slots();
+    a.stencil.resize(n, Stencil::default());
+    a.stencil
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, s)| *s = method.stencil(mesh, &p.position[i], &p.tet[i]));
+
+    // Volume, mass, density and momentum, and the cell volume fraction.
+    reset(&mut a.sums6, ns);
+    a.cell_alpha.clear();
+    a.cell_alpha.resize(mesh.n_cells(), 0.0);
+    for i in 0..n {
+        let v = parcel_volume(p.d[i]);
+        let nv = p.n_particle[i] * v;
+        let m = nv * p.rho[i];
+        let u = p.velocity[i];
+        method.scatter(
+            mesh,
+            &a.stencil[i],
+            [nv, m, m * p.rho[i], m * u.x, m * u.y, m * u.z],
+            &mut a.sums6,
+        );
+        a.cell_alpha[p.tet[i].cell as usize] += nv;
+    }
+    let mut max_alpha = 0.0f64;
+    for (x, v) in a.cell_alpha.iter_mut().zip(&mesh.geom.cell_volumes) {
+        *x /= v;
+        max_alpha = max_alpha.max(*x);
+    }
+    a.max_alpha = max_alpha;
+    method.average(&mut a.sums6);
+    a.au.resize(ns, [0.0; 4]);
+    a.mass.resize(ns, 0.0);
+    a.rho.resize(ns, [0.0]);
+    for (k, s) in a.sums6.iter().enumerate() {
+        let im = 1.0 / s[1].max(SMALL);
+        a.mass[k] = s[1];
+        a.rho[k] = [s[2] * im];
+        a.au[k] = [s[0], s[3] * im, s[4] * im, s[5] * im];
+    }
+
+    let m_of = |i: usize| p.n_particle[i] * parcel_volume(p.d[i]) * p.rho[i];
+    a.scratch.resize(n, [0.0; 2]);
+    if needs.u_sqr {
+        // Mass-weighted squared deviation from the mean velocity at the parcel.
+        a.scratch
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, s)| {
+                let g = method.gather(mesh, &a.stencil[i], &a.au);
+                let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
+                s[0] = m_of(i) * du.norm_squared();
+            });
+        reset(&mut a.sums2, ns);
+        for i in 0..n {
+            method.scatter(mesh, &a.stencil[i], [a.scratch[i][0], 0.0], &mut a.sums2);
+        }
+        method.average(&mut a.sums2);
+        a.u_sqr.resize(ns, [0.0]);
+        for (k, s) in a.sums2.iter().enumerate() {
+            a.u_sqr[k] = [s[0] / a.mass[k].max(SMALL)];
+        }
+    } else {
+        a.u_sqr.clear();
+        a.u_sqr.resize(ns, [0.0]);
+    }
+    if needs.radius {
+        reset(&mut a.sums2, ns);
+        for i in 0..n {
+            let v = parcel_volume(p.d[i]);
+            method.scatter(
+                mesh,
+                &a.stencil[i],
+                [p.n_particle[i] * v.powf(2.0 / 3.0), 0.0],
+                &mut a.sums2,
+            );
+        }
+        method.average(&mut a.sums2);
+        a.radius.resize(ns, [0.0]);
+        for (k, s) in a.sums2.iter().enumerate() {
+            a.radius[k] = [a.au[k][0] / s[0].max(SMALL)];
+        }
+    }
+    if needs.frequency {
+        a.scratch
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, s)| {
+                let st = &a.stencil[i];
+                let g = method.gather(mesh, st, &a.au);
+                let r = method.gather(mesh, st, &a.radius)[0];
+                let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
+                let h = 0.5 * p.d[i] + r;
+                let f = if r > 0.0 {
+                    0.75 * g[0] / (r * r * r) * h * h * du.norm()
+                } else {
+                    0.0
+                };
+                *s = [p.n_particle[i] * f * f, p.n_particle[i] * f];
+            });
+        reset(&mut a.sums2, ns);
+        for i in 0..n {
+            method.scatter(mesh, &a.stencil[i], a.scratch[i], &mut a.sums2);
+        }
+        method.average(&mut a.sums2);
+        a.frequency.resize(ns, [0.0]);
+        for (k, s) in a.sums2.iter().enumerate() {
+            a.frequency[k] = [s[0] / s[1].max(SMALL)];
+        }
+    }
+}
+
+/// Mass-weighted average of `velocity` (deposit, average, divide by the mass average) into `out`,
+/// reusing `sums`.
+pub(crate) fn velocity_average(
+    method: &Averaging,
+    mesh: &TrackMesh,
+    p: &ParcelsView,
+    a: &Averages,
+    velocity: &[Vec3],
+    sums: &mut Vec<[f64; 4]>,
+) {
+    reset(sums, method.n_slots());
+    for i in 0..p.len() {
+        let m = p.n_particle[i] * parcel_volume(p.d[i]) * p.rho[i];
+        let u = velocity[i];
+        method.scatter(mesh, &a.stencil[i], [0.0, m * u.x, m * u.y, m * u.z], sums);
+    }
+    method.average(sums);
+    divide_by(sums, &a.mass);
+}
+
+/// A pointer that may be shared between rayon tasks writing disjoint elements.
+#[derive(Clone, Copy)]
+pub(crate) struct SyncPtr<T>(pub *mut T);
+unsafe impl<T> Send for SyncPtr<T> {}
+unsafe impl<T> Sync for SyncPtr<T> {}
+
+impl<T> SyncPtr<T> {
+    /// The raw pointer (a method, so closures capture the whole wrapper).
+    pub fn get(&self) -> *mut T {
+        self.0
+    }
+}

@@ -1,0 +1,147 @@
+//! Explicit packing (Snider 2001, J. Comput. Phys. 170, 523; OpenFOAM `PackingModels/Explicit`).
+//!
+//! The particle stress tau is evaluated slot by slot from the averaged volume fraction (and density
+//! and fluctuation for `Lun`) and kept as an averaged field, so its gradient is read at the parcel
+//! like any average. For each parcel, with alpha, grad alpha, the mean velocity and grad tau read at
+//! it: if it moves towards denser packing, `(u_p - u_mean) . grad alpha > 0`,
+//! `dU = -dt grad tau / (rho_p alpha)`, else 0 (rarefiedMultiphaseFoam's SMALL is added to alpha);
+//! then the limiter (`correctionLimitingMethod { type ...; e ...; }`):
+//! - `noCorrectionLimiting`: dU;
+//! - `absolute`: `minMod(dU, -(1 + e)(u_p - u_mean) |u_p| / max(|u_p - u_mean|, SMALL))`;
+//! - `relative`: `minMod(dU, -(1 + e)(u_p - u_mean))`;
+//!
+//! with OpenFOAM's `minMod(a, b)`: component by component, whichever has the smaller magnitude (no
+//! sign test).
+
+use crate::foam::dict::Dict;
+use crate::foam::error::Result;
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::track::TrackMesh;
+use crate::solid::mppic::averaging::{Averaging, SMALL};
+use crate::solid::mppic::particle_stress::ParticleStress;
+use crate::solid::mppic::{Averages, ParcelsView, MIN_LEN};
+use rayon::prelude::*;
+
+/// The keywords of `correctionLimitingMethod { type ...; }`.
+pub const LIMITERS: &[&str] = &["noCorrectionLimiting", "absolute", "relative"];
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Limiter {
+    None,
+    Absolute { e: f64 },
+    Relative { e: f64 },
+}
+
+impl Limiter {
+    pub fn from_dict(d: &Dict) -> Result<Limiter> {
+        Ok(match d.lookup_choice("type", LIMITERS)? {
+            "noCorrectionLimiting" => Limiter::None,
+            "absolute" => Limiter::Absolute {
+                e: crate::solid::mppic::read_restitution(d, "e")?,
+            },
+            _ => Limiter::Relative {
+                e: crate::solid::mppic::read_restitution(d, "e")?,
+            },
+        })
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Limiter::None => "noCorrectionLimiting",
+            Limiter::Absolute { .. } => "absolute",
+            Limiter::Relative { .. } => "relative",
+        }
+    }
+
+    /// The limited correction for parcel velocity `u_p`, raw correction `du`, mean `u_mean`.
+    #[inline]
+    pub fn limit(&self, u_p: Vec3, du: Vec3, u_mean: Vec3) -> Vec3 {
+        let u_rel = u_p - u_mean;
+        match *self {
+            Limiter::None => du,
+            Limiter::Absolute { e } => {
+                let b = -(1.0 + e) * u_rel * (u_p.norm() / u_rel.norm().max(SMALL));
+                min_mod(du, b)
+            }
+            Limiter::Relative { e } => min_mod(du, -(1.0 + e) * u_rel),
+        }
+    }
+}
+
+/// OpenFOAM's `minMod` of two vectors: componentwise, the argument of smaller magnitude (the second
+/// on a tie).
+#[inline]
+pub fn min_mod(a: Vec3, b: Vec3) -> Vec3 {
+    let m = |x: f64, y: f64| if x.abs() < y.abs() { x } else { y };
+    Vec3::new(m(a.x, b.x), m(a.y, b.y), m(a.z, b.z))
+}
+
+#[derive(Clone, Debug)]
+pub struct Explicit {
+    pub stress: ParticleStress,
+    pub limiter: Limiter,
+    tau: Vec<[f64; 1]>,
+    grad_alpha: Vec<Vec3>,
+    grad_tau: Vec<Vec3>,
+}
+
+impl Explicit {
+    pub fn new(stress: ParticleStress, limiter: Limiter) -> Explicit {
+        Explicit {
+            stress,
+            limiter,
+            tau: Vec::new(),
+            grad_alpha: Vec::new(),
+            grad_tau: Vec::new(),
+        }
+    }
+
+    /// `explicitCoeffs { particleStressModel { ... } correctionLimitingMethod { ... } }`.
+    pub fn from_dict(d: &Dict) -> Result<Explicit> {
+        Ok(Explicit::new(
+            ParticleStress::from_dict(d.sub_dict("particleStressModel")?)?,
+            Limiter::from_dict(d.sub_dict("correctionLimitingMethod")?)?,
+        ))
+    }
+
+    pub fn correct(
+        &mut self,
+        method: &Averaging,
+        a: &Averages,
+        mesh: &TrackMesh,
+        p: &ParcelsView,
+        dt: f64,
+        out: &mut [Vec3],
+    ) {
+        let ns = method.n_slots();
+        self.tau.resize(ns, [0.0]);
+        let st = &self.stress;
+        self.tau
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(k, t)| t[0] = st.tau(a.au[k][0], a.rho[k][0], a.u_sqr[k][0]));
+        method.cell_gradients(mesh, &a.au, 0, &mut self.grad_alpha);
+        method.cell_gradients(mesh, &self.tau, 0, &mut self.grad_tau);
+        let (tau, ga, gt, lim) = (&self.tau, &self.grad_alpha, &self.grad_tau, self.limiter);
+        out[..p.len()]
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, o)| {
+                let s = &a.stencil[i];
+                let g = method.gather(mesh, s, &a.au);
+                let alpha = g[0];
+                let u_mean = Vec3::new(g[1], g[2], g[3]);
+                let alpha_grad = method.grad(mesh, s, &a.au, 0, ga);
+                let tau_grad = method.grad(mesh, s, tau, 0, gt);
+                let u_p = p.velocity[i];
+                let du = if (u_p - u_mean).dot(&alpha_grad) > 0.0 {
+                    -dt * tau_grad / (p.rho[i] * (alpha + SMALL))
+                } else {
+                    Vec3::zeros()
+                };
+                *o = lim.limit(u_p, du, u_mean);
+            });
+    }
+}

@@ -1,0 +1,356 @@
+//! Implicit packing (OpenFOAM `PackingModels/Implicit`), step by step as OpenFOAM computes it:
+//!
+//! 1. alpha* = max(theta, alphaMin) per cell (theta the cell volume fraction), rho = max(rhoAverage,
+//!    rhoMin), tau' = d tau / d alpha per cell; all with zero-gradient boundaries.
+//! 2. With `applyGravity`: the face flux per unit alpha `phi_G = dt (g . S_f) (1 - rho_c/rho)_f`.
+//! 3. Solve `(alpha - alpha*)/dt - div((dt tau'/rho)_f grad alpha) + div(phi_G alpha) = 0`
+//!    (finite volumes: linear face interpolation, orthogonal Laplacian `|S_f| / |d . n|`, the
+//!    convective face value linear, zero-gradient boundaries; BiCGStab with a Jacobi
+//!    preconditioner to a relative residual of 1e-10).
+//! 4. Correction flux `phi_c = (face flux of the solved operator) / alpha_f`.
+//! 5. With `applyLimiting`: `phi = (u_mean)_f . S_f` (zero on boundary faces); take phi_G out of
+//!    phi_c; per face keep phi_c if `phi phi_c < 0`, else `max(phi_c - phi, 0)` for `phi_c > 0`
+//!    and `min(phi_c - phi, 0)` otherwise; put phi_G back.
+//! 6. Cell correction velocity `U_c = reconstruct(phi_c)` (`(sum S S/|S|)^-1 sum S phi_c/|S|`).
+//! 7. Per parcel on tet face f (unit normal n, area |S|) with cell barycentric coordinate t:
+//!    `dU = U_c + (1 - t) n (phi_c,f / |S| - U_c . n)`.
+//!
+//! As in OpenFOAM, `applyGravity` makes the packing correction carry gravity (`dt g` per step):
+//! a case that uses it leaves gravity out of the particle forces (the MPPICFoam `column` tutorial
+//! does so). The non-orthogonal correction of `Gauss linear corrected` is not applied: on a
+//! non-orthogonal mesh the Laplacian is the orthogonal part only.
+//!
+//! Keywords: `alphaMin`, `rhoMin`, `applyLimiting`, `applyGravity`, `particleStressModel { ... }`.
+
+use crate::foam::dict::Dict;
+use crate::foam::error::Result;
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::geometry::dot;
+use crate::mesh::track::TrackMesh;
+use crate::solid::mppic::averaging::Averaging;
+use crate::solid::mppic::particle_stress::ParticleStress;
+use crate::solid::mppic::{Averages, ParcelsView, MIN_LEN};
+use nalgebra::Matrix3;
+use rayon::prelude::*;
+
+#[derive(Clone, Debug)]
+pub struct Implicit {
+    pub stress: ParticleStress,
+    pub alpha_min: f64,
+    pub rho_min: f64,
+    pub apply_limiting: bool,
+    pub apply_gravity: bool,
+    /// Linear interpolation weight of the owner, |S|/|d.n| per internal face.
+    weight: Vec<f64>,
+    delta: Vec<f64>,
+    /// Inverse of sum_f S S / |S| per cell (for reconstruct).
+    recon: Vec<Matrix3<f64>>,
+    /// Last solution: corrected face flux and cell correction velocity.
+    pub phi_c: Vec<f64>,
+    pub u_c: Vec<Vec3>,
+    /// Solver iterations of the last solve.
+    pub iterations: usize,
+    warned_gravity: bool,
+}
+
+impl Implicit {
+    pub fn from_dict(d: &Dict, mesh: &TrackMesh) -> Result<Implicit> {
+        let stress = ParticleStress::from_dict(d.sub_dict("particleStressModel")?)?;
+        let alpha_min = crate::solid::mppic::read_fraction(d, "alphaMin")?;
+        let rho_min = crate::solid::mppic::read_positive(d, "rhoMin")?;
+        let apply_limiting: bool = d.lookup("applyLimiting")?;
+        let apply_gravity: bool = d.lookup("applyGravity")?;
+        Ok(Implicit::new(
+            stress,
+            alpha_min,
+            rho_min,
+            apply_limiting,
+            apply_gravity,
+            mesh,
+        ))
+    }
+
+    pub fn new(
+        stress: ParticleStress,
+        alpha_min: f64,
+        rho_min: f64,
+        apply_limiting: bool,
+        apply_gravity: bool,
+        mesh: &TrackMesh,
+    ) -> Implicit {
+        let g = &mesh.geom;
+        let m = &mesh.mesh;
+        let nif = m.n_internal_faces();
+        let mut weight = Vec::with_capacity(nif);
+        let mut delta = Vec::with_capacity(nif);
+        for f in 0..nif {
+            let s = &g.face_areas[f];
+            let o = m.owner[f] as usize;
+            let n = m.neighbour[f] as usize;
+            let d_own = dot(s, &(g.face_centres[f] - g.cell_centres[o])).abs();
+            let d_nei = dot(s, &(g.cell_centres[n] - g.face_centres[f])).abs();
+            weight.push(d_nei / (d_own + d_nei).max(1e-300));
+            let sm = s.norm();
+            let dn = dot(&(g.cell_centres[n] - g.cell_centres[o]), s).abs() / sm.max(1e-300);
+            delta.push(sm / dn.max(1e-300));
+        }
+        let mut sums = vec![Matrix3::<f64>::zeros(); mesh.n_cells()];
+        for f in 0..m.n_faces() {
+            let s = g.face_areas[f];
+            let t = s * s.transpose() / s.norm().max(1e-300);
+            sums[m.owner[f] as usize] += t;
+            if f < nif {
+                sums[m.neighbour[f] as usize] += t;
+            }
+        }
+        let recon = sums
+            .into_iter()
+            .map(|t| t.try_inverse().unwrap_or_else(Matrix3::zeros))
+            .collect();
+        Implicit {
+            stress,
+            alpha_min,
+            rho_min,
+            apply_limiting,
+            apply_gravity,
+            weight,
+            delta,
+            recon,
+            phi_c: Vec::new(),
+            u_c: Vec::new(),
+            iterations: 0,
+            warned_gravity: false,
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub fn correct(
+        &mut self,
+        method: &Averaging,
+        a: &Averages,
+        mesh: &TrackMesh,
+        p: &ParcelsView,
+        dt: f64,
+        gravity: Option<(Vec3, f64)>,
+        out: &mut [Vec3],
+    ) {
+        let m = &mesh.mesh;
+        let g = &mesh.geom;
+        let nc = mesh.n_cells();
+        let nif = m.n_internal_faces();
+        let nf = m.n_faces();
+        // Cell values: the first n_cells slots are the cell data for both averaging methods.
+        let alpha0: Vec<f64> = a.cell_alpha.iter().map(|x| x.max(self.alpha_min)).collect();
+        let rho: Vec<f64> = (0..nc).map(|c| a.rho[c][0].max(self.rho_min)).collect();
+        let gamma_c: Vec<f64> = (0..nc)
+            .map(|c| dt * self.stress.dtau_dalpha(alpha0[c], rho[c], a.u_sqr[c][0]) / rho[c])
+            .collect();
+        let (gvec, rho_c) = match (self.apply_gravity, gravity) {
+            (true, Some(gr)) => gr,
+            (true, None) => {
+                if !self.warned_gravity {
+                    eprintln!(
+                        "warning: MPPIC implicit packing: applyGravity is on but the solid phase \
+                         gave no gravity; the gravity flux is left out"
+                    );
+                    self.warned_gravity = true;
+                }
+                (Vec3::zeros(), 0.0)
+            }
+            (false, _) => (Vec3::zeros(), 0.0),
+        };
+        let buoy = |c: usize| 1.0 - rho_c / rho[c];
+        let lin = |f: usize, x: &dyn Fn(usize) -> f64| {
+            if f < nif {
+                let w = self.weight[f];
+                w * x(m.owner[f] as usize) + (1.0 - w) * x(m.neighbour[f] as usize)
+            } else {
+                x(m.owner[f] as usize)
+            }
+        };
+        let phi_g: Vec<f64> = (0..nf)
+            .map(|f| dt * dot(&gvec, &g.face_areas[f]) * lin(f, &buoy))
+            .collect();
+        let gamma_f: Vec<f64> = (0..nif).map(|f| lin(f, &|c| gamma_c[c])).collect();
+
+        // Matrix A alpha = b, A = diag + off-diagonal by faces (owner row: upper, neighbour row:
+        // lower), divided through by the cell volume.
+        let mut diag: Vec<f64> = (0..nc).map(|c| g.cell_volumes[c] / dt).collect();
+        let b: Vec<f64> = (0..nc).map(|c| g.cell_volumes[c] / dt * alpha0[c]).collect();
+        let mut upper = vec![0.0; nif];
+        let mut lower = vec![0.0; nif];
+        for f in 0..nif {
+            let (o, n) = (m.owner[f] as usize, m.neighbour[f] as usize);
+            let dcoef = gamma_f[f] * self.delta[f];
+            let w = self.weight[f];
+            // Diffusion: -dcoef (alpha_n - alpha_o) in the owner row, -dcoef (alpha_o - alpha_n)
+            // in the neighbour row; convection: +phi (w a_o + (1-w) a_n) out of the owner.
+            diag[o] += dcoef + phi_g[f] * w;
+            upper[f] = -dcoef + phi_g[f] * (1.0 - w);
+            diag[n] += dcoef - phi_g[f] * (1.0 - w);
+            lower[f] = -dcoef - phi_g[f] * w;
+        }
+        for f in nif..nf {
+            diag[m.owner[f] as usize] += phi_g[f];
+        }
+        let apply = |x: &[f64], y: &mut [f64]| {
+            for c in 0..nc {
+                y[c] = diag[c] * x[c];
+            }
+            for f in 0..nif {
+                let (o, n) = (m.owner[f] as usize, m.neighbour[f] as usize);
+                y[o] += upper[f] * x[n];
+                y[n] += lower[f] * x[o];
+            }
+        };
+        let mut alpha = alpha0.clone();
+        self.iterations = bicgstab(&apply, &diag, &b, &mut alpha, 1e-10, 1000);
+
+        // Face flux of the operator and the correction flux.
+        self.phi_c.clear();
+        self.phi_c.resize(nf, 0.0);
+        for f in 0..nf {
+            let o = m.owner[f] as usize;
+            let (af, flux) = if f < nif {
+                let n = m.neighbour[f] as usize;
+                let w = self.weight[f];
+                let af = w * alpha[o] + (1.0 - w) * alpha[n];
+                (
+                    af,
+                    phi_g[f] * af - gamma_f[f] * self.delta[f] * (alpha[n] - alpha[o]),
+                )
+            } else {
+                (alpha[o], phi_g[f] * alpha[o])
+            };
+            self.phi_c[f] = flux / af.max(1e-300);
+        }
+        if self.apply_limiting {
+            for f in 0..nf {
+                let phi = if f < nif {
+                    let (o, n) = (m.owner[f] as usize, m.neighbour[f] as usize);
+                    let w = self.weight[f];
+                    let uo = Vec3::new(a.au[o][1], a.au[o][2], a.au[o][3]);
+                    let un = Vec3::new(a.au[n][1], a.au[n][2], a.au[n][3]);
+                    dot(&(uo * w + un * (1.0 - w)), &g.face_areas[f])
+                } else {
+                    0.0
+                };
+                let mut c = self.phi_c[f] - phi_g[f];
+                if phi * c < 0.0 {
+                } else if c > 0.0 {
+                    c = (c - phi).max(0.0);
+                } else {
+                    c = (c - phi).min(0.0);
+                }
+                self.phi_c[f] = c + phi_g[f];
+            }
+        }
+        // Reconstruct the cell velocity.
+        let mut sum = vec![Vec3::zeros(); nc];
+        for f in 0..nf {
+            let s = g.face_areas[f];
+            let v = s * (self.phi_c[f] / s.norm().max(1e-300));
+            sum[m.owner[f] as usize] += v;
+            if f < nif {
+                sum[m.neighbour[f] as usize] += v;
+            }
+        }
+        self.u_c.clear();
+        self.u_c
+            .extend((0..nc).map(|c| self.recon[c] * sum[c]));
+
+        // Per parcel.
+        let (u_c, phi_c) = (&self.u_c, &self.phi_c);
+        out[..p.len()]
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, o)| {
+                let t = &p.tet[i];
+                let uc = u_c[t.cell as usize];
+                let s = g.face_areas[t.face as usize];
+                let smag = s.norm();
+                if smag == 0.0 {
+                    *o = uc;
+                    return;
+                }
+                let n = s / smag;
+                let b0 = match method {
+                    Averaging::Basic(_) => crate::solid::mppic::averaging::dual::barycentric(
+                        mesh,
+                        &p.position[i],
+                        t,
+                    )[0],
+                    Averaging::Dual(_) => a.stencil[i].w[0],
+                };
+                *o = uc + n * ((1.0 - b0) * (phi_c[t.face as usize] / smag - uc.dot(&n)));
+            });
+    }
+}
+
+/// BiCGStab (van der Vorst 1992) with a Jacobi preconditioner; returns the iterations used.
+fn bicgstab(
+    apply: &dyn Fn(&[f64], &mut [f64]),
+    diag: &[f64],
+    b: &[f64],
+    x: &mut [f64],
+    rel_tol: f64,
+    max_iter: usize,
+) -> usize {
+    let n = b.len();
+    let dotv = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let mut r = vec![0.0; n];
+    apply(x, &mut r);
+    for i in 0..n {
+        r[i] = b[i] - r[i];
+    }
+    let norm_b = dotv(b, b).sqrt().max(1e-300);
+    if dotv(&r, &r).sqrt() <= rel_tol * norm_b {
+        return 0;
+    }
+    let r0 = r.clone();
+    let (mut rho, mut alpha, mut omega) = (1.0, 1.0, 1.0);
+    let mut v = vec![0.0; n];
+    let mut pv = vec![0.0; n];
+    let mut y = vec![0.0; n];
+    let mut z = vec![0.0; n];
+    let mut s = vec![0.0; n];
+    let mut t = vec![0.0; n];
+    for it in 1..=max_iter {
+        let rho1 = dotv(&r0, &r);
+        if rho1 == 0.0 {
+            return it;
+        }
+        let beta = (rho1 / rho) * (alpha / omega);
+        for i in 0..n {
+            pv[i] = r[i] + beta * (pv[i] - omega * v[i]);
+            y[i] = pv[i] / diag[i];
+        }
+        apply(&y, &mut v);
+        alpha = rho1 / dotv(&r0, &v);
+        for i in 0..n {
+            s[i] = r[i] - alpha * v[i];
+        }
+        if dotv(&s, &s).sqrt() <= rel_tol * norm_b {
+            for i in 0..n {
+                x[i] += alpha * y[i];
+            }
+            return it;
+        }
+        for i in 0..n {
+            z[i] = s[i] / diag[i];
+        }
+        apply(&z, &mut t);
+        let tt = dotv(&t, &t);
+        omega = if tt > 0.0 { dotv(&t, &s) / tt } else { 0.0 };
+        for i in 0..n {
+            x[i] += alpha * y[i] + omega * z[i];
+            r[i] = s[i] - omega * t[i];
+        }
+        rho = rho1;
+        if dotv(&r, &r).sqrt() <= rel_tol * norm_b || omega == 0.0 {
+            return it;
+        }
+    }
+    max_iter
+}

@@ -1,0 +1,325 @@
+//! `rarefoam verify sedimentation`: the Snider (2001) settling column in vacuum (issue 6), run with
+//! the tutorial's MPPIC settings (`tutorials/sedimentation/constant/kinematicCloudProperties`, read
+//! as the case reads it) on the harness of [`super::column`].
+//!
+//! The case: 0.3 m high, 40 layers, 0.3 mm grains at 2500 kg/m3, 749 grains per parcel, alpha0 =
+//! 0.3 at rest, g = 9.8 m/s2, dt = 1e-3 s. The ladder varies the cross-section (3 x 3 cells and
+//! 6,489 parcels; 15 x 15 cells and 162,232 parcels, the paper's case): the parcels per cell, and so
+//! the noise of the averages, are the same.
+//!
+//! Targets (physics.md section 4.2, vacuum variant):
+//! - the settled bed top at H alpha0 / alpha_cp = 0.150 m, within one cell layer (7.5 mm), read
+//!   where the layer profile first exceeds alpha_cp / 2 from the top;
+//! - before the fronts meet (t < 0.175 s), the suspension top at 0.3 - g t^2/2 (read where the
+//!   profile exceeds alpha0/2 from the top) and the bed top at alpha0/(alpha_cp - alpha0) g t^2/2
+//!   (read where the profile falls below (alpha0 + alpha_cp)/2 from the bottom), within one layer;
+//! - the largest cell volume fraction never above 1;
+//! - restitution 1.0 bounces higher than 0.85 (highest layer holding grains after the fronts met).
+
+use super::column::{front_from_bottom, front_from_top, uniform_positions, wall_box, Column};
+use super::Mppic;
+use crate::foam::dict::Dict;
+use crate::foam::mesh_io::Vec3;
+use crate::scene::{RunError, RunResult};
+use crate::verify::{CaseReport, Rung};
+use std::path::Path;
+use std::time::Instant;
+
+/// The tutorial's cloud properties (the verification runs what the tutorial documents).
+pub const TUTORIAL_CLOUD: &str =
+    include_str!("../../../tutorials/sedimentation/constant/kinematicCloudProperties");
+
+pub const H: f64 = 0.3;
+pub const NZ: usize = 40;
+pub const D: f64 = 3.0e-4;
+pub const RHO: f64 = 2500.0;
+pub const N_PARTICLE: f64 = 749.0;
+pub const G: f64 = 9.8;
+pub const DT: f64 = 1.0e-3;
+pub const ALPHA_CP: f64 = 0.6;
+/// Parcels of the paper's case (15 x 15 cells).
+pub const N_PARCELS_FULL: usize = 162_232;
+/// Cell width, m (0.138 m / 15).
+pub const DX: f64 = 0.138 / 15.0;
+
+/// One run's record.
+#[derive(Clone, Debug, Default)]
+pub struct SedimentationRun {
+    pub parcels: usize,
+    pub steps: usize,
+    pub run_time_s: f64,
+    /// (t, suspension top, bed top, max cell alpha).
+    pub series: Vec<(f64, f64, f64, f64)>,
+    pub final_profile: Vec<f64>,
+    pub final_top: f64,
+    /// Highest layer top holding grains (alpha > 0.01) after the fronts met (t > 0.2 s).
+    pub max_rebound: f64,
+    pub max_alpha: f64,
+    pub alpha0: f64,
+    pub lost: usize,
+    pub mppic_timings: Vec<(&'static str, f64)>,
+    pub move_s: f64,
+}
+
+/// The tutorial dictionary with every `e <value>;` of the limiter, the time scales and the wall
+/// replaced (for the restitution comparison).
+pub fn cloud_dict(text: &str, e: Option<f64>) -> RunResult<(Dict, f64)> {
+    let mut text = text.to_string();
+    if let Some(e) = e {
+        let re = regex::Regex::new(r"(?m)^(\s*e\s+)[0-9.eE+-]+;").expect("valid regex");
+        text = re.replace_all(&text, format!("${{1}}{e};")).into_owned();
+    }
+    let d = Dict::parse_str(&text, Path::new("tutorials/sedimentation/constant/kinematicCloudProperties"))?;
+    // Wall restitution from localInteractionCoeffs (the solid engine's wall model reads the same).
+    let sub = d.sub_dict("subModels")?;
+    let lic = sub.sub_dict("localInteractionCoeffs")?;
+    let patches = lic.value("patches")?.as_named_dicts()?;
+    let e_wall = match patches.first() {
+        Some((_, pd)) => super::read_restitution(pd, "e")?,
+        None => {
+            return Err(RunError::Other(
+                "localInteractionCoeffs: no patch entries".to_string(),
+            ))
+        }
+    };
+    Ok((d, e_wall))
+}
+
+/// Run the column with `nxy` x `nxy` cells for `end` seconds.
+pub fn run(nxy: usize, end: f64, e: Option<f64>, seed: u64) -> RunResult<SedimentationRun> {
+    run_text(TUTORIAL_CLOUD, nxy, end, e, seed)
+}
+
+/// As [`run`] with the cloud properties given as text.
+pub fn run_text(
+    text: &str,
+    nxy: usize,
+    end: f64,
+    e: Option<f64>,
+    seed: u64,
+) -> RunResult<SedimentationRun> {
+    let (dict, e_wall) = cloud_dict(text, e)?;
+    let l = DX * nxy as f64;
+    let lo = Vec3::new(-0.5 * l, -0.5 * l, 0.0);
+    let hi = Vec3::new(0.5 * l, 0.5 * l, H);
+    let mesh = wall_box([nxy, nxy, NZ], lo, hi);
+    let mppic = Mppic::from_dict(&dict, &mesh)?;
+    let parcels =
+        (N_PARCELS_FULL as f64 * (nxy * nxy) as f64 / 225.0).round() as usize;
+    let pos = uniform_positions(parcels, lo, hi, seed);
+    let mut col = Column::new(
+        &mesh,
+        &pos,
+        D,
+        RHO,
+        N_PARTICLE,
+        Vec3::new(0.0, 0.0, -G),
+        e_wall,
+        DT,
+        mppic,
+    )?;
+    col.seed = seed;
+    let alpha0 = parcels as f64 * N_PARTICLE * super::parcel_volume(D) / (l * l * H);
+    let steps = (end / DT).round() as usize;
+    let dz = H / NZ as f64;
+    let mut out = SedimentationRun {
+        parcels,
+        steps,
+        alpha0,
+        ..Default::default()
+    };
+    let t0 = Instant::now();
+    for s in 1..=steps {
+        col.step(&mesh)?;
+        let t = s as f64 * DT;
+        let max_alpha = col.mppic.as_ref().map_or(0.0, |m| m.max_alpha());
+        out.max_alpha = out.max_alpha.max(max_alpha);
+        if s % 10 == 0 {
+            let prof = col.layer_profile(&mesh, nxy * nxy, NZ);
+            let top = front_from_top(&prof, dz, 0.5 * alpha0);
+            let bed = front_from_bottom(&prof, dz, 0.5 * (alpha0 + ALPHA_CP));
+            out.series.push((t, top, bed, max_alpha));
+            if t > 0.2 {
+                let k = prof.iter().rposition(|a| *a > 0.01).map_or(0, |k| k + 1);
+                out.max_rebound = out.max_rebound.max(k as f64 * dz);
+            }
+        }
+        if col.velocity.iter().any(|u| !u.iter().all(|x| x.is_finite())) {
+            return Err(RunError::Watchdog {
+                phase: "solid",
+                time: t,
+                step: s as u64,
+                message: "a parcel velocity is not finite".to_string(),
+                cause: "the packing correction diverged".to_string(),
+            });
+        }
+    }
+    out.run_time_s = t0.elapsed().as_secs_f64();
+    out.lost = parcels - col.len();
+    out.final_profile = col.layer_profile(&mesh, nxy * nxy, NZ);
+    out.final_top = front_from_top(&out.final_profile, dz, 0.5 * ALPHA_CP);
+    out.move_s = col.move_time.as_secs_f64();
+    if let Some(m) = &col.mppic {
+        out.mppic_timings = m
+            .timings()
+            .into_iter()
+            .map(|(k, d)| (k, d.as_secs_f64()))
+            .collect();
+    }
+    Ok(out)
+}
+
+/// Kinematic fronts in vacuum: suspension top and bed top at `t`.
+pub fn kinematic(t: f64, alpha0: f64) -> (f64, f64) {
+    let fall = 0.5 * G * t * t;
+    (H - fall, alpha0 / (ALPHA_CP - alpha0) * fall)
+}
+
+/// The largest front error against the kinematic solution for t in (t_min, t_max).
+pub fn front_errors(r: &SedimentationRun, t_min: f64, t_max: f64) -> (f64, f64) {
+    let mut e_top = 0.0f64;
+    let mut e_bed = 0.0f64;
+    for &(t, top, bed, _) in &r.series {
+        if t > t_min && t < t_max {
+            let (kt, kb) = kinematic(t, r.alpha0);
+            e_top = e_top.max((top - kt).abs());
+            e_bed = e_bed.max((bed - kb).abs());
+        }
+    }
+    (e_top, e_bed)
+}
+
+/// The verification case.
+pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
+    let dz = H / NZ as f64;
+    let ladder: &[usize] = if quick { &[3] } else { &[3, 15] };
+    let end = 0.6;
+    let mut bed_rungs = Vec::new();
+    let mut top_rungs = Vec::new();
+    let mut front_rungs = Vec::new();
+    let mut alpha_rungs = Vec::new();
+    let mut notes = Vec::new();
+    let mut pass = true;
+    for &nxy in ladder {
+        let r = run(nxy, end, None, 1)?;
+        let label = format!("{nxy}x{nxy}x{NZ} cells, {} parcels, {} steps", r.parcels, r.steps);
+        let work = (r.parcels * r.steps) as f64;
+        let h_f = H * r.alpha0 / ALPHA_CP;
+        // Bed top: one cell layer (the resolution of the layer profile).
+        let err = (r.final_top - h_f).abs();
+        pass &= err <= dz;
+        bed_rungs.push(Rung {
+            label: label.clone(),
+            work,
+            run_time_s: r.run_time_s,
+            value: r.final_top,
+            error: err,
+            tolerance: dz,
+        });
+        // Grains above the bed (more than one layer above it) at the end.
+        let above: f64 = r
+            .final_profile
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| (*k as f64) * dz > h_f + dz)
+            .map(|(_, a)| *a)
+            .sum::<f64>()
+            * dz;
+        top_rungs.push(Rung {
+            label: label.clone(),
+            work,
+            run_time_s: r.run_time_s,
+            value: above,
+            error: above,
+            tolerance: 0.01 * r.alpha0 * H,
+        });
+        pass &= above <= 0.01 * r.alpha0 * H;
+        let (e_top, e_bed) = front_errors(&r, 0.02, 0.15);
+        let e = e_top.max(e_bed);
+        pass &= e <= dz;
+        front_rungs.push(Rung {
+            label: label.clone(),
+            work,
+            run_time_s: r.run_time_s,
+            value: e,
+            error: e,
+            tolerance: dz,
+        });
+        pass &= r.max_alpha <= 1.0 && r.lost == 0;
+        alpha_rungs.push(Rung {
+            label: label.clone(),
+            work,
+            run_time_s: r.run_time_s,
+            value: r.max_alpha,
+            error: (r.max_alpha - 1.0).max(0.0),
+            tolerance: 0.0,
+        });
+        notes.push(format!(
+            "{label}: suspension-top error {e_top:.4} m, bed-top error {e_bed:.4} m before the \
+             fronts meet; settled top {:.4} m; max cell alpha {:.3}; {:.2} us/parcel-step \
+             (MPPIC {:?}, moves {:.2} s)",
+            r.final_top,
+            r.max_alpha,
+            r.run_time_s / work * 1e6,
+            r.mppic_timings,
+            r.move_s
+        ));
+    }
+    // Restitution: 1.0 bounces higher than 0.85.
+    let nxy = 3;
+    let a = run(nxy, end, Some(0.85), 1)?;
+    let b = run(nxy, end, Some(1.0), 1)?;
+    let higher = b.max_rebound > a.max_rebound;
+    notes.push(format!(
+        "restitution 0.85: highest grains after the fronts met {:.4} m; 1.0: {:.4} m",
+        a.max_rebound, b.max_rebound
+    ));
+    let mk = |quantity: &str, expected: f64, unit: &str, rungs: Vec<Rung>, pass: bool| CaseReport {
+        case: "sedimentation".to_string(),
+        quantity: quantity.to_string(),
+        expected,
+        unit: unit.to_string(),
+        rungs,
+        pass,
+        notes: notes.clone(),
+    };
+    let bed_pass = bed_rungs.iter().all(|r| r.error <= r.tolerance);
+    let top_pass = top_rungs.iter().all(|r| r.error <= r.tolerance);
+    let front_pass = front_rungs.iter().all(|r| r.error <= r.tolerance);
+    let alpha_pass = alpha_rungs.iter().all(|r| r.value <= 1.0);
+    let _ = pass;
+    Ok(vec![
+        mk("settled bed top at t = 0.6 s", H * 0.3 / ALPHA_CP, "m", bed_rungs, bed_pass),
+        mk(
+            "solid volume per unit area above the bed + one layer at t = 0.6 s",
+            0.0,
+            "m",
+            top_rungs,
+            top_pass,
+        ),
+        mk(
+            "largest front error vs the kinematic solution, 0.02 < t < 0.15 s",
+            0.0,
+            "m",
+            front_rungs,
+            front_pass,
+        ),
+        mk("largest cell volume fraction over the run", 0.6, "1", alpha_rungs, alpha_pass),
+        CaseReport {
+            case: "sedimentation".to_string(),
+            quantity: "highest grains after the fronts met, e = 1.0 minus e = 0.85".to_string(),
+            expected: 0.0,
+            unit: "m".to_string(),
+            rungs: vec![Rung {
+                label: format!("{nxy}x{nxy}x{NZ} cells"),
+                work: (a.parcels * a.steps * 2) as f64,
+                run_time_s: a.run_time_s + b.run_time_s,
+                value: b.max_rebound - a.max_rebound,
+                error: 0.0,
+                tolerance: 0.0,
+            }],
+            pass: higher,
+            notes: notes.clone(),
+        },
+    ])
+}
