@@ -7,4 +7,5 @@ pub mod mesh;
 pub mod rng;
 pub mod run;
 pub mod scene;
+pub mod solid;
 pub mod verify;
