@@ -5,4 +5,5 @@ pub mod foam;
 pub mod mesh;
 pub mod rng;
 pub mod scene;
+pub mod solid;
 pub mod verify;

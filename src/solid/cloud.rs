@@ -1,0 +1,720 @@
+//! The solid cloud as a phase of the scene: injection, forces, the move with wall interactions,
+//! the MPPIC corrections, stochastic collisions, output and restart.
+//!
+//! One step (time t to t + dt):
+//! 1. injectors whose start of injection (SOI) falls before t + dt and that have not injected
+//!    yet add their parcels; those move for the part of the step after SOI only (MPPICFoam moves
+//!    parcels injected at t = 0 twice in the first step; we move them once);
+//! 2. half a kick of the forces (gravity, except inside the excluded region), the move along the
+//!    tracks with the wall model at every wall or outflow hit, the other half kick: for a
+//!    constant force this is exact (x + u dt + g dt^2/2, u + g dt);
+//! 3. with MPPIC, as MPPICFoam's `MPPICCloud::motion`: averages, damping correction and its move,
+//!    averages, packing correction and its move, averages, isotropy;
+//! 4. stochastic collisions per cell (physics.md 3.2).
+
+use super::collide::{collide_all, CollideCounts};
+use super::config::{CloudConfig, FillAmount, InjectionKind, WallAction};
+use super::mppic::{Mppic, ParcelsView};
+use super::parcels::{Parcel, Parcels, Scratch};
+use crate::foam::case::{Case, RunTime};
+use crate::foam::mesh_io::Vec3;
+use crate::foam::FoamError;
+use crate::mesh::locate::Tet;
+use crate::mesh::track::{Outcome, TrackError, TrackMesh};
+use crate::rng::{stream, Purpose};
+use crate::scene::{Phase, RunError, RunResult, StepContext, WriteContext};
+use rand::Rng as _;
+use rayon::prelude::*;
+use std::any::Any;
+use std::path::Path;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Wall hits allowed in one move of one parcel before it is reported as trapped.
+const MAX_BOUNCES: usize = 10_000;
+
+/// Named parts of the step, for `timings`.
+const PARTS: [&str; 5] = ["inject", "move", "mppic", "collide", "write"];
+
+/// Counters since the start of the run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Stats {
+    pub injected: u64,
+    pub escaped: u64,
+    pub stuck: u64,
+    pub bounces: u64,
+    pub collide: CollideCounts,
+}
+
+/// The solid phase.
+pub struct SolidCloud {
+    pub config: CloudConfig,
+    pub mesh: Arc<TrackMesh>,
+    pub parcels: Parcels,
+    pub mppic: Option<Mppic>,
+    /// Per-cell (sigma c_r)max of the stochastic collisions, m3/s.
+    pub sigma_cr_max: Vec<f64>,
+    /// Whether each injector has injected.
+    pub injected: Vec<bool>,
+    /// The next origId.
+    pub next_id: i64,
+    pub stats: Stats,
+    /// Warnings for the log (points dropped, ...).
+    pub warnings: Vec<String>,
+    scratch: Scratch,
+    keep: Vec<bool>,
+    u_corr: Vec<Vec3>,
+    /// (first, end, fraction of the step left) of the parcels injected this step.
+    fresh: Vec<(usize, usize, f64)>,
+    timings: [Duration; 5],
+}
+
+/// Build the solid phase of a case: None without `constant/kinematicCloudProperties`.
+pub fn build(
+    case: &Case,
+    mesh: &Arc<TrackMesh>,
+    run_time: &RunTime,
+) -> RunResult<Option<Box<dyn Phase>>> {
+    let constant = case.constant_dir();
+    let file = constant.join("kinematicCloudProperties");
+    if !file.is_file() && !file.with_extension("gz").is_file() {
+        return Ok(None);
+    }
+    let config = CloudConfig::read(&constant, "kinematicCloud", mesh)?;
+    let mut cloud = SolidCloud::new(config, mesh.clone())?;
+    let dir = run_time.start_dir().unwrap_or(run_time.name());
+    cloud.restart(&case.time_dir(dir), run_time.value())?;
+    Ok(Some(Box::new(cloud)))
+}
+
+impl SolidCloud {
+    /// A cloud with no parcels yet (they come with the injectors' SOI).
+    pub fn new(config: CloudConfig, mesh: Arc<TrackMesh>) -> RunResult<SolidCloud> {
+        let mppic = Mppic::from_dict(&config.dict, &mesh)?;
+        if mppic.is_some() && config.collisions.is_some() {
+            let sm = config.dict.sub_dict("subModels")?;
+            return Err(FoamError::at_key(
+                &sm.value("stochasticCollisionModel")?.loc,
+                "stochasticCollisionModel",
+                "stochastic collisions and the MPPIC models both act on every cell: choose one \
+                 (the per-cell regime switch belongs to the MPPIC models)",
+            )
+            .into());
+        }
+        let s0 = config
+            .collisions
+            .map(|c| {
+                // (sigma c_r)max starts from the largest cross-section any injector can make.
+                let dmax = config
+                    .injections
+                    .iter()
+                    .map(|i| match i.size {
+                        super::distribution::SizeDistribution::Fixed(d) => d,
+                        super::distribution::SizeDistribution::Normal { max, .. } => max,
+                        super::distribution::SizeDistribution::RosinRammler { max, .. } => max,
+                    })
+                    .fold(0.0, f64::max);
+                std::f64::consts::PI * dmax * dmax * c.initial_relative_speed
+            })
+            .unwrap_or(0.0);
+        let n_cells = mesh.n_cells();
+        let n_inj = config.injections.len();
+        Ok(SolidCloud {
+            config,
+            mesh,
+            parcels: Parcels::default(),
+            mppic,
+            sigma_cr_max: vec![s0; n_cells],
+            injected: vec![false; n_inj],
+            next_id: 0,
+            stats: Stats::default(),
+            warnings: Vec::new(),
+            scratch: Scratch::default(),
+            keep: Vec::new(),
+            u_corr: Vec::new(),
+            fresh: Vec::new(),
+            timings: [Duration::ZERO; 5],
+        })
+    }
+
+    /// Read the state of the start time directory, if it has one (see `io.rs`).
+    pub fn restart(&mut self, time_dir: &Path, time: f64) -> RunResult<()> {
+        super::io::restart(self, time_dir, time)
+    }
+
+    fn t0(&self) -> f64 {
+        self.config.t0.unwrap_or(0.0)
+    }
+    fn cp0(&self) -> f64 {
+        self.config.cp0.unwrap_or(0.0)
+    }
+
+    /// Inject the parcels of injector `k` (positions located in the mesh).
+    pub fn inject(&mut self, k: usize, seed: u64) -> RunResult<usize> {
+        let inj = self.config.injections[k].clone();
+        let mut rng = stream(seed, 0, Purpose::SolidInject, k as u64);
+        let mesh = self.mesh.clone();
+        let mut points: Vec<(Vec3, Tet)> = Vec::new();
+        match &inj.kind {
+            InjectionKind::Manual {
+                file,
+                positions,
+                ignore_out_of_bounds,
+            } => {
+                let located: Vec<Option<Tet>> =
+                    positions.par_iter().map(|x| mesh.locate(x).ok()).collect();
+                let outside: Vec<usize> = (0..positions.len())
+                    .filter(|&i| located[i].is_none())
+                    .collect();
+                if !outside.is_empty() {
+                    let list: Vec<String> = outside
+                        .iter()
+                        .take(5)
+                        .map(|&i| {
+                            let p = positions[i];
+                            format!("point {i} ({} {} {})", p.x, p.y, p.z)
+                        })
+                        .collect();
+                    let msg = format!(
+                        "{} of {} points are outside the mesh: {}{}",
+                        outside.len(),
+                        positions.len(),
+                        list.join(", "),
+                        if outside.len() > 5 { ", ..." } else { "" }
+                    );
+                    if !ignore_out_of_bounds {
+                        return Err(FoamError::file(
+                            file,
+                            format!(
+                                "{msg} (injector '{}'; set 'ignoreOutOfBounds true' to drop them)",
+                                inj.name
+                            ),
+                        )
+                        .into());
+                    }
+                    self.warnings.push(format!(
+                        "{}: {msg}: dropped (ignoreOutOfBounds)",
+                        file.display()
+                    ));
+                }
+                for (x, t) in positions.iter().zip(located) {
+                    if let Some(t) = t {
+                        points.push((*x, t));
+                    }
+                }
+            }
+            InjectionKind::Region { region, amount } => {
+                let w = inj.n_particle;
+                let pi = std::f64::consts::PI;
+                // Target: grains (number density) or grain volume (volume fraction).
+                let emit = |x: Vec3, cell_hint: Option<usize>| {
+                    let t = match cell_hint {
+                        Some(c) if mesh.is_in_cell(c, &x) => mesh.locate(&x).ok(),
+                        Some(_) => None,
+                        None => mesh.locate(&x).ok(),
+                    };
+                    t.map(|t| (x, t))
+                };
+                let mut diam = Vec::new();
+                match region {
+                    super::region::Region::CellZone { mask, .. } => {
+                        for c in 0..mesh.n_cells() {
+                            if !mask[c] {
+                                continue;
+                            }
+                            let vol = mesh.geom.cell_volumes[c];
+                            let (lo, hi) = cell_bounds(&mesh, c);
+                            let mut done = 0.0;
+                            let target = match amount {
+                                FillAmount::NumberDensity(n) => n * vol / w,
+                                FillAmount::VolumeFraction(a) => a * vol,
+                            };
+                            let n_target = match amount {
+                                FillAmount::NumberDensity(_) => (target + rng.gen::<f64>()).floor(),
+                                FillAmount::VolumeFraction(_) => f64::INFINITY,
+                            };
+                            let mut count = 0.0;
+                            while count < n_target {
+                                let d = inj.size.sample(&mut rng);
+                                if let FillAmount::VolumeFraction(_) = amount {
+                                    if done >= target {
+                                        break;
+                                    }
+                                    done += w * pi * d.powi(3) / 6.0;
+                                }
+                                // Uniform in the cell by rejection from its bounding box.
+                                let mut tries = 0;
+                                loop {
+                                    let x = Vec3::new(
+                                        lo.x + (hi.x - lo.x) * rng.gen::<f64>(),
+                                        lo.y + (hi.y - lo.y) * rng.gen::<f64>(),
+                                        lo.z + (hi.z - lo.z) * rng.gen::<f64>(),
+                                    );
+                                    if let Some(p) = emit(x, Some(c)) {
+                                        points.push(p);
+                                        diam.push(d);
+                                        break;
+                                    }
+                                    tries += 1;
+                                    if tries > 10_000 {
+                                        return Err(RunError::Other(format!(
+                                            "injector '{}': could not place a point inside \
+                                             cell {c} by rejection from its bounding box",
+                                            inj.name
+                                        )));
+                                    }
+                                }
+                                count += 1.0;
+                            }
+                        }
+                    }
+                    _ => {
+                        let vol = region.volume(&mesh);
+                        let (n_target, vol_target) = match amount {
+                            FillAmount::NumberDensity(n) => {
+                                ((n * vol / w + rng.gen::<f64>()).floor(), f64::INFINITY)
+                            }
+                            FillAmount::VolumeFraction(a) => (f64::INFINITY, a * vol),
+                        };
+                        let (mut count, mut done, mut outside) = (0.0, 0.0, 0usize);
+                        while count < n_target && done < vol_target {
+                            let d = inj.size.sample(&mut rng);
+                            done += w * pi * d.powi(3) / 6.0;
+                            count += 1.0;
+                            let x = region.sample(&mut rng);
+                            match emit(x, None) {
+                                Some(p) => {
+                                    points.push(p);
+                                    diam.push(d);
+                                }
+                                None => outside += 1,
+                            }
+                        }
+                        if outside > 0 {
+                            self.warnings.push(format!(
+                                "injector '{}': the {} extends outside the mesh: {outside} of \
+                                 {count} parcels fell outside and were dropped (the density \
+                                 inside is as given)",
+                                inj.name,
+                                region.describe()
+                            ));
+                        }
+                    }
+                }
+                // Diameters drawn with the positions (volume-fraction fills need them first).
+                let start = self.parcels.len();
+                for ((x, t), d) in points.iter().zip(diam) {
+                    self.push_parcel(k, *x, *t, d, &inj);
+                }
+                self.stats.injected += (self.parcels.len() - start) as u64;
+                return Ok(self.parcels.len() - start);
+            }
+        }
+        let start = self.parcels.len();
+        for (x, t) in points {
+            let d = inj.size.sample(&mut rng);
+            self.push_parcel(k, x, t, d, &inj);
+        }
+        self.stats.injected += (self.parcels.len() - start) as u64;
+        Ok(self.parcels.len() - start)
+    }
+
+    fn push_parcel(&mut self, k: usize, x: Vec3, t: Tet, d: f64, inj: &super::config::Injection) {
+        let p = Parcel {
+            position: x,
+            velocity: inj.u0,
+            tet: t,
+            d,
+            rho: self.config.rho0,
+            temperature: self.t0(),
+            cp: self.cp0(),
+            n_particle: inj.n_particle,
+            age: 0.0,
+            active: true,
+            orig_id: self.next_id,
+            type_id: k as i64,
+        };
+        self.next_id += 1;
+        self.parcels.push(p);
+    }
+
+    /// The MPPIC view of the parcels.
+    fn view(p: &Parcels) -> ParcelsView<'_> {
+        ParcelsView {
+            position: &p.position,
+            tet: &p.tet,
+            velocity: &p.velocity,
+            d: &p.d,
+            rho: &p.rho,
+            n_particle: &p.n_particle,
+        }
+    }
+
+    /// Move every active parcel by `dt` times its fraction of the step, with the wall model.
+    /// With `correction`, the displacement is `u_corr dt` (the MPPIC corrections), the wall model
+    /// acts on `u_corr`, which is then added to the parcel velocity; otherwise the parcel moves
+    /// with its own velocity and the forces' half kicks before and after.
+    fn displace(&mut self, dt: f64, correction: bool) -> RunResult<()> {
+        let mesh = &*self.mesh;
+        let walls = &self.config.walls;
+        let gravity = if correction {
+            None
+        } else {
+            self.config.gravity.as_ref()
+        };
+        let fresh = &self.fresh;
+        let n = self.parcels.len();
+        self.keep.clear();
+        self.keep.resize(n, true);
+        let p = &mut self.parcels;
+        let (vel, extra): (&mut [Vec3], &mut [Vec3]) = if correction {
+            (&mut self.u_corr, &mut p.velocity)
+        } else {
+            (&mut p.velocity, &mut [])
+        };
+        let res: Result<(u64, u64, u64), TrackError> = p
+            .position
+            .par_iter_mut()
+            .zip(vel.par_iter_mut())
+            .zip(p.tet.par_iter_mut())
+            .zip(p.active.par_iter_mut())
+            .zip(self.keep.par_iter_mut())
+            .enumerate()
+            .with_min_len(1024)
+            .map(|(i, ((((x, u), t), act), keep))| {
+                if !*act {
+                    return Ok((0, 0, 0));
+                }
+                let frac = fresh
+                    .iter()
+                    .find(|(a, b, _)| i >= *a && i < *b)
+                    .map_or(1.0, |r| r.2);
+                let kick = gravity.and_then(|g| match &g.exclude {
+                    Some(r) if r.contains(x, t.cell as usize) => None,
+                    _ => Some(g.g * (0.5 * frac * dt)),
+                });
+                if let Some(k) = kick {
+                    *u += k;
+                }
+                let mut f = frac;
+                let mut bounces = 0u64;
+                let (mut escaped, mut stuck) = (0u64, 0u64);
+                loop {
+                    let (out, _) = mesh.track(x, u, t, dt, f, i)?;
+                    let (patch, face, left) = match out {
+                        Outcome::Done => break,
+                        Outcome::Wall {
+                            patch,
+                            face,
+                            fraction,
+                        }
+                        | Outcome::Left {
+                            patch,
+                            face,
+                            fraction,
+                        } => (patch as usize, face as usize, fraction),
+                    };
+                    match walls[patch] {
+                        Some(WallAction::Rebound { e, mu }) => {
+                            let a = mesh.geom.face_areas[face];
+                            let nw = a / a.norm();
+                            let un = u.dot(&nw);
+                            let ut = *u - nw * un;
+                            if un > 0.0 {
+                                *u -= nw * ((1.0 + e) * un);
+                            }
+                            *u -= ut * mu;
+                            f = left;
+                            bounces += 1;
+                            if bounces as usize > MAX_BOUNCES {
+                                return Err(TrackError::TooManyCrossings {
+                                    particle: i,
+                                    cell: t.cell as usize,
+                                    crossings: bounces as usize,
+                                    limit: MAX_BOUNCES,
+                                    position: *x,
+                                });
+                            }
+                        }
+                        Some(WallAction::Stick) => {
+                            *u = Vec3::zeros();
+                            *act = false;
+                            stuck = 1;
+                            break;
+                        }
+                        Some(WallAction::Escape) | None => {
+                            *keep = false;
+                            escaped = 1;
+                            break;
+                        }
+                    }
+                }
+                if *act && *keep {
+                    if let Some(k) = kick {
+                        *u += k;
+                    }
+                }
+                Ok((escaped, stuck, bounces))
+            })
+            .try_reduce(|| (0, 0, 0), |a, b| Ok((a.0 + b.0, a.1 + b.1, a.2 + b.2)));
+        let (escaped, stuck, bounces) = res?;
+        if correction {
+            for ((v, c), k) in extra.iter_mut().zip(self.u_corr.iter()).zip(&self.keep) {
+                if *k {
+                    *v += c;
+                }
+            }
+        }
+        self.stats.escaped += escaped;
+        self.stats.stuck += stuck;
+        self.stats.bounces += bounces;
+        if escaped > 0 {
+            self.parcels.retain(&self.keep);
+            if correction {
+                let keep = &self.keep;
+                let mut j = 0;
+                for i in 0..keep.len() {
+                    if keep[i] {
+                        self.u_corr[j] = self.u_corr[i];
+                        j += 1;
+                    }
+                }
+                self.u_corr.truncate(j);
+            }
+            // Fresh ranges no longer index the right parcels; they are only used in this move.
+        }
+        Ok(())
+    }
+
+    /// The MPPIC corrections, in MPPICCloud::motion's order.
+    fn mppic_step(&mut self, ctx: &StepContext) -> RunResult<()> {
+        let Some(mut m) = self.mppic.take() else {
+            return Ok(());
+        };
+        let mesh = self.mesh.clone();
+        let dt = ctx.dt;
+        let result = (|| -> RunResult<()> {
+            m.update_averages(&mesh, &Self::view(&self.parcels));
+            self.u_corr.clear();
+            self.u_corr.resize(self.parcels.len(), Vec3::zeros());
+            if m.damping_correction(&mesh, &Self::view(&self.parcels), dt, &mut self.u_corr) {
+                self.fresh.clear();
+                self.displace(dt, true)?;
+            }
+            m.update_averages(&mesh, &Self::view(&self.parcels));
+            self.u_corr.clear();
+            self.u_corr.resize(self.parcels.len(), Vec3::zeros());
+            if m.packing_correction(&mesh, &Self::view(&self.parcels), dt, &mut self.u_corr) {
+                self.fresh.clear();
+                self.displace(dt, true)?;
+            }
+            m.update_averages(&mesh, &Self::view(&self.parcels));
+            let mut out = std::mem::take(&mut self.u_corr);
+            out.clear();
+            out.extend_from_slice(&self.parcels.velocity);
+            if m.isotropy(
+                &mesh,
+                &Self::view(&self.parcels),
+                &mut out,
+                dt,
+                ctx.seed,
+                ctx.step,
+            ) {
+                self.parcels.velocity.copy_from_slice(&out);
+            }
+            self.u_corr = out;
+            Ok(())
+        })();
+        self.mppic = Some(m);
+        result
+    }
+
+    /// One step without the gas (the gas coupling needs the DSMC phase: see `step`).
+    pub fn advance(&mut self, ctx: &StepContext) -> RunResult<()> {
+        if !self.config.active {
+            return Ok(());
+        }
+        let (t, dt) = (ctx.time, ctx.dt);
+        let clock = Instant::now();
+        self.fresh.clear();
+        for k in 0..self.config.injections.len() {
+            let soi = self.config.injections[k].soi;
+            if !self.injected[k] && soi < t + dt {
+                let start = self.parcels.len();
+                self.inject(k, ctx.seed)?;
+                self.injected[k] = true;
+                let frac = ((t + dt - soi.max(t)) / dt).clamp(0.0, 1.0);
+                self.fresh.push((start, self.parcels.len(), frac));
+            }
+        }
+        self.timings[0] += clock.elapsed();
+
+        let clock = Instant::now();
+        let fresh = self.fresh.clone();
+        for (i, a) in self.parcels.age.iter_mut().enumerate() {
+            let frac = fresh
+                .iter()
+                .find(|(a, b, _)| i >= *a && i < *b)
+                .map_or(1.0, |r| r.2);
+            *a += frac * dt;
+        }
+        self.displace(dt, false)?;
+        self.timings[1] += clock.elapsed();
+
+        let clock = Instant::now();
+        self.mppic_step(ctx)?;
+        self.timings[2] += clock.elapsed();
+
+        if let Some(c) = self.config.collisions {
+            let clock = Instant::now();
+            let n_cells = self.mesh.n_cells();
+            self.parcels.sort_by_cell(n_cells, &mut self.scratch);
+            let w = self.parcels.n_particle.first().copied().unwrap_or(1.0);
+            let p = &mut self.parcels;
+            let counts = collide_all(
+                &mut p.velocity,
+                &mut p.temperature,
+                &p.d,
+                &p.rho,
+                &p.cp,
+                &self.scratch.cell_start,
+                &self.mesh.geom.cell_volumes,
+                &mut self.sigma_cr_max,
+                w,
+                dt,
+                c.e,
+                ctx.seed,
+                ctx.step,
+            );
+            self.stats.collide = self.stats.collide + counts;
+            self.timings[3] += clock.elapsed();
+        }
+        // Watchdog: a NaN or inf velocity stops the run with the parcel named.
+        if let Some(i) = self
+            .parcels
+            .velocity
+            .iter()
+            .position(|u| !u.iter().all(|c| c.is_finite()))
+        {
+            return Err(RunError::Watchdog {
+                phase: "solid",
+                time: t + dt,
+                step: ctx.step,
+                message: format!(
+                    "parcel {} (origId {}) has velocity ({} {} {})",
+                    i,
+                    self.parcels.orig_id[i],
+                    self.parcels.velocity[i].x,
+                    self.parcels.velocity[i].y,
+                    self.parcels.velocity[i].z
+                ),
+                cause: "a force or MPPIC correction too large for the time step".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+fn cell_bounds(mesh: &TrackMesh, c: usize) -> (Vec3, Vec3) {
+    let mut lo = Vec3::repeat(f64::INFINITY);
+    let mut hi = Vec3::repeat(f64::NEG_INFINITY);
+    for &f in mesh.cells.get(c) {
+        for &p in mesh.mesh.faces.get(f as usize) {
+            let x = mesh.mesh.points[p as usize];
+            lo = lo.inf(&x);
+            hi = hi.sup(&x);
+        }
+    }
+    (lo, hi)
+}
+
+impl Phase for SolidCloud {
+    fn name(&self) -> &'static str {
+        "solid"
+    }
+    fn particle_count(&self) -> usize {
+        self.parcels.len()
+    }
+    fn step(&mut self, ctx: &StepContext, _others: &mut [Box<dyn Phase>]) -> RunResult<()> {
+        if self.config.drag.is_some() {
+            return Err(RunError::Other(format!(
+                "{}: freeMolecularDrag needs the DSMC gas phase's simulators, and the gas-parcel \
+                 coupling is not wired into the time loop in this build (the Green's functions \
+                 and the integrators are in src/solid/gallis.rs; docs/solid.md says what is \
+                 left): remove freeMolecularDrag to run the cloud without gas",
+                self.config.path.display()
+            )));
+        }
+        self.advance(ctx)
+    }
+    fn write(&mut self, ctx: &WriteContext) -> RunResult<()> {
+        let clock = Instant::now();
+        super::io::write(self, ctx)?;
+        self.timings[4] += clock.elapsed();
+        Ok(())
+    }
+    fn report(&self) -> Vec<String> {
+        let c = &self.config;
+        let mut out = vec![format!(
+            "solid cloud '{}': {} parcels, {} injectors, rho0 {} kg/m3, walls {}",
+            c.name,
+            self.parcels.len(),
+            c.injections.len(),
+            c.rho0,
+            c.patch_interaction
+        )];
+        for i in &c.injections {
+            out.push(format!(
+                "  injector '{}': {} at SOI {} s, nParticle {}, size {}",
+                i.name,
+                match &i.kind {
+                    InjectionKind::Manual { positions, .. } =>
+                        format!("manualInjection of {} points", positions.len()),
+                    InjectionKind::Region { region, amount } =>
+                        format!("regionFill of the {} ({amount:?})", region.describe()),
+                },
+                i.soi,
+                i.n_particle,
+                i.size.describe()
+            ));
+        }
+        if let Some(g) = &c.gravity {
+            out.push(format!(
+                "  gravity ({} {} {}) m/s2{}",
+                g.g.x,
+                g.g.y,
+                g.g.z,
+                g.exclude.as_ref().map_or(String::new(), |r| format!(
+                    ", off inside the {}",
+                    r.describe()
+                ))
+            ));
+        }
+        if let Some(col) = &c.collisions {
+            out.push(format!(
+                "  stochastic collisions: stochasticHardSphere, e = {}",
+                col.e
+            ));
+        }
+        out.push(format!(
+            "  MPPIC: {}",
+            if self.mppic.is_some() { "on" } else { "off" }
+        ));
+        out.extend(c.notes.iter().map(|n| format!("  note: {n}")));
+        out.extend(self.warnings.iter().map(|n| format!("  warning: {n}")));
+        out
+    }
+    fn timings(&self) -> Vec<(&'static str, Duration)> {
+        let mut v: Vec<_> = PARTS.iter().copied().zip(self.timings).collect();
+        if let Some(m) = &self.mppic {
+            v.extend(m.timings());
+        }
+        v
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}

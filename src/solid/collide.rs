@@ -1,0 +1,194 @@
+//! Stochastic solid-solid collisions (physics.md 3.2): no-time-counter pair selection per cell
+//! with the parcel weight and a per-cell (sigma c_r)max, and the isotropic-restitution hard-sphere
+//! model of Morris et al. 2015 as rarefiedMultiphaseFoam codes it (`stochasticHardSphere`).
+//!
+//! Per cell with N >= 2 parcels of weight W (grains per parcel):
+//!
+//! ```text
+//! N_cand = floor(N (N-1)/2 * W (sigma c_r)max dt / V + U),   sigma = pi (r_P + r_Q)^2
+//! accept a random pair with probability sigma c_r / (sigma c_r)max (raising the max if exceeded)
+//! u_cm = (m_P u_P + m_Q u_Q)/(m_P + m_Q);  n isotropic
+//! u_P' = u_cm + e (m_Q/M) c_r n,   u_Q' = u_cm - e (m_P/M) c_r n
+//! ```
+//!
+//! so the relative speed is scaled by e and scattered isotropically; a fraction (1 - e^2) of the
+//! relative kinetic energy is lost. Unlike rarefiedMultiphaseFoam (which evaluates the "initial"
+//! energy after the update, so the heating is zero), the kinetic energy lost, computed from the
+//! velocities before and after, goes into the two grains' temperatures in proportion to their
+//! masses (the same temperature rise for equal c_p): `dT = dKE / ((m_P + m_Q) c_p)` with per-grain
+//! masses, so the kinetic + thermal energy `sum W (m u^2/2 + m c_p T)` is conserved to round-off.
+//! Both parcels of a pair have the same weight W (the configuration enforces one weight), so
+//! every grain of P meets one grain of Q and the per-grain exchange is the per-parcel one.
+
+use crate::foam::mesh_io::Vec3;
+use crate::rng::{stream, Purpose, Rng};
+use rand::Rng as _;
+use rayon::prelude::*;
+
+/// Counts of one collision pass.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CollideCounts {
+    pub candidates: u64,
+    pub collisions: u64,
+}
+
+impl std::ops::Add for CollideCounts {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        CollideCounts {
+            candidates: self.candidates + o.candidates,
+            collisions: self.collisions + o.collisions,
+        }
+    }
+}
+
+/// A uniformly distributed unit vector.
+#[inline]
+pub fn isotropic(rng: &mut Rng) -> Vec3 {
+    let c = 2.0 * rng.gen::<f64>() - 1.0;
+    let s = (1.0 - c * c).max(0.0).sqrt();
+    let phi = std::f64::consts::TAU * rng.gen::<f64>();
+    Vec3::new(s * phi.cos(), s * phi.sin(), c)
+}
+
+/// The parcels of one cell, and the cell's data.
+pub struct CellParcels<'a> {
+    pub u: &'a mut [Vec3],
+    pub temperature: &'a mut [f64],
+    pub d: &'a [f64],
+    pub rho: &'a [f64],
+    pub cp: &'a [f64],
+}
+
+/// NTC collisions in one cell for one step. `weight`: grains per parcel; `volume`: cell volume
+/// (times the radial weight in axisymmetric runs).
+#[allow(clippy::too_many_arguments)]
+pub fn collide_cell(
+    p: CellParcels,
+    weight: f64,
+    volume: f64,
+    dt: f64,
+    e: f64,
+    sigma_cr_max: &mut f64,
+    rng: &mut Rng,
+) -> CollideCounts {
+    let n = p.u.len();
+    let mut counts = CollideCounts::default();
+    if n < 2 {
+        return counts;
+    }
+    let nf = n as f64;
+    let expected = 0.5 * nf * (nf - 1.0) * weight * *sigma_cr_max * dt / volume;
+    let n_cand = (expected + rng.gen::<f64>()).floor() as u64;
+    counts.candidates = n_cand;
+    let pi = std::f64::consts::PI;
+    for _ in 0..n_cand {
+        let a = rng.gen_range(0..n);
+        let mut b = rng.gen_range(0..n - 1);
+        if b >= a {
+            b += 1;
+        }
+        let cr_vec = p.u[a] - p.u[b];
+        let cr = cr_vec.norm();
+        let rsum = 0.5 * (p.d[a] + p.d[b]);
+        let sigma_cr = pi * rsum * rsum * cr;
+        if sigma_cr > *sigma_cr_max {
+            *sigma_cr_max = sigma_cr;
+        }
+        if sigma_cr < *sigma_cr_max * rng.gen::<f64>() {
+            continue;
+        }
+        counts.collisions += 1;
+        let ma = p.rho[a] * pi * p.d[a].powi(3) / 6.0;
+        let mb = p.rho[b] * pi * p.d[b].powi(3) / 6.0;
+        let m = ma + mb;
+        let (ua, ub) = (p.u[a], p.u[b]);
+        let ucm = (ua * ma + ub * mb) / m;
+        let nv = isotropic(rng);
+        let ua2 = ucm + nv * (e * cr * mb / m);
+        let ub2 = ucm - nv * (e * cr * ma / m);
+        let ke_before = 0.5 * (ma * ua.norm_squared() + mb * ub.norm_squared());
+        let ke_after = 0.5 * (ma * ua2.norm_squared() + mb * ub2.norm_squared());
+        let lost = ke_before - ke_after;
+        p.u[a] = ua2;
+        p.u[b] = ub2;
+        // Shares in proportion to mass: m_a cp_a dT_a = lost m_a / m.
+        p.temperature[a] += lost / (m * p.cp[a]);
+        p.temperature[b] += lost / (m * p.cp[b]);
+    }
+    counts
+}
+
+/// Collisions in every cell (parcels sorted by cell, `cell_start` their offsets), in parallel
+/// over cells; each cell draws from its own stream (seed, step, SolidCollide, cell), so the result
+/// is the same for any thread count.
+#[allow(clippy::too_many_arguments)]
+pub fn collide_all(
+    u: &mut [Vec3],
+    temperature: &mut [f64],
+    d: &[f64],
+    rho: &[f64],
+    cp: &[f64],
+    cell_start: &[usize],
+    volumes: &[f64],
+    sigma_cr_max: &mut [f64],
+    weight: f64,
+    dt: f64,
+    e: f64,
+    seed: u64,
+    step: u64,
+) -> CollideCounts {
+    let n_cells = cell_start.len() - 1;
+    let mut jobs: Vec<(usize, &mut [Vec3], &mut [f64], &mut f64)> = Vec::new();
+    let (mut ru, mut rt) = (u, temperature);
+    let mut rs: &mut [f64] = sigma_cr_max;
+    for c in 0..n_cells {
+        let len = cell_start[c + 1] - cell_start[c];
+        let (cu, tu) = std::mem::take(&mut ru).split_at_mut(len);
+        let (ct, tt) = std::mem::take(&mut rt).split_at_mut(len);
+        let (cs, ts) = std::mem::take(&mut rs).split_at_mut(1);
+        ru = tu;
+        rt = tt;
+        rs = ts;
+        if len >= 2 {
+            jobs.push((c, cu, ct, &mut cs[0]));
+        }
+    }
+    jobs.into_par_iter()
+        .map(|(c, cu, ct, smax)| {
+            let r = cell_start[c]..cell_start[c + 1];
+            let mut rng = stream(seed, step, Purpose::SolidCollide, c as u64);
+            collide_cell(
+                CellParcels {
+                    u: cu,
+                    temperature: ct,
+                    d: &d[r.clone()],
+                    rho: &rho[r.clone()],
+                    cp: &cp[r],
+                },
+                weight,
+                volumes[c],
+                dt,
+                e,
+                smax,
+                &mut rng,
+            )
+        })
+        .reduce(CollideCounts::default, |a, b| a + b)
+}
+
+/// Haff's law for this model (physics.md 8 #8): theta(t) = theta0 / (1 + t/tau)^2 with
+/// 1/tau = (4/3) sqrt(pi) n d^2 (1 - e^2) sqrt(theta0), theta the per-component velocity
+/// variance, n the grain number density. Derivation: hard-sphere collision rate per grain
+/// nu = 4 sqrt(pi) n d^2 sqrt(theta) for a Maxwellian, loss per collision (1-e^2) m <c_r^3>/(4 <c_r>)
+/// = 2 (1-e^2) m theta, energy per grain (3/2) m theta.
+pub fn haff_tau(n: f64, d: f64, e: f64, theta0: f64) -> f64 {
+    1.0 / (4.0 / 3.0 * std::f64::consts::PI.sqrt() * n * d * d * (1.0 - e * e) * theta0.sqrt())
+}
+
+/// Per-component velocity variance about the mean (mass-weighted with equal masses: plain).
+pub fn granular_temperature(u: &[Vec3]) -> f64 {
+    let n = u.len() as f64;
+    let mean = u.iter().fold(Vec3::zeros(), |a, b| a + b) / n;
+    u.iter().map(|v| (v - mean).norm_squared()).sum::<f64>() / (3.0 * n)
+}

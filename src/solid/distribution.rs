@@ -1,0 +1,192 @@
+//! Parcel size distributions, with OpenFOAM v1912's keywords (`sizeDistribution { type ...;
+//! <type>Distribution { ... } }`):
+//!
+//! * `fixedValue { value d; }`
+//! * `normal { expectation; variance; minValue; maxValue; }`: a normal distribution truncated
+//!   to [minValue, maxValue]. As in OpenFOAM's `distributionModels::normal`, `variance` is used as
+//!   the standard deviation (the name is OpenFOAM's); sampled by inverting the truncated CDF.
+//! * `RosinRammler { minValue; maxValue; d; n; }`: OpenFOAM's truncated Rosin-Rammler,
+//!   `x = minValue + d (-ln(1 - u K))^(1/n)`, `K = 1 - exp(-((maxValue - minValue)/d)^n)`.
+
+use crate::foam::{Dict, FoamError, Result};
+use rand::Rng;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum SizeDistribution {
+    Fixed(f64),
+    Normal {
+        mean: f64,
+        sd: f64,
+        min: f64,
+        max: f64,
+    },
+    RosinRammler {
+        min: f64,
+        max: f64,
+        d: f64,
+        n: f64,
+    },
+}
+
+pub const DISTRIBUTIONS: &[&str] = &["fixedValue", "normal", "RosinRammler"];
+
+fn positive(d: &Dict, key: &str, what: &str) -> Result<f64> {
+    let x: f64 = d.lookup(key)?;
+    if !(x > 0.0) || !x.is_finite() {
+        return Err(FoamError::at_key(
+            &d.value(key)?.loc,
+            key,
+            format!("{what} must be positive and finite, found {x}"),
+        ));
+    }
+    Ok(x)
+}
+
+impl SizeDistribution {
+    pub fn from_dict(d: &Dict) -> Result<SizeDistribution> {
+        let kind = d.lookup_choice("type", DISTRIBUTIONS)?;
+        let c = d.sub_dict(&format!("{kind}Distribution"))?;
+        Ok(match kind {
+            "fixedValue" => SizeDistribution::Fixed(positive(c, "value", "the diameter")?),
+            "normal" => {
+                let mean = positive(c, "expectation", "the mean diameter")?;
+                let sd = positive(c, "variance", "the spread (OpenFOAM's 'variance')")?;
+                let (min, max) = bounds(c)?;
+                SizeDistribution::Normal { mean, sd, min, max }
+            }
+            _ => {
+                let (min, max) = bounds(c)?;
+                let d0 = positive(c, "d", "the Rosin-Rammler size d")?;
+                let n = positive(c, "n", "the Rosin-Rammler exponent n")?;
+                SizeDistribution::RosinRammler { min, max, d: d0, n }
+            }
+        })
+    }
+
+    /// One diameter.
+    pub fn sample<R: Rng>(&self, rng: &mut R) -> f64 {
+        match *self {
+            SizeDistribution::Fixed(d) => d,
+            SizeDistribution::Normal { mean, sd, min, max } => {
+                let s2 = std::f64::consts::SQRT_2 * sd;
+                let a = libm_erf((min - mean) / s2);
+                let b = libm_erf((max - mean) / s2);
+                let u = a + (b - a) * rng.gen::<f64>();
+                (mean + s2 * erf_inv(u)).clamp(min, max)
+            }
+            SizeDistribution::RosinRammler { min, max, d, n } => {
+                let k = 1.0 - (-((max - min) / d).powf(n)).exp();
+                let u: f64 = rng.gen();
+                (min + d * (-(1.0 - u * k).ln()).powf(1.0 / n)).min(max)
+            }
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        match self {
+            SizeDistribution::Fixed(d) => format!("fixedValue {d} m"),
+            SizeDistribution::Normal { mean, sd, min, max } => {
+                format!("normal mean {mean} sd {sd} in [{min}, {max}] m")
+            }
+            SizeDistribution::RosinRammler { min, max, d, n } => {
+                format!("RosinRammler d {d} n {n} in [{min}, {max}] m")
+            }
+        }
+    }
+}
+
+fn bounds(c: &Dict) -> Result<(f64, f64)> {
+    let min: f64 = c.lookup("minValue")?;
+    let max: f64 = c.lookup("maxValue")?;
+    if !(min >= 0.0) {
+        return Err(FoamError::at_key(
+            &c.value("minValue")?.loc,
+            "minValue",
+            format!("a diameter cannot be negative, found {min}"),
+        ));
+    }
+    if !(max > min) {
+        return Err(FoamError::at_key(
+            &c.value("maxValue")?.loc,
+            "maxValue",
+            format!("maxValue must exceed minValue ({min}), found {max}"),
+        ));
+    }
+    Ok((min, max))
+}
+
+/// The error function (Abramowitz & Stegun 7.1.26 is too coarse for inversion; this uses the
+/// complementary-error-function series of Numerical Recipes' `erfc` Chebyshev fit, relative error
+/// below 1.2e-7), refined in [`erf_inv`] by Newton steps on this same function so that sampling is
+/// consistent with the CDF used.
+pub fn libm_erf(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let r = t
+        * (-z * z - 1.265_512_23
+            + t * (1.000_023_68
+                + t * (0.374_091_96
+                    + t * (0.096_784_18
+                        + t * (-0.186_288_06
+                            + t * (0.278_868_07
+                                + t * (-1.135_203_98
+                                    + t * (1.488_515_87
+                                        + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
+            .exp();
+    if x >= 0.0 {
+        1.0 - r
+    } else {
+        r - 1.0
+    }
+}
+
+/// Inverse of [`libm_erf`] on (-1, 1): Giles' (2010) single-precision approximation as a start,
+/// then Newton iterations.
+pub fn erf_inv(y: f64) -> f64 {
+    let y = y.clamp(-1.0 + 1e-15, 1.0 - 1e-15);
+    let w = -((1.0 - y) * (1.0 + y)).ln();
+    let mut x = if w < 5.0 {
+        let w = w - 2.5;
+        let mut p = 2.810_226_36e-08;
+        p = 3.432_739_39e-07 + p * w;
+        p = -3.523_387_7e-06 + p * w;
+        p = -4.391_506_54e-06 + p * w;
+        p = 0.000_218_580_87 + p * w;
+        p = -0.001_253_725_03 + p * w;
+        p = -0.004_177_681_64 + p * w;
+        p = 0.246_640_727 + p * w;
+        p = 1.501_409_41 + p * w;
+        p * y
+    } else {
+        let w = w.sqrt() - 3.0;
+        let mut p = -0.000_200_214_257;
+        p = 0.000_100_950_558 + p * w;
+        p = 0.001_349_343_22 + p * w;
+        p = -0.003_673_428_44 + p * w;
+        p = 0.005_739_507_73 + p * w;
+        p = -0.007_622_461_3 + p * w;
+        p = 0.009_438_870_47 + p * w;
+        p = 1.001_674_06 + p * w;
+        p = 2.832_976_82 + p * w;
+        p * y
+    };
+    for _ in 0..3 {
+        let e = libm_erf(x) - y;
+        x -= e / (2.0 / std::f64::consts::PI.sqrt() * (-x * x).exp());
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn erf_and_its_inverse() {
+        // erf(0.5) = 0.5204998778, erf(1) = 0.8427007929 (tables).
+        assert!((libm_erf(0.5) - 0.520_499_877_8).abs() < 2e-7);
+        assert!((libm_erf(1.0) - 0.842_700_792_9).abs() < 2e-7);
+        for &y in &[-0.99, -0.5, 0.0, 0.3, 0.9, 0.999] {
+            assert!((libm_erf(erf_inv(y)) - y).abs() < 1e-12);
+        }
+    }
+}

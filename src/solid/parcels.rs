@@ -1,0 +1,176 @@
+//! The solid parcels, column-wise (struct of arrays).
+
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::locate::Tet;
+
+/// Parcels: one entry per parcel in every column.
+#[derive(Clone, Debug, Default)]
+pub struct Parcels {
+    pub position: Vec<Vec3>,
+    pub velocity: Vec<Vec3>,
+    pub tet: Vec<Tet>,
+    /// Grain diameter, m.
+    pub d: Vec<f64>,
+    /// Grain density, kg/m3.
+    pub rho: Vec<f64>,
+    /// Grain temperature, K (0 when the cloud has no T0: not evolved, not written).
+    pub temperature: Vec<f64>,
+    /// Grain specific heat, J/(kg K).
+    pub cp: Vec<f64>,
+    /// Real grains per parcel.
+    pub n_particle: Vec<f64>,
+    /// Time since injection, s.
+    pub age: Vec<f64>,
+    /// False once stuck to a wall (OpenFOAM's `active`).
+    pub active: Vec<bool>,
+    /// Unique parcel label (OpenFOAM's `origId`).
+    pub orig_id: Vec<i64>,
+    /// Index of the injector that made the parcel (written as `typeId`).
+    pub type_id: Vec<i64>,
+}
+
+/// A parcel's values, for pushing.
+#[derive(Clone, Copy, Debug)]
+pub struct Parcel {
+    pub position: Vec3,
+    pub velocity: Vec3,
+    pub tet: Tet,
+    pub d: f64,
+    pub rho: f64,
+    pub temperature: f64,
+    pub cp: f64,
+    pub n_particle: f64,
+    pub age: f64,
+    pub active: bool,
+    pub orig_id: i64,
+    pub type_id: i64,
+}
+
+/// Reused buffers for permuting the columns (no allocation per step once grown).
+#[derive(Default, Debug, Clone)]
+pub struct Scratch {
+    pub v3: Vec<Vec3>,
+    pub tet: Vec<Tet>,
+    pub f: Vec<f64>,
+    pub b: Vec<bool>,
+    pub i: Vec<i64>,
+    pub order: Vec<u32>,
+    /// Cell offsets after sorting: parcels of cell c are `cell_start[c]..cell_start[c+1]`.
+    pub cell_start: Vec<usize>,
+}
+
+fn permute<T: Copy>(v: &mut [T], order: &[u32], tmp: &mut Vec<T>) {
+    tmp.clear();
+    tmp.extend(order.iter().map(|&k| v[k as usize]));
+    v.copy_from_slice(tmp);
+}
+
+impl Parcels {
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    pub fn push(&mut self, p: Parcel) {
+        self.position.push(p.position);
+        self.velocity.push(p.velocity);
+        self.tet.push(p.tet);
+        self.d.push(p.d);
+        self.rho.push(p.rho);
+        self.temperature.push(p.temperature);
+        self.cp.push(p.cp);
+        self.n_particle.push(p.n_particle);
+        self.age.push(p.age);
+        self.active.push(p.active);
+        self.orig_id.push(p.orig_id);
+        self.type_id.push(p.type_id);
+    }
+
+    /// Mass of one grain of parcel i.
+    #[inline]
+    pub fn grain_mass(&self, i: usize) -> f64 {
+        self.rho[i] * std::f64::consts::PI * self.d[i].powi(3) / 6.0
+    }
+
+    /// Keep the parcels whose `keep` flag is set, in order (in place).
+    pub fn retain(&mut self, keep: &[bool]) {
+        let n = self.len();
+        assert_eq!(keep.len(), n);
+        let mut j = 0;
+        for i in 0..n {
+            if keep[i] {
+                if i != j {
+                    self.position[j] = self.position[i];
+                    self.velocity[j] = self.velocity[i];
+                    self.tet[j] = self.tet[i];
+                    self.d[j] = self.d[i];
+                    self.rho[j] = self.rho[i];
+                    self.temperature[j] = self.temperature[i];
+                    self.cp[j] = self.cp[i];
+                    self.n_particle[j] = self.n_particle[i];
+                    self.age[j] = self.age[i];
+                    self.active[j] = self.active[i];
+                    self.orig_id[j] = self.orig_id[i];
+                    self.type_id[j] = self.type_id[i];
+                }
+                j += 1;
+            }
+        }
+        self.truncate(j);
+    }
+
+    fn truncate(&mut self, n: usize) {
+        self.position.truncate(n);
+        self.velocity.truncate(n);
+        self.tet.truncate(n);
+        self.d.truncate(n);
+        self.rho.truncate(n);
+        self.temperature.truncate(n);
+        self.cp.truncate(n);
+        self.n_particle.truncate(n);
+        self.age.truncate(n);
+        self.active.truncate(n);
+        self.orig_id.truncate(n);
+        self.type_id.truncate(n);
+    }
+
+    /// Sort the parcels by cell (stable counting sort: the order within a cell is kept, so the
+    /// result does not depend on threads), filling `s.cell_start`.
+    pub fn sort_by_cell(&mut self, n_cells: usize, s: &mut Scratch) {
+        let n = self.len();
+        s.cell_start.clear();
+        s.cell_start.resize(n_cells + 1, 0);
+        for t in &self.tet {
+            s.cell_start[t.cell as usize + 1] += 1;
+        }
+        for c in 0..n_cells {
+            s.cell_start[c + 1] += s.cell_start[c];
+        }
+        s.order.clear();
+        s.order.resize(n, 0);
+        // Use the tail of cell_start as running insertion points via a copy in `i`.
+        s.i.clear();
+        s.i.extend(s.cell_start[..n_cells].iter().map(|&x| x as i64));
+        for (k, t) in self.tet.iter().enumerate() {
+            let c = t.cell as usize;
+            s.order[s.i[c] as usize] = k as u32;
+            s.i[c] += 1;
+        }
+        let order = std::mem::take(&mut s.order);
+        permute(&mut self.position, &order, &mut s.v3);
+        permute(&mut self.velocity, &order, &mut s.v3);
+        permute(&mut self.tet, &order, &mut s.tet);
+        permute(&mut self.d, &order, &mut s.f);
+        permute(&mut self.rho, &order, &mut s.f);
+        permute(&mut self.temperature, &order, &mut s.f);
+        permute(&mut self.cp, &order, &mut s.f);
+        permute(&mut self.n_particle, &order, &mut s.f);
+        permute(&mut self.age, &order, &mut s.f);
+        permute(&mut self.active, &order, &mut s.b);
+        permute(&mut self.orig_id, &order, &mut s.i);
+        permute(&mut self.type_id, &order, &mut s.i);
+        s.order = order;
+    }
+}

@@ -1,0 +1,1 @@
+//! `rarefoam verify` cases of the solid phase.
