@@ -533,7 +533,7 @@ fn read_injection(name: &str, d: &Dict, constant: &Path, mesh: &TrackMesh) -> Re
         "manualInjection" => {
             let file: String = d.lookup("positionsFile")?;
             let path = constant.join(&file);
-            let pd = Dict::read(&path)?;
+            let pd = read_list_file(&path)?;
             let vals: Vec<_> = pd
                 .entries
                 .iter()
@@ -607,6 +607,29 @@ fn read_injection(name: &str, d: &Dict, constant: &Path, mesh: &TrackMesh) -> Re
         u0,
         size,
     })
+}
+
+/// Read a file holding one list after its header. OpenFOAM's `IOField` stops reading at the end
+/// of the list, so text after it is ignored (Debian's MPPICFoam `column` tutorial positions file
+/// ends with a malformed comment, `/ ***...*** //`): when the whole file does not parse, it is
+/// parsed again up to the last `)`.
+fn read_list_file(path: &Path) -> Result<Dict> {
+    match Dict::read(path) {
+        Ok(d) => Ok(d),
+        Err(first) => {
+            let text = match std::fs::read(path) {
+                Ok(b) => b,
+                Err(_) => return Err(first),
+            };
+            let Ok(text) = String::from_utf8(text) else {
+                return Err(first);
+            };
+            match text.rfind(')') {
+                Some(end) => Dict::parse_str(&text[..=end], path).map_err(|_| first),
+                None => Err(first),
+            }
+        }
+    }
 }
 
 fn read_rebound(d: &Dict) -> Result<WallAction> {
