@@ -39,5 +39,9 @@ pub type VerifyFn = fn(quick: bool) -> RunResult<Vec<CaseReport>>;
 
 /// Every registered case: (name, one-line description, function).
 pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
-    vec![]
+    vec![(
+        "haffCooling",
+        "granular cooling under stochastic hard-sphere collisions vs Haff's law",
+        crate::solid::verify::haff_cooling,
+    )]
 }
