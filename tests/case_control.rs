@@ -172,7 +172,9 @@ fn latest_time_start_reads_uniform_time() {
     let start = RunTime::start(&Case::open(&case).unwrap()).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(start.name(), "0.0001");
     assert_eq!(start.index(), 100);
-    assert_eq!(start.value(), 1e-4);
+    // The stored value (the accumulated one), not the name's: the run continues exactly.
+    assert_eq!(start.value(), rt.value());
+    assert!((start.value() - 1e-4).abs() < 1e-15);
 }
 
 #[test]
@@ -564,6 +566,8 @@ fn a_run_recovers_what_a_killed_write_left() {
     fs::write(case.join(".0.002.old-999999/rhoN"), "x").unwrap();
     // Killed while staging 0.003: nothing visible, a staging folder left.
     fs::create_dir_all(case.join(".0.003.tmp-999998")).unwrap();
+    // Killed while deleting a purged time.
+    fs::create_dir_all(case.join(".0.001.purge-999995")).unwrap();
     // Killed after the swap, before removing the old copy.
     fs::create_dir_all(case.join("0.004")).unwrap();
     fs::create_dir_all(case.join(".0.004.old-999997")).unwrap();
@@ -573,7 +577,8 @@ fn a_run_recovers_what_a_killed_write_left() {
     // Reading the case changes nothing.
     assert!(case.join(".0.002.old-999999").is_dir());
     let notes = c.recover_interrupted_writes().unwrap();
-    assert_eq!(notes.len(), 3, "{notes:?}");
+    assert_eq!(notes.len(), 4, "{notes:?}");
+    assert!(!case.join(".0.001.purge-999995").exists());
     assert_eq!(fs::read(case.join("0.002/rhoN")).unwrap(), b"x");
     assert!(!case.join(".0.003.tmp-999998").exists());
     assert!(case.join("0.004").is_dir() && !case.join(".0.004.old-999997").exists());

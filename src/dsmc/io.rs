@@ -651,7 +651,9 @@ pub fn read_state(
             face: r.u32()?,
             pt: r.u32()?,
         };
-        if t.cell as usize >= n_cells || t.face as usize >= mesh.mesh.n_faces() {
+        // A fast-path cell records the cell only (`Tet::UNRESOLVED` face).
+        if t.cell as usize >= n_cells || (t.is_resolved() && t.face as usize >= mesh.mesh.n_faces())
+        {
             return Err(FoamError::file(
                 &path,
                 "a particle's cell or face is out of range",

@@ -458,7 +458,8 @@ impl Case {
 
     /// Undo what a killed write left behind: a time directory swapped out (`.NAME.old-PID`)
     /// whose replacement never arrived is put back; staging directories (`.NAME.tmp-PID`) of
-    /// dead writes and old copies whose time is present are removed. Returns one line per
+    /// dead writes, purged times not yet deleted (`.NAME.purge-PID`) and old copies whose time
+    /// is present are removed. Returns one line per
     /// action, for the log. Called at the start of a run, never by read-only commands.
     pub fn recover_interrupted_writes(&self) -> Result<Vec<String>> {
         let mut done = Vec::new();
@@ -473,7 +474,7 @@ impl Case {
             let Some(rest) = name.strip_prefix('.') else {
                 continue;
             };
-            for tag in [".old-", ".tmp-"] {
+            for tag in [".old-", ".tmp-", ".purge-"] {
                 let Some(pos) = rest.rfind(tag) else {
                     continue;
                 };
@@ -705,6 +706,13 @@ impl RunTime {
             if let Some(i) = d.lookup_opt::<i64>("index")? {
                 rt.index = i;
                 rt.start_index = i;
+            }
+            // The stored value (written to 17+ digits) rather than the value of the name: the
+            // time goes on accumulating exactly as in a run that was never stopped.
+            if let Some(v) = d.lookup_opt::<f64>("value")? {
+                if v.is_finite() && time_name(v, rt.time_format, rt.precision) == rt.name {
+                    rt.value = v;
+                }
             }
         }
         Ok(rt)
