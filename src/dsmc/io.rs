@@ -399,7 +399,7 @@ pub fn write_cloud(g: &Gas, w: &TimeWriter, opts: &WriteOptions) -> Result<()> {
         "origId",
         CloudFieldData::Label((0..p.len() as i64).collect()),
     )?;
-    c.write_with_mesh(w, opts, &g.mesh.mesh, &g.mesh.geom.cell_centres)
+    c.write(w, opts)
 }
 
 // ---------------------------------------------------------------------------------------------
