@@ -287,7 +287,22 @@ fn run_in_pool(
 pub fn check_case(dir: &Path) -> RunResult<String> {
     let case = Case::open(dir)?;
     let rt = RunTime::start(&case)?;
-    let scene = Scene::build(&case, &rt)?;
+    let scene = if crate::dsmc::needs_initialise(&case, &rt) {
+        // The gas is previewed as dsmcInitialise would make it; the other engines as usual.
+        let mesh = std::sync::Arc::new(crate::scene::read_mesh(&case)?);
+        let mut phases = Vec::new();
+        for (name, build) in crate::scene::engines() {
+            let p = if name.starts_with("gas") {
+                crate::dsmc::build_preview(&case, &mesh, &rt)?
+            } else {
+                build(&case, &mesh, &rt)?
+            };
+            phases.extend(p);
+        }
+        Scene { mesh, phases }
+    } else {
+        Scene::build(&case, &rt)?
+    };
     let mut s = format!(
         "case {}: start time {}, deltaT {:e}, endTime {:e}, mesh {} cells\n",
         dir.display(),

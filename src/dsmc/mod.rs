@@ -33,6 +33,8 @@ pub const PEAK_BYTES_PER_PARTICLE: usize = 256;
 /// The gas phase as the scene sees it.
 pub struct GasPhase {
     pub gas: Gas,
+    /// Built by [`build_preview`]: the state dsmcInitialise would make, not written yet.
+    pub preview: bool,
 }
 
 /// The averaging windows of the case: the first `fieldAverage` function object of
@@ -131,7 +133,12 @@ pub fn build(
     mesh: &Arc<TrackMesh>,
     run_time: &RunTime,
 ) -> RunResult<Option<Box<dyn Phase>>> {
-    Ok(build_gas(case, mesh, run_time)?.map(|g| Box::new(GasPhase { gas: g }) as Box<dyn Phase>))
+    Ok(build_gas(case, mesh, run_time)?.map(|g| {
+        Box::new(GasPhase {
+            gas: g,
+            preview: false,
+        }) as Box<dyn Phase>
+    }))
 }
 
 /// As [`build`], the concrete type.
@@ -204,6 +211,44 @@ pub fn build_gas(case: &Case, mesh: &Arc<TrackMesh>, run_time: &RunTime) -> RunR
         g.last_dt = run_time.delta_t();
     }
     Ok(Some(g))
+}
+
+/// Whether the start time of the case still has to be filled by dsmcInitialise (a case with
+/// constant/dsmcProperties whose start time has neither rarefoam's state nor dsmcSigmaTcRMax).
+pub fn needs_initialise(case: &Case, run_time: &RunTime) -> bool {
+    let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
+    DsmcProperties::read_case(case.root())
+        .map(|p| p.is_some())
+        .unwrap_or(false)
+        && !dir.join(io::STATE_FILE).is_file()
+        && !dir.join("dsmcSigmaTcRMax").is_file()
+        && !dir.join("dsmcSigmaTcRMax.gz").is_file()
+}
+
+/// For `rarefoam check` on a case not initialised yet: the gas as dsmcInitialise would make it
+/// (in memory, after the memory check), so that the estimates are those of the initial state.
+pub fn build_preview(
+    case: &Case,
+    mesh: &Arc<TrackMesh>,
+    run_time: &RunTime,
+) -> RunResult<Option<Box<dyn Phase>>> {
+    let Some(props) = DsmcProperties::read_case(case.root())? else {
+        return Ok(None);
+    };
+    let seed = crate::run::run_seed(case)?;
+    let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
+    let bdata = BoundaryData::read(&dir, mesh)?;
+    let init = init::InitialiseDict::read(case, &props)?;
+    check_memory_for(&props, mesh, &init)?;
+    let (p, coll) = init::fill(mesh, &props, &init, seed, run_time.index().max(0) as u64);
+    let mut g = Gas::new(mesh.clone(), props, bdata, p, coll, read_averaging(case)?);
+    g.last_dt = run_time.delta_t();
+    g.sample_now();
+    let phase = GasPhase {
+        gas: g,
+        preview: true,
+    };
+    Ok(Some(Box::new(phase)))
 }
 
 /// Estimates for `rarefoam check`: per-cell mean free path, mean collision time and particles
@@ -360,8 +405,13 @@ impl Phase for GasPhase {
         let g = &self.gas;
         let p = &g.props;
         let mut out = vec![format!(
-            "gas (DSMC, dsmcFoam-compatible): {} particles, nEquivalentParticles {:e}",
+            "gas (DSMC, dsmcFoam-compatible): {} particles{}, nEquivalentParticles {:e}",
             g.len(),
+            if self.preview {
+                " (not initialised yet: as dsmcInitialise would make them)"
+            } else {
+                ""
+            },
             p.n_equivalent
         )];
         for s in &p.species.species {
