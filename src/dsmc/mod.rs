@@ -57,7 +57,7 @@ pub fn read_averaging(case: &Case) -> Result<Averaging> {
         }
         if f.lookup_opt::<bool>("periodicRestart")?.unwrap_or(false) {
             let p: f64 = f.lookup("restartPeriod")?;
-            if !(p > 0.0) {
+            if p.is_nan() || p <= 0.0 {
                 return Err(FoamError::at_key(
                     &f.entry("restartPeriod")?.key_loc,
                     "restartPeriod",
