@@ -39,5 +39,9 @@ pub type VerifyFn = fn(quick: bool) -> RunResult<Vec<CaseReport>>;
 
 /// Every registered case: (name, one-line description, function).
 pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
-    vec![]
+    vec![
+        ("collisionRate", "equilibrium NTC collision rate, VHS/VSS/mixture vs kinetic theory (physics.md 6.1)", crate::dsmc::collision::verify::collision_rate),
+        ("rotationalRelaxation", "Larsen-Borgnakke rotational relaxation rate, zeta 3, omega 1, Z 5 (physics.md 8 row 2)", crate::dsmc::collision::verify::rotational_relaxation),
+        ("vibrationalEquilibrium", "H2O equilibrium with three quantised vibrational modes (physics.md 8 row 3)", crate::dsmc::collision::verify::vibrational_equilibrium),
+    ]
 }

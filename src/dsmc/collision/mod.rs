@@ -16,6 +16,7 @@
 
 pub mod larsen_borgnakke;
 pub mod ntc;
+pub mod verify;
 pub mod vhs;
 pub mod vibration;
 pub mod vss;
