@@ -9,6 +9,7 @@ use rarefoam::dsmc::collision::*;
 use rarefoam::rng::{stream, Purpose};
 use std::time::Instant;
 
+#[allow(clippy::too_many_arguments)]
 fn run(label: &str, text: &str, ppc: usize, cells: usize, steps: u64, t: f64, dt: f64, n: f64) {
     let (table, model) = build(text).unwrap();
     let mut b = Box0D::new(table, model, &[1.0], cells, ppc, n, t, t, t, 1);
@@ -16,7 +17,7 @@ fn run(label: &str, text: &str, ppc: usize, cells: usize, steps: u64, t: f64, dt
     // Cell volume 1e-15 m^3: F_N/V = n/ppc either way.
     let stride = b.table.vib_stride;
     let mut coll = 0u64;
-    let mut go = |b: &mut Box0D, s0: u64, k: u64| {
+    let go = |b: &mut Box0D, s0: u64, k: u64| {
         let mut c_acc = 0;
         for s in s0..s0 + k {
             for c in 0..b.cells {
