@@ -72,3 +72,109 @@ fn h2o_quantised_vibration_equilibrium() {
         );
     }
 }
+
+/// Excitation of a vibrational mode (theta 2294 K) from the ground state in one collision with a
+/// bath molecule at T (omega 1, so E_t of a colliding pair is Gamma(3/2, kT)), as the model does it
+/// in `collide_cell`: the measured mean level after one collision against the LB transition
+/// probabilities integrated over E_t by quadrature: `P(relax) E[i']`, with `P(relax)` = 1/Z_v
+/// (constant) or 1/Z_v(T_coll) of Bird (2010), written out here independently of the code.
+/// Each step is an independent experiment: cells of one vibrating and one bath molecule, fresh
+/// Maxwellian velocities and ground-state levels, at most one candidate per cell. Tolerance: 4
+/// standard errors of the mean level per collision.
+fn excitation_rate(extra: &str, coeffs: &str, t: f64, cells: usize, steps: u64) -> (f64, f64) {
+    use rand_distr::{Distribution, StandardNormal};
+    use rarefoam::dsmc::species::BOLTZMANN;
+    use rarefoam::rng::{stream, Purpose};
+    let v = format!("V {{ mass 29.9e-27; diameter 5.78e-10; internalDegreesOfFreedom 0; omega 1; vibrationalTemperatures (2294); {extra} }}");
+    let b = "B { mass 29.9e-27; diameter 5.78e-10; internalDegreesOfFreedom 0; omega 1; }";
+    let (table, model) = build(&properties_text(
+        &[&v, b],
+        "LarsenBorgnakkeVariableHardSphere",
+        coeffs,
+    ))
+    .unwrap();
+    let sigma = model.sigma_tc_r(0, 1, 1.0); // constant for omega = 1
+    let mut bx = Box0D::new(table, model, &[0.5, 0.5], cells, 2, 1e21, t, 0.0, 0.0, 3);
+    bx.shuffle = false;
+    let dt = 0.5 / (bx.weight_over_volume * sigma);
+    let (mut s1, mut s2, mut events) = (0.0, 0.0, 0u64);
+    for step in 1..=steps {
+        let mut rng = stream(3, step, Purpose::Other, 99);
+        for i in 0..bx.len() {
+            let sd = (BOLTZMANN * t / bx.table.species[bx.species[i] as usize].mass).sqrt();
+            bx.velocity[i] = Vec3Like::from_fn(|_, _| StandardNormal.sample(&mut rng)) * sd;
+        }
+        bx.vib.iter_mut().for_each(|l| *l = 0);
+        bx.state.iter_mut().for_each(|s| s.sigma_tc_r_max = sigma);
+        events += bx.step(dt, step);
+        for &l in &bx.vib {
+            s1 += l as f64;
+            s2 += (l as f64).powi(2);
+        }
+    }
+    let n = events as f64;
+    let mean = s1 / n;
+    (mean, ((s2 / n - mean * mean) / n).sqrt())
+}
+
+type Vec3Like = rarefoam::dsmc::collision::Vec3;
+
+/// P(relax | i_max) E[i' | E_c] averaged over E_t = x kT, x ~ Gamma(3/2) (Simpson on 0..60).
+fn excitation_quadrature(t: f64, p_relax: &dyn Fn(u32) -> f64) -> f64 {
+    let theta = 2294.0;
+    let f = |x: f64| -> f64 {
+        if x <= 0.0 {
+            return 0.0;
+        }
+        let ec = x * t; // in K
+        let i_max = (ec / theta).floor() as u32;
+        if i_max == 0 {
+            return 0.0;
+        }
+        let (mut sw, mut swi) = (0.0, 0.0);
+        for i in 0..=i_max {
+            let w = (1.0 - i as f64 * theta / ec).max(0.0).sqrt(); // exponent 3/2 - omega
+            sw += w;
+            swi += w * i as f64;
+        }
+        let pdf = 2.0 * (x / std::f64::consts::PI).sqrt() * (-x).exp();
+        p_relax(i_max) * swi / sw * pdf
+    };
+    let n = 240_000;
+    let h = 60.0 / n as f64;
+    let mut s = f(0.0) + f(60.0);
+    for k in 1..n {
+        s += f(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
+
+#[test]
+fn vibrational_excitation_per_collision() {
+    let t = 3000.0;
+    for zv in [1.0, 5.0] {
+        let coeffs = format!("Tref 273; relaxationCollisionNumber 1; vibrationalRelaxation constant; vibrationalRelaxationCollisionNumber {zv};");
+        let (m, s) = excitation_rate("", &coeffs, t, 20_000, 20);
+        let q = excitation_quadrature(t, &|_| 1.0 / zv);
+        eprintln!("Z_v {zv}: mean level per collision {m:.5} +- {s:.5}, quadrature {q:.5}");
+        assert!((m - q).abs() < 4.0 * s, "Z_v {zv}: {m} +- {s} vs {q}");
+    }
+    // Bird 2010: theta_d 60000 K, Z_ref 20 at 2294 K; omega_pq = 1, T_coll = i_max theta / 2.5.
+    let (td, zref, tref) = (60000.0f64, 20.0f64, 2294.0f64);
+    let p_bird = |i_max: u32| {
+        let tc = i_max as f64 * 2294.0 / 2.5;
+        let e = ((td / tc).cbrt() - 1.0) / ((td / tref).cbrt() - 1.0);
+        let zv = (td / tc) * (zref * (td / tref).powf(-1.0)).powf(e);
+        1.0 / zv.max(1.0)
+    };
+    let (m, s) = excitation_rate(
+        "dissociationTemperature 60000; Zref (20); TrefZv (2294);",
+        "Tref 273; relaxationCollisionNumber 1; vibrationalRelaxation Bird2010;",
+        t,
+        40_000,
+        20,
+    );
+    let q = excitation_quadrature(t, &p_bird);
+    eprintln!("Bird 2010: mean level per collision {m:.5} +- {s:.5}, quadrature {q:.5}");
+    assert!((m - q).abs() < 4.0 * s, "Bird 2010: {m} +- {s} vs {q}");
+}

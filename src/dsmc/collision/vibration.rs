@@ -42,8 +42,13 @@ impl Bird2010Mode {
     /// Z_v at the collision temperature for `i_max`, pair omega `omega`.
     #[inline]
     pub fn zv(&self, i_max: u32, omega: f64) -> f64 {
-        // x = theta_d / T_coll
-        let x = self.thetad_over_theta * (3.5 - omega) / i_max as f64;
+        // x = theta_d / T_coll, T_coll = i_max theta / (7/2 - omega)
+        self.zv_of_x(self.thetad_over_theta * (3.5 - omega) / i_max as f64, omega)
+    }
+
+    /// Z_v for x = theta_d / T.
+    #[inline]
+    pub fn zv_of_x(&self, x: f64, omega: f64) -> f64 {
         let ln_x = x.ln();
         let ln_b = self.ln_zref - omega * self.ln_x_ref;
         let e = (x.cbrt() - 1.0) / self.x_ref_cbrt_m1;
@@ -142,5 +147,25 @@ impl Vibration {
             changed = true;
         }
         changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bird2010_zv_is_zref_at_tref() {
+        let m = Bird2010Mode {
+            thetad_over_theta: 60000.0 / 2294.0,
+            ln_zref: 20f64.ln(),
+            ln_x_ref: (60000.0f64 / 3000.0).ln(),
+            x_ref_cbrt_m1: (60000.0f64 / 3000.0).cbrt() - 1.0,
+        };
+        for omega in [0.75, 1.0] {
+            assert!((m.zv_of_x(60000.0 / 3000.0, omega) - 20.0).abs() < 1e-12);
+            // Rising temperature lowers Z_v here (x_ref^omega Z_ref^... form).
+            assert!(m.zv_of_x(60000.0 / 6000.0, omega) < 20.0);
+        }
     }
 }
