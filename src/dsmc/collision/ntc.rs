@@ -63,6 +63,8 @@ impl CollisionModel {
     ///
     /// A cell whose stored `sigma_tc_r_max` is not positive (a cell never initialised) starts from
     /// the largest `sigma_T c_r` of its neighbouring pairs (i, i+1), so that it can collide at all.
+    /// A non-finite candidate count (infinite maximum, weight or time step) collides nothing and
+    /// leaves the state as it is, for the engine's watchdog to report.
     pub fn collide_cell(
         &self,
         table: &SpeciesTable,
@@ -105,6 +107,11 @@ impl CollisionModel {
         let nf = n as f64;
         let selected =
             state.remainder + 0.5 * nf * (nf - 1.0) * weight_over_volume * sigma_max * dt;
+        if !selected.is_finite() {
+            // An infinite maximum or weight: nothing sensible to do here; the engine's watchdog
+            // sees the non-finite `sigma_tc_r_max` in the state.
+            return 0;
+        }
         let candidates = selected.floor();
         state.remainder = selected - candidates;
         if candidates < 1.0 {

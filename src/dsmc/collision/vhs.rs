@@ -89,7 +89,8 @@ pub fn isotropic(rng: &mut Rng) -> Vec3 {
     Vec3::new(cos_t, sin_t * c, sin_t * s)
 }
 
-/// ln Gamma(x) for x > 0 (Lanczos, g = 7, 9 terms; relative error below 1e-14 on [0.5, 10]).
+/// ln Gamma(x) for x > 0 (Lanczos 1964 approximation, g = 7 with the 9 coefficients of P. Godfrey's
+/// table as commonly published; relative error below 1e-14 on [0.5, 10], checked in the tests).
 pub fn ln_gamma(x: f64) -> f64 {
     const G: f64 = 7.0;
     const C: [f64; 9] = [
