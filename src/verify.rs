@@ -39,9 +39,10 @@ pub type VerifyFn = fn(quick: bool) -> RunResult<Vec<CaseReport>>;
 
 /// Every registered case: (name, one-line description, function).
 pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
-    vec![(
-        "haffCooling",
-        "granular cooling under stochastic hard-sphere collisions vs Haff's law",
-        crate::solid::verify::haff_cooling,
-    )]
+    vec![
+        ("collisionRate", "equilibrium NTC collision rate, VHS/VSS/mixture vs kinetic theory (physics.md 6.1)", crate::dsmc::collision::verify::collision_rate),
+        ("rotationalRelaxation", "Larsen-Borgnakke rotational relaxation rate, zeta 3, omega 1, Z 5 (physics.md 8 row 2)", crate::dsmc::collision::verify::rotational_relaxation),
+        ("vibrationalEquilibrium", "H2O equilibrium with three quantised vibrational modes (physics.md 8 row 3)", crate::dsmc::collision::verify::vibrational_equilibrium),
+        ("haffCooling", "granular cooling under stochastic hard-sphere collisions vs Haff's law", crate::solid::verify::haff_cooling),
+    ]
 }
