@@ -33,6 +33,18 @@ fn env<T: std::str::FromStr>(key: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
+/// CPU time (user + system, all threads) of this process in seconds, from /proc/self/stat (clock
+/// ticks of 1/100 s). On a shared machine the moves per CPU-second are the per-core speed; the
+/// wall-clock rate also counts the time the threads waited for a core.
+fn cpu_seconds() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the command name (which is in parentheses): utime and stime are fields 14, 15.
+    let rest = s.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(f64::NAN);
+    (tick(11) + tick(12)) / 100.0
+}
+
 fn bbox(mesh: &PolyMesh) -> (Vec3, Vec3) {
     let mut lo = Vec3::repeat(f64::INFINITY);
     let mut hi = Vec3::repeat(f64::NEG_INFINITY);
@@ -132,30 +144,39 @@ fn bench_mesh(
                 .unwrap();
             let mut p = base.clone();
             let mut o = vec![Outcome::Done; p.len()];
-            let (secs, crossings) = pool.install(|| {
+            let (secs, cpu, crossings) = pool.install(|| {
                 // One warm-up step (not timed).
                 tm.move_all(&mut p, dt, &mut o).unwrap();
                 let mut secs = 0.0;
+                let mut cpu = 0.0;
                 let mut c = 0;
                 for _ in 0..steps {
                     sort_by_cell(&mut p);
+                    // Let the sort's idle workers go to sleep before the CPU clock starts.
+                    std::thread::sleep(std::time::Duration::from_millis(20));
+                    let c0 = cpu_seconds();
                     let t = Instant::now();
                     c += tm.move_all(&mut p, dt, &mut o).unwrap();
                     secs += t.elapsed().as_secs_f64();
+                    cpu += cpu_seconds() - c0;
                 }
-                (secs, c)
+                (secs, cpu, c)
             });
             let moves = (n * steps) as f64;
             println!(
                 "{name}: path {path:?} (tet/planar/box cells {:?}): {th} thread(s): {:.3e} moves/s \
-                 ({:.3e} per core), {:.3e} crossings/s, {:.2} crossings per move, {:.2} s for \
-                 {steps} steps",
+                 wall ({:.3e} per core), {:.3e} moves per CPU-second, {:.3e} crossings/s wall, \
+                 {:.3e} crossings per CPU-second, {:.2} crossings per move, {:.2} s wall, {:.2} s \
+                 CPU for {steps} steps",
                 tm.fast.counts,
                 moves / secs,
                 moves / secs / th as f64,
+                moves / cpu,
                 crossings as f64 / secs,
+                crossings as f64 / cpu,
                 crossings as f64 / moves,
-                secs
+                secs,
+                cpu
             );
             match &reference {
                 None => reference = Some(p.position.clone()),

@@ -141,6 +141,17 @@ struct MoveState {
     relocated: bool,
 }
 
+/// How a walk through fast cells stopped.
+enum Walk {
+    Done,
+    /// On the boundary face `face` (outward unit normal `n`) of the walk's cell.
+    Boundary { face: u32, n: Vec3 },
+    /// In a tet-tracked cell, entered through `face`.
+    EnterTet { face: u32 },
+    /// Crossings without advancing, or too many crossings.
+    Stalled,
+}
+
 /// How one leg of a move (in cells of one tracking kind) ended.
 enum Leg {
     End(Outcome),
@@ -282,6 +293,7 @@ impl TrackMesh {
     /// convex planar cells by their face planes, the others through their tets; a move goes from
     /// one kind to another at the faces. `tet` may be a resolved tet or a cell-only state
     /// ([`Tet::UNRESOLVED`]); on return it is cell-only when the move ended in a fast cell.
+    #[inline]
     pub fn track(
         &self,
         x: &mut Vec3,
@@ -297,30 +309,79 @@ impl TrackMesh {
             stalled: 0,
             relocated: false,
         };
-        let mut entered = 4usize;
+        // The common case inline: a move that stays in fast cells and ends inside one.
+        if self.fast.kind(tet.cell as usize) != CellKind::Tet {
+            let mut ue = *u;
+            self.boundary.constrain(&mut ue);
+            let mut tau = dt * st.f;
+            if st.f <= 0.0 || !(tau > 0.0) || is_zero(&ue) {
+                return Ok((Outcome::Done, 0));
+            }
+            let mut cell = tet.cell as usize;
+            let walk = self.walk_fast(x, &ue, &mut tau, &mut cell, &mut st);
+            if let Walk::Done = walk {
+                *tet = Tet::in_cell(cell as u32);
+                return Ok((Outcome::Done, st.crossings));
+            }
+            return self.track_after_walk(x, u, ue, tet, dt, st, cell, tau, walk, id);
+        }
+        self.track_mixed(x, u, tet, dt, st, Leg::Tet { entered: 4 }, id)
+    }
+
+    /// A move whose first fast walk stopped short of the end (boundary, tet cell, stall).
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn track_after_walk(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        ue: Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        mut st: MoveState,
+        cell: usize,
+        tau: f64,
+        walk: Walk,
+        id: usize,
+    ) -> Result<(Outcome, usize), TrackError> {
+        let leg = self.after_walk(x, u, ue, tet, dt, &mut st, cell, tau, walk, id)?;
+        self.track_mixed(x, u, tet, dt, st, leg, id)
+    }
+
+    /// The rest of a move that is in, or enters, a tet-tracked cell: legs of each kind in turn.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn track_mixed(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        mut st: MoveState,
+        mut leg: Leg,
+        id: usize,
+    ) -> Result<(Outcome, usize), TrackError> {
         loop {
-            if self.fast.kind(tet.cell as usize) != CellKind::Tet {
-                match self.track_fast(x, u, tet, dt, &mut st, id)? {
-                    Leg::End(o) => return Ok((o, st.crossings)),
-                    Leg::Tet { entered: e } => entered = e,
-                    Leg::Fast => continue,
-                }
-            } else if !tet.is_resolved() {
-                let f = st.f;
-                let mut d = *u * (dt * f);
-                self.boundary.constrain(&mut d);
-                if f <= 0.0 || d == Vec3::zeros() {
-                    return Ok((Outcome::Done, st.crossings));
-                }
-                *tet = self.resolve(tet.cell as usize, x, id)?;
-                entered = 4;
-                continue;
-            }
-            match self.track_tets(x, u, tet, dt, &mut st, entered, id)? {
+            leg = match leg {
                 Leg::End(o) => return Ok((o, st.crossings)),
-                Leg::Tet { entered: e } => entered = e,
-                Leg::Fast => {}
-            }
+                Leg::Fast => self.track_fast(x, u, tet, dt, &mut st, id)?,
+                Leg::Tet { entered } => {
+                    if !tet.is_resolved() {
+                        let f = st.f;
+                        let mut d = *u * (dt * f);
+                        self.boundary.constrain(&mut d);
+                        if f <= 0.0 || is_zero(&d) {
+                            return Ok((Outcome::Done, st.crossings));
+                        }
+                        *tet = self.resolve(tet.cell as usize, x, id)?;
+                        if self.fast.kind(tet.cell as usize) != CellKind::Tet {
+                            leg = Leg::Fast;
+                            continue;
+                        }
+                    }
+                    self.track_tets(x, u, tet, dt, &mut st, entered, id)?
+                }
+            };
         }
     }
 
@@ -370,9 +431,9 @@ impl TrackMesh {
         best_i
     }
 
-    /// Count a crossing that advanced the particle by `advance` (0 for none); error or relocate
-    /// when the move goes on too long or stalls. Returns a relocated tet, if any.
-    #[inline]
+    /// Count a crossing (`advanced`: it moved the particle); error or relocate when the move goes
+    /// on too long or stalls. Returns a relocated tet, if any.
+    #[inline(always)]
     fn count_crossing(
         &self,
         st: &mut MoveState,
@@ -388,29 +449,42 @@ impl TrackMesh {
             st.stalled += 1;
         }
         if st.crossings > self.max_crossings || st.stalled > STALL_CROSSINGS {
-            if !st.relocated && st.stalled > STALL_CROSSINGS {
-                // Round-off loop round an edge: relocate from scratch.
-                st.relocated = true;
-                st.stalled = 0;
-                if let Some(t) = self.locator.locate(&self.mesh, &self.cells, &self.geom, x) {
-                    return Ok(Some(t));
-                }
-            }
-            return Err(TrackError::TooManyCrossings {
-                particle: id,
-                cell,
-                crossings: st.crossings,
-                limit: self.max_crossings,
-                position: *x,
-            });
+            return self.stalled_or_too_long(st, x, cell, id);
         }
         Ok(None)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn stalled_or_too_long(
+        &self,
+        st: &mut MoveState,
+        x: &Vec3,
+        cell: usize,
+        id: usize,
+    ) -> Result<Option<Tet>, TrackError> {
+        if !st.relocated && st.stalled > STALL_CROSSINGS {
+            // Round-off loop round an edge: relocate from scratch.
+            st.relocated = true;
+            st.stalled = 0;
+            if let Some(t) = self.locator.locate(&self.mesh, &self.cells, &self.geom, x) {
+                return Ok(Some(t));
+            }
+        }
+        Err(TrackError::TooManyCrossings {
+            particle: id,
+            cell,
+            crossings: st.crossings,
+            limit: self.max_crossings,
+            position: *x,
+        })
     }
 
     /// The face-plane tracking of fast cells (see [`super::fast`]), from `tet.cell` (a fast cell)
     /// on, until the move ends or enters a tet-tracked cell. Time-based: the particle moves along
     /// `x + ue t` (`ue` the velocity with the empty components removed) for the time left,
-    /// `tau = f dt`.
+    /// `tau = f dt`. The walk through the cells is [`TrackMesh::walk_fast`]; boundary faces and
+    /// the entry into tet cells are handled here, out of the hot loop.
     fn track_fast(
         &self,
         x: &mut Vec3,
@@ -423,153 +497,310 @@ impl TrackMesh {
         let mut ue = *u;
         self.boundary.constrain(&mut ue);
         let mut tau = dt * st.f;
-        if st.f <= 0.0 || !(tau > 0.0) || ue == Vec3::zeros() {
+        if st.f <= 0.0 || !(tau > 0.0) || is_zero(&ue) {
             return Ok(Leg::End(Outcome::Done));
         }
-        let fast = &self.fast;
         let mut cell = tet.cell as usize;
-        // Face last crossed (to resolve the tet on entering a tet cell).
-        let mut via = u32::MAX;
+        let walk = self.walk_fast(x, &ue, &mut tau, &mut cell, st);
+        self.after_walk(x, u, ue, tet, dt, st, cell, tau, walk, id)
+    }
+
+    /// Go on from a fast walk's stop: boundary faces, relocation after a stall, entry into a tet
+    /// cell; more walks, until the move ends or enters a tet cell.
+    #[allow(clippy::too_many_arguments)]
+    fn after_walk(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        mut ue: Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        st: &mut MoveState,
+        mut cell: usize,
+        mut tau: f64,
+        mut walk: Walk,
+        id: usize,
+    ) -> Result<Leg, TrackError> {
         loop {
-            let slot = fast.slots[cell];
-            // The exit: time, face, outward unit normal, neighbour.
-            let (t, face, n, next) = match slot.kind {
+            match walk {
+                Walk::Done => {
+                    *tet = Tet::in_cell(cell as u32);
+                    return Ok(Leg::End(Outcome::Done));
+                }
+                Walk::Stalled => {
+                    if let Some(r) = self.stalled_or_too_long(st, x, cell, id)? {
+                        st.f = tau / dt;
+                        *tet = r;
+                        if self.fast.kind(r.cell as usize) == CellKind::Tet {
+                            return Ok(Leg::Tet { entered: 4 });
+                        }
+                        cell = r.cell as usize;
+                    }
+                }
+                Walk::EnterTet { face } => {
+                    return Ok(self.enter_tet_cell(cell, face, x, tet, st, tau, dt));
+                }
+                Walk::Boundary { face, n } => {
+                    if let Some(leg) = self.fast_boundary(
+                        x, u, &mut ue, tet, &mut cell, face, &n, st, tau, dt,
+                    )? {
+                        return Ok(leg);
+                    }
+                }
+            }
+            walk = self.walk_fast(x, &ue, &mut tau, &mut cell, st);
+        }
+    }
+
+    /// Walk through fast cells along `x + ue t` for the time `tau` left, from `cell`: returns when
+    /// the move is done, the path reaches a boundary face or a tet-tracked cell, or it stalls
+    /// (crossings without advancing, or the crossing limit). `x`, `tau` and `cell` follow the walk.
+    #[inline(always)]
+    fn walk_fast(
+        &self,
+        x: &mut Vec3,
+        ue: &Vec3,
+        tau: &mut f64,
+        cell: &mut usize,
+        st: &mut MoveState,
+    ) -> Walk {
+        let fast = &self.fast;
+        let mut c = *cell;
+        loop {
+            let slot = fast.slots[c];
+            let (t, next) = match slot.kind {
                 CellKind::AxisBox => {
                     let bc = &fast.boxes[slot.start as usize];
-                    let mut tmin = tau;
+                    let b = &bc.b;
+                    // The end point first: inside the box (most moves), done without a division;
+                    // the six tests combined without branching.
+                    let e = [
+                        x.x + ue.x * *tau,
+                        x.y + ue.y * *tau,
+                        x.z + ue.z * *tau,
+                    ];
+                    let inside = (e[0] >= b[0])
+                        & (e[0] <= b[3])
+                        & (e[1] >= b[1])
+                        & (e[1] <= b[4])
+                        & (e[2] >= b[2])
+                        & (e[2] <= b[5]);
+                    let mut tmin = *tau;
                     let mut side = 6usize;
-                    for k in 0..3 {
-                        let v = ue[k];
-                        if v != 0.0 {
-                            let s = if v > 0.0 { k + 3 } else { k };
-                            let t = ((bc.b[s] - x[k]) / v).max(0.0);
-                            if t < tmin {
-                                tmin = t;
-                                side = s;
+                    if !inside {
+                        // The side of each axis it moves towards, unrolled.
+                        let mut axis = |v: f64, xk: f64, k: usize| {
+                            if v != 0.0 {
+                                let s = if v > 0.0 { k + 3 } else { k };
+                                let t = ((b[s] - xk) / v).max(0.0);
+                                if t < tmin {
+                                    tmin = t;
+                                    side = s;
+                                }
                             }
-                        }
+                        };
+                        axis(ue.x, x.x, 0);
+                        axis(ue.y, x.y, 1);
+                        axis(ue.z, x.z, 2);
                     }
                     if side == 6 {
-                        *x += ue * tau;
-                        *tet = Tet::in_cell(cell as u32);
-                        return Ok(Leg::End(Outcome::Done));
+                        *x = Vec3::new(e[0], e[1], e[2]);
+                        *cell = c;
+                        return Walk::Done;
                     }
                     *x += ue * tmin;
-                    let k = side % 3;
                     // On the side exactly.
-                    x[k] = bc.b[side];
-                    let mut n = Vec3::zeros();
-                    n[k] = if side >= 3 { 1.0 } else { -1.0 };
-                    (
-                        tmin,
-                        fast.box_face[slot.start as usize][side],
-                        n,
-                        bc.next[side],
-                    )
+                    let k = if side >= 3 { side - 3 } else { side };
+                    x[k] = b[side];
+                    let next = bc.next[side];
+                    if next == NO_CELL {
+                        *tau -= tmin;
+                        *cell = c;
+                        st.crossings += 1;
+                        let mut n = Vec3::zeros();
+                        n[k] = if side >= 3 { 1.0 } else { -1.0 };
+                        return Walk::Boundary {
+                            face: fast.box_face[slot.start as usize][side],
+                            n,
+                        };
+                    }
+                    if fast.slots[next as usize].kind == CellKind::Tet {
+                        *tau -= tmin;
+                        *cell = next as usize;
+                        st.crossings += 1;
+                        return Walk::EnterTet {
+                            face: fast.box_face[slot.start as usize][side],
+                        };
+                    }
+                    (tmin, next)
                 }
                 CellKind::Planar => {
                     let s = slot.start as usize;
                     let planes = &fast.planes[s..s + slot.n as usize];
-                    let mut tmin = tau;
-                    let mut best = usize::MAX;
-                    for (k, p) in planes.iter().enumerate() {
+                    // First pass: does the path leave within the time left (gap < n.u tau on a
+                    // plane it moves out through)? No division, no branch per plane.
+                    let mut out = false;
+                    for p in planes {
                         let nd = p.n[0] * ue.x + p.n[1] * ue.y + p.n[2] * ue.z;
-                        if nd > 0.0 {
+                        let gap = p.w - (p.n[0] * x.x + p.n[1] * x.y + p.n[2] * x.z);
+                        out |= (nd > 0.0) & (gap < nd * *tau);
+                    }
+                    let mut tmin = *tau;
+                    let mut best = usize::MAX;
+                    if out {
+                        // Second pass, branch-free (selects): the first plane crossed.
+                        for (k, p) in planes.iter().enumerate() {
+                            let nd = p.n[0] * ue.x + p.n[1] * ue.y + p.n[2] * ue.z;
                             let gap = p.w - (p.n[0] * x.x + p.n[1] * x.y + p.n[2] * x.z);
-                            let t = gap.max(0.0) / nd;
-                            if t < tmin {
-                                tmin = t;
-                                best = k;
-                            }
+                            // Planes it does not move out through get nd = +0: t is +inf or
+                            // NaN, never below tmin.
+                            let ndp = if nd > 0.0 { nd } else { 0.0 };
+                            let t = gap.max(0.0) / ndp;
+                            let closer = t < tmin;
+                            tmin = if closer { t } else { tmin };
+                            best = if closer { k } else { best };
                         }
                     }
                     if best == usize::MAX {
-                        *x += ue * tau;
-                        *tet = Tet::in_cell(cell as u32);
-                        return Ok(Leg::End(Outcome::Done));
+                        *x += ue * *tau;
+                        *cell = c;
+                        return Walk::Done;
                     }
                     *x += ue * tmin;
-                    let p = &planes[best];
-                    (
-                        tmin,
-                        fast.face[s + best],
-                        Vec3::new(p.n[0], p.n[1], p.n[2]),
-                        fast.next[s + best],
-                    )
+                    let next = fast.next[s + best];
+                    if next == NO_CELL {
+                        *tau -= tmin;
+                        *cell = c;
+                        st.crossings += 1;
+                        let p = &planes[best];
+                        return Walk::Boundary {
+                            face: fast.face[s + best],
+                            n: Vec3::new(p.n[0], p.n[1], p.n[2]),
+                        };
+                    }
+                    if fast.slots[next as usize].kind == CellKind::Tet {
+                        *tau -= tmin;
+                        *cell = next as usize;
+                        st.crossings += 1;
+                        return Walk::EnterTet {
+                            face: fast.face[s + best],
+                        };
+                    }
+                    (tmin, next)
                 }
                 CellKind::Tet => {
-                    // Entered a tet cell through `via`.
-                    let pt = self.tet_on_face(cell, via, x);
-                    *tet = Tet {
-                        cell: cell as u32,
-                        face: via,
-                        pt,
-                    };
-                    st.f = tau / dt;
-                    return Ok(Leg::Tet { entered: 0 });
+                    // Not reached: a walk stops before a tet cell.
+                    *cell = c;
+                    return Walk::Stalled;
                 }
             };
-            tau -= t;
-            if let Some(r) = self.count_crossing(st, t > 0.0, x, cell, id)? {
-                st.f = tau / dt;
-                *tet = r;
-                if fast.kind(r.cell as usize) == CellKind::Tet {
-                    return Ok(Leg::Tet { entered: 4 });
-                }
-                cell = r.cell as usize;
-                continue;
+            *tau -= t;
+            st.crossings += 1;
+            if t > 0.0 {
+                st.stalled = 0;
+            } else {
+                st.stalled += 1;
             }
-            via = face;
-            if next != NO_CELL {
-                cell = next as usize;
-                continue;
-            }
-            let fi = face as usize;
-            let patch = self
-                .boundary
-                .patch_of(fi)
-                .ok_or_else(|| TrackError::Mesh(format!("face {fi} is in no patch")))?;
-            match &self.boundary.kinds[patch] {
-                PatchKind::Wall | PatchKind::Outflow => {
-                    *tet = Tet::in_cell(cell as u32);
-                    st.f = tau / dt;
-                    let (patch, face, fraction) = (patch as u32, face, st.f);
-                    return Ok(Leg::End(
-                        if self.boundary.kinds[patch as usize] == PatchKind::Wall {
-                            Outcome::Wall {
-                                patch,
-                                face,
-                                fraction,
-                            }
-                        } else {
-                            Outcome::Left {
-                                patch,
-                                face,
-                                fraction,
-                            }
-                        },
-                    ));
-                }
-                PatchKind::Symmetry | PatchKind::Wedge | PatchKind::Empty => {
-                    *u -= n * (2.0 * dot(&n, u));
-                    ue = *u;
-                    self.boundary.constrain(&mut ue);
-                }
-                PatchKind::Cyclic {
-                    neighbour,
-                    translation,
-                } => {
-                    let g = self.boundary.starts[*neighbour] + (fi - self.boundary.starts[patch]);
-                    *x += translation;
-                    cell = self.mesh.owner[g] as usize;
-                    via = g as u32;
-                }
+            c = next as usize;
+            if st.crossings > self.max_crossings || st.stalled > STALL_CROSSINGS {
+                *cell = c;
+                return Walk::Stalled;
             }
         }
     }
 
+    /// A fast walk reached the boundary face `face` (outward unit normal `n`) of `cell`: wall and
+    /// outflow end the move; symmetry, wedge and empty faces reflect; cyclic faces move the
+    /// particle to the partner face. `Some` when the leg ends.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn fast_boundary(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        ue: &mut Vec3,
+        tet: &mut Tet,
+        cell: &mut usize,
+        face: u32,
+        n: &Vec3,
+        st: &mut MoveState,
+        tau: f64,
+        dt: f64,
+    ) -> Result<Option<Leg>, TrackError> {
+        let fi = face as usize;
+        let patch = self
+            .boundary
+            .patch_of(fi)
+            .ok_or_else(|| TrackError::Mesh(format!("face {fi} is in no patch")))?;
+        match &self.boundary.kinds[patch] {
+            PatchKind::Wall => {
+                *tet = Tet::in_cell(*cell as u32);
+                st.f = tau / dt;
+                Ok(Some(Leg::End(Outcome::Wall {
+                    patch: patch as u32,
+                    face,
+                    fraction: st.f,
+                })))
+            }
+            PatchKind::Outflow => {
+                *tet = Tet::in_cell(*cell as u32);
+                st.f = tau / dt;
+                Ok(Some(Leg::End(Outcome::Left {
+                    patch: patch as u32,
+                    face,
+                    fraction: st.f,
+                })))
+            }
+            PatchKind::Symmetry | PatchKind::Wedge | PatchKind::Empty => {
+                *u -= n * (2.0 * dot(n, u));
+                *ue = *u;
+                self.boundary.constrain(ue);
+                Ok(None)
+            }
+            PatchKind::Cyclic {
+                neighbour,
+                translation,
+            } => {
+                let g = self.boundary.starts[*neighbour] + (fi - self.boundary.starts[patch]);
+                *x += translation;
+                *cell = self.mesh.owner[g] as usize;
+                if self.fast.kind(*cell) == CellKind::Tet {
+                    return Ok(Some(self.enter_tet_cell(
+                        *cell, g as u32, x, tet, st, tau, dt,
+                    )));
+                }
+                Ok(None)
+            }
+        }
+    }
+
+    /// A fast leg entering the tet cell `cell` through `face` at `x`: the tet on the face holding
+    /// `x`, the particle on its plane 0.
+    #[cold]
+    #[allow(clippy::too_many_arguments)]
+    fn enter_tet_cell(
+        &self,
+        cell: usize,
+        face: u32,
+        x: &Vec3,
+        tet: &mut Tet,
+        st: &mut MoveState,
+        tau: f64,
+        dt: f64,
+    ) -> Leg {
+        let pt = self.tet_on_face(cell, face, x);
+        *tet = Tet {
+            cell: cell as u32,
+            face,
+            pt,
+        };
+        st.f = tau / dt;
+        Leg::Tet { entered: 0 }
+    }
+
     /// The tet walk, from the resolved tet `tet` (in a tet-tracked cell) on, until the move ends
     /// or enters a fast cell.
+    #[inline(never)]
     #[allow(clippy::too_many_arguments)]
     fn track_tets(
         &self,
@@ -587,7 +818,7 @@ impl TrackMesh {
             let f = st.f;
             let mut d = *u * (dt * f);
             self.boundary.constrain(&mut d);
-            if f <= 0.0 || d == Vec3::zeros() {
+            if f <= 0.0 || is_zero(&d) {
                 return Ok(Leg::End(Outcome::Done));
             }
             let cell = tet.cell as usize;
@@ -761,18 +992,30 @@ impl TrackMesh {
     ) -> Result<u64, TrackError> {
         let n = particles.len();
         assert_eq!(outcome.len(), n, "outcome must have one entry per particle");
+        // Chunks of particles per task: the per-particle work is a few tens of nanoseconds, so a
+        // plain loop inside a chunk keeps rayon's per-item cost out of it.
+        const CHUNK: usize = 2048;
         particles
             .position
-            .par_iter_mut()
-            .zip(particles.velocity.par_iter_mut())
-            .zip(particles.tet.par_iter_mut())
-            .zip(outcome.par_iter_mut())
+            .par_chunks_mut(CHUNK)
+            .zip(particles.velocity.par_chunks_mut(CHUNK))
+            .zip(particles.tet.par_chunks_mut(CHUNK))
+            .zip(outcome.par_chunks_mut(CHUNK))
             .enumerate()
-            .with_min_len(4096)
-            .map(|(i, (((x, u), t), o))| {
-                let (res, c) = self.track(x, u, t, dt, 1.0, i)?;
-                *o = res;
-                Ok(c as u64)
+            .map(|(ci, (((xs, us), ts), os))| {
+                let mut c = 0u64;
+                for (j, (((x, u), t), o)) in xs
+                    .iter_mut()
+                    .zip(us.iter_mut())
+                    .zip(ts.iter_mut())
+                    .zip(os.iter_mut())
+                    .enumerate()
+                {
+                    let (res, cr) = self.track(x, u, t, dt, 1.0, ci * CHUNK + j)?;
+                    *o = res;
+                    c += cr as u64;
+                }
+                Ok(c)
             })
             .try_reduce(|| 0, |a, b| Ok(a + b))
     }
@@ -814,4 +1057,10 @@ fn check_closed(mesh: &PolyMesh, cells: &CellFaces) -> Result<(), TrackError> {
         }
         Ok(())
     })
+}
+
+/// Whether every component of `v` is zero (nalgebra's `==` goes through iterators).
+#[inline(always)]
+fn is_zero(v: &Vec3) -> bool {
+    (v.x == 0.0) & (v.y == 0.0) & (v.z == 0.0)
 }
