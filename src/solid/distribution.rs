@@ -115,28 +115,31 @@ fn bounds(c: &Dict) -> Result<(f64, f64)> {
     Ok((min, max))
 }
 
-/// The error function (Abramowitz & Stegun 7.1.26 is too coarse for inversion; this uses the
-/// complementary-error-function series of Numerical Recipes' `erfc` Chebyshev fit, relative error
-/// below 1.2e-7), refined in [`erf_inv`] by Newton steps on this same function so that sampling is
-/// consistent with the CDF used.
+/// The error function to double precision: the Kummer-type series
+/// `erf x = 2x/sqrt(pi) e^{-x^2} sum_n (2x^2)^n / (1 3 5 ... (2n+1))` (all terms positive, so
+/// no cancellation; about x^2 + 40 terms), and 1 beyond |x| = 6 (erfc 6 = 2e-17).
 pub fn libm_erf(x: f64) -> f64 {
     let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let r = t
-        * (-z * z - 1.265_512_23
-            + t * (1.000_023_68
-                + t * (0.374_091_96
-                    + t * (0.096_784_18
-                        + t * (-0.186_288_06
-                            + t * (0.278_868_07
-                                + t * (-1.135_203_98
-                                    + t * (1.488_515_87
-                                        + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
-            .exp();
-    if x >= 0.0 {
-        1.0 - r
+    if z >= 6.0 {
+        return x.signum();
+    }
+    let z2 = z * z;
+    let mut term = 1.0;
+    let mut sum = 1.0;
+    let mut k = 0.0;
+    loop {
+        k += 1.0;
+        term *= 2.0 * z2 / (2.0 * k + 1.0);
+        sum += term;
+        if term < 1e-17 * sum {
+            break;
+        }
+    }
+    let r = 2.0 * z / std::f64::consts::PI.sqrt() * (-z2).exp() * sum;
+    if x < 0.0 {
+        -r
     } else {
-        r - 1.0
+        r
     }
 }
 
@@ -183,8 +186,9 @@ mod tests {
     #[test]
     fn erf_and_its_inverse() {
         // erf(0.5) = 0.5204998778, erf(1) = 0.8427007929 (tables).
-        assert!((libm_erf(0.5) - 0.520_499_877_8).abs() < 2e-7);
-        assert!((libm_erf(1.0) - 0.842_700_792_9).abs() < 2e-7);
+        assert!((libm_erf(0.5) - 0.520_499_877_813_046_5).abs() < 1e-15);
+        assert!((libm_erf(1.0) - 0.842_700_792_949_714_9).abs() < 1e-15);
+        assert!((libm_erf(3.0) - 0.999_977_909_503_001_4).abs() < 1e-15);
         for &y in &[-0.99, -0.5, 0.0, 0.3, 0.9, 0.999] {
             assert!((libm_erf(erf_inv(y)) - y).abs() < 1e-12);
         }
