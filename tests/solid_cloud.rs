@@ -204,9 +204,7 @@ fn region_fill_by_volume_fraction_in_a_cell_zone_like_box() {
         );
         assert!(count[cell] > 0.0);
     }
-    for cell in 4..8 {
-        assert_eq!(alpha[cell], 0.0);
-    }
+    assert!(alpha[4..8].iter().all(|&a| a == 0.0));
 }
 
 fn control(dir: &Path, dt: f64) -> RunTime {

@@ -11,6 +11,7 @@
 //! 3. with MPPIC, as MPPICFoam's `MPPICCloud::motion`: averages, damping correction and its move,
 //!    averages, packing correction and its move, averages, isotropy;
 //! 4. stochastic collisions per cell (physics.md 3.2).
+#![allow(clippy::needless_range_loop)]
 
 use super::collide::{collide_all, CollideCounts};
 use super::config::{CloudConfig, FillAmount, InjectionKind, WallAction};
@@ -160,6 +161,7 @@ impl SolidCloud {
                 file,
                 positions,
                 ignore_out_of_bounds,
+                list_line,
             } => {
                 let located: Vec<Option<Tet>> =
                     positions.par_iter().map(|x| mesh.locate(x).ok()).collect();
@@ -176,7 +178,8 @@ impl SolidCloud {
                         })
                         .collect();
                     let msg = format!(
-                        "{} of {} points are outside the mesh: {}{}",
+                        "{} of {} points (the list at line {list_line}, points counted from 0) \
+                         are outside the mesh: {}{}",
                         outside.len(),
                         positions.len(),
                         list.join(", "),

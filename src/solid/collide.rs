@@ -19,6 +19,7 @@
 //! masses, so the kinetic + thermal energy `sum W (m u^2/2 + m c_p T)` is conserved to round-off.
 //! Both parcels of a pair have the same weight W (the configuration enforces one weight), so
 //! every grain of P meets one grain of Q and the per-grain exchange is the per-parcel one.
+#![allow(clippy::needless_range_loop)]
 
 use crate::foam::mesh_io::Vec3;
 use crate::rng::{stream, Purpose, Rng};

@@ -108,6 +108,8 @@ pub enum InjectionKind {
         positions: Vec<Vec3>,
         /// OpenFOAM's `ignoreOutOfBounds`: drop the points outside the mesh instead of failing.
         ignore_out_of_bounds: bool,
+        /// Line of the file where the list of points opens (for messages).
+        list_line: u32,
     },
     /// `regionFill`: random positions in a region at a number density or volume fraction.
     Region { region: Region, amount: FillAmount },
@@ -174,7 +176,7 @@ pub struct CloudConfig {
 
 fn positive(d: &Dict, key: &str, what: &str) -> Result<f64> {
     let x: f64 = d.lookup(key)?;
-    if !(x > 0.0) || !x.is_finite() {
+    if x.is_nan() || x <= 0.0 || !x.is_finite() {
         return Err(FoamError::at_key(
             &d.value(key)?.loc,
             key,
@@ -520,7 +522,7 @@ fn read_injection(name: &str, d: &Dict, constant: &Path, mesh: &TrackMesh) -> Re
     debug_assert_eq!(basis, "fixed");
     let n_particle = positive(d, "nParticle", "nParticle (grains per parcel)")?;
     let soi: f64 = d.lookup("SOI")?;
-    if !(soi >= 0.0) {
+    if soi.is_nan() || soi < 0.0 {
         return Err(FoamError::at_key(
             &d.value("SOI")?.loc,
             "SOI",
@@ -566,6 +568,7 @@ fn read_injection(name: &str, d: &Dict, constant: &Path, mesh: &TrackMesh) -> Re
                 file: path,
                 positions,
                 ignore_out_of_bounds,
+                list_line: list.loc.line,
             }
         }
         _ => {

@@ -32,7 +32,7 @@ pub const DISTRIBUTIONS: &[&str] = &["fixedValue", "normal", "RosinRammler"];
 
 fn positive(d: &Dict, key: &str, what: &str) -> Result<f64> {
     let x: f64 = d.lookup(key)?;
-    if !(x > 0.0) || !x.is_finite() {
+    if x.is_nan() || x <= 0.0 || !x.is_finite() {
         return Err(FoamError::at_key(
             &d.value(key)?.loc,
             key,
@@ -98,14 +98,14 @@ impl SizeDistribution {
 fn bounds(c: &Dict) -> Result<(f64, f64)> {
     let min: f64 = c.lookup("minValue")?;
     let max: f64 = c.lookup("maxValue")?;
-    if !(min >= 0.0) {
+    if min.is_nan() || min < 0.0 {
         return Err(FoamError::at_key(
             &c.value("minValue")?.loc,
             "minValue",
             format!("a diameter cannot be negative, found {min}"),
         ));
     }
-    if !(max > min) {
+    if max.is_nan() || max <= min {
         return Err(FoamError::at_key(
             &c.value("maxValue")?.loc,
             "maxValue",

@@ -7,6 +7,7 @@
 //! the parcel; the cell sum ([`cell_sum`]) runs over plain slices of the DSMC simulators of the
 //! parcel's cell (velocity, mass, weight, rotational energy and degrees of freedom), so that the
 //! DSMC phase only has to hand over its per-cell arrays.
+#![allow(clippy::needless_range_loop)]
 
 use super::distribution::libm_erf as erf;
 use crate::foam::mesh_io::Vec3;

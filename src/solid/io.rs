@@ -13,6 +13,7 @@
 //!
 //! A start time with `uniform/solidState` restarts exactly; one with only a cloud (e.g. written
 //! by MPPICFoam) is read from `lagrangian/<cloud>/` and every parcel located in the mesh.
+#![allow(clippy::needless_range_loop)]
 
 use super::cloud::SolidCloud;
 use super::parcels::Parcel;
@@ -363,7 +364,7 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
     let active = lab("active").unwrap_or_else(|| vec![1; n]);
     let type_id = lab("typeId").unwrap_or_else(|| vec![0; n]);
     for (i, &di) in d.iter().enumerate() {
-        if !(di > 0.0) {
+        if di.is_nan() || di <= 0.0 {
             return Err(FoamError::file(
                 here.join("d"),
                 format!("parcel {i} has diameter {di}: diameters must be positive"),

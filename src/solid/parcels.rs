@@ -1,4 +1,5 @@
 //! The solid parcels, column-wise (struct of arrays).
+#![allow(clippy::needless_range_loop)]
 
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::locate::Tet;

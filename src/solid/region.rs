@@ -65,7 +65,7 @@ impl Region {
                     let p1 = vec3(d, "p1")?;
                     let p2 = vec3(d, "p2")?;
                     let radius: f64 = d.lookup("radius")?;
-                    if !(radius > 0.0) || !radius.is_finite() {
+                    if radius.is_nan() || radius <= 0.0 || !radius.is_finite() {
                         return Err(FoamError::at_key(
                             &d.value("radius")?.loc,
                             "radius",

@@ -4,6 +4,7 @@
 //! collisions (physics.md 3.2 and 8 #8): one cell of N parcels, Maxwellian start at theta0, the
 //! granular temperature against Haff's law theta0/(1 + t/tau)^2. A ladder of parcel counts gives
 //! the error against run time.
+#![allow(clippy::needless_range_loop)]
 
 use super::collide::{collide_cell, granular_temperature, haff_tau, CellParcels, CollideCounts};
 use crate::foam::mesh_io::Vec3;
