@@ -91,7 +91,17 @@ pub fn build(
 impl SolidCloud {
     /// A cloud with no parcels yet (they come with the injectors' SOI).
     pub fn new(config: CloudConfig, mesh: Arc<TrackMesh>) -> RunResult<SolidCloud> {
-        let mppic = Mppic::from_dict(&config.dict, &mesh)?;
+        // A kinematic cloud without any MPPIC keyword has no MPPIC models (MPPICFoam's clouds
+        // name all three; the MPPIC reader then requires them).
+        let sm = config.dict.sub_dict("subModels")?;
+        let mppic = if ["packingModel", "dampingModel", "isotropyModel"]
+            .iter()
+            .any(|k| sm.contains(k))
+        {
+            Mppic::from_dict(&config.dict, &mesh)?
+        } else {
+            None
+        };
         if mppic.is_some() && config.collisions.is_some() {
             let sm = config.dict.sub_dict("subModels")?;
             return Err(FoamError::at_key(
