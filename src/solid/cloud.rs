@@ -11,6 +11,7 @@
 //! 3. with MPPIC, as MPPICFoam's `MPPICCloud::motion`: averages, damping correction and its move,
 //!    averages, packing correction and its move, averages, isotropy;
 //! 4. stochastic collisions per cell (physics.md 3.2).
+#![allow(clippy::needless_range_loop)]
 
 use super::collide::{collide_all, CollideCounts};
 use super::config::{CloudConfig, FillAmount, InjectionKind, WallAction};
@@ -90,7 +91,17 @@ pub fn build(
 impl SolidCloud {
     /// A cloud with no parcels yet (they come with the injectors' SOI).
     pub fn new(config: CloudConfig, mesh: Arc<TrackMesh>) -> RunResult<SolidCloud> {
-        let mppic = Mppic::from_dict(&config.dict, &mesh)?;
+        // A kinematic cloud without any MPPIC keyword has no MPPIC models (MPPICFoam's clouds
+        // name all three; the MPPIC reader then requires them).
+        let sm = config.dict.sub_dict("subModels")?;
+        let mppic = if ["packingModel", "dampingModel", "isotropyModel"]
+            .iter()
+            .any(|k| sm.contains(k))
+        {
+            Mppic::from_dict(&config.dict, &mesh)?
+        } else {
+            None
+        };
         if mppic.is_some() && config.collisions.is_some() {
             let sm = config.dict.sub_dict("subModels")?;
             return Err(FoamError::at_key(
@@ -160,6 +171,7 @@ impl SolidCloud {
                 file,
                 positions,
                 ignore_out_of_bounds,
+                list_line,
             } => {
                 let located: Vec<Option<Tet>> =
                     positions.par_iter().map(|x| mesh.locate(x).ok()).collect();
@@ -176,7 +188,8 @@ impl SolidCloud {
                         })
                         .collect();
                     let msg = format!(
-                        "{} of {} points are outside the mesh: {}{}",
+                        "{} of {} points (the list at line {list_line}, points counted from 0) \
+                         are outside the mesh: {}{}",
                         outside.len(),
                         positions.len(),
                         list.join(", "),
