@@ -340,6 +340,66 @@ impl Mppic {
         true
     }
 
+    /// A warning when the step is too long for the packing model to hold the bed: parcels that move
+    /// more than one cell per step (the packing stress then acts on averages a cell behind), or a
+    /// cell volume fraction above 1. `None` when all is well. Call after an averaging update.
+    pub fn step_warning(&self, mesh: &TrackMesh, p: &ParcelsView, dt: f64) -> Option<String> {
+        let h = mesh
+            .geom
+            .cell_volumes
+            .iter()
+            .fold(f64::INFINITY, |a, v| a.min(v.cbrt()));
+        let u_max = p
+            .velocity
+            .par_iter()
+            .map(|u| u.norm())
+            .reduce(|| 0.0, f64::max);
+        let mut w = Vec::new();
+        if u_max * dt > h {
+            w.push(format!(
+                "parcels move up to {:.2} cell widths per step (|u| = {u_max:.3} m/s, deltaT =                  {dt:e} s, cell {h:.3e} m): the packing correction lags the bed; set deltaT below                  {:.2e} s",
+                u_max * dt / h,
+                h / u_max
+            ));
+        }
+        if self.avg.max_alpha > 1.0 {
+            w.push(format!(
+                "a cell volume fraction is {:.3} > 1: the packing model cannot hold close packing                  at deltaT = {dt:e} s; reduce deltaT",
+                self.avg.max_alpha
+            ));
+        }
+        if let Some(pk) = &self.packing {
+            // The volume-weighted mean cell volume fraction of the solid (a bed at close packing
+            // gives alpha_packed (1 + 1/n), n the parcels per cell, from the counting noise).
+            let (mut s1, mut s2) = (0.0, 0.0);
+            for (a, v) in self.avg.cell_alpha.iter().zip(&mesh.geom.cell_volumes) {
+                s1 += a * v;
+                s2 += a * a * v;
+            }
+            let mean = if s1 > 0.0 { s2 / s1 } else { 0.0 };
+            let ap = pk.alpha_packed();
+            if mean > ap + 0.05 {
+                let hint = match pk {
+                    Packing::Explicit(_) => {
+                        "the explicit model only stops compaction, it does not expand an \
+                         over-packed bed: start the bed below alphaPacked or use packingModel \
+                         implicit"
+                    }
+                    Packing::Implicit(_) => "reduce deltaT",
+                };
+                w.push(format!(
+                    "the bed is above close packing (mean volume fraction of the solid {mean:.3} \
+                     > alphaPacked {ap}): {hint}"
+                ));
+            }
+        }
+        if w.is_empty() {
+            None
+        } else {
+            Some(format!("MPPIC: {}", w.join("; ")))
+        }
+    }
+
     /// Cell volume fraction sum(N V) / V_cell of the last averaging update.
     pub fn alpha(&self) -> &[f64] {
         &self.avg.cell_alpha

@@ -37,6 +37,14 @@ impl Packing {
         }
     }
 
+    /// Close packing of the particle stress model.
+    pub fn alpha_packed(&self) -> f64 {
+        match self {
+            Packing::Explicit(e) => e.stress.alpha_packed(),
+            Packing::Implicit(i) => i.stress.alpha_packed(),
+        }
+    }
+
     pub fn needs_usqr(&self) -> bool {
         match self {
             Packing::Explicit(e) => e.stress.needs_usqr(),
