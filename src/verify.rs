@@ -39,5 +39,9 @@ pub type VerifyFn = fn(quick: bool) -> RunResult<Vec<CaseReport>>;
 
 /// Every registered case: (name, one-line description, function).
 pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
-    vec![]
+    vec![(
+        "sedimentation",
+        "MPPIC settling column in vacuum (Snider 2001): bed top, kinematic fronts, max alpha, restitution",
+        crate::solid::mppic::verify::verify,
+    )]
 }
