@@ -427,6 +427,9 @@ pub fn parcel_volume(d: f64) -> f64 {
     std::f64::consts::PI / 6.0 * d * d * d
 }
 
+/// (pi/6)^(2/3).
+const PI6_23: f64 = 0.649_629_514_953_459;
+
 /// Minimum parcels per rayon task.
 pub(crate) const MIN_LEN: usize = 2048;
 
@@ -509,13 +512,9 @@ fn update_averages(
     if needs.radius {
         reset(&mut a.sums2, ns);
         for i in 0..n {
-            let v = parcel_volume(p.d[i]);
-            method.scatter(
-                mesh,
-                &a.stencil[i],
-                [p.n_particle[i] * v.powf(2.0 / 3.0), 0.0],
-                &mut a.sums2,
-            );
+            // V^(2/3) = (pi/6)^(2/3) d^2.
+            let v23 = PI6_23 * p.d[i] * p.d[i];
+            method.scatter(mesh, &a.stencil[i], [p.n_particle[i] * v23, 0.0], &mut a.sums2);
         }
         method.average(&mut a.sums2);
         a.radius.resize(ns, [0.0]);

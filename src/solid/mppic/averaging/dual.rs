@@ -102,13 +102,33 @@ impl Dual {
             // A degenerate tet holds no volume: give the deposit to the cell.
             None => [1.0, 0.0, 0.0, 0.0],
         };
-        Stencil {
+        let mut st = Stencil {
             cell: t.cell,
             face: t.face,
             a,
             b,
             w,
+            pts: [0; 4],
+            wp: [0.0; 4],
+            n_pts: 0,
+        };
+        let fp = mesh.mesh.faces.get(t.face as usize);
+        let n = fp.len();
+        if n <= 4 {
+            let share = w[1] / n as f64;
+            for j in 0..4 {
+                // Pad a triangle with its first point at zero weight.
+                let p = fp[if j < n { j } else { 0 }];
+                st.pts[j] = p;
+                if j < n {
+                    st.wp[j] = share
+                        + if p == a { w[2] } else { 0.0 }
+                        + if p == b { w[3] } else { 0.0 };
+                }
+            }
+            st.n_pts = n as u32;
         }
+        st
     }
 
     #[inline]
@@ -126,6 +146,12 @@ impl Dual {
             }
         };
         add(&mut data[s.cell as usize], s.w[0]);
+        if s.n_pts > 0 {
+            for j in 0..4 {
+                add(&mut data[nc + s.pts[j] as usize], s.wp[j]);
+            }
+            return;
+        }
         let pts = mesh.mesh.faces.get(s.face as usize);
         let wf = s.w[1] / pts.len() as f64;
         for &p in pts {
@@ -157,6 +183,20 @@ impl Dual {
     #[inline]
     pub fn gather<const K: usize>(&self, mesh: &TrackMesh, s: &Stencil, data: &[[f64; K]]) -> [f64; K] {
         let nc = self.n_cells;
+        if s.n_pts > 0 {
+            let c = &data[s.cell as usize];
+            let mut r = [0.0; K];
+            for k in 0..K {
+                r[k] = s.w[0] * c[k];
+            }
+            for j in 0..4 {
+                let d = &data[nc + s.pts[j] as usize];
+                for k in 0..K {
+                    r[k] += s.wp[j] * d[k];
+                }
+            }
+            return r;
+        }
         let fv = self.face_value(mesh, s.face, data);
         let c = &data[s.cell as usize];
         let pa = &data[nc + s.a as usize];

@@ -35,6 +35,12 @@ pub struct Stencil {
     pub b: u32,
     /// Weights of the cell centre, the face centre, point `a`, point `b` (sum 1).
     pub w: [f64; 4],
+    /// Dual, faces of at most 4 points: the face's points and their combined weights (face-centre
+    /// share plus edge weight), so a deposit or a read touches the cell and 4 points only. `n_pts`
+    /// is 0 for a face with more points (then `w` is used through the face's point list).
+    pub pts: [u32; 4],
+    pub wp: [f64; 4],
+    pub n_pts: u32,
 }
 
 /// The averaging method of a cloud (a closed set).
@@ -96,6 +102,9 @@ impl Averaging {
                 a: 0,
                 b: 0,
                 w: [1.0, 0.0, 0.0, 0.0],
+                pts: [0; 4],
+                wp: [0.0; 4],
+                n_pts: 0,
             },
             Averaging::Dual(d) => d.stencil(mesh, x, tet),
         }
