@@ -24,4 +24,19 @@ fn main() {
         println!("  {k:10} {:8.3} s  {:.3} us/parcel-step", t, t / ps * 1e6);
     }
     println!("  {:10} {:8.3} s  {:.3} us/parcel-step", "moves", r.move_s, r.move_s / ps * 1e6);
+    // `-- STEPS --json FILE`: the layer profiles every 0.05 s, for tools/sedimentation_mppicfoam.py.
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(k) = args.iter().position(|a| a == "--json") {
+        let profiles: Vec<serde_json::Value> = r
+            .profiles
+            .iter()
+            .map(|(t, p)| serde_json::json!({"t": t, "profile": p}))
+            .collect();
+        let j = serde_json::json!({
+            "parcels": r.parcels, "steps": r.steps, "run_time_s": r.run_time_s,
+            "final_top": r.final_top, "max_alpha": r.max_alpha, "profiles": profiles,
+            "timings": r.mppic_timings, "moves_s": r.move_s,
+        });
+        std::fs::write(&args[k + 1], serde_json::to_string_pretty(&j).unwrap()).expect("write json");
+    }
 }

@@ -404,6 +404,8 @@ def main():
     r.add_argument("--end", type=float, default=0.6)
     r.add_argument("--rarefoam", action="append", default=[],
                    help="NAME=DIR of a rarefoam run of tutorials/sedimentation to compare")
+    r.add_argument("--rarefoam-json", action="append", default=[],
+                   help="NAME=FILE written by `cargo bench --bench mppic -- 600 --json FILE`")
     r.add_argument("--out", default="docs/figures")
     r.add_argument("--no-run", action="store_true", help="only compare existing runs")
     a = ap.parse_args()
@@ -432,6 +434,16 @@ def main():
         name, d = spec.split("=", 1)
         results["rarefoam " + name] = rarefoam_profiles(d, TIMES)
 
+    for spec in a.rarefoam_json:
+        name, f = spec.split("=", 1)
+        with open(f) as fh:
+            j = json.load(fh)
+        prof = {}
+        for e in j["profiles"]:
+            for t in TIMES:
+                if abs(e["t"] - t) < 1e-9:
+                    prof[t] = np.array(e["profile"])
+        results["rarefoam " + name] = prof
     os.makedirs(a.out, exist_ok=True)
     lines = ["| run | t (s) | bed top (m) | kinematic bed (m) | kinematic top (m) | max layer alpha | alpha above 0.16 m |",
              "|---|---|---|---|---|---|---|"]

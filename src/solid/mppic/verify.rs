@@ -51,6 +51,8 @@ pub struct SedimentationRun {
     /// (t, suspension top, bed top, max cell alpha).
     pub series: Vec<(f64, f64, f64, f64)>,
     pub final_profile: Vec<f64>,
+    /// Layer profiles every 0.05 s: (t, profile).
+    pub profiles: Vec<(f64, Vec<f64>)>,
     pub final_top: f64,
     /// Highest layer top holding grains (alpha > 0.01) after the fronts met (t > 0.2 s).
     pub max_rebound: f64,
@@ -139,6 +141,9 @@ pub fn run_text(
             let top = front_from_top(&prof, dz, 0.5 * alpha0);
             let bed = front_from_bottom(&prof, dz, 0.5 * (alpha0 + ALPHA_CP));
             out.series.push((t, top, bed, max_alpha));
+            if s % 50 == 0 {
+                out.profiles.push((t, prof.clone()));
+            }
             if t > 0.2 {
                 let k = prof.iter().rposition(|a| *a > 0.01).map_or(0, |k| k + 1);
                 out.max_rebound = out.max_rebound.max(k as f64 * dz);
