@@ -151,6 +151,10 @@ pub struct Gas {
     hits: Vec<Vec<WallHit>>,
     sort: SortScratch,
     inserted: Particles,
+    /// Fraction of the step each inserted particle moves in its first step (a uniform random
+    /// entry time within the step), and the index of the first inserted particle.
+    inserted_fraction: Vec<f64>,
+    first_inserted: usize,
     step_collisions: Vec<u64>,
 }
 
@@ -203,6 +207,8 @@ impl Gas {
             hits: Vec::new(),
             sort: SortScratch::default(),
             inserted: Particles::new(stride),
+            inserted_fraction: Vec::new(),
+            first_inserted: usize::MAX,
             step_collisions: Vec::new(),
             props,
         };
@@ -242,7 +248,11 @@ impl Gas {
     /// FreeStream inflow (dsmcFoam's `FreeStream::inflow`, Bird 1994 eqs 4.22 and 12.5): the
     /// number flux of each species through every face of every `patch` patch is accumulated and
     /// its whole part inserted on the face, with the fractional part inserted with that
-    /// probability; the new particles are moved with the others in this step.
+    /// probability. The new particles are moved with the others in this step, each for a
+    /// uniformly random fraction of the step: molecules cross the face at uniformly distributed
+    /// times within the step. (dsmcFoam moves them the whole step, which puts every entering
+    /// molecule half a step ahead and biases the number in the domain low by dt / (2 x mean
+    /// residence time): 1 % in a box crossed in 50 steps, measured in tests/dsmc_inflow.rs.)
     fn inflow(&mut self, ctx: &StepContext) -> RunResult<()> {
         let Some(fs) = &self.props.inflow else {
             return Ok(());
@@ -252,6 +262,8 @@ impl Gas {
         let ns = self.props.species.species.len();
         let sqrt_pi = std::f64::consts::PI.sqrt();
         self.inserted.clear();
+        self.inserted_fraction.clear();
+        self.first_inserted = self.p.len();
         for (k, &f) in self.inflow_faces.iter().enumerate() {
             let f = f as usize;
             let b = f - n_int;
@@ -335,6 +347,8 @@ impl Gas {
                         + n_in * (mps * un);
                     let erot = sp.sample_rotational_energy(temp, &mut rng);
                     sp.sample_vibrational_levels(temp, &mut rng, &mut vib[..stride]);
+                    // (0, 1]: a particle never stays exactly on the face.
+                    self.inserted_fraction.push(1.0 - rng.gen::<f64>());
                     self.inserted.push(
                         x,
                         u,
@@ -368,6 +382,12 @@ impl Gas {
         let n_int = mesh.mesh.n_internal_faces();
         let weight = self.props.n_equivalent / ctx.dt;
         let stride = species.vib_stride;
+        let first_new = if self.props.inflow.is_some() {
+            self.first_inserted.min(n)
+        } else {
+            n
+        };
+        let new_fraction = &self.inserted_fraction;
         let p = &mut self.p;
         let vib_chunks: Vec<&mut [u16]> = if stride > 0 {
             p.vib.chunks_mut(CHUNK * stride).collect()
@@ -389,7 +409,11 @@ impl Gas {
                 let mut rng = stream(ctx.seed, ctx.step, Purpose::GasWall, k as u64);
                 for i in 0..xs.len() {
                     let id = k * CHUNK + i;
-                    let mut frac = 1.0;
+                    let mut frac = if id >= first_new {
+                        new_fraction[id - first_new]
+                    } else {
+                        1.0
+                    };
                     let mut n_hits = 0usize;
                     loop {
                         let (out, _) =

@@ -33,6 +33,10 @@ pub struct BoxCase {
     pub wall_t: f64,
     pub collision: String,
     pub extra_control: String,
+    /// Every face of the box is a `patch` (FreeStream on all six sides, no wall).
+    pub all_patch: bool,
+    /// Number density of dsmcInitialise (default: `density`).
+    pub init_density: Option<f64>,
 }
 
 impl Default for BoxCase {
@@ -51,6 +55,8 @@ impl Default for BoxCase {
             wall_t: 500.0,
             collision: COLLISION.into(),
             extra_control: String::new(),
+            all_patch: false,
+            init_density: None,
         }
     }
 }
@@ -73,8 +79,14 @@ pub fn box_case(dir: &Path, o: &BoxCase) {
         format!(
             "{}scale 1;\nvertices ( (0 0 0) ({l} 0 0) ({l} {l} 0) (0 {l} 0) (0 0 {l}) ({l} 0 {l}) ({l} {l} {l}) (0 {l} {l}) );\n\
              blocks ( hex (0 1 2 3 4 5 6 7) ({nx} {ny} {nz}) simpleGrading (1 1 1) );\n\
-             boundary (\n  flow {{ type {inlet_type}; faces ( (0 4 7 3) (1 2 6 5) ); }}\n  walls {{ type wall; faces ( {wall_faces} ); }}\n);\n",
-            header("dictionary", "system", "blockMeshDict")
+             boundary (\n  flow {{ type {inlet_type}; faces ( (0 4 7 3) (1 2 6 5) {extra} ); }}\n  {walls}\n);\n",
+            header("dictionary", "system", "blockMeshDict"),
+            extra = if o.all_patch { wall_faces } else { "" },
+            walls = if o.all_patch {
+                String::new()
+            } else {
+                format!("walls {{ type wall; faces ( {wall_faces} ); }}")
+            }
         ),
     )
     .unwrap();
@@ -116,7 +128,7 @@ pub fn box_case(dir: &Path, o: &BoxCase) {
         format!(
             "{}numberDensities {{ Ar {}; }}\ntemperature 300;\nvelocity ({u} {v} {w});\n",
             header("dictionary", "system", "dsmcInitialiseDict"),
-            o.density
+            o.init_density.unwrap_or(o.density)
         ),
     )
     .unwrap();
