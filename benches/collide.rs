@@ -2,12 +2,22 @@
 //! SPARTA's `bench/in.collide`: argon VSS (d 4.11e-10 m, omega 0.81, alpha 1.4, T_ref 273.15 K) at
 //! 273.15 K, n = 7.07043e22 m^-3, F_N = 7.07043e6, cells of (1e-5 m)^3 (10 molecules per cell),
 //! dt = 7e-9 s; also 20 per cell (F_N halved), and the LB-VHS water model with three quantised
-//! modes for comparison. Only the collision phase is timed (one stream per cell, the octant sort,
+//! modes for comparison. Rates are per CPU-second of the thread. Only the collision phase is timed (one stream per cell, the octant sort,
 //! the NTC loop), as the engine calls it. `cargo bench --bench collide [-- quick]`.
 use rarefoam::dsmc::collision::verify::*;
 use rarefoam::dsmc::collision::*;
 use rarefoam::rng::{stream, Purpose};
 use std::time::Instant;
+
+/// CPU time of this thread, s (`/proc/thread-self/schedstat`, first field in ns): the machine is
+/// shared, so wall time would count other processes' time slices.
+fn cpu_time() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|x| x.parse::<f64>().ok()))
+        .map(|ns| ns * 1e-9)
+        .unwrap_or(f64::NAN)
+}
 
 #[allow(clippy::too_many_arguments)]
 fn run(label: &str, text: &str, ppc: usize, cells: usize, steps: u64, t: f64, dt: f64, n: f64) {
@@ -45,11 +55,13 @@ fn run(label: &str, text: &str, ppc: usize, cells: usize, steps: u64, t: f64, dt
     };
     go(&mut b, 0, 5); // warm-up: the cell maxima settle
     let start = Instant::now();
+    let cpu0 = cpu_time();
     coll += go(&mut b, 5, steps);
-    let wall = start.elapsed().as_secs_f64();
+    let wall_clock = start.elapsed().as_secs_f64();
+    let wall = cpu_time() - cpu0;
     let ps = (b.len() as u64 * steps) as f64;
     println!(
-        "{label}: {} molecules, {} per cell, {steps} steps: {:.3} s; {:.3e} collisions/s, {:.1} ns/collision, \
+        "{label}: {} molecules, {} per cell, {steps} steps: {:.3} s CPU ({wall_clock:.3} s wall); {:.3e} collisions/s, {:.1} ns/collision, \
          {:.3e} particle-steps/s (collision phase only), {:.4} collisions per particle-step",
         b.len(),
         ppc,
@@ -63,7 +75,14 @@ fn run(label: &str, text: &str, ppc: usize, cells: usize, steps: u64, t: f64, dt
 
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
-    let (cells, steps) = if quick { (20_000, 10) } else { (100_000, 40) };
+    let small = std::env::args().any(|a| a == "small");
+    let (cells, steps) = if quick {
+        (20_000, 10)
+    } else if small {
+        (2_000, 2000)
+    } else {
+        (100_000, 40)
+    };
     let ar = properties_text(&[AR_SPARTA], "VariableSoftSphere", "Tref 273.15;");
     let ar_vhs = properties_text(&[AR_SPARTA], "VariableHardSphere", "Tref 273.15;");
     let n = 7.07043e22;

@@ -112,12 +112,12 @@ impl CollisionModel {
             // sees the non-finite `sigma_tc_r_max` in the state.
             return 0;
         }
-        let candidates = selected.floor();
-        state.remainder = selected - candidates;
-        if candidates < 1.0 {
+        // selected >= 0: truncation is floor (and needs no libm call without SSE4.1).
+        let candidates = selected as u64;
+        state.remainder = selected - candidates as f64;
+        if candidates == 0 {
             return 0;
         }
-        let candidates = candidates as u64;
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
             let Scratch { octant, order } = &mut *scratch;

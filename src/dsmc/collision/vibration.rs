@@ -117,7 +117,8 @@ impl Vibration {
         let exponent = 1.5 - omega_pq;
         for (m, (&kth, level)) in self.k_theta[s].iter().zip(levels.iter_mut()).enumerate() {
             let e_c = *e_t + *level as f64 * kth;
-            let i_max = (e_c / kth).floor().min(u16::MAX as f64) as u32;
+            // e_c / kth >= 0: truncation is floor.
+            let i_max = (e_c / kth).min(u16::MAX as f64) as u32;
             if i_max == 0 {
                 // Only the ground level is reachable, and the molecule is in it.
                 continue;
