@@ -435,4 +435,66 @@ mod tests {
             "{e}"
         );
     }
+
+    /// Equilibrium samplers: mean rotational energy (zeta/2) kT and its variance (zeta/2) (kT)^2
+    /// (Gamma), mean level x/(1-x) of a harmonic mode (geometric), all within 4 standard errors of
+    /// 2e5 samples; the vibrational temperature of the expected mean level is T.
+    #[test]
+    fn equilibrium_samplers() {
+        let t = 1500.0;
+        let kt = BOLTZMANN * t;
+        let n = 200_000;
+        for zeta in [2.0, 3.0, 1.0] {
+            let s = Species {
+                name: "M".into(),
+                mass: 3e-26,
+                d_ref: 4e-10,
+                omega: 1.0,
+                rot_dof: zeta,
+                vib_theta: vec![2294.0, 5262.0],
+                alpha: None,
+                theta_d: None,
+                zv_bird: vec![],
+            };
+            let mut rng = crate::rng::seeded(4);
+            let (mut m1, mut m2) = (0.0, 0.0);
+            let mut lv = [0u16; 2];
+            let mut levels = [0.0; 2];
+            for _ in 0..n {
+                let e = s.sample_rotational_energy(t, &mut rng) / kt;
+                m1 += e;
+                m2 += e * e;
+                s.sample_vibrational_levels(t, &mut rng, &mut lv);
+                levels[0] += lv[0] as f64;
+                levels[1] += lv[1] as f64;
+            }
+            let nf = n as f64;
+            let (mean, var) = (m1 / nf, m2 / nf - (m1 / nf).powi(2));
+            let a = zeta / 2.0;
+            // sd of the mean sqrt(a/n); sd of the sample variance ~ sqrt((m4 - a^2)/n), m4 of
+            // Gamma(a) about its mean = 3a^2 + 6a.
+            assert!(
+                (mean - a).abs() < 4.0 * (a / nf).sqrt(),
+                "zeta {zeta}: mean {mean}"
+            );
+            assert!(
+                (var - a).abs() < 4.0 * ((3.0 * a * a + 6.0 * a - a * a) / nf).sqrt(),
+                "zeta {zeta}: var {var}"
+            );
+            for (m, &th) in s.vib_theta.iter().enumerate() {
+                let x = (-th / t).exp();
+                let want = x / (1.0 - x);
+                let got = levels[m] / nf;
+                assert!(
+                    (got - want).abs() < 4.0 * x.sqrt() / (1.0 - x) / nf.sqrt(),
+                    "mode {m}: {got} vs {want}"
+                );
+                assert!((s.vibrational_temperature(m, want) - t).abs() < 1e-9 * t);
+                assert!(
+                    (s.mean_vibrational_energy(m, t) - want * BOLTZMANN * th).abs()
+                        < 1e-12 * BOLTZMANN * th
+                );
+            }
+        }
+    }
 }
