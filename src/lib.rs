@@ -5,5 +5,7 @@ pub mod dsmc;
 pub mod foam;
 pub mod mesh;
 pub mod rng;
+pub mod run;
 pub mod scene;
+pub mod solid;
 pub mod verify;
