@@ -13,8 +13,10 @@
 //!   and offset of each face (`n . x = w` on the face) and the neighbour across it. A straight path
 //!   leaves a convex cell through the face plane it meets first, so the exit is the smallest
 //!   `(w - n.x) / n.u` over the faces it moves outwards through (`n.u > 0`), exact up to round-off.
-//! * [`CellKind::Tet`]: everything else (warped faces, non-convex cells, degenerate faces): tracked
-//!   through the tet decomposition ([`super::track`]).
+//! * [`CellKind::Tet`]: everything else (warped faces, non-convex cells, degenerate faces, two faces
+//!   on one plane, as a split face or a polyhedron's boundary face cut in pieces, where the plane
+//!   test cannot tell which face the path crosses): tracked through the tet decomposition
+//!   ([`super::track`]).
 //!
 //! Planarity and convexity are decided with the tolerance `PLANE_TOL * L`, `L` the cell's length
 //! scale (largest extent of its bounding box): every point of a face lies within it of the face's
@@ -256,6 +258,17 @@ fn classify(
         // The cell centre strictly inside.
         if dot(&n, &geom.cell_centres[c]) - w > -tol {
             return Class::Tet;
+        }
+    }
+    // Two faces on one plane (a split face, a polyhedron's boundary face cut in pieces): the plane
+    // test cannot tell which of them the path crosses, so the tet walk takes the cell.
+    for (i, &f) in fs.iter().enumerate() {
+        let (n, w) = signed(f).expect("checked above");
+        for &g in &fs[i + 1..] {
+            let (m, v) = signed(g).expect("checked above");
+            if dot(&n, &m) > 1.0 - 1e-9 && (w - v).abs() <= tol {
+                return Class::Tet;
+            }
         }
     }
     if mode == FastPath::Auto && fs.len() == 6 {

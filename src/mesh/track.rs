@@ -27,7 +27,7 @@
 //! depends only on the particle's own state, so the results are identical for any thread count.
 
 use super::boundary::{Boundary, BoundaryError, PatchKind};
-use super::fast::{CellKind, FastCells, FastPath, NO_CELL};
+use super::fast::{CellKind, FastCells, FastPath, Plane, NO_CELL};
 use super::geometry::{cross, dot, mag, MeshGeometry};
 use super::locate::{point_in_cell, Locator, Tet};
 use super::topology::CellFaces;
@@ -145,9 +145,14 @@ struct MoveState {
 enum Walk {
     Done,
     /// On the boundary face `face` (outward unit normal `n`) of the walk's cell.
-    Boundary { face: u32, n: Vec3 },
+    Boundary {
+        face: u32,
+        n: Vec3,
+    },
     /// In a tet-tracked cell, entered through `face`.
-    EnterTet { face: u32 },
+    EnterTet {
+        face: u32,
+    },
     /// Crossings without advancing, or too many crossings.
     Stalled,
 }
@@ -541,9 +546,9 @@ impl TrackMesh {
                     return Ok(self.enter_tet_cell(cell, face, x, tet, st, tau, dt));
                 }
                 Walk::Boundary { face, n } => {
-                    if let Some(leg) = self.fast_boundary(
-                        x, u, &mut ue, tet, &mut cell, face, &n, st, tau, dt,
-                    )? {
+                    if let Some(leg) =
+                        self.fast_boundary(x, u, &mut ue, tet, &mut cell, face, &n, st, tau, dt)?
+                    {
                         return Ok(leg);
                     }
                 }
@@ -574,11 +579,7 @@ impl TrackMesh {
                     let b = &bc.b;
                     // The end point first: inside the box (most moves), done without a division;
                     // the six tests combined without branching.
-                    let e = [
-                        x.x + ue.x * *tau,
-                        x.y + ue.y * *tau,
-                        x.z + ue.z * *tau,
-                    ];
+                    let e = [x.x + ue.x * *tau, x.y + ue.y * *tau, x.z + ue.z * *tau];
                     let inside = (e[0] >= b[0])
                         & (e[0] <= b[3])
                         & (e[1] >= b[1])
@@ -637,30 +638,11 @@ impl TrackMesh {
                 CellKind::Planar => {
                     let s = slot.start as usize;
                     let planes = &fast.planes[s..s + slot.n as usize];
-                    // First pass: does the path leave within the time left (gap < n.u tau on a
-                    // plane it moves out through)? No division, no branch per plane.
-                    let mut out = false;
-                    for p in planes {
-                        let nd = p.n[0] * ue.x + p.n[1] * ue.y + p.n[2] * ue.z;
-                        let gap = p.w - (p.n[0] * x.x + p.n[1] * x.y + p.n[2] * x.z);
-                        out |= (nd > 0.0) & (gap < nd * *tau);
-                    }
-                    let mut tmin = *tau;
-                    let mut best = usize::MAX;
-                    if out {
-                        // Second pass, branch-free (selects): the first plane crossed.
-                        for (k, p) in planes.iter().enumerate() {
-                            let nd = p.n[0] * ue.x + p.n[1] * ue.y + p.n[2] * ue.z;
-                            let gap = p.w - (p.n[0] * x.x + p.n[1] * x.y + p.n[2] * x.z);
-                            // Planes it does not move out through get nd = +0: t is +inf or
-                            // NaN, never below tmin.
-                            let ndp = if nd > 0.0 { nd } else { 0.0 };
-                            let t = gap.max(0.0) / ndp;
-                            let closer = t < tmin;
-                            tmin = if closer { t } else { tmin };
-                            best = if closer { k } else { best };
-                        }
-                    }
+                    // Hexahedra (six faces) get a copy of the exit search unrolled for six.
+                    let (tmin, best) = match <&[Plane; 6]>::try_from(planes) {
+                        Ok(p6) => plane_exit(&p6[..], x, ue, *tau),
+                        Err(_) => plane_exit(planes, x, ue, *tau),
+                    };
                     if best == usize::MAX {
                         *x += ue * *tau;
                         *cell = c;
@@ -765,9 +747,9 @@ impl TrackMesh {
                 *x += translation;
                 *cell = self.mesh.owner[g] as usize;
                 if self.fast.kind(*cell) == CellKind::Tet {
-                    return Ok(Some(self.enter_tet_cell(
-                        *cell, g as u32, x, tet, st, tau, dt,
-                    )));
+                    return Ok(Some(
+                        self.enter_tet_cell(*cell, g as u32, x, tet, st, tau, dt),
+                    ));
                 }
                 Ok(None)
             }
@@ -1057,6 +1039,35 @@ fn check_closed(mesh: &PolyMesh, cells: &CellFaces) -> Result<(), TrackError> {
         }
         Ok(())
     })
+}
+
+/// The exit of the path `x + ue t`, `0 <= t < tau`, from a convex cell with face `planes`: the time
+/// and the plane index, or `(tau, usize::MAX)` when the path ends inside. First pass: is the end
+/// point outside a face plane (no division, no branch per plane)? Only then the second pass: the
+/// first plane the path crosses, branch-free.
+#[inline(always)]
+fn plane_exit(planes: &[Plane], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
+    let e = x + ue * tau;
+    let mut out = false;
+    for p in planes {
+        out |= p.n[0] * e.x + p.n[1] * e.y + p.n[2] * e.z > p.w;
+    }
+    let mut tmin = tau;
+    let mut best = usize::MAX;
+    if out {
+        for (k, p) in planes.iter().enumerate() {
+            let nd = p.n[0] * ue.x + p.n[1] * ue.y + p.n[2] * ue.z;
+            let gap = p.w - (p.n[0] * x.x + p.n[1] * x.y + p.n[2] * x.z);
+            // Planes it does not move out through get nd = +0: t is +inf or NaN, never below
+            // tmin.
+            let ndp = if nd > 0.0 { nd } else { 0.0 };
+            let t = gap.max(0.0) / ndp;
+            let closer = t < tmin;
+            tmin = if closer { t } else { tmin };
+            best = if closer { k } else { best };
+        }
+    }
+    (tmin, best)
 }
 
 /// Whether every component of `v` is zero (nalgebra's `==` goes through iterators).
