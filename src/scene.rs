@@ -97,7 +97,10 @@ pub type PhaseBuilder =
 pub fn engines() -> Vec<(&'static str, PhaseBuilder)> {
     vec![
         ("gas (DSMC)", crate::dsmc::build as PhaseBuilder),
-        ("solid (Lagrangian parcels)", crate::solid::build as PhaseBuilder),
+        (
+            "solid (Lagrangian parcels)",
+            crate::solid::build as PhaseBuilder,
+        ),
     ]
 }
 

@@ -193,7 +193,11 @@ impl Mppic {
         let sub = cloud_properties.sub_dict("subModels")?;
         let packing = match sub.lookup_choice("packingModel", PACKING)? {
             "none" => None,
-            m => Some(Packing::from_dict(m, coeffs(sub, "packingModel", m)?, mesh)?),
+            m => Some(Packing::from_dict(
+                m,
+                coeffs(sub, "packingModel", m)?,
+                mesh,
+            )?),
         };
         let damping = match sub.lookup_choice("dampingModel", DAMPING)? {
             "none" => None,
@@ -269,10 +273,16 @@ impl Mppic {
             v.push(format!("MPPIC: packingModel {}", p.describe()));
         }
         if let Some(d) = &self.damping {
-            v.push(format!("MPPIC: dampingModel relaxation ({})", d.time_scale().name()));
+            v.push(format!(
+                "MPPIC: dampingModel relaxation ({})",
+                d.time_scale().name()
+            ));
         }
         if let Some(i) = &self.isotropy {
-            v.push(format!("MPPIC: isotropyModel stochastic ({})", i.time_scale().name()));
+            v.push(format!(
+                "MPPIC: isotropyModel stochastic ({})",
+                i.time_scale().name()
+            ));
         }
         v
     }
@@ -335,7 +345,16 @@ impl Mppic {
             return false;
         };
         let t0 = Instant::now();
-        iso.apply(&self.averaging, &self.avg, mesh, p, velocity_out, dt, seed, step);
+        iso.apply(
+            &self.averaging,
+            &self.avg,
+            mesh,
+            p,
+            velocity_out,
+            dt,
+            seed,
+            step,
+        );
         self.time[3] += t0.elapsed();
         true
     }

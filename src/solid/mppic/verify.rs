@@ -69,7 +69,10 @@ pub fn cloud_dict(text: &str, e: Option<f64>) -> RunResult<(Dict, f64)> {
         let re = regex::Regex::new(r"(?m)^(\s*e\s+)[0-9.eE+-]+;").expect("valid regex");
         text = re.replace_all(&text, format!("${{1}}{e};")).into_owned();
     }
-    let d = Dict::parse_str(&text, Path::new("tutorials/sedimentation/constant/kinematicCloudProperties"))?;
+    let d = Dict::parse_str(
+        &text,
+        Path::new("tutorials/sedimentation/constant/kinematicCloudProperties"),
+    )?;
     // Wall restitution from localInteractionCoeffs (the solid engine's wall model reads the same).
     let sub = d.sub_dict("subModels")?;
     let lic = sub.sub_dict("localInteractionCoeffs")?;
@@ -104,8 +107,7 @@ pub fn run_text(
     let hi = Vec3::new(0.5 * l, 0.5 * l, H);
     let mesh = wall_box([nxy, nxy, NZ], lo, hi);
     let mppic = Mppic::from_dict(&dict, &mesh)?;
-    let parcels =
-        (N_PARCELS_FULL as f64 * (nxy * nxy) as f64 / 225.0).round() as usize;
+    let parcels = (N_PARCELS_FULL as f64 * (nxy * nxy) as f64 / 225.0).round() as usize;
     let pos = uniform_positions(parcels, lo, hi, seed);
     let mut col = Column::new(
         &mesh,
@@ -144,7 +146,11 @@ pub fn run_text(
                 out.max_rebound = out.max_rebound.max(k as f64 * dz);
             }
         }
-        if col.velocity.iter().any(|u| !u.iter().all(|x| x.is_finite())) {
+        if col
+            .velocity
+            .iter()
+            .any(|u| !u.iter().all(|x| x.is_finite()))
+        {
             return Err(RunError::Watchdog {
                 phase: "solid",
                 time: t,
@@ -202,7 +208,10 @@ pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
     let mut pass = true;
     for &nxy in ladder {
         let r = run(nxy, end, None, 1)?;
-        let label = format!("{nxy}x{nxy}x{NZ} cells, {} parcels, {} steps", r.parcels, r.steps);
+        let label = format!(
+            "{nxy}x{nxy}x{NZ} cells, {} parcels, {} steps",
+            r.parcels, r.steps
+        );
         let work = (r.parcels * r.steps) as f64;
         let h_f = H * r.alpha0 / ALPHA_CP;
         // Bed top: one cell layer (the resolution of the layer profile).
@@ -289,7 +298,13 @@ pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
     let alpha_pass = alpha_rungs.iter().all(|r| r.value <= 1.0);
     let _ = pass;
     Ok(vec![
-        mk("settled bed top at t = 0.6 s", H * 0.3 / ALPHA_CP, "m", bed_rungs, bed_pass),
+        mk(
+            "settled bed top at t = 0.6 s",
+            H * 0.3 / ALPHA_CP,
+            "m",
+            bed_rungs,
+            bed_pass,
+        ),
         mk(
             "solid volume per unit area above the bed + one layer at t = 0.6 s",
             0.0,
@@ -304,7 +319,13 @@ pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
             front_rungs,
             front_pass,
         ),
-        mk("largest cell volume fraction over the run", 0.6, "1", alpha_rungs, alpha_pass),
+        mk(
+            "largest cell volume fraction over the run",
+            0.6,
+            "1",
+            alpha_rungs,
+            alpha_pass,
+        ),
         CaseReport {
             case: "sedimentation".to_string(),
             quantity: "highest grains after the fronts met, e = 1.0 minus e = 0.85".to_string(),

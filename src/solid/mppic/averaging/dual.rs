@@ -88,7 +88,12 @@ impl Dual {
         let fc = mesh.geom.face_centres[t.face as usize];
         let pa = mesh.mesh.points[a as usize];
         let pb = mesh.mesh.points[b as usize];
-        (cc, Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc]), a, b)
+        (
+            cc,
+            Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc]),
+            a,
+            b,
+        )
     }
 
     #[inline]
@@ -137,7 +142,12 @@ impl Dual {
 
     /// Mean of the face's point values.
     #[inline]
-    fn face_value<const K: usize>(&self, mesh: &TrackMesh, face: u32, data: &[[f64; K]]) -> [f64; K] {
+    fn face_value<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        face: u32,
+        data: &[[f64; K]],
+    ) -> [f64; K] {
         let nc = self.n_cells;
         let pts = mesh.mesh.faces.get(face as usize);
         let mut r = [0.0; K];
@@ -155,7 +165,12 @@ impl Dual {
     }
 
     #[inline]
-    pub fn gather<const K: usize>(&self, mesh: &TrackMesh, s: &Stencil, data: &[[f64; K]]) -> [f64; K] {
+    pub fn gather<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        data: &[[f64; K]],
+    ) -> [f64; K] {
         let nc = self.n_cells;
         let fv = self.face_value(mesh, s.face, data);
         let c = &data[s.cell as usize];
@@ -170,7 +185,13 @@ impl Dual {
 
     /// Gradient of component `k` of the linear field in the parcel's tet.
     #[inline]
-    pub fn grad<const K: usize>(&self, mesh: &TrackMesh, s: &Stencil, data: &[[f64; K]], k: usize) -> Vec3 {
+    pub fn grad<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        data: &[[f64; K]],
+        k: usize,
+    ) -> Vec3 {
         let t = Tet {
             cell: s.cell,
             face: s.face,
