@@ -23,7 +23,12 @@ fn main() {
     for (k, t) in &r.mppic_timings {
         println!("  {k:10} {:8.3} s  {:.3} us/parcel-step", t, t / ps * 1e6);
     }
-    println!("  {:10} {:8.3} s  {:.3} us/parcel-step", "moves", r.move_s, r.move_s / ps * 1e6);
+    println!(
+        "  {:10} {:8.3} s  {:.3} us/parcel-step",
+        "moves",
+        r.move_s,
+        r.move_s / ps * 1e6
+    );
     // `-- STEPS --json FILE`: the layer profiles every 0.05 s, for tools/sedimentation_mppicfoam.py.
     let args: Vec<String> = std::env::args().collect();
     if let Some(k) = args.iter().position(|a| a == "--json") {
@@ -37,6 +42,7 @@ fn main() {
             "final_top": r.final_top, "max_alpha": r.max_alpha, "profiles": profiles,
             "timings": r.mppic_timings, "moves_s": r.move_s,
         });
-        std::fs::write(&args[k + 1], serde_json::to_string_pretty(&j).unwrap()).expect("write json");
+        std::fs::write(&args[k + 1], serde_json::to_string_pretty(&j).unwrap())
+            .expect("write json");
     }
 }

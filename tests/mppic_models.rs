@@ -1,5 +1,8 @@
 //! MPPIC sub-models against their formulas, on synthetic parcel arrays.
 
+#![allow(clippy::needless_range_loop)]
+
+use rand::Rng;
 use rarefoam::foam::dict::Dict;
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::rng::{stream, Purpose};
@@ -17,7 +20,6 @@ use rarefoam::solid::mppic::time_scale::{
     TimeScale,
 };
 use rarefoam::solid::mppic::{parcel_volume, Mppic};
-use rand::Rng;
 use std::f64::consts::{PI, SQRT_2};
 use std::path::Path;
 
@@ -39,7 +41,11 @@ fn cloud(mesh: &rarefoam::mesh::track::TrackMesh, n: usize, seed: u64) -> Column
     .unwrap();
     let mut r = stream(seed, 0, Purpose::Other, 1);
     for (i, u) in c.velocity.iter_mut().enumerate() {
-        *u = Vec3::new(r.gen::<f64>() - 0.5, r.gen::<f64>() - 0.5, r.gen::<f64>() - 0.5);
+        *u = Vec3::new(
+            r.gen::<f64>() - 0.5,
+            r.gen::<f64>() - 0.5,
+            r.gen::<f64>() - 0.5,
+        );
         c.d[i] = 2e-4 + 2e-4 * r.gen::<f64>();
         c.n_particle[i] = 100.0 + 900.0 * r.gen::<f64>();
     }
@@ -95,8 +101,14 @@ fn averaging_conserves_mass_exactly() {
         let iv: f64 = m.avg.au.iter().zip(meas).map(|(a, w)| a[0] * w).sum();
         let im: f64 = m.avg.mass.iter().zip(meas).map(|(a, w)| a * w).sum();
         // Round-off only: a few ulps per deposit summed over 5000 parcels.
-        assert!((iv - total_v).abs() < 1e-12 * total_v, "{name}: {iv} vs {total_v}");
-        assert!((im - total_m).abs() < 1e-12 * total_m, "{name}: {im} vs {total_m}");
+        assert!(
+            (iv - total_v).abs() < 1e-12 * total_v,
+            "{name}: {iv} vs {total_v}"
+        );
+        assert!(
+            (im - total_m).abs() < 1e-12 * total_m,
+            "{name}: {im} vs {total_m}"
+        );
         let cell: f64 = m
             .alpha()
             .iter()
@@ -141,7 +153,8 @@ fn dual_averaging_of_a_uniform_field() {
     let mut w2 = vec![0.0; ns];
     for i in 0..c.len() {
         let mut one = vec![[0.0f64; 1]; ns];
-        m.averaging.scatter(&mesh, &m.avg.stencil[i], [1.0], &mut one);
+        m.averaging
+            .scatter(&mesh, &m.avg.stencil[i], [1.0], &mut one);
         for (k, x) in one.iter().enumerate() {
             w2[k] += x[0] * x[0];
         }
@@ -268,8 +281,22 @@ fn relaxation_damping_formula() {
     // End to end with basic averaging: one cell, two parcels; nonEquilibrium time scale from the
     // averages by hand.
     let mesh = wall_box([1, 1, 1], Vec3::zeros(), Vec3::new(0.01, 0.01, 0.01));
-    let pos = [Vec3::new(0.003, 0.004, 0.005), Vec3::new(0.006, 0.005, 0.004)];
-    let mut c = Column::new(&mesh, &pos, 3e-4, 2500.0, 1e4, Vec3::zeros(), 1.0, 1e-3, None).unwrap();
+    let pos = [
+        Vec3::new(0.003, 0.004, 0.005),
+        Vec3::new(0.006, 0.005, 0.004),
+    ];
+    let mut c = Column::new(
+        &mesh,
+        &pos,
+        3e-4,
+        2500.0,
+        1e4,
+        Vec3::zeros(),
+        1.0,
+        1e-3,
+        None,
+    )
+    .unwrap();
     c.velocity[0] = Vec3::new(0.0, 0.0, 1.0);
     c.velocity[1] = Vec3::new(0.0, 0.0, -3.0);
     let ts = TimeScale::NonEquilibrium(NonEquilibrium(Coeffs {
@@ -296,7 +323,11 @@ fn relaxation_damping_formula() {
     let x = 1e-3 * ts.one_by_tau(alpha, r, 4.0, f);
     for i in 0..2 {
         let want = (u_mean - c.velocity[i]) * (x / (x + 2.0));
-        assert!((out[i] - want).norm() < 1e-12 * want.norm(), "{:?} vs {want:?}", out[i]);
+        assert!(
+            (out[i] - want).norm() < 1e-12 * want.norm(),
+            "{:?} vs {want:?}",
+            out[i]
+        );
     }
     assert!((m.avg.u_sqr[0][0] - 4.0).abs() < 1e-12);
 }
@@ -428,28 +459,48 @@ fn reads_mppicfoam_keywords() {
 #[test]
 fn bad_input_names_file_line_key_and_choices() {
     let e = err(&GOOD.replace("alphaPacked 0.6; pSolid", "alphaPacked 1.2; pSolid"));
-    assert!(e.contains("kinematicCloudProperties:8:") && e.contains("alphaPacked") && e.contains("(0, 1)"), "{e}");
+    assert!(
+        e.contains("kinematicCloudProperties:8:")
+            && e.contains("alphaPacked")
+            && e.contains("(0, 1)"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("alphaPacked 0.6; pSolid", "alphaPacked 0; pSolid"));
     assert!(e.contains("alphaPacked"), "{e}");
     let e = err(&GOOD.replace("beta 2;", "beta -1;"));
-    assert!(e.contains(":8:") && e.contains("beta") && e.contains("> 0"), "{e}");
+    assert!(
+        e.contains(":8:") && e.contains("beta") && e.contains("> 0"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("beta 2;", "beta 0;"));
     assert!(e.contains("beta"), "{e}");
     let e = err(&GOOD.replace("averagingMethod dual", "averagingMethod moment"));
-    assert!(e.contains(":2:") && e.contains("averagingMethod") && e.contains("basic, dual"), "{e}");
+    assert!(
+        e.contains(":2:") && e.contains("averagingMethod") && e.contains("basic, dual"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("explicitCoeffs", "explicitCoefs"));
-    assert!(e.contains(":5:") && e.contains("explicitCoeffs") && e.contains("packingModel"), "{e}");
+    assert!(
+        e.contains(":5:") && e.contains("explicitCoeffs") && e.contains("packingModel"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("stochasticCoeffs", "stochasticCoefficients"));
     assert!(e.contains(":12:") && e.contains("stochasticCoeffs"), "{e}");
     let e = err(&GOOD.replace("packingModel explicit", "packingModel snider"));
     assert!(e.contains("none, explicit, implicit"), "{e}");
     let e = err(&GOOD.replace("type absolute", "type clip"));
-    assert!(e.contains("noCorrectionLimiting, absolute, relative"), "{e}");
+    assert!(
+        e.contains("noCorrectionLimiting, absolute, relative"),
+        "{e}"
+    );
     let e = err(&GOOD.replace("type HarrisCrighton", "type Harris"));
     assert!(e.contains("HarrisCrighton, Lun, exponential"), "{e}");
     let e = err(&GOOD.replace("type isotropic", "type iso"));
     assert!(e.contains("nonEquilibrium, isotropic, equilibrium"), "{e}");
-    let e = err(&GOOD.replace("e 0.9; }\n    }\n    dampingModel", "e 1.5; }\n    }\n    dampingModel"));
+    let e = err(&GOOD.replace(
+        "e 0.9; }\n    }\n    dampingModel",
+        "e 1.5; }\n    }\n    dampingModel",
+    ));
     assert!(e.contains("[0, 1]"), "{e}");
     let e = err(&GOOD.replace("eps 1e-7;", ""));
     assert!(e.contains("eps"), "{e}");

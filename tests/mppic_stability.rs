@@ -24,7 +24,12 @@ fn sane(c: &Column, mesh: &rarefoam::mesh::track::TrackMesh) {
     }
 }
 
-fn column(text: &str, positions: &[Vec3], nxy: usize, dt: f64) -> (rarefoam::mesh::track::TrackMesh, Column) {
+fn column(
+    text: &str,
+    positions: &[Vec3],
+    nxy: usize,
+    dt: f64,
+) -> (rarefoam::mesh::track::TrackMesh, Column) {
     let l = verify::DX * nxy as f64;
     let mesh = wall_box(
         [nxy, nxy, NZ],
@@ -55,14 +60,24 @@ fn bed_started_above_close_packing_warns_or_expands() {
     let l = verify::DX * nxy as f64;
     let h0 = 0.1;
     let alpha0 = 0.7;
-    let n = (alpha0 * l * l * h0 / (verify::N_PARTICLE * parcel_volume(verify::D))).round() as usize;
-    let pos = uniform_positions(n, Vec3::new(-0.5 * l, -0.5 * l, 0.0), Vec3::new(0.5 * l, 0.5 * l, h0), 2);
+    let n =
+        (alpha0 * l * l * h0 / (verify::N_PARTICLE * parcel_volume(verify::D))).round() as usize;
+    let pos = uniform_positions(
+        n,
+        Vec3::new(-0.5 * l, -0.5 * l, 0.0),
+        Vec3::new(0.5 * l, 0.5 * l, h0),
+        2,
+    );
     // Explicit packing (the tutorial's) stops compaction but cannot expand the bed: it warns.
     let (mesh, mut c) = column(TUTORIAL_CLOUD, &pos, nxy, 1e-3);
     let mut warning = None;
     for _ in 0..100 {
         c.step(&mesh).unwrap();
-        warning = warning.or(c.mppic.as_ref().unwrap().step_warning(&mesh, &c.view(), c.dt));
+        warning = warning.or(c
+            .mppic
+            .as_ref()
+            .unwrap()
+            .step_warning(&mesh, &c.view(), c.dt));
     }
     sane(&c, &mesh);
     assert_eq!(c.len(), n);
@@ -108,12 +123,22 @@ fn ten_times_the_time_step_stays_bounded_and_warns() {
     let nxy = 3;
     let l = verify::DX * nxy as f64;
     let n = 6489;
-    let pos = uniform_positions(n, Vec3::new(-0.5 * l, -0.5 * l, 0.0), Vec3::new(0.5 * l, 0.5 * l, 0.3), 1);
+    let pos = uniform_positions(
+        n,
+        Vec3::new(-0.5 * l, -0.5 * l, 0.0),
+        Vec3::new(0.5 * l, 0.5 * l, 0.3),
+        1,
+    );
     let (mesh, mut c) = column(TUTORIAL_CLOUD, &pos, nxy, 1e-2);
     let mut warned = false;
     for _ in 0..60 {
         c.step(&mesh).unwrap();
-        if let Some(w) = c.mppic.as_ref().unwrap().step_warning(&mesh, &c.view(), c.dt) {
+        if let Some(w) = c
+            .mppic
+            .as_ref()
+            .unwrap()
+            .step_warning(&mesh, &c.view(), c.dt)
+        {
             assert!(w.contains("deltaT"), "{w}");
             warned = true;
         }
@@ -121,7 +146,10 @@ fn ten_times_the_time_step_stays_bounded_and_warns() {
     sane(&c, &mesh);
     assert_eq!(c.len(), n);
     assert!(c.mppic.as_ref().unwrap().max_alpha().is_finite());
-    assert!(warned, "no warning for a time step that moves parcels over a cell per step");
+    assert!(
+        warned,
+        "no warning for a time step that moves parcels over a cell per step"
+    );
 }
 
 #[test]
@@ -138,7 +166,10 @@ fn a_single_parcel_falls_and_bounces() {
     sane(&c, &mesh);
     // Alone it feels no packing: it falls freely, hits the floor at t = sqrt(2 0.2 / g) = 0.202 s
     // and bounces with the wall restitution 0.85 to 0.85^2 0.2 = 0.1445 m (+- a step's travel).
-    assert!((zmax_late - 0.85f64.powi(2) * 0.2).abs() < 0.005, "{zmax_late}");
+    assert!(
+        (zmax_late - 0.85f64.powi(2) * 0.2).abs() < 0.005,
+        "{zmax_late}"
+    );
 }
 
 #[test]

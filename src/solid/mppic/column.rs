@@ -137,7 +137,12 @@ impl Column {
             let (o, _) = mesh.track(x, u, t, dt, fraction, id)?;
             match o {
                 Outcome::Done => return Ok(()),
-                Outcome::Wall { face, fraction: f, .. } | Outcome::Left { face, fraction: f, .. } => {
+                Outcome::Wall {
+                    face, fraction: f, ..
+                }
+                | Outcome::Left {
+                    face, fraction: f, ..
+                } => {
                     let s = mesh.geom.face_areas[face as usize];
                     let nhat = s / s.norm();
                     let un = u.dot(&nhat);
@@ -202,7 +207,14 @@ impl Column {
         if m.isotropy.is_some() {
             m.update_averages(mesh, &self.view());
             let mut vout = std::mem::take(&mut self.vout);
-            m.isotropy(mesh, &self.view(), &mut vout, dt, self.seed, self.step_index);
+            m.isotropy(
+                mesh,
+                &self.view(),
+                &mut vout,
+                dt,
+                self.seed,
+                self.step_index,
+            );
             self.velocity.copy_from_slice(&vout);
             self.vout = vout;
         }

@@ -22,6 +22,9 @@
 //! at the model keyword naming the missing dictionary. Physical parameters have no defaults.
 //! See `docs/mppic.md`.
 
+// Index loops over parallel column arrays (parcels, slots, faces) read clearer than zipped iterators.
+#![allow(clippy::needless_range_loop)]
+
 pub mod averaging;
 pub mod column;
 pub mod damping;
@@ -193,7 +196,11 @@ impl Mppic {
         let sub = cloud_properties.sub_dict("subModels")?;
         let packing = match sub.lookup_choice("packingModel", PACKING)? {
             "none" => None,
-            m => Some(Packing::from_dict(m, coeffs(sub, "packingModel", m)?, mesh)?),
+            m => Some(Packing::from_dict(
+                m,
+                coeffs(sub, "packingModel", m)?,
+                mesh,
+            )?),
         };
         let damping = match sub.lookup_choice("dampingModel", DAMPING)? {
             "none" => None,
@@ -269,10 +276,16 @@ impl Mppic {
             v.push(format!("MPPIC: packingModel {}", p.describe()));
         }
         if let Some(d) = &self.damping {
-            v.push(format!("MPPIC: dampingModel relaxation ({})", d.time_scale().name()));
+            v.push(format!(
+                "MPPIC: dampingModel relaxation ({})",
+                d.time_scale().name()
+            ));
         }
         if let Some(i) = &self.isotropy {
-            v.push(format!("MPPIC: isotropyModel stochastic ({})", i.time_scale().name()));
+            v.push(format!(
+                "MPPIC: isotropyModel stochastic ({})",
+                i.time_scale().name()
+            ));
         }
         v
     }
@@ -335,7 +348,16 @@ impl Mppic {
             return false;
         };
         let t0 = Instant::now();
-        iso.apply(&self.averaging, &self.avg, mesh, p, velocity_out, dt, seed, step);
+        iso.apply(
+            &self.averaging,
+            &self.avg,
+            mesh,
+            p,
+            velocity_out,
+            dt,
+            seed,
+            step,
+        );
         self.time[3] += t0.elapsed();
         true
     }
@@ -514,7 +536,12 @@ fn update_averages(
         for i in 0..n {
             // V^(2/3) = (pi/6)^(2/3) d^2.
             let v23 = PI6_23 * p.d[i] * p.d[i];
-            method.scatter(mesh, &a.stencil[i], [p.n_particle[i] * v23, 0.0], &mut a.sums2);
+            method.scatter(
+                mesh,
+                &a.stencil[i],
+                [p.n_particle[i] * v23, 0.0],
+                &mut a.sums2,
+            );
         }
         method.average(&mut a.sums2);
         a.radius.resize(ns, [0.0]);

@@ -14,7 +14,8 @@
 //!   profile exceeds alpha0/2 from the top) and the bed top at alpha0/(alpha_cp - alpha0) g t^2/2
 //!   (read where the profile falls below (alpha0 + alpha_cp)/2 from the bottom), within one layer;
 //! - the largest cell volume fraction never above 1;
-//! - restitution 1.0 bounces higher than 0.85 (highest layer holding grains after the fronts met).
+//! - restitution 1.0 bounces higher than 0.85: more solid in flight above the settled bed
+//!   (more than one layer above it), averaged over 0.2 < t <= 0.6 s.
 
 use super::column::{front_from_bottom, front_from_top, uniform_positions, wall_box, Column};
 use super::Mppic;
@@ -54,8 +55,9 @@ pub struct SedimentationRun {
     /// Layer profiles every 0.05 s: (t, profile).
     pub profiles: Vec<(f64, Vec<f64>)>,
     pub final_top: f64,
-    /// Highest layer top holding grains (alpha > 0.01) after the fronts met (t > 0.2 s).
-    pub max_rebound: f64,
+    /// Solid volume per unit area in flight above the settled bed (more than one layer above
+    /// H alpha0 / alpha_cp), averaged over 0.2 < t <= end, m: how high and how much the bed bounces.
+    pub airborne: f64,
     pub max_alpha: f64,
     pub alpha0: f64,
     pub lost: usize,
@@ -71,7 +73,10 @@ pub fn cloud_dict(text: &str, e: Option<f64>) -> RunResult<(Dict, f64)> {
         let re = regex::Regex::new(r"(?m)^(\s*e\s+)[0-9.eE+-]+;").expect("valid regex");
         text = re.replace_all(&text, format!("${{1}}{e};")).into_owned();
     }
-    let d = Dict::parse_str(&text, Path::new("tutorials/sedimentation/constant/kinematicCloudProperties"))?;
+    let d = Dict::parse_str(
+        &text,
+        Path::new("tutorials/sedimentation/constant/kinematicCloudProperties"),
+    )?;
     // Wall restitution from localInteractionCoeffs (the solid engine's wall model reads the same).
     let sub = d.sub_dict("subModels")?;
     let lic = sub.sub_dict("localInteractionCoeffs")?;
@@ -106,8 +111,7 @@ pub fn run_text(
     let hi = Vec3::new(0.5 * l, 0.5 * l, H);
     let mesh = wall_box([nxy, nxy, NZ], lo, hi);
     let mppic = Mppic::from_dict(&dict, &mesh)?;
-    let parcels =
-        (N_PARCELS_FULL as f64 * (nxy * nxy) as f64 / 225.0).round() as usize;
+    let parcels = (N_PARCELS_FULL as f64 * (nxy * nxy) as f64 / 225.0).round() as usize;
     let pos = uniform_positions(parcels, lo, hi, seed);
     let mut col = Column::new(
         &mesh,
@@ -130,6 +134,7 @@ pub fn run_text(
         alpha0,
         ..Default::default()
     };
+    let (mut airborne_sum, mut airborne_n) = (0.0, 0usize);
     let t0 = Instant::now();
     for s in 1..=steps {
         col.step(&mesh)?;
@@ -144,12 +149,23 @@ pub fn run_text(
             if s % 50 == 0 {
                 out.profiles.push((t, prof.clone()));
             }
-            if t > 0.2 {
-                let k = prof.iter().rposition(|a| *a > 0.01).map_or(0, |k| k + 1);
-                out.max_rebound = out.max_rebound.max(k as f64 * dz);
+            if t > 0.2 + 1e-9 {
+                let h_f = H * alpha0 / ALPHA_CP;
+                let above: f64 = prof
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| (*k as f64) * dz > h_f + dz)
+                    .map(|(_, a)| a * dz)
+                    .sum();
+                airborne_sum += above;
+                airborne_n += 1;
             }
         }
-        if col.velocity.iter().any(|u| !u.iter().all(|x| x.is_finite())) {
+        if col
+            .velocity
+            .iter()
+            .any(|u| !u.iter().all(|x| x.is_finite()))
+        {
             return Err(RunError::Watchdog {
                 phase: "solid",
                 time: t,
@@ -160,6 +176,7 @@ pub fn run_text(
         }
     }
     out.run_time_s = t0.elapsed().as_secs_f64();
+    out.airborne = airborne_sum / airborne_n.max(1) as f64;
     out.lost = parcels - col.len();
     out.final_profile = col.layer_profile(&mesh, nxy * nxy, NZ);
     out.final_top = front_from_top(&out.final_profile, dz, 0.5 * ALPHA_CP);
@@ -207,7 +224,10 @@ pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
     let mut pass = true;
     for &nxy in ladder {
         let r = run(nxy, end, None, 1)?;
-        let label = format!("{nxy}x{nxy}x{NZ} cells, {} parcels, {} steps", r.parcels, r.steps);
+        let label = format!(
+            "{nxy}x{nxy}x{NZ} cells, {} parcels, {} steps",
+            r.parcels, r.steps
+        );
         let work = (r.parcels * r.steps) as f64;
         let h_f = H * r.alpha0 / ALPHA_CP;
         // Bed top: one cell layer (the resolution of the layer profile).
@@ -274,10 +294,11 @@ pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
     let nxy = 3;
     let a = run(nxy, end, Some(0.85), 1)?;
     let b = run(nxy, end, Some(1.0), 1)?;
-    let higher = b.max_rebound > a.max_rebound;
+    let higher = b.airborne > a.airborne;
     notes.push(format!(
-        "restitution 0.85: highest grains after the fronts met {:.4} m; 1.0: {:.4} m",
-        a.max_rebound, b.max_rebound
+        "restitution 0.85: solid in flight above the bed, mean over 0.2-0.6 s, {:.3e} m; 1.0: \
+         {:.3e} m",
+        a.airborne, b.airborne
     ));
     let mk = |quantity: &str, expected: f64, unit: &str, rungs: Vec<Rung>, pass: bool| CaseReport {
         case: "sedimentation".to_string(),
@@ -294,7 +315,13 @@ pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
     let alpha_pass = alpha_rungs.iter().all(|r| r.value <= 1.0);
     let _ = pass;
     Ok(vec![
-        mk("settled bed top at t = 0.6 s", H * 0.3 / ALPHA_CP, "m", bed_rungs, bed_pass),
+        mk(
+            "settled bed top at t = 0.6 s",
+            H * 0.3 / ALPHA_CP,
+            "m",
+            bed_rungs,
+            bed_pass,
+        ),
         mk(
             "solid volume per unit area above the bed + one layer at t = 0.6 s",
             0.0,
@@ -309,17 +336,24 @@ pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
             front_rungs,
             front_pass,
         ),
-        mk("largest cell volume fraction over the run", 0.6, "1", alpha_rungs, alpha_pass),
+        mk(
+            "largest cell volume fraction over the run",
+            0.6,
+            "1",
+            alpha_rungs,
+            alpha_pass,
+        ),
         CaseReport {
             case: "sedimentation".to_string(),
-            quantity: "highest grains after the fronts met, e = 1.0 minus e = 0.85".to_string(),
+            quantity: "solid in flight above the bed (mean over 0.2-0.6 s), e = 1.0 minus e = 0.85"
+                .to_string(),
             expected: 0.0,
             unit: "m".to_string(),
             rungs: vec![Rung {
                 label: format!("{nxy}x{nxy}x{NZ} cells"),
                 work: (a.parcels * a.steps * 2) as f64,
                 run_time_s: a.run_time_s + b.run_time_s,
-                value: b.max_rebound - a.max_rebound,
+                value: b.airborne - a.airborne,
                 error: 0.0,
                 tolerance: 0.0,
             }],

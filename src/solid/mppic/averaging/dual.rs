@@ -88,7 +88,12 @@ impl Dual {
         let fc = mesh.geom.face_centres[t.face as usize];
         let pa = mesh.mesh.points[a as usize];
         let pb = mesh.mesh.points[b as usize];
-        (cc, Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc]), a, b)
+        (
+            cc,
+            Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc]),
+            a,
+            b,
+        )
     }
 
     #[inline]
@@ -121,9 +126,8 @@ impl Dual {
                 let p = fp[if j < n { j } else { 0 }];
                 st.pts[j] = p;
                 if j < n {
-                    st.wp[j] = share
-                        + if p == a { w[2] } else { 0.0 }
-                        + if p == b { w[3] } else { 0.0 };
+                    st.wp[j] =
+                        share + if p == a { w[2] } else { 0.0 } + if p == b { w[3] } else { 0.0 };
                 }
             }
             st.n_pts = n as u32;
@@ -163,7 +167,12 @@ impl Dual {
 
     /// Mean of the face's point values.
     #[inline]
-    fn face_value<const K: usize>(&self, mesh: &TrackMesh, face: u32, data: &[[f64; K]]) -> [f64; K] {
+    fn face_value<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        face: u32,
+        data: &[[f64; K]],
+    ) -> [f64; K] {
         let nc = self.n_cells;
         let pts = mesh.mesh.faces.get(face as usize);
         let mut r = [0.0; K];
@@ -181,7 +190,12 @@ impl Dual {
     }
 
     #[inline]
-    pub fn gather<const K: usize>(&self, mesh: &TrackMesh, s: &Stencil, data: &[[f64; K]]) -> [f64; K] {
+    pub fn gather<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        data: &[[f64; K]],
+    ) -> [f64; K] {
         let nc = self.n_cells;
         if s.n_pts > 0 {
             let c = &data[s.cell as usize];
@@ -210,7 +224,13 @@ impl Dual {
 
     /// Gradient of component `k` of the linear field in the parcel's tet.
     #[inline]
-    pub fn grad<const K: usize>(&self, mesh: &TrackMesh, s: &Stencil, data: &[[f64; K]], k: usize) -> Vec3 {
+    pub fn grad<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        data: &[[f64; K]],
+        k: usize,
+    ) -> Vec3 {
         let t = Tet {
             cell: s.cell,
             face: s.face,

@@ -53,12 +53,10 @@ pub enum Averaging {
 impl Averaging {
     /// `averagingMethod` from the cloud's `solution` dictionary (the only string match).
     pub fn from_dict(solution: &Dict, mesh: &TrackMesh) -> Result<Averaging> {
-        Ok(
-            match solution.lookup_choice("averagingMethod", METHODS)? {
-                "basic" => Averaging::Basic(basic::Basic::new(mesh)),
-                _ => Averaging::Dual(dual::Dual::new(mesh)),
-            },
-        )
+        Ok(match solution.lookup_choice("averagingMethod", METHODS)? {
+            "basic" => Averaging::Basic(basic::Basic::new(mesh)),
+            _ => Averaging::Dual(dual::Dual::new(mesh)),
+        })
     }
 
     pub fn name(&self) -> &'static str {
@@ -132,7 +130,12 @@ impl Averaging {
 
     /// The field's value at the parcel.
     #[inline]
-    pub fn gather<const K: usize>(&self, mesh: &TrackMesh, s: &Stencil, data: &[[f64; K]]) -> [f64; K] {
+    pub fn gather<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        data: &[[f64; K]],
+    ) -> [f64; K] {
         match self {
             Averaging::Basic(_) => data[s.cell as usize],
             Averaging::Dual(dl) => dl.gather(mesh, s, data),

@@ -34,7 +34,9 @@ impl Relaxation {
     }
 
     pub fn from_dict(d: &Dict) -> Result<Relaxation> {
-        Ok(Relaxation::new(TimeScale::from_dict(d.sub_dict("timeScaleModel")?)?))
+        Ok(Relaxation::new(TimeScale::from_dict(
+            d.sub_dict("timeScaleModel")?,
+        )?))
     }
 
     pub fn correct(

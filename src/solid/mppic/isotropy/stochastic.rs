@@ -22,7 +22,9 @@ use crate::rng::{stream, Purpose};
 use crate::solid::mppic::averaging::{reset, Averaging, SMALL};
 use crate::solid::mppic::damping::relaxation::fill_one_by_tau;
 use crate::solid::mppic::time_scale::TimeScale;
-use crate::solid::mppic::{parcel_volume, velocity_average, Averages, ParcelsView, SyncPtr, MIN_LEN};
+use crate::solid::mppic::{
+    parcel_volume, velocity_average, Averages, ParcelsView, SyncPtr, MIN_LEN,
+};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
@@ -56,7 +58,9 @@ impl Stochastic {
     }
 
     pub fn from_dict(d: &Dict) -> Result<Stochastic> {
-        Ok(Stochastic::new(TimeScale::from_dict(d.sub_dict("timeScaleModel")?)?))
+        Ok(Stochastic::new(TimeScale::from_dict(
+            d.sub_dict("timeScaleModel")?,
+        )?))
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -152,7 +156,12 @@ impl Stochastic {
         }
         reset(&mut self.u_tilde_sqr, method.n_slots());
         for i in 0..n {
-            method.scatter(mesh, &a.stencil[i], [self.scratch[i]], &mut self.u_tilde_sqr);
+            method.scatter(
+                mesh,
+                &a.stencil[i],
+                [self.scratch[i]],
+                &mut self.u_tilde_sqr,
+            );
         }
         method.average(&mut self.u_tilde_sqr);
         for (x, m) in self.u_tilde_sqr.iter_mut().zip(&a.mass) {

@@ -176,7 +176,9 @@ impl Implicit {
         // Matrix A alpha = b, A = diag + off-diagonal by faces (owner row: upper, neighbour row:
         // lower), divided through by the cell volume.
         let mut diag: Vec<f64> = (0..nc).map(|c| g.cell_volumes[c] / dt).collect();
-        let b: Vec<f64> = (0..nc).map(|c| g.cell_volumes[c] / dt * alpha0[c]).collect();
+        let b: Vec<f64> = (0..nc)
+            .map(|c| g.cell_volumes[c] / dt * alpha0[c])
+            .collect();
         let mut upper = vec![0.0; nif];
         let mut lower = vec![0.0; nif];
         for f in 0..nif {
@@ -256,8 +258,7 @@ impl Implicit {
             }
         }
         self.u_c.clear();
-        self.u_c
-            .extend((0..nc).map(|c| self.recon[c] * sum[c]));
+        self.u_c.extend((0..nc).map(|c| self.recon[c] * sum[c]));
 
         // Per parcel.
         let (u_c, phi_c) = (&self.u_c, &self.phi_c);
@@ -276,11 +277,10 @@ impl Implicit {
                 }
                 let n = s / smag;
                 let b0 = match method {
-                    Averaging::Basic(_) => crate::solid::mppic::averaging::dual::barycentric(
-                        mesh,
-                        &p.position[i],
-                        t,
-                    )[0],
+                    Averaging::Basic(_) => {
+                        crate::solid::mppic::averaging::dual::barycentric(mesh, &p.position[i], t)
+                            [0]
+                    }
                     Averaging::Dual(_) => a.stencil[i].w[0],
                 };
                 *o = uc + n * ((1.0 - b0) * (phi_c[t.face as usize] / smag - uc.dot(&n)));

@@ -28,7 +28,10 @@ impl Exponential {
 
     #[inline]
     pub fn dtau_dalpha(&self, alpha: f64) -> f64 {
-        self.g0 * (self.pre_exp * (alpha - self.alpha_packed)).exp().min(self.exp_max)
+        self.g0
+            * (self.pre_exp * (alpha - self.alpha_packed))
+                .exp()
+                .min(self.exp_max)
     }
 
     #[inline]

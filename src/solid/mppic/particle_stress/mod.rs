@@ -25,9 +25,9 @@ impl ParticleStress {
     pub fn from_dict(d: &Dict) -> Result<ParticleStress> {
         let alpha_packed = super::read_fraction(d, "alphaPacked")?;
         Ok(match d.lookup_choice("type", TYPES)? {
-            "HarrisCrighton" => {
-                ParticleStress::HarrisCrighton(harris_crighton::HarrisCrighton::from_dict(d, alpha_packed)?)
-            }
+            "HarrisCrighton" => ParticleStress::HarrisCrighton(
+                harris_crighton::HarrisCrighton::from_dict(d, alpha_packed)?,
+            ),
             "Lun" => ParticleStress::Lun(lun::Lun::from_dict(d, alpha_packed)?),
             _ => ParticleStress::Exponential(exponential::Exponential::from_dict(d, alpha_packed)?),
         })

@@ -12,7 +12,8 @@ impl NonEquilibrium {
     #[inline]
     pub fn one_by_tau(&self, alpha: f64, f: f64) -> f64 {
         let Coeffs { alpha_packed, e } = self.0;
-        let a = 8.0 * std::f64::consts::SQRT_2 / (3.0 * std::f64::consts::PI) * 0.25 * (1.0 - e * e);
+        let a =
+            8.0 * std::f64::consts::SQRT_2 / (3.0 * std::f64::consts::PI) * 0.25 * (1.0 - e * e);
         a * f * alpha_packed / (alpha_packed - alpha).max(SMALL)
     }
 }
