@@ -100,7 +100,7 @@ pub struct Averages {
     pub max_alpha: f64,
     /// Per-parcel scratch.
     scratch: Vec<[f64; 2]>,
-    sums6: Vec<[f64; 6]>,
+    sums7: Vec<[f64; 7]>,
     sums2: Vec<[f64; 2]>,
 }
 
@@ -472,7 +472,7 @@ fn update_averages(
         .for_each(|(i, s)| *s = method.stencil(mesh, &p.position[i], &p.tet[i]));
 
     // Volume, mass, density and momentum, and the cell volume fraction.
-    reset(&mut a.sums6, ns);
+    reset(&mut a.sums7, ns);
     a.cell_alpha.clear();
     a.cell_alpha.resize(mesh.n_cells(), 0.0);
     for i in 0..n {
@@ -483,8 +483,17 @@ fn update_averages(
         method.scatter(
             mesh,
             &a.stencil[i],
-            [nv, m, m * p.rho[i], m * u.x, m * u.y, m * u.z],
-            &mut a.sums6,
+            // The last: the radius weight N V^(2/3), V^(2/3) = (pi/6)^(2/3) d^2.
+            [
+                nv,
+                m,
+                m * p.rho[i],
+                m * u.x,
+                m * u.y,
+                m * u.z,
+                p.n_particle[i] * PI6_23 * p.d[i] * p.d[i],
+            ],
+            &mut a.sums7,
         );
         a.cell_alpha[p.tet[i].cell as usize] += nv;
     }
@@ -494,15 +503,17 @@ fn update_averages(
         max_alpha = max_alpha.max(*x);
     }
     a.max_alpha = max_alpha;
-    method.average(&mut a.sums6);
+    method.average(&mut a.sums7);
     a.au.resize(ns, [0.0; 4]);
     a.mass.resize(ns, 0.0);
     a.rho.resize(ns, [0.0]);
-    for (k, s) in a.sums6.iter().enumerate() {
+    a.radius.resize(ns, [0.0]);
+    for (k, s) in a.sums7.iter().enumerate() {
         let im = 1.0 / s[1].max(SMALL);
         a.mass[k] = s[1];
         a.rho[k] = [s[2] * im];
         a.au[k] = [s[0], s[3] * im, s[4] * im, s[5] * im];
+        a.radius[k] = [s[0] / s[6].max(SMALL)];
     }
 
     let m_of = |i: usize| p.n_particle[i] * parcel_volume(p.d[i]) * p.rho[i];
@@ -530,24 +541,6 @@ fn update_averages(
     } else {
         a.u_sqr.clear();
         a.u_sqr.resize(ns, [0.0]);
-    }
-    if needs.radius {
-        reset(&mut a.sums2, ns);
-        for i in 0..n {
-            // V^(2/3) = (pi/6)^(2/3) d^2.
-            let v23 = PI6_23 * p.d[i] * p.d[i];
-            method.scatter(
-                mesh,
-                &a.stencil[i],
-                [p.n_particle[i] * v23, 0.0],
-                &mut a.sums2,
-            );
-        }
-        method.average(&mut a.sums2);
-        a.radius.resize(ns, [0.0]);
-        for (k, s) in a.sums2.iter().enumerate() {
-            a.radius[k] = [a.au[k][0] / s[0].max(SMALL)];
-        }
     }
     if needs.frequency {
         a.scratch
