@@ -505,3 +505,78 @@ fn bad_input_names_file_line_key_and_choices() {
     let e = err(&GOOD.replace("eps 1e-7;", ""));
     assert!(e.contains("eps"), "{e}");
 }
+
+#[test]
+fn implicit_packing_of_a_uniform_bed_is_the_gravity_velocity() {
+    // A uniform volume fraction has no stress gradient: the solved alpha stays uniform and the
+    // correction is the gravity flux alone, U_c = dt g (1 - rho_c/rho) in every cell, and the parcel
+    // correction equals it wherever the face flux is that of U_c (interior faces).
+    use rarefoam::solid::mppic::packing::implicit::Implicit;
+    use rarefoam::solid::mppic::packing::Packing;
+    let mesh = boxmesh(4);
+    // A regular lattice: 8 parcels per cell at the same places in every cell (uniform theta).
+    let h = 0.01;
+    let mut pos = Vec::new();
+    for k in 0..4 {
+        for j in 0..4 {
+            for i in 0..4 {
+                for s in 0..8 {
+                    let o = |b: usize| if (s >> b) & 1 == 1 { 0.7 } else { 0.3 };
+                    pos.push(Vec3::new(
+                        (i as f64 + o(0)) * h,
+                        (j as f64 + o(1)) * h,
+                        (k as f64 + o(2)) * h,
+                    ));
+                }
+            }
+        }
+    }
+    let c = Column::new(
+        &mesh,
+        &pos,
+        3e-4,
+        2500.0,
+        1.0e3,
+        Vec3::zeros(),
+        1.0,
+        1e-3,
+        None,
+    )
+    .unwrap();
+    let stress = ParticleStress::HarrisCrighton(HarrisCrighton {
+        p_solid: 10.0,
+        beta: 2.0,
+        alpha_packed: 0.6,
+        eps: 1e-2,
+    });
+    let imp = Implicit::new(stress, 1e-4, 1.0, false, true, &mesh);
+    let mut m = Mppic::new(
+        Averaging::Basic(rarefoam::solid::mppic::averaging::basic::Basic::new(&mesh)),
+        Some(Packing::Implicit(Box::new(imp))),
+        None,
+        None,
+    );
+    let g = Vec3::new(0.0, 0.0, -9.8);
+    m.set_gravity(g, 1.2);
+    m.update_averages(&mesh, &c.view());
+    let theta = m.alpha()[0];
+    assert!(m.alpha().iter().all(|a| (a - theta).abs() < 1e-12));
+    let mut out = vec![Vec3::zeros(); c.len()];
+    assert!(m.packing_correction(&mesh, &c.view(), 1e-3, &mut out));
+    let want = g * (1e-3 * (1.0 - 1.2 / 2500.0));
+    let Some(Packing::Implicit(imp)) = &m.packing else {
+        unreachable!()
+    };
+    for (cell, u) in imp.u_c.iter().enumerate() {
+        assert!(
+            (u - want).norm() < 1e-9 * want.norm(),
+            "cell {cell}: {u:?} vs {want:?}"
+        );
+    }
+    for (i, o) in out.iter().enumerate() {
+        let f = c.tet[i].face as usize;
+        if f < mesh.mesh.n_internal_faces() {
+            assert!((o - want).norm() < 1e-9 * want.norm(), "parcel {i}: {o:?}");
+        }
+    }
+}

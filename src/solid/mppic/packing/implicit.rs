@@ -51,6 +51,7 @@ pub struct Implicit {
     /// Solver iterations of the last solve.
     pub iterations: usize,
     warned_gravity: bool,
+    warned_solver: bool,
 }
 
 impl Implicit {
@@ -120,6 +121,7 @@ impl Implicit {
             u_c: Vec::new(),
             iterations: 0,
             warned_gravity: false,
+            warned_solver: false,
         }
     }
 
@@ -143,7 +145,11 @@ impl Implicit {
         let alpha0: Vec<f64> = a.cell_alpha.iter().map(|x| x.max(self.alpha_min)).collect();
         let rho: Vec<f64> = (0..nc).map(|c| a.rho[c][0].max(self.rho_min)).collect();
         let gamma_c: Vec<f64> = (0..nc)
-            .map(|c| dt * self.stress.dtau_dalpha(alpha0[c], rho[c], a.u_sqr[c][0]) / rho[c])
+            // dtau/dalpha < 0 only past alpha = 1 (Harris-Crighton's eps (1 - alpha) branch): no
+            // negative diffusion.
+            .map(|c| {
+                (dt * self.stress.dtau_dalpha(alpha0[c], rho[c], a.u_sqr[c][0]) / rho[c]).max(0.0)
+            })
             .collect();
         let (gvec, rho_c) = match (self.apply_gravity, gravity) {
             (true, Some(gr)) => gr,
@@ -207,6 +213,20 @@ impl Implicit {
         };
         let mut alpha = alpha0.clone();
         self.iterations = bicgstab(&apply, &diag, &b, &mut alpha, 1e-10, 1000);
+        if self.iterations >= 1000 || alpha.iter().any(|a| !a.is_finite()) {
+            // Not converged (a volume fraction at or above 1 makes the stress derivative
+            // meaningless): keep alpha*, so the correction is the gravity flux only.
+            if !self.warned_solver {
+                eprintln!(
+                    "warning: MPPIC implicit packing: the volume-fraction equation did not \
+                     converge ({} iterations); the step keeps alpha unchanged. Reduce deltaT or \
+                     start below close packing",
+                    self.iterations
+                );
+                self.warned_solver = true;
+            }
+            alpha.copy_from_slice(&alpha0);
+        }
 
         // Face flux of the operator and the correction flux.
         self.phi_c.clear();
@@ -327,7 +347,11 @@ fn bicgstab(
             y[i] = pv[i] / diag[i];
         }
         apply(&y, &mut v);
-        alpha = rho1 / dotv(&r0, &v);
+        let r0v = dotv(&r0, &v);
+        if r0v == 0.0 || !r0v.is_finite() {
+            return it;
+        }
+        alpha = rho1 / r0v;
         for i in 0..n {
             s[i] = r[i] - alpha * v[i];
         }
