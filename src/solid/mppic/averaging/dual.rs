@@ -126,9 +126,8 @@ impl Dual {
                 let p = fp[if j < n { j } else { 0 }];
                 st.pts[j] = p;
                 if j < n {
-                    st.wp[j] = share
-                        + if p == a { w[2] } else { 0.0 }
-                        + if p == b { w[3] } else { 0.0 };
+                    st.wp[j] =
+                        share + if p == a { w[2] } else { 0.0 } + if p == b { w[3] } else { 0.0 };
                 }
             }
             st.n_pts = n as u32;
