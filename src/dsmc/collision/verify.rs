@@ -113,7 +113,7 @@ impl Box0D {
         let assigned: usize = counts.iter().skip(1).sum();
         counts[0] = ppc.saturating_sub(assigned);
         let mut rng = stream(seed, 0, Purpose::Initialise, 0);
-        for c in 0..cells {
+        for _ in 0..cells {
             for (s, &k) in counts.iter().enumerate() {
                 for _ in 0..k {
                     let sp = &b.table.species[s];
@@ -138,7 +138,6 @@ impl Box0D {
             }
             // dsmcFoam's initial sigmaTcRMax (most abundant species) and a random remainder.
             let main = (0..counts.len()).max_by_key(|&s| counts[s]).unwrap_or(0);
-            let _ = c;
             b.state.push(CellCollisionState {
                 sigma_tc_r_max: b.model.initial_sigma_tc_r_max(&b.table, main, t_tr),
                 remainder: rng.gen(),
