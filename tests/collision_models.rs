@@ -170,10 +170,12 @@ fn vss_scattering_angle_distribution() {
     }
 }
 
-/// Regularised lower incomplete gamma P(a, x) for a = 1 and 3/2 (the rotational energies of
-/// zeta = 2 and 3): 1 - e^-x and erf(sqrt x) - 2 sqrt(x/pi) e^-x.
+/// Regularised lower incomplete gamma P(a, x) for a = 1/2, 1 and 3/2 (the rotational energies of
+/// zeta = 1, 2 and 3): erf(sqrt x), 1 - e^-x and erf(sqrt x) - 2 sqrt(x/pi) e^-x.
 fn gamma_cdf(a: f64, x: f64) -> f64 {
-    if a == 1.0 {
+    if a == 0.5 {
+        erf(x.sqrt())
+    } else if a == 1.0 {
         1.0 - (-x).exp()
     } else {
         erf(x.sqrt()) - 2.0 * (x / std::f64::consts::PI).sqrt() * (-x).exp()
@@ -203,9 +205,11 @@ fn erf(x: f64) -> f64 {
 /// After relaxing from T_tr 600 K, T_rot 100 K (Z = 1.2, 40 collisions per molecule), the
 /// rotational energies of the box follow Gamma(zeta/2, k T_rot): chi-square over 20 bins of equal
 /// probability (T_rot estimated from the data: 18 degrees of freedom; 0.1 % critical value 42.3).
+/// zeta = 1 is the case dsmcFoam's acceptance-rejection `energyRatio` gets wrong (its ChiA <= 1
+/// branch drops the r^(ChiA-1) factor).
 #[test]
 fn rotational_energy_equilibrium_is_gamma() {
-    for zeta in [2.0, 3.0] {
+    for zeta in [2.0, 3.0, 1.0] {
         let sp = format!("M {{ mass 29.9e-27; diameter 5.78e-10; internalDegreesOfFreedom {zeta}; omega 0.75; }}");
         let (table, m) = model(
             &[&sp],
