@@ -187,7 +187,7 @@ pub fn write(
     let mut fields = vec![
         scalar_field(mesh, "rhoN", D_NUMBER_DENSITY, inst.rho_n),
         scalar_field(mesh, "rhoM", D_DENSITY, inst.rho_m),
-        scalar_field(mesh, "dsmcRhoN", D_NONE, inst.dsmc_rho_n),
+        scalar_field(mesh, "dsmcRhoN", D_NUMBER_DENSITY, inst.dsmc_rho_n),
         scalar_field(mesh, "linearKE", D_ENERGY_DENSITY, inst.lke),
         scalar_field(mesh, "internalE", D_ENERGY_DENSITY, inst.ie),
         scalar_field(mesh, "iDof", D_NUMBER_DENSITY, inst.idof),
@@ -334,7 +334,7 @@ pub fn write(
     fields.extend([
         scalar_field(mesh, "rhoNMean", D_NUMBER_DENSITY, m.rho_n),
         scalar_field(mesh, "rhoMMean", D_DENSITY, m.rho_m),
-        scalar_field(mesh, "dsmcRhoNMean", D_NONE, m.dsmc_rho_n),
+        scalar_field(mesh, "dsmcRhoNMean", D_NUMBER_DENSITY, m.dsmc_rho_n),
         scalar_field(mesh, "linearKEMean", D_ENERGY_DENSITY, m.lke),
         scalar_field(mesh, "internalEMean", D_ENERGY_DENSITY, m.ie),
         scalar_field(mesh, "iDofMean", D_NUMBER_DENSITY, m.idof),
