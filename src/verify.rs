@@ -39,5 +39,9 @@ pub type VerifyFn = fn(quick: bool) -> RunResult<Vec<CaseReport>>;
 
 /// Every registered case: (name, one-line description, function).
 pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
-    vec![]
+    vec![(
+        "inflow-flux",
+        "FreeStream inflow keeps an open box at the free-stream density",
+        crate::dsmc::verify::inflow_flux,
+    )]
 }

@@ -9,6 +9,7 @@ pub mod models;
 pub mod particles;
 pub mod props;
 pub mod species;
+pub mod verify;
 
 use crate::foam::case::{Case, RunTime};
 use crate::foam::dict::{Dict, EntryKind};
