@@ -1,6 +1,7 @@
 //! Geometry and topology of a polyMesh: face and cell centres, volumes, quality, point location and
 //! particle tracking.
 
+pub mod axisym;
 pub mod boundary;
 pub mod check;
 pub mod fast;

@@ -26,6 +26,7 @@
 //! Nothing is allocated per move. `move_all` runs in parallel over particles with rayon; each move
 //! depends only on the particle's own state, so the results are identical for any thread count.
 
+use super::axisym::{check_wedges, remap, Axisymmetric};
 use super::boundary::{Boundary, BoundaryError, PatchKind};
 use super::fast::{CellKind, FastCells, FastPath, Plane, NO_CELL};
 use super::geometry::{cross, dot, mag, MeshGeometry};
@@ -41,6 +42,8 @@ pub enum TrackError {
     Mesh(String),
     #[error(transparent)]
     Boundary(#[from] BoundaryError),
+    #[error("axisymmetric mesh: {0}")]
+    Axisymmetric(String),
     #[error(
         "cell {cell}: the edge ({a} {b}) of face {face} is shared by {count} other faces of the \
          cell, not exactly one: the cell is not closed (inconsistent faces)"
@@ -124,6 +127,10 @@ pub struct TrackMesh {
     pub locator: Locator,
     /// Per-cell data of the fast paths (face planes, box bounds) and each cell's tracking kind.
     pub fast: FastCells,
+    /// The 2-D axisymmetric mode ([`TrackMesh::set_axisymmetric`]), if set.
+    pub axi: Option<Axisymmetric>,
+    /// The full angle (radians) of a wedge mesh (checked symmetric about the x-y plane), if any.
+    pub wedge_angle: Option<f64>,
     /// Bound on crossings in one move.
     pub max_crossings: usize,
 }
@@ -190,6 +197,7 @@ impl TrackMesh {
         let geom = MeshGeometry::with_cells(&mesh, &cells);
         let boundary = Boundary::new(&mesh, &geom)?;
         let locator = Locator::new(&mesh, &cells);
+        let wedge_angle = check_wedges(&mesh, &geom, &boundary.kinds)?;
         let fast = FastCells::new(&mesh, &cells, &geom, FastPath::Auto);
         Ok(TrackMesh {
             mesh,
@@ -198,8 +206,53 @@ impl TrackMesh {
             boundary,
             locator,
             fast,
+            axi: None,
+            wedge_angle,
             max_crossings: 100_000,
         })
+    }
+
+    /// Switch to the 2-D axisymmetric mode (x axis, y radius; see [`super::axisym`]): particles
+    /// move in 3-D and are rotated back to the meridional plane. Errors name the point, cell or
+    /// patch that does not fit (a point at y < 0, a wedge patch, a mesh not one cell thick in z,
+    /// a non-convex cell).
+    pub fn set_axisymmetric(&mut self) -> Result<(), TrackError> {
+        self.axi = Some(Axisymmetric::new(
+            &self.mesh,
+            &self.cells,
+            &self.geom,
+            &self.boundary.kinds,
+            &self.boundary.names,
+            &self.boundary.empty_directions,
+        )?);
+        Ok(())
+    }
+
+    /// The volumes of revolution of the cells (full 2 pi): `2 pi r A` in the 2-D axisymmetric
+    /// mode, the wedge volume times `2 pi / angle` on a wedge mesh; `None` otherwise.
+    pub fn revolution_volumes(&self) -> Option<Vec<f64>> {
+        if let Some(a) = &self.axi {
+            return Some(a.cell_volumes.clone());
+        }
+        let angle = self.wedge_angle?;
+        let k = 2.0 * std::f64::consts::PI / angle;
+        Some(self.geom.cell_volumes.iter().map(|v| v * k).collect())
+    }
+
+    /// The distance of each cell centre from the axis (the x axis) in the 2-D axisymmetric mode
+    /// and on wedge meshes; `None` otherwise.
+    pub fn cell_radii(&self) -> Option<Vec<f64>> {
+        if let Some(a) = &self.axi {
+            return Some(a.cell_radius.clone());
+        }
+        self.wedge_angle?;
+        Some(
+            self.geom
+                .cell_centres
+                .iter()
+                .map(|c| (c.y * c.y + c.z * c.z).sqrt())
+                .collect(),
+        )
     }
 
     /// Choose the fast paths (the default is [`FastPath::Auto`]; [`FastPath::Off`] tracks every
@@ -314,6 +367,9 @@ impl TrackMesh {
             stalled: 0,
             relocated: false,
         };
+        if let Some(axi) = &self.axi {
+            return self.track_axi(axi, x, u, tet, dt, st, id);
+        }
         // The common case inline: a move that stays in fast cells and ends inside one.
         if self.fast.kind(tet.cell as usize) != CellKind::Tet {
             let mut ue = *u;
@@ -331,6 +387,94 @@ impl TrackMesh {
             return self.track_after_walk(x, u, ue, tet, dt, st, cell, tau, walk, id);
         }
         self.track_mixed(x, u, tet, dt, st, Leg::Tet { entered: 4 }, id)
+    }
+
+    /// A move in the 2-D axisymmetric mode: the meridional path of the 3-D straight line through
+    /// the cells' side faces (see [`super::axisym`]), rotated back to the meridional plane at every
+    /// crossing and at the end.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn track_axi(
+        &self,
+        axi: &Axisymmetric,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        mut st: MoveState,
+        id: usize,
+    ) -> Result<(Outcome, usize), TrackError> {
+        let mut tau = dt * st.f;
+        if st.f <= 0.0 || !(tau > 0.0) || is_zero(u) {
+            return Ok((Outcome::Done, 0));
+        }
+        let mut cell = tet.cell as usize;
+        loop {
+            let (t, k) = axi.exit(cell, x, u, tau);
+            if k == usize::MAX {
+                remap(x, u, tau);
+                *tet = Tet::in_cell(cell as u32);
+                return Ok((Outcome::Done, st.crossings));
+            }
+            remap(x, u, t);
+            tau -= t;
+            if let Some(r) = self.count_crossing(&mut st, t > 0.0, x, cell, id)? {
+                cell = r.cell as usize;
+                continue;
+            }
+            let next = axi.next[k];
+            if next != NO_CELL {
+                cell = next as usize;
+                continue;
+            }
+            let face = axi.face[k];
+            let fi = face as usize;
+            let patch = self
+                .boundary
+                .patch_of(fi)
+                .ok_or_else(|| TrackError::Mesh(format!("face {fi} is in no patch")))?;
+            let fraction = tau / dt;
+            match &self.boundary.kinds[patch] {
+                PatchKind::Wall => {
+                    *tet = Tet::in_cell(cell as u32);
+                    let patch = patch as u32;
+                    return Ok((
+                        Outcome::Wall {
+                            patch,
+                            face,
+                            fraction,
+                        },
+                        st.crossings,
+                    ));
+                }
+                PatchKind::Outflow => {
+                    *tet = Tet::in_cell(cell as u32);
+                    let patch = patch as u32;
+                    return Ok((
+                        Outcome::Left {
+                            patch,
+                            face,
+                            fraction,
+                        },
+                        st.crossings,
+                    ));
+                }
+                PatchKind::Symmetry | PatchKind::Wedge | PatchKind::Empty => {
+                    // The surface of revolution's normal at the meridional point.
+                    let [nx, ny, _] = axi.planes[k];
+                    let n = Vec3::new(nx, ny, 0.0);
+                    *u -= n * (2.0 * dot(&n, u));
+                }
+                PatchKind::Cyclic {
+                    neighbour,
+                    translation,
+                } => {
+                    let g = self.boundary.starts[*neighbour] + (fi - self.boundary.starts[patch]);
+                    *x += translation;
+                    cell = self.mesh.owner[g] as usize;
+                }
+            }
+        }
     }
 
     /// A move whose first fast walk stopped short of the end (boundary, tet cell, stall).
