@@ -3,6 +3,8 @@
 //! clone/delete rule conserving mass, momentum and energy on average, the soak (no particle lost
 //! or outside its cell), volumes of revolution (Pappus), and the bad-input errors.
 
+#![allow(clippy::needless_range_loop)]
+
 #[path = "common/tracking.rs"]
 mod tracking_common;
 use rand::{Rng, SeedableRng};

@@ -16,6 +16,7 @@ use rarefoam::mesh::locate::Tet;
 use rarefoam::mesh::track::{Outcome, Particles, TrackMesh};
 use tracking_common::*;
 
+#[allow(clippy::needless_range_loop)]
 /// One step of every particle with the soak's specular wall model; returns, per particle, the
 /// wall hits (patch, face, fraction) in order and the number of crossings.
 fn step(tm: &TrackMesh, p: &mut Particles, dt: f64, hits: &mut [Vec<(u32, u32, f64)>]) -> u64 {

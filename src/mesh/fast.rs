@@ -130,7 +130,7 @@ impl FastCells {
             .map(|f| {
                 let a = geom.face_areas[f];
                 let m = mag(&a);
-                if !(m > 0.0) || !m.is_finite() {
+                if !(m.is_finite() && m > 0.0) {
                     return None;
                 }
                 let n = a / m;
@@ -223,7 +223,7 @@ fn classify(
         return Class::Tet;
     }
     let len = cell_length(mesh, cells, c);
-    if !(len > 0.0) || !len.is_finite() {
+    if !(len.is_finite() && len > 0.0) {
         return Class::Tet;
     }
     let tol = PLANE_TOL * len;

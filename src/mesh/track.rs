@@ -375,7 +375,7 @@ impl TrackMesh {
             let mut ue = *u;
             self.boundary.constrain(&mut ue);
             let mut tau = dt * st.f;
-            if st.f <= 0.0 || !(tau > 0.0) || is_zero(&ue) {
+            if st.f <= 0.0 || tau.is_nan() || tau <= 0.0 || is_zero(&ue) {
                 return Ok((Outcome::Done, 0));
             }
             let mut cell = tet.cell as usize;
@@ -405,7 +405,7 @@ impl TrackMesh {
         id: usize,
     ) -> Result<(Outcome, usize), TrackError> {
         let mut tau = dt * st.f;
-        if st.f <= 0.0 || !(tau > 0.0) || is_zero(u) {
+        if st.f <= 0.0 || tau.is_nan() || tau <= 0.0 || is_zero(u) {
             return Ok((Outcome::Done, 0));
         }
         let mut cell = tet.cell as usize;
@@ -646,7 +646,7 @@ impl TrackMesh {
         let mut ue = *u;
         self.boundary.constrain(&mut ue);
         let mut tau = dt * st.f;
-        if st.f <= 0.0 || !(tau > 0.0) || is_zero(&ue) {
+        if st.f <= 0.0 || tau.is_nan() || tau <= 0.0 || is_zero(&ue) {
             return Ok(Leg::End(Outcome::Done));
         }
         let mut cell = tet.cell as usize;
