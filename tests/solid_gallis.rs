@@ -228,15 +228,15 @@ fn stiff_drag_relaxes_without_overshoot() {
             ) * sd
         })
         .collect();
-    let mass = vec![m; n_sim];
-    let weight = vec![1e12; n_sim];
+    let species = vec![0u16; n_sim];
     let zeros = vec![0.0; n_sim];
     let gas = GasCell {
         velocity: &vel,
-        mass: &mass,
-        weight: &weight,
+        species: &species,
         e_rot: &zeros,
-        zeta: &zeros,
+        species_mass: &[m],
+        species_zeta: &[0.0],
+        weight: 1e12,
         volume: 1e-6,
     };
     let surf = Surface {

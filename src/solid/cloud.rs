@@ -35,7 +35,14 @@ use std::time::{Duration, Instant};
 const MAX_BOUNCES: usize = 10_000;
 
 /// Named parts of the step, for `timings`.
-const PARTS: [&str; 5] = ["inject", "move", "mppic", "collide", "write"];
+const PARTS: [&str; 6] = [
+    "inject",
+    "move",
+    "mppic",
+    "collide",
+    "write",
+    "gas coupling",
+];
 
 /// Counters since the start of the run.
 #[derive(Clone, Copy, Debug, Default)]
@@ -45,6 +52,12 @@ pub struct Stats {
     pub stuck: u64,
     pub bounces: u64,
     pub collide: CollideCounts,
+    /// Parcel-steps spent at Kn_p < 10, where the free-molecular model breaks down (the paper's
+    /// section 5.2).
+    pub low_knudsen: u64,
+    /// Momentum and energy given by the gas to the parcels (all grains), N s and J.
+    pub gas_impulse: Vec3,
+    pub gas_energy: f64,
 }
 
 /// The solid phase.
@@ -67,7 +80,12 @@ pub struct SolidCloud {
     u_corr: Vec<Vec3>,
     /// (first, end, fraction of the step left) of the parcels injected this step.
     fresh: Vec<(usize, usize, f64)>,
-    timings: [Duration; 5],
+    /// Particle Knudsen number per cell (mean free path / mean parcel diameter) from the last
+    /// coupling; empty without gas coupling, 0 in cells without parcels or gas.
+    pub kn_cell: Vec<f64>,
+    /// The step whose injection is done.
+    inject_step: Option<u64>,
+    timings: [Duration; 6],
 }
 
 /// Build the solid phase of a case: None without `constant/kinematicCloudProperties`.
@@ -144,7 +162,9 @@ impl SolidCloud {
             keep: Vec::new(),
             u_corr: Vec::new(),
             fresh: Vec::new(),
-            timings: [Duration::ZERO; 5],
+            timings: [Duration::ZERO; 6],
+            kn_cell: Vec::new(),
+            inject_step: None,
         })
     }
 
@@ -581,11 +601,132 @@ impl SolidCloud {
         result
     }
 
-    /// One step without the gas (the gas coupling needs the DSMC phase: see `step`).
-    pub fn advance(&mut self, ctx: &StepContext) -> RunResult<()> {
-        if !self.config.active {
+    /// One-way gas-to-parcel coupling over the step (physics.md 1.2): for each parcel the force,
+    /// heat and relaxation rate summed over the DSMC simulators of its cell (Gallis et al. 2001),
+    /// then the exact exponential relaxation of velocity and temperature over `dt`
+    /// ([`super::gallis::advance_velocity`], [`super::gallis::advance_temperature`]). The gas is
+    /// sorted by cell at the end of its step (`Gas::cell_start`).
+    pub fn couple(&mut self, gas: &crate::dsmc::gas::Gas, dt: f64) -> RunResult<()> {
+        use super::gallis::{advance_temperature, advance_velocity, cell_sum, GasCell, Surface};
+        let drag = self
+            .config
+            .drag
+            .clone()
+            .expect("couple needs freeMolecularDrag");
+        let mesh = &*self.mesh;
+        let n_cells = mesh.n_cells();
+        if gas.cell_start.len() != n_cells + 1 || gas.cell_start[n_cells] as usize != gas.p.len() {
+            return Err(RunError::Other(
+                "the gas simulators are not sorted by cell at the solid step (the gas phase must \
+                 step first)"
+                    .into(),
+            ));
+        }
+        let sp = &gas.species().species;
+        let mass: Vec<f64> = sp.iter().map(|s| s.mass).collect();
+        let zeta: Vec<f64> = sp.iter().map(|s| s.rot_dof).collect();
+        let weight = gas.props.n_equivalent;
+        let surf = Surface {
+            specular: drag.specular_fraction,
+            accommodation: drag.accommodation,
+        };
+        let heat = self.config.heat_transfer == "freeMolecular";
+        let cs = &gas.cell_start;
+        let p = &mut self.parcels;
+        type Sum = (Vec3, f64, u64);
+        let (impulse, energy, low): Sum = p
+            .velocity
+            .par_iter_mut()
+            .zip(p.temperature.par_iter_mut())
+            .zip(p.tet.par_iter())
+            .zip(p.d.par_iter())
+            .zip(p.rho.par_iter())
+            .zip(p.cp.par_iter())
+            .zip(p.n_particle.par_iter())
+            .zip(p.active.par_iter())
+            .with_min_len(1024)
+            .map(|(((((((v, t), tet), &d), &rho), &cp), &w), &act)| -> Sum {
+                if !act {
+                    return (Vec3::zeros(), 0.0, 0);
+                }
+                let c = tet.cell as usize;
+                let r = cs[c] as usize..cs[c + 1] as usize;
+                if r.is_empty() {
+                    return (Vec3::zeros(), 0.0, 0);
+                }
+                let cell = GasCell {
+                    velocity: &gas.p.velocity[r.clone()],
+                    species: &gas.p.species[r.clone()],
+                    e_rot: &gas.p.erot[r.clone()],
+                    species_mass: &mass,
+                    species_zeta: &zeta,
+                    weight,
+                    volume: mesh.geom.cell_volumes[c],
+                };
+                let x = cell_sum(&cell, v, d, *t, surf);
+                let mp = rho * std::f64::consts::PI * d * d * d / 6.0;
+                let v0 = *v;
+                *v = advance_velocity(&v0, &x.force, x.beta_m, mp, dt);
+                let e0 = 0.5 * mp * v0.norm_squared() + mp * cp * *t;
+                if heat {
+                    *t = advance_temperature(*t, x.heat_a, x.heat_b, mp, cp, dt);
+                }
+                let e1 = 0.5 * mp * v.norm_squared() + mp * cp * *t;
+                // Hard-sphere mean free path of the cell's gas, 1/(sqrt 2 n pi d_ref^2), with the
+                // number-weighted mean cross-section.
+                let n_real = r.len() as f64 * weight / cell.volume;
+                let sigma: f64 = gas.p.species[r.clone()]
+                    .iter()
+                    .map(|&s| sp[s as usize].sigma_t())
+                    .sum::<f64>()
+                    / r.len() as f64;
+                let lambda = 1.0 / (std::f64::consts::SQRT_2 * n_real * sigma);
+                (
+                    (*v - v0) * (mp * w),
+                    (e1 - e0) * w,
+                    (lambda / d < 10.0) as u64,
+                )
+            })
+            .reduce(
+                || (Vec3::zeros(), 0.0, 0),
+                |a, b| (a.0 + b.0, a.1 + b.1, a.2 + b.2),
+            );
+        self.stats.gas_impulse += impulse;
+        self.stats.gas_energy += energy;
+        self.stats.low_knudsen += low;
+        // Kn_p per cell for the output.
+        self.kn_cell.clear();
+        self.kn_cell.resize(n_cells, 0.0);
+        let mut dsum = vec![0.0; n_cells];
+        let mut cnt = vec![0.0; n_cells];
+        for (t, d) in self.parcels.tet.iter().zip(&self.parcels.d) {
+            dsum[t.cell as usize] += d;
+            cnt[t.cell as usize] += 1.0;
+        }
+        for c in 0..n_cells {
+            let r = cs[c] as usize..cs[c + 1] as usize;
+            if cnt[c] == 0.0 || r.is_empty() {
+                continue;
+            }
+            let n_real = r.len() as f64 * weight / mesh.geom.cell_volumes[c];
+            let sigma: f64 = gas.p.species[r.clone()]
+                .iter()
+                .map(|&s| sp[s as usize].sigma_t())
+                .sum::<f64>()
+                / r.len() as f64;
+            self.kn_cell[c] =
+                1.0 / (std::f64::consts::SQRT_2 * n_real * sigma) / (dsum[c] / cnt[c]);
+        }
+        Ok(())
+    }
+
+    /// Inject the parcels of the injectors whose SOI falls before the end of this step (once per
+    /// step: the gas coupling, which comes first, sees them).
+    pub fn inject_due(&mut self, ctx: &StepContext) -> RunResult<()> {
+        if self.inject_step == Some(ctx.step) {
             return Ok(());
         }
+        self.inject_step = Some(ctx.step);
         let (t, dt) = (ctx.time, ctx.dt);
         let clock = Instant::now();
         self.fresh.clear();
@@ -600,6 +741,17 @@ impl SolidCloud {
             }
         }
         self.timings[0] += clock.elapsed();
+        Ok(())
+    }
+
+    /// One step of the cloud's own motion (the gas coupling comes before it: see `step`).
+    pub fn advance(&mut self, ctx: &StepContext) -> RunResult<()> {
+        if !self.config.active {
+            return Ok(());
+        }
+        let dt = ctx.dt;
+        let t = ctx.time;
+        self.inject_due(ctx)?;
 
         let clock = Instant::now();
         let fresh = self.fresh.clone();
@@ -687,15 +839,22 @@ impl Phase for SolidCloud {
     fn particle_count(&self) -> usize {
         self.parcels.len()
     }
-    fn step(&mut self, ctx: &StepContext, _others: &mut [Box<dyn Phase>]) -> RunResult<()> {
-        if self.config.drag.is_some() {
-            return Err(RunError::Other(format!(
-                "{}: freeMolecularDrag needs the DSMC gas phase's simulators, and the gas-parcel \
-                 coupling is not wired into the time loop in this build (the Green's functions \
-                 and the integrators are in src/solid/gallis.rs; docs/solid.md says what is \
-                 left): remove freeMolecularDrag to run the cloud without gas",
-                self.config.path.display()
-            )));
+    fn step(&mut self, ctx: &StepContext, others: &mut [Box<dyn Phase>]) -> RunResult<()> {
+        if self.config.drag.is_some() && self.config.active {
+            let gas = others
+                .iter()
+                .find_map(|p| p.as_any().downcast_ref::<crate::dsmc::GasPhase>())
+                .ok_or_else(|| {
+                    RunError::Other(format!(
+                        "{}: freeMolecularDrag needs the DSMC gas phase (constant/dsmcProperties); \
+                         this case has none: remove freeMolecularDrag to run the cloud without gas",
+                        self.config.path.display()
+                    ))
+                })?;
+            self.inject_due(ctx)?;
+            let clock = Instant::now();
+            self.couple(&gas.gas, ctx.dt)?;
+            self.timings[5] += clock.elapsed();
         }
         self.advance(ctx)
     }
@@ -752,6 +911,20 @@ impl Phase for SolidCloud {
             "  MPPIC: {}",
             if self.mppic.is_some() { "on" } else { "off" }
         ));
+        if let Some(d) = &c.drag {
+            out.push(format!(
+                "  free-molecular drag and heat (Gallis et al. 2001): specular fraction {}, \
+                 accommodation {}, {} coupling, heat transfer {}",
+                d.specular_fraction, d.accommodation, d.coupling, c.heat_transfer
+            ));
+            if self.stats.low_knudsen > 0 {
+                out.push(format!(
+                    "  warning: {} parcel-steps at Kn_p < 10, where the free-molecular model \
+                     breaks down (paper section 5.2): see the Knp.{} field",
+                    self.stats.low_knudsen, c.name
+                ));
+            }
+        }
         out.extend(c.notes.iter().map(|n| format!("  note: {n}")));
         out.extend(self.warnings.iter().map(|n| format!("  warning: {n}")));
         out

@@ -78,17 +78,19 @@ pub fn relaxation_per_molecule(c: &Vec3, m: f64, r: f64, tp: f64, s: Surface) ->
     PI * r * r * m * (4.0 / 3.0 * k * c.norm() + b)
 }
 
-/// The DSMC simulators of one cell, column-wise.
+/// The DSMC simulators of one cell, column-wise, as the gas engine stores them.
 pub struct GasCell<'a> {
     pub velocity: &'a [Vec3],
-    /// Molecular mass of each simulator's species, kg.
-    pub mass: &'a [f64],
-    /// Real molecules per simulator (Fn times the radial weight).
-    pub weight: &'a [f64],
-    /// Rotational energy, J.
+    /// Species index of each simulator.
+    pub species: &'a [u16],
+    /// Rotational energy of each simulator, J.
     pub e_rot: &'a [f64],
-    /// Rotational degrees of freedom of each simulator's species.
-    pub zeta: &'a [f64],
+    /// Molecular mass per species, kg.
+    pub species_mass: &'a [f64],
+    /// Rotational degrees of freedom per species.
+    pub species_zeta: &'a [f64],
+    /// Real molecules per simulator (nEquivalentParticles).
+    pub weight: f64,
     /// Cell volume, m3.
     pub volume: f64,
 }
@@ -105,17 +107,22 @@ pub struct Exchange {
 
 pub fn cell_sum(gas: &GasCell, vp: &Vec3, d: f64, tp: f64, s: Surface) -> Exchange {
     let r = 0.5 * d;
+    let w = gas.weight / gas.volume;
     let mut x = Exchange::default();
     for j in 0..gas.velocity.len() {
-        let w = gas.weight[j] / gas.volume;
+        let sp = gas.species[j] as usize;
         let c = gas.velocity[j] - vp;
-        let m = gas.mass[j];
-        x.force += force_per_molecule(&c, m, r, tp, s) * w;
-        let (a, b) = heat_split(&c, m, r, gas.e_rot[j], gas.zeta[j], s);
-        x.heat_a += w * a;
-        x.heat_b += w * b;
-        x.beta_m += w * relaxation_per_molecule(&c, m, r, tp, s);
+        let m = gas.species_mass[sp];
+        x.force += force_per_molecule(&c, m, r, tp, s);
+        let (a, b) = heat_split(&c, m, r, gas.e_rot[j], gas.species_zeta[sp], s);
+        x.heat_a += a;
+        x.heat_b += b;
+        x.beta_m += relaxation_per_molecule(&c, m, r, tp, s);
     }
+    x.force *= w;
+    x.heat_a *= w;
+    x.heat_b *= w;
+    x.beta_m *= w;
     x
 }
 

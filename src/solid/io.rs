@@ -156,6 +156,12 @@ pub fn write(cloud: &SolidCloud, ctx: &WriteContext) -> RunResult<()> {
         f.write(w, &opts)?;
     }
 
+    if !cloud.kn_cell.is_empty() {
+        let mut f = VolField::scalar(&format!("Knp.{name}"), dimless, cloud.kn_cell.clone());
+        f.boundary = boundary_for(cloud, false);
+        f.write(w, &opts)?;
+    }
+
     // The exact state.
     let mut s = foam_header(
         "dictionary",
