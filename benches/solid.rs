@@ -70,7 +70,10 @@ fn main() {
     let dt = 0.5 / n as f64;
     for collisions in [false, true] {
         for &t in &threads {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .unwrap();
             pool.install(|| {
                 let mut c = cloud(&mesh, density, collisions);
                 let ctx = |s: u64| StepContext {

@@ -395,3 +395,95 @@ fn reads_the_mppicfoam_column_tutorial_keywords() {
     assert_eq!(cfg.injections[0].n_particle, 750.0);
     assert!(cfg.walls.iter().all(|w| w.is_some()));
 }
+
+#[test]
+fn debian_foam_to_vtk_reads_the_cloud_and_the_cell_fields() {
+    if !Path::new("/usr/bin/foamToVTK").exists() {
+        if std::env::var_os("CI").is_some() {
+            panic!("CI is set but Debian's foamToVTK is missing");
+        }
+        eprintln!("skipping: /usr/bin/foamToVTK is not installed");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut m = rarefoam::mesh::generate::hex_box(
+        [3, 3, 3],
+        [0.0, 0.0, 0.0].into(),
+        [0.01, 0.01, 0.01].into(),
+    );
+    for p in &mut m.patches {
+        p.patch_type = "wall".into();
+    }
+    m.write(
+        &dir.path().join("constant/polyMesh"),
+        &rarefoam::foam::mesh_io::WriteOptions::ascii(),
+    )
+    .unwrap();
+    let mesh = std::sync::Arc::new(rarefoam::mesh::track::TrackMesh::new(m).unwrap());
+    let body = format!(
+        "injectionModels {{ fill {{ type regionFill; parcelBasisType fixed; nParticle 50; SOI 0; \
+         U0 (0.3 0.1 0); numberDensity 2e9; region {{ type box; min (0 0 0); max (0.01 0.01 \
+         0.01); }} sizeDistribution {{ type fixedValue; fixedValueDistribution {{ value 1e-4; }} \
+         }} }} }} {}",
+        rebound_all(0.9, 0.1)
+    );
+    write_constant(
+        dir.path(),
+        &[(
+            "kinematicCloudProperties",
+            &cloud_text("rho0 3100; T0 200; Cp0 2180;", &body),
+        )],
+    );
+    let rt = control(dir.path(), 1e-3);
+    // foamToVTK reads fvSchemes and fvSolution: the minimal ones.
+    std::fs::write(
+        dir.path().join("system/fvSchemes"),
+        format!(
+            "{HEADER}ddtSchemes {{ default Euler; }} gradSchemes {{ default Gauss linear; }} \
+             divSchemes {{ default none; }} laplacianSchemes {{ default Gauss linear corrected; }} \
+             interpolationSchemes {{ default linear; }} snGradSchemes {{ default corrected; }}\n"
+        ),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("system/fvSolution"), format!("{HEADER}\n")).unwrap();
+    let mut c = cloud(dir.path(), &mesh);
+    run(&mut c, 1, 3, 1e-3);
+    let w = TimeWriter::begin(dir.path(), "0.003").unwrap();
+    c.write(&WriteContext {
+        writer: &w,
+        options: Default::default(),
+        run_time: &rt,
+    })
+    .unwrap();
+    w.commit().unwrap();
+    let out = std::process::Command::new("foamToVTK")
+        .args(["-time", "0.003", "-case"])
+        .arg(dir.path())
+        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+        .output()
+        .unwrap();
+    let log =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{log}");
+    assert!(
+        log.contains("alpha.kinematicCloud") && log.contains("U.kinematicCloud"),
+        "{log}"
+    );
+    assert!(
+        log.contains("Lagrangian") && log.contains("nParticle") && log.contains("origId"),
+        "{log}"
+    );
+    // The parcel count in the VTK file is ours.
+    let vtp = std::fs::read_dir(dir.path().join("VTK/lagrangian/kinematicCloud"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .find(|e| e.file_name().to_string_lossy().ends_with(".vtp"))
+        .expect("vtp written");
+    let text = std::fs::read_to_string(vtp.path()).unwrap_or_default();
+    assert!(
+        text.contains(&format!("NumberOfPoints='{}'", c.parcels.len()))
+            || text.contains(&format!("NumberOfPoints=\"{}\"", c.parcels.len())),
+        "parcel count {} not in the VTK file",
+        c.parcels.len()
+    );
+}
