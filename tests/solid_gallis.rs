@@ -281,3 +281,76 @@ fn temperature_integrator_is_exact_for_any_step() {
     let exact = a / b + (t0 - a / b) * (-0.3f64).exp();
     assert!((x - exact).abs() < 1e-12 * exact);
 }
+
+#[test]
+fn indirect_deflection_carries_the_green_functions_momentum_and_heat() {
+    // Per collision (rate pi R^2 |c| per unit number density) the mean momentum and energy the
+    // molecule loses equal F'(c) and Q'(c) divided by pi R^2 |c|: the two-way scheme and the
+    // one-way force agree (4 standard errors over 4e5 deflections).
+    let (m, tp, zeta) = (2.99e-26, 250.0, 3.0);
+    let surf = Surface { specular: 0.2, accommodation: 0.89 };
+    let c = Vec3::new(700.0, -300.0, 150.0);
+    let e_in = 3.0e-21;
+    let mut rng = seeded(17);
+    let n = 400_000;
+    let (mut p1, mut p2) = (Vec3::zeros(), Vec3::zeros());
+    let (mut q1, mut q2) = (0.0, 0.0);
+    for _ in 0..n {
+        let mut er = e_in;
+        let c2 = deflect_indirect(&c, m, tp, zeta, &mut er, surf, &mut rng);
+        let dp = (c - c2) * m;
+        p1 += dp;
+        p2 += dp.component_mul(&dp);
+        let dq = 0.5 * m * (c.norm_squared() - c2.norm_squared()) + e_in - er;
+        q1 += dq;
+        q2 += dq * dq;
+    }
+    let nf = n as f64;
+    let rate = std::f64::consts::PI * 1e-12 * c.norm(); // R = 1e-6
+    let f = force_per_molecule(&c, m, 1e-6, tp, surf) / rate;
+    let q = heat_per_molecule(&c, m, 1e-6, tp, e_in, zeta, surf) / rate;
+    for k in 0..3 {
+        let mean = p1[k] / nf;
+        let se = ((p2[k] / nf - mean * mean) / nf).sqrt();
+        assert!((mean - f[k]).abs() < 4.0 * se, "component {k}: {mean} +- {se} vs {}", f[k]);
+    }
+    let mean = q1 / nf;
+    let se = ((q2 / nf - mean * mean) / nf).sqrt();
+    assert!((mean - q).abs() < 4.0 * se, "heat {mean} +- {se} vs {q}");
+}
+
+#[test]
+fn deflection_count_matches_the_collision_rate() {
+    // Expected deflections per step: w_s sum_j sigma |c_j| dt / V.
+    let (m, t): (f64, f64) = (6.63e-26, 300.0);
+    let sd = (K_B * t / m).sqrt();
+    let mut rng = seeded(23);
+    let ng = 5000;
+    let mut vel: Vec<Vec3> = (0..ng)
+        .map(|_| {
+            Vec3::new(
+                StandardNormal.sample(&mut rng),
+                StandardNormal.sample(&mut rng),
+                StandardNormal.sample(&mut rng),
+            ) * sd
+        })
+        .collect();
+    let mut erot = vec![0.0; ng];
+    let species = vec![0u16; ng];
+    let (d, w_s, vol, dt) = (1e-5, 1e3, 1e-6, 1e-6);
+    let sigma = std::f64::consts::PI * 0.25 * d * d;
+    let expected_per_step: f64 =
+        vel.iter().map(|v| w_s * sigma * v.norm() * dt / vol).sum::<f64>();
+    let mut smax = sigma * 5.0 * sd;
+    let surf = Surface { specular: 0.0, accommodation: 1.0 };
+    let steps = 200;
+    let mut hits = 0;
+    for _ in 0..steps {
+        hits += deflect_cell(
+            &Vec3::zeros(), d, t, w_s, &mut vel, &mut erot, &species, &[m], &[0.0], vol, dt,
+            &mut smax, surf, &mut rng,
+        );
+    }
+    let expected = expected_per_step * steps as f64;
+    assert!((hits as f64 - expected).abs() < 4.0 * expected.sqrt(), "{hits} vs {expected}");
+}

@@ -247,3 +247,114 @@ pub fn fm_vs_loth(kn: f64, mach: f64, gamma: f64) -> f64 {
     let l = loth_cd(re, mach, gamma, 1.0);
     (c_fm(s, 1.0) - l) / l
 }
+
+// ------------------------------------------------------------------------------------------
+// Two-way coupling: the gas molecules deflected by the parcels (physics.md 2.1, 2.3).
+
+/// Two unit vectors perpendicular to the unit vector `a`.
+#[inline]
+fn perpendiculars(a: &Vec3) -> (Vec3, Vec3) {
+    let helper = if a.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+    let e1 = a.cross(&helper).normalize();
+    (e1, a.cross(&e1))
+}
+
+/// The indirect method's deflection (physics.md 2.3) of one molecule with velocity `c` relative
+/// to the sphere: a uniform impact point over the projected disc (b = R sqrt(U)), the surface
+/// normal there; specular with probability eps (mirror in the normal); otherwise diffuse:
+/// accommodated with probability alpha (flux-weighted Maxwellian at Tp: normal speed
+/// sqrt(-ln U)/beta, tangential Rayleigh sqrt(-ln U')/beta, beta = sqrt(m/2kTp), and the rotational
+/// energy re-sampled from Gamma(zeta/2, k Tp), the equilibrium of zeta degrees of freedom) or
+/// re-emitted in a cosine-law direction with its incident speed and rotational energy. Returns the
+/// new relative velocity.
+pub fn deflect_indirect(
+    c: &Vec3,
+    m: f64,
+    tp: f64,
+    zeta: f64,
+    e_rot: &mut f64,
+    s: Surface,
+    rng: &mut crate::rng::Rng,
+) -> Vec3 {
+    use rand::Rng as _;
+    use rand_distr::{Distribution, Gamma};
+    let cm = c.norm();
+    if cm == 0.0 {
+        return *c;
+    }
+    let ch = c / cm;
+    let (e1, e2) = perpendiculars(&ch);
+    let b = rng.gen::<f64>().sqrt();
+    let phi = std::f64::consts::TAU * rng.gen::<f64>();
+    // Outward normal at the impact point (facing the incoming molecule).
+    let n = (e1 * phi.cos() + e2 * phi.sin()) * b - ch * (1.0 - b * b).max(0.0).sqrt();
+    if rng.gen::<f64>() < s.specular {
+        return c - n * (2.0 * c.dot(&n));
+    }
+    let beta = (m / (2.0 * K_B * tp)).sqrt();
+    let (t1, t2) = perpendiculars(&n);
+    let psi = std::f64::consts::TAU * rng.gen::<f64>();
+    let vn = (-(1.0 - rng.gen::<f64>()).ln()).sqrt() / beta;
+    let vt = (-(1.0 - rng.gen::<f64>()).ln()).sqrt() / beta;
+    let out = n * vn + (t1 * psi.cos() + t2 * psi.sin()) * vt;
+    if rng.gen::<f64>() < s.accommodation {
+        if zeta > 0.0 {
+            if let Ok(g) = Gamma::new(0.5 * zeta, K_B * tp) {
+                *e_rot = g.sample(rng);
+            }
+        }
+        out
+    } else {
+        out * (cm / out.norm())
+    }
+}
+
+/// Two-way coupling in one cell for one parcel (physics.md 2.1): each real gas molecule sees
+/// `w_s` real spheres, so `N_cand = floor(w_s N_g (sigma c_r)max dt / V + U)` random simulators
+/// are tried, accepted with probability `sigma c_r/(sigma c_r)max` (`sigma = pi R^2`, the
+/// molecule's size neglected), and deflected by [`deflect_indirect`]. The parcel's own momentum
+/// comes from the one-way sum ([`cell_sum`]): the exchange is momentum-conserving on average
+/// (expected gas momentum change per step = -w_s F dt). Returns the number deflected.
+#[allow(clippy::too_many_arguments)]
+pub fn deflect_cell(
+    vp: &Vec3,
+    d: f64,
+    tp: f64,
+    w_s: f64,
+    gas_velocity: &mut [Vec3],
+    gas_erot: &mut [f64],
+    species: &[u16],
+    species_mass: &[f64],
+    species_zeta: &[f64],
+    volume: f64,
+    dt: f64,
+    sigma_cr_max: &mut f64,
+    s: Surface,
+    rng: &mut crate::rng::Rng,
+) -> u64 {
+    use rand::Rng as _;
+    let ng = gas_velocity.len();
+    if ng == 0 {
+        return 0;
+    }
+    let sigma = PI * 0.25 * d * d;
+    let expected = w_s * ng as f64 * *sigma_cr_max * dt / volume;
+    let n_cand = (expected + rng.gen::<f64>()).floor() as u64;
+    let mut hits = 0;
+    for _ in 0..n_cand {
+        let j = rng.gen_range(0..ng);
+        let c = gas_velocity[j] - vp;
+        let scr = sigma * c.norm();
+        if scr > *sigma_cr_max {
+            *sigma_cr_max = scr;
+        }
+        if scr < *sigma_cr_max * rng.gen::<f64>() {
+            continue;
+        }
+        let sp = species[j] as usize;
+        let c2 = deflect_indirect(&c, species_mass[sp], tp, species_zeta[sp], &mut gas_erot[j], s, rng);
+        gas_velocity[j] = vp + c2;
+        hits += 1;
+    }
+    hits
+}
