@@ -8,20 +8,31 @@ use rarefoam::foam::cloud_io::{Cloud, CloudFieldData, CloudGeometry};
 use rarefoam::solid::gallis::{drag_coefficient, heat_hat, Surface, K_B};
 use std::fs;
 
-#[test]
-fn parcels_in_a_drifting_gas_get_the_closed_form_force_and_heat() {
-    let dir = tempfile::tempdir().unwrap();
-    let o = BoxCase {
-        inflow: false,
-        velocity: [300.0, 0.0, 0.0],
-        n_eq: 2e11,
-        end_steps: 1,
-        write_steps: 1,
-        ..Default::default()
-    };
-    box_case(dir.path(), &o);
-    prepare(dir.path());
-    // One parcel at the centre of every interior cell (away from the walls' reflected molecules).
+/// The cloud file: parcels of `w_s` grains of 10 um at rest, T = 150 K, free-molecular drag and
+/// heat with the given coupling.
+fn write_cloud(dir: &std::path::Path, coupling: &str, w_s: f64) {
+    let (d, rho, cp, tp) = (1e-5, 3000.0, 800.0, 150.0);
+    let c = dir.join("constant");
+    fs::write(
+        c.join("kinematicCloudProperties"),
+        format!(
+            "{}solution {{ active true; coupled true; transient yes; }}\n\
+             constantProperties {{ rho0 {rho}; T0 {tp}; Cp0 {cp}; }}\n\
+             subModels {{ particleForces {{ freeMolecularDrag {{ specularFraction 0; \
+             thermalAccommodation 1; coupling {coupling}; }} }}\n\
+             injectionModels {{ m {{ type manualInjection; parcelBasisType fixed; nParticle {w_s}; \
+             SOI 0; positionsFile \"parcelPositions\"; U0 (0 0 0); sizeDistribution {{ type \
+             fixedValue; fixedValueDistribution {{ value {d}; }} }} }} }}\n\
+             patchInteractionModel standardWallInteraction; standardWallInteractionCoeffs {{ \
+             type rebound; e 1; mu 0; }}\nheatTransferModel freeMolecular; }}\n",
+            header("dictionary", "constant", "kinematicCloudProperties")
+        ),
+    )
+    .unwrap();
+}
+
+/// One parcel at the centre of every interior cell; returns how many.
+fn write_positions(dir: &std::path::Path, o: &BoxCase) -> usize {
     let [nx, ny, nz] = o.cells;
     let h = [o.size / nx as f64, o.size / ny as f64, o.size / nz as f64];
     let mut pts = String::new();
@@ -39,32 +50,34 @@ fn parcels_in_a_drifting_gas_get_the_closed_form_force_and_heat() {
             }
         }
     }
-    let c = dir.path().join("constant");
     fs::write(
-        c.join("parcelPositions"),
+        dir.join("constant/parcelPositions"),
         format!(
             "{}{n}\n(\n{pts})\n",
             header("vectorField", "constant", "parcelPositions")
         ),
     )
     .unwrap();
+    n
+}
+
+#[test]
+fn parcels_in_a_drifting_gas_get_the_closed_form_force_and_heat() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = BoxCase {
+        inflow: false,
+        velocity: [300.0, 0.0, 0.0],
+        n_eq: 2e11,
+        end_steps: 1,
+        write_steps: 1,
+        ..Default::default()
+    };
+    box_case(dir.path(), &o);
+    prepare(dir.path());
+    // One parcel at the centre of every interior cell (away from the walls' reflected molecules).
+    let n = write_positions(dir.path(), &o);
     let (d, rho, cp, tp) = (1e-5, 3000.0, 800.0, 150.0);
-    fs::write(
-        c.join("kinematicCloudProperties"),
-        format!(
-            "{}solution {{ active true; coupled true; transient yes; }}\n\
-             constantProperties {{ rho0 {rho}; T0 {tp}; Cp0 {cp}; }}\n\
-             subModels {{ particleForces {{ freeMolecularDrag {{ specularFraction 0; \
-             thermalAccommodation 1; coupling oneWay; }} }}\n\
-             injectionModels {{ m {{ type manualInjection; parcelBasisType fixed; nParticle 1; \
-             SOI 0; positionsFile \"parcelPositions\"; U0 (0 0 0); sizeDistribution {{ type \
-             fixedValue; fixedValueDistribution {{ value {d}; }} }} }} }}\n\
-             patchInteractionModel standardWallInteraction; standardWallInteractionCoeffs {{ \
-             type rebound; e 1; mu 0; }}\nheatTransferModel freeMolecular; }}\n",
-            header("dictionary", "constant", "kinematicCloudProperties")
-        ),
-    )
-    .unwrap();
+    write_cloud(dir.path(), "oneWay", 1.0);
     let log = rarefoam(dir.path(), &["run"]);
     let t = dir.path().join("2e-06");
     let cl = Cloud::read_geometry(&t, "kinematicCloud", Some(CloudGeometry::Positions), None)
@@ -123,5 +136,95 @@ fn parcels_in_a_drifting_gas_get_the_closed_form_force_and_heat() {
     assert!(
         dv_se < 0.05 * dv_expected,
         "the test resolves the force: {dv_se} vs {dv}"
+    );
+}
+
+#[test]
+fn two_way_indirect_gas_momentum_loss_equals_the_parcels_gain() {
+    use rarefoam::foam::case::{Case, RunTime};
+    use rarefoam::foam::mesh_io::Vec3;
+    use rarefoam::scene::{Scene, StepContext};
+    let dir = tempfile::tempdir().unwrap();
+    let o = BoxCase {
+        inflow: false,
+        velocity: [300.0, 0.0, 0.0],
+        n_eq: 2e11,
+        end_steps: 1,
+        write_steps: 1,
+        ..Default::default()
+    };
+    box_case(dir.path(), &o);
+    prepare(dir.path());
+    write_positions(dir.path(), &o);
+    // 1e6 grains per parcel: about 35 simulators deflected per parcel in one step, a hit
+    // probability per simulator of about 2 % (a simulator hit twice gives less the second time, since
+    // it already moves with the parcel: a bias of about half that probability, well inside the
+    // tolerance; with the paper's 25 grains per parcel it is negligible).
+    write_cloud(dir.path(), "twoWayIndirect", 1e6);
+    let case = Case::open(dir.path()).unwrap();
+    let rt = RunTime::start(&case).unwrap();
+    let mut scene = Scene::build(&case, &rt).unwrap();
+    assert_eq!(scene.phases.len(), 2);
+    let ctx = StepContext {
+        seed: 5,
+        step: 1,
+        time: 0.0,
+        dt: o.dt,
+    };
+    let mut gas = scene.phases.remove(0);
+    gas.step(&ctx, &mut scene.phases).unwrap();
+    let (m, fnum) = (66.3e-27, o.n_eq);
+    let snapshot = |g: &dyn rarefoam::scene::Phase| -> Vec<Vec3> {
+        g.as_any()
+            .downcast_ref::<rarefoam::dsmc::GasPhase>()
+            .unwrap()
+            .gas
+            .p
+            .velocity
+            .clone()
+    };
+    let v0 = snapshot(&*gas);
+    let mut others = vec![gas];
+    let mut solid = scene.phases.remove(0);
+    solid.step(&ctx, &mut others).unwrap();
+    let v1 = snapshot(&*others[0]);
+    let cloud = solid
+        .as_any()
+        .downcast_ref::<rarefoam::solid::SolidCloud>()
+        .unwrap();
+    assert!(
+        cloud.stats.deflections > 2000,
+        "{} deflections",
+        cloud.stats.deflections
+    );
+    let mut dp = Vec3::zeros();
+    let mut var = Vec3::zeros();
+    for (a, b) in v0.iter().zip(&v1) {
+        let d = (b - a) * (m * fnum);
+        dp += d;
+        var += d.component_mul(&d);
+    }
+    let gain = cloud.stats.gas_impulse;
+    // Unbiased only on average (physics.md 2.1): 4 sigma of the sum of the deflections' momenta.
+    for k in 0..3 {
+        let tol = 4.0 * var[k].sqrt();
+        assert!(
+            (dp[k] + gain[k]).abs() < tol,
+            "component {k}: gas {} vs parcels {} +- {tol}",
+            dp[k],
+            gain[k]
+        );
+    }
+    assert!(
+        gain.x > 10.0 * var.x.sqrt(),
+        "the test resolves the exchange: {} vs {}",
+        gain.x,
+        var.x.sqrt()
+    );
+    eprintln!(
+        "two-way: gas dp_x {:.5e}, parcels {:.5e}, sigma {:.2e}",
+        dp.x,
+        gain.x,
+        var.x.sqrt()
     );
 }

@@ -288,7 +288,10 @@ fn indirect_deflection_carries_the_green_functions_momentum_and_heat() {
     // molecule loses equal F'(c) and Q'(c) divided by pi R^2 |c|: the two-way scheme and the
     // one-way force agree (4 standard errors over 4e5 deflections).
     let (m, tp, zeta) = (2.99e-26, 250.0, 3.0);
-    let surf = Surface { specular: 0.2, accommodation: 0.89 };
+    let surf = Surface {
+        specular: 0.2,
+        accommodation: 0.89,
+    };
     let c = Vec3::new(700.0, -300.0, 150.0);
     let e_in = 3.0e-21;
     let mut rng = seeded(17);
@@ -312,7 +315,11 @@ fn indirect_deflection_carries_the_green_functions_momentum_and_heat() {
     for k in 0..3 {
         let mean = p1[k] / nf;
         let se = ((p2[k] / nf - mean * mean) / nf).sqrt();
-        assert!((mean - f[k]).abs() < 4.0 * se, "component {k}: {mean} +- {se} vs {}", f[k]);
+        assert!(
+            (mean - f[k]).abs() < 4.0 * se,
+            "component {k}: {mean} +- {se} vs {}",
+            f[k]
+        );
     }
     let mean = q1 / nf;
     let se = ((q2 / nf - mean * mean) / nf).sqrt();
@@ -339,18 +346,38 @@ fn deflection_count_matches_the_collision_rate() {
     let species = vec![0u16; ng];
     let (d, w_s, vol, dt) = (1e-5, 1e3, 1e-6, 1e-6);
     let sigma = std::f64::consts::PI * 0.25 * d * d;
-    let expected_per_step: f64 =
-        vel.iter().map(|v| w_s * sigma * v.norm() * dt / vol).sum::<f64>();
+    let expected_per_step: f64 = vel
+        .iter()
+        .map(|v| w_s * sigma * v.norm() * dt / vol)
+        .sum::<f64>();
     let mut smax = sigma * 5.0 * sd;
-    let surf = Surface { specular: 0.0, accommodation: 1.0 };
+    let surf = Surface {
+        specular: 0.0,
+        accommodation: 1.0,
+    };
     let steps = 200;
     let mut hits = 0;
     for _ in 0..steps {
         hits += deflect_cell(
-            &Vec3::zeros(), d, t, w_s, &mut vel, &mut erot, &species, &[m], &[0.0], vol, dt,
-            &mut smax, surf, &mut rng,
+            &Vec3::zeros(),
+            d,
+            t,
+            w_s,
+            &mut vel,
+            &mut erot,
+            &species,
+            &[m],
+            &[0.0],
+            vol,
+            dt,
+            &mut smax,
+            surf,
+            &mut rng,
         );
     }
     let expected = expected_per_step * steps as f64;
-    assert!((hits as f64 - expected).abs() < 4.0 * expected.sqrt(), "{hits} vs {expected}");
+    assert!(
+        (hits as f64 - expected).abs() < 4.0 * expected.sqrt(),
+        "{hits} vs {expected}"
+    );
 }

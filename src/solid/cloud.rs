@@ -58,6 +58,8 @@ pub struct Stats {
     /// Momentum and energy given by the gas to the parcels (all grains), N s and J.
     pub gas_impulse: Vec3,
     pub gas_energy: f64,
+    /// Gas simulators deflected by the parcels (two-way coupling).
+    pub deflections: u64,
 }
 
 /// The solid phase.
@@ -83,6 +85,8 @@ pub struct SolidCloud {
     /// Particle Knudsen number per cell (mean free path / mean parcel diameter) from the last
     /// coupling; empty without gas coupling, 0 in cells without parcels or gas.
     pub kn_cell: Vec<f64>,
+    /// Per-cell (sigma c_r)max of the gas deflections (two-way coupling), m3/s.
+    pub gas_sigma_cr_max: Vec<f64>,
     /// The step whose injection is done.
     inject_step: Option<u64>,
     timings: [Duration; 6],
@@ -164,6 +168,7 @@ impl SolidCloud {
             fresh: Vec::new(),
             timings: [Duration::ZERO; 6],
             kn_cell: Vec::new(),
+            gas_sigma_cr_max: Vec::new(),
             inject_step: None,
         })
     }
@@ -744,6 +749,74 @@ impl SolidCloud {
         Ok(())
     }
 
+    /// Two-way coupling (`twoWayIndirect`): every parcel deflects the gas simulators of its cell
+    /// (physics.md 2.1, 2.3; [`super::gallis::deflect_cell`]). Parcels in order, each with its own
+    /// stream (seed, step, Coupling, origId): the result does not depend on threads. The per-cell
+    /// (sigma c_r)max starts, on first use, at the largest sigma c_r over the cell's simulators.
+    pub fn deflect_gas(
+        &mut self,
+        gas: &mut crate::dsmc::gas::Gas,
+        ctx: &StepContext,
+    ) -> RunResult<()> {
+        use super::gallis::{deflect_cell, Surface};
+        let drag = self
+            .config
+            .drag
+            .clone()
+            .expect("two-way needs freeMolecularDrag");
+        let surf = Surface {
+            specular: drag.specular_fraction,
+            accommodation: drag.accommodation,
+        };
+        let n_cells = self.mesh.n_cells();
+        if self.gas_sigma_cr_max.len() != n_cells {
+            self.gas_sigma_cr_max = vec![0.0; n_cells];
+        }
+        let sp = &gas.props.species.species;
+        let mass: Vec<f64> = sp.iter().map(|s| s.mass).collect();
+        let zeta: Vec<f64> = sp.iter().map(|s| s.rot_dof).collect();
+        let cs = gas.cell_start.clone();
+        let p = &self.parcels;
+        for i in 0..p.len() {
+            if !p.active[i] {
+                continue;
+            }
+            let c = p.tet[i].cell as usize;
+            let r = cs[c] as usize..cs[c + 1] as usize;
+            if r.is_empty() {
+                continue;
+            }
+            let vp = p.velocity[i];
+            let sigma = std::f64::consts::PI * 0.25 * p.d[i] * p.d[i];
+            let smax = &mut self.gas_sigma_cr_max[c];
+            if *smax == 0.0 {
+                *smax = gas.p.velocity[r.clone()]
+                    .iter()
+                    .map(|v| sigma * (v - vp).norm())
+                    .fold(f64::MIN_POSITIVE, f64::max);
+            }
+            let mut rng = stream(ctx.seed, ctx.step, Purpose::Coupling, p.orig_id[i] as u64);
+            let hits = deflect_cell(
+                &vp,
+                p.d[i],
+                p.temperature[i],
+                p.n_particle[i],
+                &mut gas.p.velocity[r.clone()],
+                &mut gas.p.erot[r.clone()],
+                &gas.p.species[r.clone()],
+                &mass,
+                &zeta,
+                self.mesh.geom.cell_volumes[c],
+                ctx.dt,
+                smax,
+                surf,
+                &mut rng,
+            );
+            self.stats.deflections += hits;
+        }
+        Ok(())
+    }
+
     /// One step of the cloud's own motion (the gas coupling comes before it: see `step`).
     pub fn advance(&mut self, ctx: &StepContext) -> RunResult<()> {
         if !self.config.active {
@@ -841,19 +914,22 @@ impl Phase for SolidCloud {
     }
     fn step(&mut self, ctx: &StepContext, others: &mut [Box<dyn Phase>]) -> RunResult<()> {
         if self.config.drag.is_some() && self.config.active {
+            let path = self.config.path.display().to_string();
             let gas = others
-                .iter()
-                .find_map(|p| p.as_any().downcast_ref::<crate::dsmc::GasPhase>())
+                .iter_mut()
+                .find_map(|p| p.as_any_mut().downcast_mut::<crate::dsmc::GasPhase>())
                 .ok_or_else(|| {
                     RunError::Other(format!(
-                        "{}: freeMolecularDrag needs the DSMC gas phase (constant/dsmcProperties); \
-                         this case has none: remove freeMolecularDrag to run the cloud without gas",
-                        self.config.path.display()
+                        "{path}: freeMolecularDrag needs the DSMC gas phase (constant/dsmcProperties); \
+                         this case has none: remove freeMolecularDrag to run the cloud without gas"
                     ))
                 })?;
             self.inject_due(ctx)?;
             let clock = Instant::now();
             self.couple(&gas.gas, ctx.dt)?;
+            if self.config.drag.as_ref().map(|d| d.coupling) == Some("twoWayIndirect") {
+                self.deflect_gas(&mut gas.gas, ctx)?;
+            }
             self.timings[5] += clock.elapsed();
         }
         self.advance(ctx)

@@ -69,8 +69,8 @@ pub const PATCH_INTERACTIONS: &[&str] = &["localInteraction", "standardWallInter
 pub const WALL_TYPES: &[&str] = &["rebound", "stick", "escape"];
 pub const HEAT_TRANSFER: &[&str] = &["none", "freeMolecular"];
 pub const COLLISION_MODELS: &[&str] = &["none", "stochasticHardSphere"];
-/// Gas-parcel coupling schemes available (two-way: see docs/solid.md, not yet in this build).
-pub const COUPLINGS: &[&str] = &["oneWay"];
+/// Gas-parcel coupling schemes available (twoWayDirect, Burt & Boyd: not yet in this build).
+pub const COUPLINGS: &[&str] = &["oneWay", "twoWayIndirect"];
 /// Transition-regime corrections available in the run (Loth et al. 2021 is in `gallis.rs` as a
 /// function, not yet applied to the cell gas state).
 pub const TRANSITION: &[&str] = &["none"];

@@ -254,7 +254,11 @@ pub fn fm_vs_loth(kn: f64, mach: f64, gamma: f64) -> f64 {
 /// Two unit vectors perpendicular to the unit vector `a`.
 #[inline]
 fn perpendiculars(a: &Vec3) -> (Vec3, Vec3) {
-    let helper = if a.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+    let helper = if a.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
     let e1 = a.cross(&helper).normalize();
     (e1, a.cross(&e1))
 }
@@ -352,7 +356,15 @@ pub fn deflect_cell(
             continue;
         }
         let sp = species[j] as usize;
-        let c2 = deflect_indirect(&c, species_mass[sp], tp, species_zeta[sp], &mut gas_erot[j], s, rng);
+        let c2 = deflect_indirect(
+            &c,
+            species_mass[sp],
+            tp,
+            species_zeta[sp],
+            &mut gas_erot[j],
+            s,
+            rng,
+        );
         gas_velocity[j] = vp + c2;
         hits += 1;
     }

@@ -189,6 +189,11 @@ pub fn write(cloud: &SolidCloud, ctx: &WriteContext) -> RunResult<()> {
     push_list(&mut s, "sigmaCrMax", &cloud.sigma_cr_max, |s, x| {
         let _ = write!(s, "{x:e}");
     });
+    if !cloud.gas_sigma_cr_max.is_empty() {
+        push_list(&mut s, "gasSigmaCrMax", &cloud.gas_sigma_cr_max, |s, x| {
+            let _ = write!(s, "{x:e}");
+        });
+    }
     let vec_item = |s: &mut String, x: &Vec3| {
         let _ = write!(s, "({:e} {:e} {:e})", x.x, x.y, x.z);
     };
@@ -276,6 +281,9 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
         cloud.stats.collide.candidates = c[4] as u64;
         cloud.stats.collide.collisions = c[5] as u64;
         cloud.sigma_cr_max = scalars(&d, "sigmaCrMax", cloud.mesh.n_cells())?;
+        if d.contains("gasSigmaCrMax") {
+            cloud.gas_sigma_cr_max = scalars(&d, "gasSigmaCrMax", cloud.mesh.n_cells())?;
+        }
         let position = vectors(&d, "position", n)?;
         let u = vectors(&d, "U", n)?;
         let tets = d.value("tet")?.as_list()?;
