@@ -580,3 +580,23 @@ fn implicit_packing_of_a_uniform_bed_is_the_gravity_velocity() {
         }
     }
 }
+
+#[test]
+fn cell_only_tracking_states_give_the_same_stencil() {
+    // The tracker's fast paths keep only the cell (Tet::UNRESOLVED); the dual stencil resolves the
+    // tet itself and must find the one the point-location index finds.
+    use rarefoam::mesh::locate::Tet;
+    use rarefoam::solid::mppic::averaging::dual::Dual;
+    let mesh = boxmesh(3);
+    let c = cloud(&mesh, 2000, 21);
+    let d = Dual::new(&mesh);
+    for i in 0..c.len() {
+        let t = mesh.locate(&c.position[i]).unwrap();
+        let a = d.stencil(&mesh, &c.position[i], &t);
+        let b = d.stencil(&mesh, &c.position[i], &Tet::in_cell(t.cell));
+        assert_eq!((a.cell, a.face, a.a, a.b), (b.cell, b.face, b.a, b.b), "parcel {i}");
+        for k in 0..4 {
+            assert!((a.w[k] - b.w[k]).abs() < 1e-12);
+        }
+    }
+}

@@ -98,6 +98,13 @@ impl Dual {
 
     #[inline]
     pub fn stencil(&self, mesh: &TrackMesh, x: &Vec3, t: &Tet) -> Stencil {
+        let resolved;
+        let t = if t.is_resolved() {
+            t
+        } else {
+            resolved = resolve_tet(mesh, x, t.cell);
+            &resolved
+        };
         let (cc, e, a, b) = Self::edges(mesh, t);
         let w = match e.try_inverse() {
             Some(inv) => {
@@ -256,7 +263,62 @@ impl Dual {
     }
 }
 
-/// Barycentric coordinates (cell centre, face centre, a, b) of `x` in tet `t`.
+/// The tet of `cell` that holds `x`, for a tracking state that records the cell only (the
+/// tracker's fast paths, [`Tet::UNRESOLVED`]). The face: the one through which the ray from the cell
+/// centre to `x` leaves the cell (largest `S.(x - cc) / S.(fc - cc)`, exact for a convex cell with
+/// planar faces); the edge: the tet of that face in which `x` is deepest (largest smallest
+/// barycentric coordinate). If `x` is still outside that tet by more than round-off (a non-convex
+/// cell), the point-in-cell test of `mesh::locate` decides.
+pub fn resolve_tet(mesh: &TrackMesh, x: &Vec3, cell: u32) -> Tet {
+    let c = cell as usize;
+    let cc = mesh.geom.cell_centres[c];
+    let d = x - cc;
+    let mut best_f = u32::MAX;
+    let mut best_r = f64::NEG_INFINITY;
+    for &f in mesh.cells.get(c) {
+        let s = mesh.geom.face_areas[f as usize];
+        let den = s.dot(&(mesh.geom.face_centres[f as usize] - cc));
+        if den != 0.0 {
+            let r = s.dot(&d) / den;
+            if r > best_r {
+                best_r = r;
+                best_f = f;
+            }
+        }
+    }
+    if best_f != u32::MAX {
+        let n = mesh.mesh.faces.get(best_f as usize).len();
+        let mut best = (0u32, f64::NEG_INFINITY);
+        for pt in 0..n as u32 {
+            let t = Tet {
+                cell,
+                face: best_f,
+                pt,
+            };
+            let b = barycentric(mesh, x, &t);
+            let m = b.iter().copied().fold(f64::INFINITY, f64::min);
+            if m > best.1 {
+                best = (pt, m);
+            }
+        }
+        if best.1 > -1e-9 {
+            return Tet {
+                cell,
+                face: best_f,
+                pt: best.0,
+            };
+        }
+    }
+    crate::mesh::locate::point_in_cell(&mesh.mesh, &mesh.cells, &mesh.geom, c, x)
+        .map(|(t, _)| t)
+        .unwrap_or(Tet {
+            cell,
+            face: mesh.cells.get(c)[0],
+            pt: 0,
+        })
+}
+
+/// Barycentric coordinates (cell centre, face centre, a, b) of `x` in tet `t` (resolved).
 #[inline]
 pub fn barycentric(mesh: &TrackMesh, x: &Vec3, t: &Tet) -> [f64; 4] {
     let (cc, e, _, _) = Dual::edges(mesh, t);

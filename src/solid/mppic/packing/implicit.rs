@@ -287,7 +287,15 @@ impl Implicit {
             .enumerate()
             .with_min_len(MIN_LEN)
             .for_each(|(i, o)| {
-                let t = &p.tet[i];
+                let t = &if p.tet[i].is_resolved() {
+                    p.tet[i]
+                } else {
+                    crate::solid::mppic::averaging::dual::resolve_tet(
+                        mesh,
+                        &p.position[i],
+                        p.tet[i].cell,
+                    )
+                };
                 let uc = u_c[t.cell as usize];
                 let s = g.face_areas[t.face as usize];
                 let smag = s.norm();
