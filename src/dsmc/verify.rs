@@ -1,4 +1,4 @@
-//! `rarefoam verify inflow-flux`: the FreeStream inflow keeps an open box at the free stream.
+//! `rarefoam verify inflowFlux`: the FreeStream inflow keeps an open box at the free stream.
 //!
 //! A 6 x 6 x 6-cell box of 0.1 m, every face a `patch` with FreeStream argon (n = 1e20 m^-3,
 //! 300 K, drift 500 m/s along x), no collisions, started at the free stream. After the initial
@@ -147,7 +147,7 @@ pub fn inflow_flux(quick: bool) -> RunResult<Vec<CaseReport>> {
     }
     let pass = rungs.iter().all(|r| r.error <= r.tolerance);
     Ok(vec![CaseReport {
-        case: "inflow-flux".into(),
+        case: "inflowFlux".into(),
         quantity: "mean number density / free-stream number density in an open box".into(),
         expected: 1.0,
         unit: "1".into(),

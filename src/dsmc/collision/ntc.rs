@@ -63,6 +63,8 @@ impl CollisionModel {
     ///
     /// A cell whose stored `sigma_tc_r_max` is not positive (a cell never initialised) starts from
     /// the largest `sigma_T c_r` of its neighbouring pairs (i, i+1), so that it can collide at all.
+    /// A non-finite candidate count (infinite maximum, weight or time step) collides nothing and
+    /// leaves the state as it is, for the engine's watchdog to report.
     pub fn collide_cell(
         &self,
         table: &SpeciesTable,
@@ -105,12 +107,17 @@ impl CollisionModel {
         let nf = n as f64;
         let selected =
             state.remainder + 0.5 * nf * (nf - 1.0) * weight_over_volume * sigma_max * dt;
-        let candidates = selected.floor();
-        state.remainder = selected - candidates;
-        if candidates < 1.0 {
+        if !selected.is_finite() {
+            // An infinite maximum or weight: nothing sensible to do here; the engine's watchdog
+            // sees the non-finite `sigma_tc_r_max` in the state.
             return 0;
         }
-        let candidates = candidates as u64;
+        // selected >= 0: truncation is floor (and needs no libm call without SSE4.1).
+        let candidates = selected as u64;
+        state.remainder = selected - candidates as f64;
+        if candidates == 0 {
+            return 0;
+        }
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
             let Scratch { octant, order } = &mut *scratch;
