@@ -255,6 +255,10 @@ def main():
         G = len(dg)
         if G < 3:
             continue
+        # A field that is zero in both codes (internal energy of a monatomic gas; dsmcFoam
+        # leaves denormal round-off like 1e-281 in iDofMean) carries no information.
+        if max(abs(x) for x in mt_all + mo_all) < 1e-200:
+            continue
         md = sum(dg) / G
         sd = math.sqrt(sum((x - md) ** 2 for x in dg) / (G - 1))
         s_snap = math.hypot(snap_sigma(snap_t[f]), snap_sigma(snap_o[f]))
