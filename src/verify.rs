@@ -43,7 +43,6 @@ pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
         ("collisionRate", "equilibrium NTC collision rate, VHS/VSS/mixture vs kinetic theory (physics.md 6.1)", crate::dsmc::collision::verify::collision_rate),
         ("rotationalRelaxation", "Larsen-Borgnakke rotational relaxation rate, zeta 3, omega 1, Z 5 (physics.md 8 row 2)", crate::dsmc::collision::verify::rotational_relaxation),
         ("vibrationalEquilibrium", "H2O equilibrium with three quantised vibrational modes (physics.md 8 row 3)", crate::dsmc::collision::verify::vibrational_equilibrium),
-        ("inflow-flux", "FreeStream inflow keeps an open box at the free-stream density", crate::dsmc::verify::inflow_flux),
         ("haffCooling", "granular cooling under stochastic hard-sphere collisions vs Haff's law", crate::solid::verify::haff_cooling),
         ("inflowFlux", "FreeStream inflow keeps an open box at the free-stream density", crate::dsmc::verify::inflow_flux),
         ("sedimentation", "MPPIC settling column in vacuum (Snider 2001): bed top, kinematic fronts, max alpha, restitution", crate::solid::mppic::verify::verify),
