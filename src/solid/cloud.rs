@@ -524,42 +524,6 @@ impl SolidCloud {
         Ok(())
     }
 
-    /// Give every parcel its tet (the tracker's fast paths keep only the cell, `Tet::UNRESOLVED`;
-    /// the MPPIC averages interpolate within the tet).
-    fn resolve_tets(&mut self) -> RunResult<()> {
-        let mesh = &*self.mesh;
-        self.parcels
-            .tet
-            .par_iter_mut()
-            .zip(self.parcels.position.par_iter())
-            .enumerate()
-            .with_min_len(4096)
-            .try_for_each(|(i, (t, x))| {
-                if t.is_resolved() {
-                    return Ok(());
-                }
-                let found = crate::mesh::locate::point_in_cell(
-                    &mesh.mesh,
-                    &mesh.cells,
-                    &mesh.geom,
-                    t.cell as usize,
-                    x,
-                )
-                .map(|(tet, _)| tet)
-                .or_else(|| mesh.locate(x).ok());
-                match found {
-                    Some(tet) => {
-                        *t = tet;
-                        Ok(())
-                    }
-                    None => Err(RunError::Track(TrackError::Outside {
-                        point: *x,
-                        particle: Some(i),
-                    })),
-                }
-            })
-    }
-
     /// The MPPIC corrections, in MPPICCloud::motion's order.
     fn mppic_step(&mut self, ctx: &StepContext) -> RunResult<()> {
         let Some(mut m) = self.mppic.take() else {
@@ -568,7 +532,6 @@ impl SolidCloud {
         let mesh = self.mesh.clone();
         let dt = ctx.dt;
         let result = (|| -> RunResult<()> {
-            self.resolve_tets()?;
             m.update_averages(&mesh, &Self::view(&self.parcels));
             self.u_corr.clear();
             self.u_corr.resize(self.parcels.len(), Vec3::zeros());
@@ -576,7 +539,6 @@ impl SolidCloud {
                 self.fresh.clear();
                 self.displace(dt, true)?;
             }
-            self.resolve_tets()?;
             m.update_averages(&mesh, &Self::view(&self.parcels));
             self.u_corr.clear();
             self.u_corr.resize(self.parcels.len(), Vec3::zeros());
@@ -584,7 +546,6 @@ impl SolidCloud {
                 self.fresh.clear();
                 self.displace(dt, true)?;
             }
-            self.resolve_tets()?;
             m.update_averages(&mesh, &Self::view(&self.parcels));
             let mut out = std::mem::take(&mut self.u_corr);
             out.clear();
