@@ -594,9 +594,31 @@ fn cell_only_tracking_states_give_the_same_stencil() {
         let t = mesh.locate(&c.position[i]).unwrap();
         let a = d.stencil(&mesh, &c.position[i], &t);
         let b = d.stencil(&mesh, &c.position[i], &Tet::in_cell(t.cell));
-        assert_eq!((a.cell, a.face, a.a, a.b), (b.cell, b.face, b.a, b.b), "parcel {i}");
+        assert_eq!(
+            (a.cell, a.face, a.a, a.b),
+            (b.cell, b.face, b.a, b.b),
+            "parcel {i}"
+        );
         for k in 0..4 {
             assert!((a.w[k] - b.w[k]).abs() < 1e-12);
         }
     }
+}
+
+#[test]
+fn an_update_of_unchanged_parcels_is_skipped_and_a_changed_one_is_not() {
+    let mesh = boxmesh(3);
+    let mut c = cloud(&mesh, 1000, 31);
+    let mut m = mppic_with(
+        Averaging::Dual(rarefoam::solid::mppic::averaging::dual::Dual::new(&mesh)),
+        true,
+    );
+    m.update_averages(&mesh, &c.view());
+    let first = m.avg.au.clone();
+    m.update_averages(&mesh, &c.view());
+    assert_eq!(m.avg.skipped, 1);
+    c.velocity[7].x += 1.0;
+    m.update_averages(&mesh, &c.view());
+    assert_eq!(m.avg.skipped, 1);
+    assert_ne!(m.avg.au, first);
 }

@@ -98,6 +98,15 @@ pub struct Averages {
     /// Cell volume fraction sum(N V) / V_cell (what MPPICFoam reports and writes).
     pub cell_alpha: Vec<f64>,
     pub max_alpha: f64,
+    /// The parcel state of the last update (to skip an update of unchanged parcels).
+    last_position: Vec<Vec3>,
+    last_velocity: Vec<Vec3>,
+    last_d: Vec<f64>,
+    last_rho: Vec<f64>,
+    last_n: Vec<f64>,
+    last_cells: Vec<u32>,
+    /// Updates skipped because nothing had changed since the last one.
+    pub skipped: u64,
     /// Per-parcel scratch.
     scratch: Vec<[f64; 2]>,
     sums7: Vec<[f64; 7]>,
@@ -291,9 +300,41 @@ impl Mppic {
     }
 
     /// Recompute every average from the parcels (OpenFOAM's `updateAverages`).
+    /// An update with exactly the parcels (positions, cells, velocities, sizes, densities,
+    /// counts) of the previous one is skipped: the averages are a function of those alone (the
+    /// engine's update before damping, when damping is off, equals the one before packing).
     pub fn update_averages(&mut self, mesh: &TrackMesh, p: &ParcelsView) {
         let t0 = Instant::now();
-        update_averages(&self.averaging, self.needs, mesh, p, &mut self.avg);
+        let a = &mut self.avg;
+        let same = a.au.len() == self.averaging.n_slots()
+            && a.last_position.as_slice() == p.position
+            && a.last_velocity.as_slice() == p.velocity
+            && a.last_d.as_slice() == p.d
+            && a.last_rho.as_slice() == p.rho
+            && a.last_n.as_slice() == p.n_particle
+            && a.last_cells.len() == p.len()
+            && a.last_cells.iter().zip(p.tet).all(|(c, t)| *c == t.cell);
+        if same {
+            a.skipped += 1;
+        } else {
+            update_averages(&self.averaging, self.needs, mesh, p, a);
+            let copy = |dst: &mut Vec<Vec3>, src: &[Vec3]| {
+                dst.clear();
+                dst.extend_from_slice(src);
+            };
+            copy(&mut a.last_position, p.position);
+            copy(&mut a.last_velocity, p.velocity);
+            for (dst, src) in [
+                (&mut a.last_d, p.d),
+                (&mut a.last_rho, p.rho),
+                (&mut a.last_n, p.n_particle),
+            ] {
+                dst.clear();
+                dst.extend_from_slice(src);
+            }
+            a.last_cells.clear();
+            a.last_cells.extend(p.tet.iter().map(|t| t.cell));
+        }
         self.time[0] += t0.elapsed();
     }
 
