@@ -479,7 +479,7 @@ def main():
             ax.set_xlabel("layer volume fraction")
             ax.axhline(0.15, color="k", lw=0.5, ls=":")
         axs[0].set_ylabel("z (m)")
-        axs[-1].legend(fontsize=7)
+        axs[0].legend(fontsize=7, loc="center right")
         fig.tight_layout()
         fig.savefig(os.path.join(a.out, "sedimentation_mppicfoam.png"), dpi=90)
     except ImportError:
