@@ -184,3 +184,32 @@ fn an_empty_domain_does_nothing() {
     let d = Dict::parse_str(TUTORIAL_CLOUD, Path::new("k")).unwrap();
     assert!(Mppic::from_dict(&d, &mesh).unwrap().is_some());
 }
+
+#[test]
+fn the_column_is_the_same_for_any_thread_count() {
+    // Deposits run in parcel order, isotropy draws one stream per cell: bit-identical results.
+    let nxy = 3;
+    let l = verify::DX * nxy as f64;
+    let pos = uniform_positions(
+        3000,
+        Vec3::new(-0.5 * l, -0.5 * l, 0.0),
+        Vec3::new(0.5 * l, 0.5 * l, 0.3),
+        4,
+    );
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let (mesh, mut c) = column(TUTORIAL_CLOUD, &pos, nxy, 1e-3);
+            for _ in 0..150 {
+                c.step(&mesh).unwrap();
+            }
+            (c.position.clone(), c.velocity.clone())
+        })
+    };
+    let a = run(1);
+    let b = run(3);
+    assert!(a == b, "results differ between 1 and 3 threads");
+}
