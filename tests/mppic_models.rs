@@ -604,3 +604,21 @@ fn cell_only_tracking_states_give_the_same_stencil() {
         }
     }
 }
+
+#[test]
+fn an_update_of_unchanged_parcels_is_skipped_and_a_changed_one_is_not() {
+    let mesh = boxmesh(3);
+    let mut c = cloud(&mesh, 1000, 31);
+    let mut m = mppic_with(
+        Averaging::Dual(rarefoam::solid::mppic::averaging::dual::Dual::new(&mesh)),
+        true,
+    );
+    m.update_averages(&mesh, &c.view());
+    let first = m.avg.au.clone();
+    m.update_averages(&mesh, &c.view());
+    assert_eq!(m.avg.skipped, 1);
+    c.velocity[7].x += 1.0;
+    m.update_averages(&mesh, &c.view());
+    assert_eq!(m.avg.skipped, 1);
+    assert_ne!(m.avg.au, first);
+}
