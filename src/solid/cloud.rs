@@ -437,6 +437,10 @@ impl SolidCloud {
                 let mut f = frac;
                 let mut bounces = 0u64;
                 let (mut escaped, mut stuck) = (0u64, 0u64);
+                // A correction move bounces off walls like any move, but the velocity gains the
+                // correction as computed, not as reflected (MPPICParcel's tpCorrectTrack:
+                // U = U0 + UCorrect after the track); reflecting it too double-counts the wall.
+                let orig = *u;
                 loop {
                     let (out, _) = mesh.track(x, u, t, dt, f, i)?;
                     let (patch, face, left) = match out {
@@ -491,6 +495,9 @@ impl SolidCloud {
                     if let Some(k) = kick {
                         *u += k;
                     }
+                }
+                if correction && *act {
+                    *u = orig;
                 }
                 Ok((escaped, stuck, bounces))
             })
