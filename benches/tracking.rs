@@ -33,20 +33,23 @@ fn env<T: std::str::FromStr>(key: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
-/// CPU time (user + system, all threads) of this process in seconds, from /proc/self/stat (clock
-/// ticks of 1/100 s). On a shared machine the moves per CPU-second are the per-core speed; the
-/// wall-clock rate also counts the time the threads waited for a core.
+/// CPU time of this process's threads in seconds: the sum over /proc/self/task/*/schedstat of the
+/// time on a CPU (nanoseconds; the clock ticks of /proc/self/stat are too coarse for a 30 ms step).
+/// On a shared machine the moves per CPU-second are the per-core speed; the wall-clock rate also
+/// counts the time the threads waited for a core.
 fn cpu_seconds() -> f64 {
-    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    // Fields after the command name (which is in parentheses): utime and stime are fields 14, 15.
-    let rest = s.rsplit_once(')').map_or("", |(_, r)| r);
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let tick = |i: usize| {
-        f.get(i)
-            .and_then(|v| v.parse::<f64>().ok())
-            .unwrap_or(f64::NAN)
-    };
-    (tick(11) + tick(12)) / 100.0
+    let mut ns = 0u64;
+    if let Ok(dir) = std::fs::read_dir("/proc/self/task") {
+        for e in dir.flatten() {
+            let s = std::fs::read_to_string(e.path().join("schedstat")).unwrap_or_default();
+            ns += s
+                .split_whitespace()
+                .next()
+                .and_then(|v| v.parse::<u64>().ok())
+                .unwrap_or(0);
+        }
+    }
+    ns as f64 * 1e-9
 }
 
 fn bbox(mesh: &PolyMesh) -> (Vec3, Vec3) {
@@ -130,6 +133,11 @@ fn bench_mesh(
     // |u| averages ~0.96 for u uniform in [-1,1]^3: dt = cfl * h.
     let dt = cfl * h;
     let t = Instant::now();
+    // Candidates in the bounding box scaled by its volume over the mesh's, so that about
+    // `n_candidates` particles land inside (the rotated box fills a third of its bounding box).
+    let (lo, hi) = bbox(&tm.mesh);
+    let bvol = (hi - lo).iter().product::<f64>();
+    let n_candidates = (n_candidates as f64 * bvol / vol).round() as usize;
     let base = particles(&tm, n_candidates, 1.0, 7);
     let n = base.len();
     println!(
