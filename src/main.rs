@@ -94,6 +94,10 @@ enum Command {
     DsmcInitialise {
         #[command(flatten)]
         case: CaseArg,
+        /// Re-seed the start time from its fields (rhoNMean, UMean, translationalT, internalT)
+        /// with the current nEquivalentParticles of constant/dsmcProperties.
+        #[arg(long = "fromFields")]
+        from_fields: bool,
     },
 }
 
@@ -228,7 +232,11 @@ fn main() -> ExitCode {
             let mut out = std::io::stdout();
             run_report(rarefoam::run::run_case(&case.case, &opts, &mut out).map(|_| String::new()))
         }
-        Command::DsmcInitialise { case } => run_report(rarefoam::dsmc::init::command(&case.case)),
+        Command::DsmcInitialise { case, from_fields } => run_report(if from_fields {
+            rarefoam::dsmc::init::command_from_fields(&case.case)
+        } else {
+            rarefoam::dsmc::init::command(&case.case)
+        }),
         Command::ToVtk { case } => print_report(rarefoam::foam::vtk::command(&case.case)),
         Command::Verify { names, quick, list } => verify(&names, quick, list),
     }

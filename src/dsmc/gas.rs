@@ -217,6 +217,14 @@ impl Gas {
         g
     }
 
+    /// Replace the particles (any order; they are sorted by cell here).
+    pub fn replace_particles(&mut self, p: Particles) {
+        self.p = p;
+        let n_cells = self.mesh.n_cells();
+        self.p
+            .sort_by_cell(n_cells, &mut self.cell_start, &mut self.sort);
+    }
+
     pub fn n_species(&self) -> usize {
         self.props.species.species.len()
     }

@@ -121,6 +121,17 @@ pub fn random_point_in_tet(
     a * (1.0 - s - t - u) + b * s + c * t + d * u
 }
 
+/// The gas to put into one cell: number densities per species (m^-3, in insertion order), the
+/// translational temperature of the velocities, the temperature of the internal energy
+/// (rotational and vibrational) and the drift velocity.
+#[derive(Clone, Debug, Default)]
+pub struct CellState {
+    pub densities: Vec<(usize, f64)>,
+    pub temperature: f64,
+    pub internal_temperature: f64,
+    pub velocity: Vec3,
+}
+
 /// Fill the mesh; returns the particles and the per-cell collision state.
 pub fn fill(
     mesh: &TrackMesh,
@@ -130,6 +141,48 @@ pub fn fill(
     step: u64,
 ) -> (Particles, Vec<CellCollisionState>) {
     let n_cells = mesh.n_cells();
+    let p = fill_cells(mesh, props, seed, step, |_, st| {
+        st.densities.clear();
+        st.densities.extend_from_slice(&init.densities);
+        st.temperature = init.temperature;
+        st.internal_temperature = init.temperature;
+        st.velocity = init.velocity;
+    });
+    // sigmaTcRMax: the most abundant species (first of equals, as findMax).
+    let mut best = 0;
+    for (k, &(_, n)) in init.densities.iter().enumerate() {
+        if n > init.densities[best].1 {
+            best = k;
+        }
+    }
+    let sp = &props.species.species[init.densities[best].0];
+    let sigma =
+        std::f64::consts::PI * sp.d_ref * sp.d_ref * (2.0 * KB * init.temperature / sp.mass).sqrt();
+    let coll = (0..n_cells)
+        .map(|c| CellCollisionState {
+            sigma_tc_r_max: sigma,
+            remainder: stream(seed, step, Purpose::Initialise, (n_cells + c) as u64).gen(),
+        })
+        .collect();
+    (p, coll)
+}
+
+/// The loop of [`fill`] with a per-cell state: `state(c, &mut st)` sets what cell `c` gets
+/// (called once per cell, `st` reused). For every tet of the cell and every species,
+/// `n V / nEquivalentParticles` particles (the fractional part with that probability), uniform in
+/// the tet, Maxwellian at `st.temperature` drifting with `st.velocity`, internal energy in
+/// equilibrium at `st.internal_temperature`; cell c draws from `stream(seed, step, Initialise, c)`.
+pub fn fill_cells<F>(
+    mesh: &TrackMesh,
+    props: &DsmcProperties,
+    seed: u64,
+    step: u64,
+    state: F,
+) -> Particles
+where
+    F: Fn(usize, &mut CellState) + Sync,
+{
+    let n_cells = mesh.n_cells();
     let stride = props.species.vib_stride;
     const BLOCK: usize = 256;
     let blocks: Vec<Particles> = (0..n_cells.div_ceil(BLOCK))
@@ -137,7 +190,9 @@ pub fn fill(
         .map(|b| {
             let mut out = Particles::new(stride);
             let mut vib = vec![0u16; stride];
+            let mut st = CellState::default();
             for c in b * BLOCK..((b + 1) * BLOCK).min(n_cells) {
+                state(c, &mut st);
                 let mut rng = stream(seed, step, Purpose::Initialise, c as u64);
                 let cc = mesh.geom.cell_centres[c];
                 for &f in mesh.cells.get(c) {
@@ -148,14 +203,14 @@ pub fn fill(
                         let pa = mesh.mesh.points[pts[i] as usize];
                         let pb = mesh.mesh.points[pts[(i + 1) % n] as usize];
                         let vol = ((fc - cc).cross(&(pa - cc))).dot(&(pb - cc)).abs() / 6.0;
-                        for &(s, nd) in &init.densities {
+                        for &(s, nd) in &st.densities {
                             let sp = &props.species.species[s];
                             let required = nd / props.n_equivalent * vol;
                             let mut k = required.floor();
                             if required - k > rng.gen::<f64>() {
                                 k += 1.0;
                             }
-                            let sig = (KB * init.temperature / sp.mass).sqrt();
+                            let sig = (KB * st.temperature / sp.mass).sqrt();
                             for _ in 0..k as u64 {
                                 let x = random_point_in_tet(&cc, &fc, &pa, &pb, &mut rng);
                                 let g: [f64; 3] = [
@@ -163,9 +218,14 @@ pub fn fill(
                                     StandardNormal.sample(&mut rng),
                                     StandardNormal.sample(&mut rng),
                                 ];
-                                let u = Vec3::new(g[0], g[1], g[2]) * sig + init.velocity;
-                                let erot = sp.sample_rotational_energy(init.temperature, &mut rng);
-                                sp.sample_vibrational_levels(init.temperature, &mut rng, &mut vib);
+                                let u = Vec3::new(g[0], g[1], g[2]) * sig + st.velocity;
+                                let erot =
+                                    sp.sample_rotational_energy(st.internal_temperature, &mut rng);
+                                sp.sample_vibrational_levels(
+                                    st.internal_temperature,
+                                    &mut rng,
+                                    &mut vib,
+                                );
                                 out.push(
                                     x,
                                     u,
@@ -191,23 +251,7 @@ pub fn fill(
     for b in &blocks {
         p.append(b);
     }
-    // sigmaTcRMax: the most abundant species (first of equals, as findMax).
-    let mut best = 0;
-    for (k, &(_, n)) in init.densities.iter().enumerate() {
-        if n > init.densities[best].1 {
-            best = k;
-        }
-    }
-    let sp = &props.species.species[init.densities[best].0];
-    let sigma =
-        std::f64::consts::PI * sp.d_ref * sp.d_ref * (2.0 * KB * init.temperature / sp.mass).sqrt();
-    let coll = (0..n_cells)
-        .map(|c| CellCollisionState {
-            sigma_tc_r_max: sigma,
-            remainder: stream(seed, step, Purpose::Initialise, (n_cells + c) as u64).gen(),
-        })
-        .collect();
-    (p, coll)
+    p
 }
 
 /// The `dsmcInitialise` command: fill the start time of the case and write it.
@@ -253,4 +297,210 @@ pub fn command(case_dir: &std::path::Path) -> RunResult<String> {
         ));
     }
     Ok(msg)
+}
+
+/// A per-cell field of the start time: the first of `names` that exists, checked against the
+/// number of cells; returns the file and the values (`n_comp` per cell).
+fn read_cell_field(
+    dir: &std::path::Path,
+    names: &[&str],
+    kind: crate::foam::field_io::FieldKind,
+    n_cells: usize,
+) -> Result<Option<(std::path::PathBuf, Vec<f64>)>> {
+    for name in names {
+        let path = dir.join(name);
+        if !path.is_file() && !path.with_extension("gz").is_file() {
+            continue;
+        }
+        let f = crate::foam::field_io::VolField::read(&path)?;
+        if f.kind != kind {
+            return Err(FoamError::file(
+                &path,
+                format!(
+                    "must be a {}, not a {}",
+                    kind.vol_class(),
+                    f.kind.vol_class()
+                ),
+            ));
+        }
+        let d = f.internal_data();
+        if let Some(m) = d.n_elements() {
+            if m != n_cells {
+                return Err(FoamError::file(
+                    &path,
+                    format!("{m} values for {n_cells} cells"),
+                ));
+            }
+        }
+        let v = d.expand(n_cells);
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(FoamError::file(
+                &path,
+                format!("cell {}: the value is not finite", i / kind.n_comp()),
+            ));
+        }
+        return Ok(Some((path, v)));
+    }
+    Ok(None)
+}
+
+/// `rarefoam dsmcInitialise --fromFields`: re-seed the start time from its macroscopic fields
+/// with the current `nEquivalentParticles` of constant/dsmcProperties.
+///
+/// Per cell: number density `rhoNMean` (else `rhoN`), velocity `UMean`, translational
+/// temperature `translationalT`, internal temperature `internalT` (else the translational one;
+/// not needed when no species has internal energy), and the species fractions of the cell's
+/// particles in the time (the domain-wide fractions for a cell without particles). A cell of
+/// zero density is left empty; a negative density, or a non-positive temperature where the
+/// density is positive, is an error naming the file and the cell. The cell is filled as
+/// dsmcInitialise fills it ([`fill_cells`], `stream(seed, step, Initialise, c)`). The time
+/// directory is rewritten atomically: the new cloud, its instantaneous fields and a fresh
+/// `uniform/dsmcState` (accumulators reset: a new averaging window); dsmcSigmaTcRMax, the NTC
+/// and inflow remainders, the window bookkeeping and the counters are kept; the mean fields read
+/// stay in the directory (the record of what was re-seeded) until the next write.
+pub fn command_from_fields(case_dir: &std::path::Path) -> RunResult<String> {
+    use crate::foam::field_io::FieldKind;
+    let case = Case::open(case_dir)?;
+    let Some(props) = DsmcProperties::read_case(case.root())? else {
+        return Err(RunError::Foam(FoamError::file(
+            case.constant_dir().join("dsmcProperties"),
+            "dsmcInitialise --fromFields needs constant/dsmcProperties",
+        )));
+    };
+    let seed = crate::run::run_seed(&case)?;
+    let mesh = Arc::new(crate::scene::read_mesh(&case)?);
+    let rt = RunTime::start(&case)?;
+    let dir = case.time_dir(rt.start_dir().unwrap_or(rt.name()));
+    let n_cells = mesh.n_cells();
+    let missing = |what: &str| {
+        RunError::Foam(FoamError::file(
+            &dir,
+            format!(
+                "dsmcInitialise --fromFields: the start time has no {what} field (run the case \
+                 to a write first)"
+            ),
+        ))
+    };
+    let (rho_path, rho) = read_cell_field(&dir, &["rhoNMean", "rhoN"], FieldKind::Scalar, n_cells)?
+        .ok_or_else(|| missing("rhoNMean (nor rhoN)"))?;
+    let (_, u) = read_cell_field(&dir, &["UMean"], FieldKind::Vector, n_cells)?
+        .ok_or_else(|| missing("UMean"))?;
+    let (t_path, t) = read_cell_field(&dir, &["translationalT"], FieldKind::Scalar, n_cells)?
+        .ok_or_else(|| missing("translationalT"))?;
+    let internal = props
+        .species
+        .species
+        .iter()
+        .any(|s| s.rot_dof > 0.0 || !s.vib_theta.is_empty());
+    let t_int = if internal {
+        read_cell_field(&dir, &["internalT"], FieldKind::Scalar, n_cells)?
+    } else {
+        None
+    };
+    for c in 0..n_cells {
+        if rho[c] < 0.0 {
+            return Err(RunError::Foam(FoamError::file(
+                &rho_path,
+                format!("cell {c}: negative number density {}", rho[c]),
+            )));
+        }
+        if rho[c] > 0.0 {
+            if t[c] <= 0.0 {
+                return Err(RunError::Foam(FoamError::file(
+                    &t_path,
+                    format!(
+                        "cell {c}: temperature {} K where the number density is {} m^-3 (must \
+                         be positive)",
+                        t[c], rho[c]
+                    ),
+                )));
+            }
+            if let Some((p, ti)) = &t_int {
+                if ti[c] <= 0.0 {
+                    return Err(RunError::Foam(FoamError::file(
+                        p,
+                        format!(
+                            "cell {c}: internal temperature {} K where the number density is {} \
+                             m^-3 (must be positive)",
+                            ti[c], rho[c]
+                        ),
+                    )));
+                }
+            }
+        }
+    }
+    // The old gas: its particles give the composition; its collision state and counters stay.
+    let Some(mut gas) = super::build_gas(&case, &mesh, &rt)? else {
+        return Err(missing("gas"));
+    };
+    let ns = gas.n_species();
+    let mut comp = vec![0.0f64; n_cells * ns];
+    let mut total = vec![0.0f64; ns];
+    for (tet, &s) in gas.p.tet.iter().zip(&gas.p.species) {
+        comp[tet.cell as usize * ns + s as usize] += 1.0;
+        total[s as usize] += 1.0;
+    }
+    let all: f64 = total.iter().sum();
+    if all == 0.0 && ns > 1 {
+        return Err(RunError::Foam(FoamError::file(
+            &dir,
+            "dsmcInitialise --fromFields: the start time holds no particles to take the species \
+             composition from",
+        )));
+    }
+    if all == 0.0 {
+        total[0] = 1.0;
+    }
+    let vol: f64 = (0..n_cells)
+        .map(|c| rho[c] * mesh.geom.cell_volumes[c])
+        .sum();
+    super::check_memory(vol / gas.props.n_equivalent, &mesh, &gas.props.path)?;
+    let p = fill_cells(
+        &mesh,
+        &gas.props,
+        seed,
+        rt.index().max(0) as u64,
+        |c, st| {
+            let k = &comp[c * ns..(c + 1) * ns];
+            let kt: f64 = k.iter().sum();
+            let (w, wt) = if kt > 0.0 {
+                (k, kt)
+            } else {
+                (&total[..], all.max(1.0))
+            };
+            st.densities.clear();
+            if rho[c] > 0.0 {
+                st.densities.extend(
+                    w.iter()
+                        .enumerate()
+                        .filter(|(_, &x)| x > 0.0)
+                        .map(|(s, &x)| (s, rho[c] * x / wt)),
+                );
+            }
+            st.temperature = t[c];
+            st.internal_temperature = t_int.as_ref().map_or(t[c], |(_, ti)| ti[c]);
+            st.velocity = Vec3::new(u[3 * c], u[3 * c + 1], u[3 * c + 2]);
+        },
+    );
+    let n_old = gas.len();
+    gas.replace_particles(p);
+    let nb = gas.wall_q.len();
+    gas.acc = super::gas::Accumulators::new(n_cells, ns, nb);
+    gas.wall_q.fill(0.0);
+    gas.wall_fd.fill(Vec3::zeros());
+    gas.sample_now();
+    let opts = case.control.write_options();
+    let w = TimeWriter::begin(case.root(), rt.name())?;
+    super::io::write(&gas, &w, &opts, rt.index(), false)?;
+    write_time_dict(&w, &rt, opts.precision)?;
+    w.commit()?;
+    Ok(format!(
+        "dsmcInitialise --fromFields: time {}: {} particles (were {n_old}), nEquivalentParticles \
+         {:e}, {:.6e} molecules, from {}\n",
+        rt.name(),
+        gas.len(),
+        gas.props.n_equivalent,
+        gas.len() as f64 * gas.props.n_equivalent,
+        rho_path.display()
+    ))
 }
