@@ -122,15 +122,21 @@ impl Particles {
         gather(&mut self.erot, order, &mut s.f);
         let st = self.vib_stride;
         if st > 0 {
-            s.u.clear();
-            s.u.resize(kept * st, 0);
             let old = &self.vib;
-            s.u.par_chunks_mut(st)
-                .zip(order.par_iter())
-                .with_min_len(4096)
-                .for_each(|(dst, &i)| {
-                    dst.copy_from_slice(&old[i as usize * st..(i as usize + 1) * st])
-                });
+            if kept < PAR_MIN {
+                s.u.clear();
+                for &i in order {
+                    s.u.extend_from_slice(&old[i as usize * st..(i as usize + 1) * st]);
+                }
+            } else {
+                s.u.resize(kept * st, 0);
+                s.u.par_chunks_mut(st)
+                    .zip(order.par_iter())
+                    .with_min_len(4096)
+                    .for_each(|(dst, &i)| {
+                        dst.copy_from_slice(&old[i as usize * st..(i as usize + 1) * st])
+                    });
+            }
             std::mem::swap(&mut self.vib, &mut s.u);
         }
     }
@@ -141,15 +147,26 @@ impl Particles {
     }
 }
 
+/// Below this many particles a column is gathered on the calling thread: a parallel gather of
+/// a small cloud costs more in fork-join latency (a stolen chunk waits for its thread to be
+/// scheduled, milliseconds on a loaded machine) than the copy itself (~0.1 ms per 64k x 24 B).
+const PAR_MIN: usize = 1 << 16;
+
 fn gather<T: Copy + Send + Sync + Default>(col: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
-    scratch.clear();
-    scratch.resize(order.len(), T::default());
     let old = &*col;
-    scratch
-        .par_iter_mut()
-        .zip(order.par_iter())
-        .with_min_len(8192)
-        .for_each(|(d, &i)| *d = old[i as usize]);
+    if order.len() < PAR_MIN {
+        scratch.clear();
+        scratch.extend(order.iter().map(|&i| old[i as usize]));
+    } else {
+        // After the first sort `scratch` is an old column at least this long: `resize` only
+        // truncates (no fill pass).
+        scratch.resize(order.len(), T::default());
+        scratch
+            .par_iter_mut()
+            .zip(order.par_iter())
+            .with_min_len(8192)
+            .for_each(|(d, &i)| *d = old[i as usize]);
+    }
     std::mem::swap(col, scratch);
 }
 
