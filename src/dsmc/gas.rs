@@ -28,6 +28,10 @@ use std::time::{Duration, Instant};
 pub const CHUNK: usize = 2048;
 /// Wall hits allowed to one particle in one step before the watchdog stops the run.
 const MAX_WALL_HITS: usize = 1000;
+/// Watchdog: accepted collisions per particle in one step of one cell beyond which the run stops.
+/// A step should be shorter than the mean collision time (`rarefoam check` warns past one); fifty
+/// collisions per molecule per step means the time step is wrong, not the gas.
+pub const MAX_COLLISIONS_PER_PARTICLE: f64 = 50.0;
 
 /// One wall interaction, recorded by the move and added to the wall fields afterwards.
 #[derive(Clone, Copy, Debug)]
@@ -241,7 +245,7 @@ impl Gas {
         self.p
             .sort_by_cell(n_cells, &mut self.cell_start, &mut self.sort);
         let t3 = Instant::now();
-        self.collide(ctx);
+        self.collide(ctx)?;
         let t4 = Instant::now();
         self.sample(ctx)?;
         let t5 = Instant::now();
@@ -512,10 +516,10 @@ impl Gas {
     }
 
     /// NTC collisions in every cell, in parallel over blocks of cells.
-    fn collide(&mut self, ctx: &StepContext) {
+    fn collide(&mut self, ctx: &StepContext) -> RunResult<()> {
         if self.props.collision.is_none() {
             self.last_collisions = 0;
-            return;
+            return Ok(());
         }
         let n_cells = self.mesh.n_cells();
         let cs = &self.cell_start;
@@ -589,32 +593,62 @@ impl Gas {
         let fnum = self.props.n_equivalent;
         let vols = &self.mesh.geom.cell_volumes;
         let centres = &self.mesh.geom.cell_centres;
-        blocks.into_par_iter().for_each(|b| {
-            let base = cs[b.c0] as usize;
-            let mut total = 0u64;
-            for (j, state) in b.st.iter_mut().enumerate() {
-                let c = b.c0 + j;
-                let lo = cs[c] as usize - base;
-                let hi = cs[c + 1] as usize - base;
-                if hi - lo < 2 {
-                    continue;
+        // The first cell (lowest index, whatever the threads) whose pair count explodes.
+        let exploded = blocks
+            .into_par_iter()
+            .map(|b| {
+                let mut worst: Option<(usize, u64, usize)> = None;
+                let base = cs[b.c0] as usize;
+                let mut total = 0u64;
+                for (j, state) in b.st.iter_mut().enumerate() {
+                    let c = b.c0 + j;
+                    let lo = cs[c] as usize - base;
+                    let hi = cs[c + 1] as usize - base;
+                    if hi - lo < 2 {
+                        continue;
+                    }
+                    let mut rng: Rng = stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64);
+                    let cell = CellParticles {
+                        position: &b.pos[lo..hi],
+                        velocity: &mut b.vel[lo..hi],
+                        erot: &mut b.er[lo..hi],
+                        vib: &mut b.vib[lo * stride..hi * stride],
+                        vib_stride: stride,
+                        species: &b.sp[lo..hi],
+                        cell_centre: centres[c],
+                    };
+                    let k =
+                        model.collide_cell(species, cell, fnum / vols[c], ctx.dt, state, &mut rng);
+                    let n = hi - lo;
+                    if worst.is_none() && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64 {
+                        worst = Some((c, k, n));
+                    }
+                    total += k;
                 }
-                let mut rng: Rng = stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64);
-                let cell = CellParticles {
-                    position: &b.pos[lo..hi],
-                    velocity: &mut b.vel[lo..hi],
-                    erot: &mut b.er[lo..hi],
-                    vib: &mut b.vib[lo * stride..hi * stride],
-                    vib_stride: stride,
-                    species: &b.sp[lo..hi],
-                    cell_centre: centres[c],
-                };
-                total += model.collide_cell(species, cell, fnum / vols[c], ctx.dt, state, &mut rng);
-            }
-            *b.ncoll = total;
-        });
+                *b.ncoll = total;
+                worst
+            })
+            .reduce(|| None, |a, b| a.or(b));
         self.last_collisions = self.step_collisions.iter().sum();
         self.total_collisions += self.last_collisions;
+        if let Some((c, k, n)) = exploded {
+            return Err(RunError::Watchdog {
+                phase: "gas",
+                time: ctx.time + ctx.dt,
+                step: ctx.step,
+                message: format!(
+                    "cell {c}: {k} collisions among its {n} particles in one step ({:.0} per \
+                     particle; the limit is {MAX_COLLISIONS_PER_PARTICLE}), dsmcSigmaTcRMax {:e} m^3/s",
+                    2.0 * k as f64 / n as f64,
+                    self.coll[c].sigma_tc_r_max
+                ),
+                cause: "deltaT is far longer than the mean collision time (run `rarefoam check`: \
+                        it estimates both), or the gas is far denser than intended \
+                        (numberDensities, nEquivalentParticles)"
+                    .into(),
+            });
+        }
+        Ok(())
         // Per-cell collision counts for the collision-time quality field are not kept per
         // cell by the models; the mean collision time is estimated from the rate instead.
     }

@@ -201,6 +201,24 @@ impl BoundaryData {
                 }
                 t[b] = ti;
                 u[b] = Vec3::new(vu[3 * i], vu[3 * i + 1], vu[3 * i + 2]);
+                // A wall can slide but not move through itself: re-emitted molecules would be
+                // pushed back into it (diffuse walls add the wall velocity) and hit it for ever.
+                if matches!(kind, PatchKind::Wall) {
+                    let a = mesh.geom.face_areas[p.start_face + i];
+                    let un = u[b].dot(&a) / a.norm();
+                    if un.abs() > 1e-9 * u[b].norm().max(1.0) {
+                        return Err(FoamError::file(
+                            &pu,
+                            format!(
+                                "patch '{}' is a wall, but its velocity ({} {} {}) at face {i} \
+                                 has a component {un:e} m/s along the face normal: a wall may \
+                                 only slide (give it a tangential velocity, noSlip, or make the \
+                                 patch a `patch` for inflow/outflow)",
+                                p.name, u[b].x, u[b].y, u[b].z
+                            ),
+                        ));
+                    }
+                }
             }
         }
         Ok(BoundaryData {
