@@ -123,6 +123,12 @@ pub fn box_case(dir: &Path, o: &BoxCase) {
     )
     .unwrap();
     let [u, v, w] = o.velocity;
+    // Without inflow the x-min/x-max faces are walls, which may only slide: at rest.
+    let flow_u = if o.inflow {
+        format!("type fixedValue; value uniform ({u} {v} {w});")
+    } else {
+        "type noSlip;".to_string()
+    };
     fs::write(
         dir.join("system/dsmcInitialiseDict"),
         format!(
@@ -144,7 +150,7 @@ pub fn box_case(dir: &Path, o: &BoxCase) {
     fs::write(
         dir.join("0/boundaryU"),
         format!(
-            "{}dimensions [0 1 -1 0 0 0 0];\ninternalField uniform (0 0 0);\nboundaryField {{\n  flow {{ type fixedValue; value uniform ({u} {v} {w}); }}\n  walls {{ type noSlip; }}\n}}\n",
+            "{}dimensions [0 1 -1 0 0 0 0];\ninternalField uniform (0 0 0);\nboundaryField {{\n  flow {{ {flow_u} }}\n  walls {{ type noSlip; }}\n}}\n",
             header("volVectorField", "0", "boundaryU")
         ),
     )
