@@ -58,3 +58,30 @@ fn exploding_collisions_stop_the_run_and_keep_the_last_time() {
         );
     }
 }
+
+/// The write-time check that every particle lies in the cell it records: an independent
+/// point-in-cell test finds the first particle whose recorded cell is wrong, and none otherwise.
+#[test]
+fn the_write_check_finds_a_particle_outside_its_cell() {
+    use rarefoam::dsmc::first_outside;
+    use rarefoam::foam::mesh_io::Vec3;
+    use rarefoam::mesh::generate::hex_box;
+    use rarefoam::mesh::locate::Tet;
+    use rarefoam::mesh::track::TrackMesh;
+    let mesh = TrackMesh::new(hex_box([4, 4, 4], Vec3::zeros(), Vec3::repeat(1.0))).unwrap();
+    let mut pos = Vec::new();
+    let mut tet = Vec::new();
+    for k in 0..500 {
+        let f = |j: usize| ((k * 7919 + j * 104729) % 1000) as f64 / 1000.0 * 0.98 + 0.01;
+        let x = Vec3::new(f(1), f(2), f(3));
+        tet.push(mesh.locate(&x).unwrap());
+        pos.push(x);
+    }
+    assert_eq!(first_outside(&mesh, &pos, &tet), None);
+    // Record a neighbouring cell for particles 123 and 321: the first of them is reported.
+    for i in [321usize, 123] {
+        let c = tet[i].cell;
+        tet[i] = Tet::in_cell(if c == 0 { 1 } else { c - 1 });
+    }
+    assert_eq!(first_outside(&mesh, &pos, &tet), Some(123));
+}

@@ -31,6 +31,21 @@ use std::time::Duration;
 /// sort scratch (28 B) and the transient copies made while the cloud is written (about 150 B).
 pub const PEAK_BYTES_PER_PARTICLE: usize = 256;
 
+/// Watchdog at every write: the first particle that does not lie in the cell it records, by an
+/// independent point-in-cell test (src/mesh/locate.rs), not the tracker's own arithmetic. One
+/// parallel pass over the particles per written time; the same answer for any thread count.
+pub fn first_outside(
+    mesh: &TrackMesh,
+    position: &[crate::foam::mesh_io::Vec3],
+    tet: &[crate::mesh::locate::Tet],
+) -> Option<usize> {
+    use rayon::prelude::*;
+    position
+        .par_iter()
+        .zip(tet.par_iter())
+        .position_first(|(x, t)| !mesh.is_in_cell(t.cell as usize, x))
+}
+
 /// The gas phase as the scene sees it.
 pub struct GasPhase {
     pub gas: Gas,
@@ -392,6 +407,23 @@ impl Phase for GasPhase {
     }
     fn write(&mut self, ctx: &WriteContext) -> RunResult<()> {
         let t = std::time::Instant::now();
+        let g = &self.gas;
+        if let Some(i) = first_outside(&g.mesh, &g.p.position, &g.p.tet) {
+            let (x, c) = (g.p.position[i], g.p.tet[i].cell);
+            return Err(RunError::Watchdog {
+                phase: "gas",
+                time: ctx.run_time.value(),
+                step: ctx.run_time.index().max(0) as u64,
+                message: format!(
+                    "particle {i} at ({} {} {}) is not inside cell {c}, the cell it records \
+                     (independent point-in-cell test before the write)",
+                    x.x, x.y, x.z
+                ),
+                cause: "a tracking failure on this mesh (round-off at a warped face, or a mesh \
+                        defect: run checkMesh); please report it with the case"
+                    .into(),
+            });
+        }
         io::write(
             &self.gas,
             ctx.writer,
