@@ -63,7 +63,6 @@ fn exploding_collisions_stop_the_run_and_keep_the_last_time() {
 /// point-in-cell test finds the first particle whose recorded cell is wrong, and none otherwise.
 #[test]
 fn the_write_check_finds_a_particle_outside_its_cell() {
-    use rarefoam::dsmc::first_outside;
     use rarefoam::foam::mesh_io::Vec3;
     use rarefoam::mesh::generate::hex_box;
     use rarefoam::mesh::locate::Tet;
@@ -77,11 +76,11 @@ fn the_write_check_finds_a_particle_outside_its_cell() {
         tet.push(mesh.locate(&x).unwrap());
         pos.push(x);
     }
-    assert_eq!(first_outside(&mesh, &pos, &tet), None);
+    assert_eq!(mesh.first_outside(&pos, &tet), None);
     // Record a neighbouring cell for particles 123 and 321: the first of them is reported.
     for i in [321usize, 123] {
         let c = tet[i].cell;
         tet[i] = Tet::in_cell(if c == 0 { 1 } else { c - 1 });
     }
-    assert_eq!(first_outside(&mesh, &pos, &tet), Some(123));
+    assert_eq!(mesh.first_outside(&pos, &tet), Some(123));
 }

@@ -31,21 +31,6 @@ use std::time::Duration;
 /// sort scratch (28 B) and the transient copies made while the cloud is written (about 150 B).
 pub const PEAK_BYTES_PER_PARTICLE: usize = 256;
 
-/// Watchdog at every write: the first particle that does not lie in the cell it records, by an
-/// independent point-in-cell test (src/mesh/locate.rs), not the tracker's own arithmetic. One
-/// parallel pass over the particles per written time; the same answer for any thread count.
-pub fn first_outside(
-    mesh: &TrackMesh,
-    position: &[crate::foam::mesh_io::Vec3],
-    tet: &[crate::mesh::locate::Tet],
-) -> Option<usize> {
-    use rayon::prelude::*;
-    position
-        .par_iter()
-        .zip(tet.par_iter())
-        .position_first(|(x, t)| !mesh.is_in_cell(t.cell as usize, x))
-}
-
 /// The gas phase as the scene sees it.
 pub struct GasPhase {
     pub gas: Gas,
@@ -408,7 +393,7 @@ impl Phase for GasPhase {
     fn write(&mut self, ctx: &WriteContext) -> RunResult<()> {
         let t = std::time::Instant::now();
         let g = &self.gas;
-        if let Some(i) = first_outside(&g.mesh, &g.p.position, &g.p.tet) {
+        if let Some(i) = g.mesh.first_outside(&g.p.position, &g.p.tet) {
             let (x, c) = (g.p.position[i], g.p.tet[i].cell);
             return Err(RunError::Watchdog {
                 phase: "gas",

@@ -283,6 +283,16 @@ impl TrackMesh {
         point_in_cell(&self.mesh, &self.cells, &self.geom, cell, x).is_some()
     }
 
+    /// The watchdog's check (at every write): the first particle that does not lie in the cell
+    /// it records, by the independent point-in-cell test of [`super::locate`], not the
+    /// tracker's own arithmetic. One parallel pass; the same answer for any thread count.
+    pub fn first_outside(&self, position: &[Vec3], tet: &[Tet]) -> Option<usize> {
+        position
+            .par_iter()
+            .zip(tet.par_iter())
+            .position_first(|(x, t)| !self.is_in_cell(t.cell as usize, x))
+    }
+
     /// Add particles at the given positions (located with the index).
     pub fn place(
         &self,

@@ -904,6 +904,25 @@ impl Phase for SolidCloud {
     }
     fn write(&mut self, ctx: &WriteContext) -> RunResult<()> {
         let clock = Instant::now();
+        if let Some(i) = self
+            .mesh
+            .first_outside(&self.parcels.position, &self.parcels.tet)
+        {
+            let (x, c) = (self.parcels.position[i], self.parcels.tet[i].cell);
+            return Err(RunError::Watchdog {
+                phase: "solid",
+                time: ctx.run_time.value(),
+                step: ctx.run_time.index().max(0) as u64,
+                message: format!(
+                    "parcel {i} (origId {}) at ({} {} {}) is not inside cell {c}, the cell it \
+                     records (independent point-in-cell test before the write)",
+                    self.parcels.orig_id[i], x.x, x.y, x.z
+                ),
+                cause: "a tracking failure on this mesh (round-off at a warped face, or a mesh \
+                        defect: run checkMesh); please report it with the case"
+                    .into(),
+            });
+        }
         super::io::write(self, ctx)?;
         self.timings[4] += clock.elapsed();
         Ok(())
