@@ -168,16 +168,7 @@ pub struct SpeciesTable {
 }
 
 fn positive(d: &Dict, key: &str) -> Result<f64> {
-    let x: f64 = d.lookup(key)?;
-    if !(x > 0.0 && x.is_finite()) {
-        let v = d.value(key)?;
-        return Err(FoamError::at_key(
-            &v.loc,
-            key,
-            format!("must be a positive number, found {x}"),
-        ));
-    }
-    Ok(x)
+    d.lookup_positive(key, key)
 }
 
 fn scalar_list(d: &Dict, key: &str) -> Result<Option<(Vec<f64>, Value)>> {

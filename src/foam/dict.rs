@@ -240,6 +240,62 @@ impl Dict {
         }
     }
 
+    /// A required finite number > 0; the error names the key, says what it is (`what`: "a
+    /// diameter") and shows the value found.
+    pub fn lookup_positive(&self, key: &str, what: &str) -> Result<f64> {
+        self.lookup_checked(
+            key,
+            |x| x > 0.0 && x.is_finite(),
+            || format!("{what} must be positive (a finite number > 0)"),
+        )
+    }
+
+    /// A required finite number >= 0.
+    pub fn lookup_non_negative(&self, key: &str, what: &str) -> Result<f64> {
+        self.lookup_checked(
+            key,
+            |x| x >= 0.0 && x.is_finite(),
+            || format!("{what} must be non-negative (a finite number >= 0)"),
+        )
+    }
+
+    /// A required number in the closed interval `[lo, hi]`.
+    pub fn lookup_closed(&self, key: &str, lo: f64, hi: f64, what: &str) -> Result<f64> {
+        self.lookup_checked(
+            key,
+            |x| (lo..=hi).contains(&x),
+            || format!("{what} must lie in [{lo}, {hi}]"),
+        )
+    }
+
+    /// A required number in the open interval `(lo, hi)`.
+    pub fn lookup_open(&self, key: &str, lo: f64, hi: f64, what: &str) -> Result<f64> {
+        self.lookup_checked(
+            key,
+            |x| x > lo && x < hi,
+            || format!("{what} must lie in ({lo}, {hi})"),
+        )
+    }
+
+    /// A required number that passes `ok`; otherwise an error at the value: "`rule()`; found x".
+    pub fn lookup_checked(
+        &self,
+        key: &str,
+        ok: impl Fn(f64) -> bool,
+        rule: impl Fn() -> String,
+    ) -> Result<f64> {
+        let x: f64 = self.lookup(key)?;
+        if ok(x) {
+            Ok(x)
+        } else {
+            Err(FoamError::at_key(
+                &self.value(key)?.loc,
+                key,
+                format!("{}; found {x}", rule()),
+            ))
+        }
+    }
+
     /// A word entry that must be one of `choices`; the error lists the valid choices.
     pub fn lookup_choice<'a>(&self, key: &str, choices: &[&'a str]) -> Result<&'a str> {
         let v = self.value(key)?;

@@ -26,7 +26,7 @@
 //! Nothing is allocated per move. `move_all` runs in parallel over particles with rayon; each move
 //! depends only on the particle's own state, so the results are identical for any thread count.
 
-use super::axisym::{check_wedges, remap, Axisymmetric};
+use super::axisym::{check_wedges, remap, Axisymmetric, RadialWeighting};
 use super::boundary::{Boundary, BoundaryError, PatchKind};
 use super::fast::{CellKind, FastCells, FastPath, Plane, NO_CELL};
 use super::geometry::{cross, dot, mag, MeshGeometry};
@@ -131,6 +131,10 @@ pub struct TrackMesh {
     pub axi: Option<Axisymmetric>,
     /// The full angle (radians) of a wedge mesh (checked symmetric about the x-y plane), if any.
     pub wedge_angle: Option<f64>,
+    /// Radial weighting of the 2-D axisymmetric mode ([`TrackMesh::set_radial_weighting`]), if set.
+    pub radial: Option<RadialWeighting>,
+    /// Per-cell radial weight (empty without radial weighting; see [`TrackMesh::radial_weight`]).
+    pub cell_weights: Vec<f64>,
     /// Bound on crossings in one move.
     pub max_crossings: usize,
 }
@@ -208,6 +212,8 @@ impl TrackMesh {
             fast,
             axi: None,
             wedge_angle,
+            radial: None,
+            cell_weights: Vec::new(),
             max_crossings: 100_000,
         })
     }
@@ -226,6 +232,38 @@ impl TrackMesh {
             &self.boundary.empty_directions,
         )?);
         Ok(())
+    }
+
+    /// Radial weighting for the 2-D axisymmetric mode (call [`TrackMesh::set_axisymmetric`]
+    /// first): every cell gets the weight `1 + max_factor r_c / r_max` of its centroid radius. A
+    /// particle of either phase in cell `c` stands for `radial_weight(c)` times the phase's base
+    /// number of real molecules or grains.
+    pub fn set_radial_weighting(&mut self, rw: RadialWeighting) -> Result<(), TrackError> {
+        let Some(axi) = &self.axi else {
+            return Err(TrackError::Axisymmetric(
+                "radial weighting needs the 2-D axisymmetric mode".into(),
+            ));
+        };
+        if !(rw.max_factor >= 0.0 && rw.max_factor.is_finite() && rw.r_max > 0.0) {
+            return Err(TrackError::Axisymmetric(format!(
+                "radial weighting needs maxRadialWeightingFactor >= 0 and a radial extent > 0; \
+                 found {} and {}",
+                rw.max_factor, rw.r_max
+            )));
+        }
+        self.cell_weights = rw.cell_weights(&axi.cell_radius);
+        self.radial = Some(rw);
+        Ok(())
+    }
+
+    /// The radial weight of cell `c` (1 without radial weighting).
+    #[inline]
+    pub fn radial_weight(&self, c: usize) -> f64 {
+        if self.cell_weights.is_empty() {
+            1.0
+        } else {
+            self.cell_weights[c]
+        }
     }
 
     /// The volumes of revolution of the cells (full 2 pi): `2 pi r A` in the 2-D axisymmetric

@@ -178,27 +178,11 @@ pub struct CloudConfig {
 }
 
 fn positive(d: &Dict, key: &str, what: &str) -> Result<f64> {
-    let x: f64 = d.lookup(key)?;
-    if x.is_nan() || x <= 0.0 || !x.is_finite() {
-        return Err(FoamError::at_key(
-            &d.value(key)?.loc,
-            key,
-            format!("{what} must be positive and finite, found {x}"),
-        ));
-    }
-    Ok(x)
+    d.lookup_positive(key, what)
 }
 
 fn unit_interval(d: &Dict, key: &str, what: &str) -> Result<f64> {
-    let x: f64 = d.lookup(key)?;
-    if !(0.0..=1.0).contains(&x) {
-        return Err(FoamError::at_key(
-            &d.value(key)?.loc,
-            key,
-            format!("{what} must lie in [0, 1], found {x}"),
-        ));
-    }
-    Ok(x)
+    d.lookup_closed(key, 0.0, 1.0, what)
 }
 
 fn vec3(d: &Dict, key: &str) -> Result<Vec3> {

@@ -31,15 +31,7 @@ pub enum SizeDistribution {
 pub const DISTRIBUTIONS: &[&str] = &["fixedValue", "normal", "RosinRammler"];
 
 fn positive(d: &Dict, key: &str, what: &str) -> Result<f64> {
-    let x: f64 = d.lookup(key)?;
-    if x.is_nan() || x <= 0.0 || !x.is_finite() {
-        return Err(FoamError::at_key(
-            &d.value(key)?.loc,
-            key,
-            format!("{what} must be positive and finite, found {x}"),
-        ));
-    }
-    Ok(x)
+    d.lookup_positive(key, what)
 }
 
 impl SizeDistribution {

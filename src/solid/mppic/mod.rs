@@ -161,41 +161,17 @@ pub fn coeffs<'a>(sub_models: &'a Dict, key: &str, model: &str) -> Result<&'a Di
 
 /// A required number > 0 (and finite).
 pub fn read_positive(d: &Dict, key: &str) -> Result<f64> {
-    let x: f64 = d.lookup(key)?;
-    if !(x > 0.0 && x.is_finite()) {
-        return Err(FoamError::at_key(
-            &d.value(key)?.loc,
-            key,
-            format!("must be a finite number > 0; found {x}"),
-        ));
-    }
-    Ok(x)
+    d.lookup_positive(key, key)
 }
 
 /// A required volume fraction strictly between 0 and 1.
 pub fn read_fraction(d: &Dict, key: &str) -> Result<f64> {
-    let x: f64 = d.lookup(key)?;
-    if !(x > 0.0 && x < 1.0) {
-        return Err(FoamError::at_key(
-            &d.value(key)?.loc,
-            key,
-            format!("a volume fraction must lie in (0, 1); found {x}"),
-        ));
-    }
-    Ok(x)
+    d.lookup_open(key, 0.0, 1.0, "a volume fraction")
 }
 
 /// A required coefficient of restitution in [0, 1].
 pub fn read_restitution(d: &Dict, key: &str) -> Result<f64> {
-    let x: f64 = d.lookup(key)?;
-    if !(0.0..=1.0).contains(&x) {
-        return Err(FoamError::at_key(
-            &d.value(key)?.loc,
-            key,
-            format!("a coefficient of restitution must lie in [0, 1]; found {x}"),
-        ));
-    }
-    Ok(x)
+    d.lookup_closed(key, 0.0, 1.0, "a coefficient of restitution")
 }
 
 impl Mppic {
