@@ -116,14 +116,31 @@ pub fn run_case(
     opts: &RunOptions,
     log: &mut (dyn Write + Send),
 ) -> RunResult<RunSummary> {
+    run_case_with_hook(dir, opts, log, None)
+}
+
+/// Called after every step with the scene and the index of the step just taken, before the
+/// write check.
+pub type StepHook = fn(&mut Scene, u64);
+
+/// [`run_case`] with a hook after every step: fault injection for the watchdog tests
+/// (tests/run_watchdog.rs corrupts a particle mid-run and checks that the next step stops the run
+/// and leaves the last complete time directory as it was). Not reachable from the command line.
+pub fn run_case_with_hook(
+    dir: &Path,
+    opts: &RunOptions,
+    log: &mut (dyn Write + Send),
+    hook: Option<StepHook>,
+) -> RunResult<RunSummary> {
     let pool = pool(opts.threads)?;
-    pool.install(|| run_in_pool(dir, opts, log))
+    pool.install(|| run_in_pool(dir, opts, log, hook))
 }
 
 fn run_in_pool(
     dir: &Path,
     opts: &RunOptions,
     log: &mut (dyn Write + Send),
+    hook: Option<StepHook>,
 ) -> RunResult<RunSummary> {
     let start_wall = Instant::now();
     let mut case = Case::open(dir)?;
@@ -193,6 +210,9 @@ fn run_in_pool(
             };
             let n_before = scene.particle_count();
             scene.step(&ctx)?;
+            if let Some(h) = hook {
+                h(&mut scene, ctx.step);
+            }
             summary.particle_steps += n_before as f64;
             summary.steps += 1;
             if stop.load(Ordering::Relaxed) {

@@ -28,6 +28,23 @@ use std::time::{Duration, Instant};
 pub const CHUNK: usize = 2048;
 /// Wall hits allowed to one particle in one step before the watchdog stops the run.
 const MAX_WALL_HITS: usize = 1000;
+/// The watchdog's stop for a particle whose velocity or rotational energy is not finite.
+fn non_finite_particle(ctx: &StepContext, i: usize, cell: u32, u: Vec3, erot: f64) -> RunError {
+    RunError::Watchdog {
+        phase: "gas",
+        time: ctx.time + ctx.dt,
+        step: ctx.step,
+        message: format!(
+            "cell {cell}: particle {i} has a non-finite velocity or energy ({} {} {}), rotational \
+             energy {erot:e} J, at the start of its move",
+            u.x, u.y, u.z
+        ),
+        cause: "a collision or wall model produced an invalid state, or the time step is far \
+                too large"
+            .into(),
+    }
+}
+
 /// Watchdog: accepted collisions per particle in one step of one cell beyond which the run stops.
 /// A step should be shorter than the mean collision time (`rarefoam check` warns past one); fifty
 /// collisions per molecule per step means the time step is wrong, not the gas.
@@ -426,6 +443,12 @@ impl Gas {
                     } else {
                         1.0
                     };
+                    // Watchdog: a non-finite state would move without a trace (a NaN
+                    // component makes the exit test pick another face, and a diffuse wall then
+                    // overwrites the velocity) and corrupt the wall fluxes; stop here instead.
+                    if !(us[i].iter().all(|x| x.is_finite()) && ers[i].is_finite()) {
+                        return Err(non_finite_particle(ctx, id, tets[i].cell, us[i], ers[i]));
+                    }
                     let mut n_hits = 0usize;
                     loop {
                         let (out, _) =

@@ -785,13 +785,55 @@ impl SolidCloud {
         Ok(())
     }
 
+    /// Watchdog: a parcel with a non-finite velocity or a non-finite or negative temperature stops
+    /// the run with the parcel, its cell and the stage named. Called before the move (a NaN there
+    /// would stall the tracker or escape through a wall without a trace) and at the end of the
+    /// step.
+    pub fn watch(&self, ctx: &StepContext, stage: &str) -> RunResult<()> {
+        let p = &self.parcels;
+        let bad = (0..p.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .find_first(|&i| {
+                !(p.velocity[i].iter().all(|c| c.is_finite())
+                    && p.temperature[i].is_finite()
+                    && p.temperature[i] >= 0.0)
+            });
+        let Some(i) = bad else {
+            return Ok(());
+        };
+        let u = p.velocity[i];
+        let tp = p.temperature[i];
+        let (what, cause) = if !(tp.is_finite() && tp >= 0.0) {
+            (
+                format!("temperature {tp} K (velocity ({} {} {}))", u.x, u.y, u.z),
+                "a heat input too large for the time step (the gas far hotter or denser than \
+                 intended), or a collision energy that the grains' heat capacity cannot take",
+            )
+        } else {
+            (
+                format!("velocity ({} {} {})", u.x, u.y, u.z),
+                "a force or MPPIC correction too large for the time step",
+            )
+        };
+        Err(RunError::Watchdog {
+            phase: "solid",
+            time: ctx.time + ctx.dt,
+            step: ctx.step,
+            message: format!(
+                "cell {}: parcel {i} (origId {}) has {what} {stage}",
+                p.tet[i].cell, p.orig_id[i]
+            ),
+            cause: cause.into(),
+        })
+    }
+
     /// One step of the cloud's own motion (the gas coupling comes before it: see `step`).
     pub fn advance(&mut self, ctx: &StepContext) -> RunResult<()> {
         if !self.config.active {
             return Ok(());
         }
         let dt = ctx.dt;
-        let t = ctx.time;
         self.inject_due(ctx)?;
 
         let clock = Instant::now();
@@ -803,6 +845,7 @@ impl SolidCloud {
                 .map_or(1.0, |r| r.2);
             *a += frac * dt;
         }
+        self.watch(ctx, "before the move")?;
         self.displace(dt, false)?;
         self.timings[1] += clock.elapsed();
 
@@ -834,28 +877,7 @@ impl SolidCloud {
             self.stats.collide = self.stats.collide + counts;
             self.timings[3] += clock.elapsed();
         }
-        // Watchdog: a NaN or inf velocity stops the run with the parcel named.
-        if let Some(i) = self
-            .parcels
-            .velocity
-            .iter()
-            .position(|u| !u.iter().all(|c| c.is_finite()))
-        {
-            return Err(RunError::Watchdog {
-                phase: "solid",
-                time: t + dt,
-                step: ctx.step,
-                message: format!(
-                    "parcel {} (origId {}) has velocity ({} {} {})",
-                    i,
-                    self.parcels.orig_id[i],
-                    self.parcels.velocity[i].x,
-                    self.parcels.velocity[i].y,
-                    self.parcels.velocity[i].z
-                ),
-                cause: "a force or MPPIC correction too large for the time step".into(),
-            });
-        }
+        self.watch(ctx, "at the end of the step")?;
         Ok(())
     }
 }
