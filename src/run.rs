@@ -168,6 +168,9 @@ fn run_in_pool(
         rt.end_time(),
         rayon::current_num_threads()
     );
+    if let Some(g) = geometry_line(&scene.mesh) {
+        let _ = writeln!(log, "  {g}");
+    }
     for p in &scene.phases {
         for l in p.report() {
             let _ = writeln!(log, "  {l}");
@@ -331,6 +334,10 @@ pub fn check_case(dir: &Path) -> RunResult<String> {
         rt.end_time(),
         scene.mesh.n_cells()
     );
+    if let Some(g) = geometry_line(&scene.mesh) {
+        s.push_str(&g);
+        s.push('\n');
+    }
     if scene.phases.is_empty() {
         s.push_str(
             "engines: none (no constant/dsmcProperties, no constant/kinematicCloudProperties)\n",
@@ -352,4 +359,32 @@ pub fn check_case(dir: &Path) -> RunResult<String> {
         }
     }
     Ok(s)
+}
+
+/// The mesh's axisymmetric mode for `check` and the log: `None` for a plain 3-D mesh.
+pub fn geometry_line(mesh: &crate::mesh::track::TrackMesh) -> Option<String> {
+    if let Some(axi) = &mesh.axi {
+        let vol: f64 = axi.cell_volumes.iter().sum();
+        let mut line = format!(
+            "geometry: 2-D axisymmetric (x axis, y radius; constant/axisymmetricProperties), \
+             volume of revolution {vol:.6e} m^3"
+        );
+        if let Some(rw) = &mesh.radial {
+            let (lo, hi) = mesh
+                .cell_weights
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(a, b), &w| (a.min(w), b.max(w)));
+            line.push_str(&format!(
+                "; radial weighting 1 + {} r / {} m: cell weights {lo:.4} to {hi:.4}",
+                rw.max_factor, rw.r_max
+            ));
+        }
+        return Some(line);
+    }
+    mesh.wedge_angle.map(|a| {
+        format!(
+            "geometry: wedge mesh of {:.4} degrees (axisymmetric, tracked in 3-D)",
+            a.to_degrees()
+        )
+    })
 }
