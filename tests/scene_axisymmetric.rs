@@ -54,9 +54,7 @@ fn number_after(line: &str, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("'{key}' in: {line}"))
         + key.len();
     let rest = &line[i..];
-    let end = rest
-        .find(|c: char| c == ' ' || c == ';')
-        .unwrap_or(rest.len());
+    let end = rest.find([' ', ';']).unwrap_or(rest.len());
     rest[..end]
         .parse()
         .unwrap_or_else(|e| panic!("{e}: '{}' in {line}", &rest[..end]))
