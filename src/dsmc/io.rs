@@ -765,36 +765,9 @@ pub fn read_cloud(
     }
     let c = Cloud::read(time_dir, CLOUD, Some((&mesh.mesh, &mesh.geom.cell_centres)))?;
     let n = c.len();
-    let u = match c.field("U") {
-        Some(CloudFieldData::Vector(v)) => v.clone(),
-        None if n == 0 => Vec::new(),
-        _ => {
-            return Err(FoamError::file(
-                dir.join("U"),
-                "the dsmc cloud needs the vector field U",
-            ))
-        }
-    };
-    let ei = match c.field("Ei") {
-        Some(CloudFieldData::Scalar(v)) => v.clone(),
-        None if n == 0 => Vec::new(),
-        _ => {
-            return Err(FoamError::file(
-                dir.join("Ei"),
-                "the dsmc cloud needs the scalar field Ei",
-            ))
-        }
-    };
-    let ty = match c.field("typeId") {
-        Some(CloudFieldData::Label(v)) => v.clone(),
-        None if n == 0 => Vec::new(),
-        _ => {
-            return Err(FoamError::file(
-                dir.join("typeId"),
-                "the dsmc cloud needs the label field typeId",
-            ))
-        }
-    };
+    let u = c.vectors(&dir, "U", true)?.unwrap_or_default();
+    let ei = c.scalars(&dir, "Ei", true)?.unwrap_or_default();
+    let ty = c.labels(&dir, "typeId", true)?.unwrap_or_default();
     p.reserve(n);
     let zero = vec![0u16; vib_stride];
     for i in 0..n {

@@ -111,6 +111,60 @@ impl Cloud {
         self.fields.iter().find(|f| f.name == name).map(|f| &f.data)
     }
 
+    /// A scalar property read back by a solver: `None` when the cloud has no such file, an error
+    /// naming `dir/name` when it holds another kind; with `required`, an error when it is missing
+    /// from a cloud with parcels (an empty cloud gives an empty list).
+    pub fn scalars(&self, dir: &Path, name: &str, required: bool) -> Result<Option<Vec<f64>>> {
+        self.typed(dir, name, required, "scalarField", |d| match d {
+            CloudFieldData::Scalar(v) => Some(v),
+            _ => None,
+        })
+    }
+
+    /// A vector property read back by a solver (see [`Cloud::scalars`]).
+    pub fn vectors(&self, dir: &Path, name: &str, required: bool) -> Result<Option<Vec<[f64; 3]>>> {
+        self.typed(dir, name, required, "vectorField", |d| match d {
+            CloudFieldData::Vector(v) => Some(v),
+            _ => None,
+        })
+    }
+
+    /// A label property read back by a solver (see [`Cloud::scalars`]).
+    pub fn labels(&self, dir: &Path, name: &str, required: bool) -> Result<Option<Vec<i64>>> {
+        self.typed(dir, name, required, "labelField", |d| match d {
+            CloudFieldData::Label(v) => Some(v),
+            _ => None,
+        })
+    }
+
+    fn typed<T: Clone>(
+        &self,
+        dir: &Path,
+        name: &str,
+        required: bool,
+        kind: &str,
+        pick: impl Fn(&CloudFieldData) -> Option<&Vec<T>>,
+    ) -> Result<Option<Vec<T>>> {
+        match self.field(name) {
+            Some(d) => match pick(d) {
+                Some(v) => Ok(Some(v.clone())),
+                None => Err(FoamError::file(
+                    dir.join(name),
+                    format!("the {} cloud needs {name} as a {kind}", self.name),
+                )),
+            },
+            None if required && !self.is_empty() => Err(FoamError::file(
+                dir.join(name),
+                format!(
+                    "the {} cloud needs the {kind} {name}; it is missing",
+                    self.name
+                ),
+            )),
+            None if required => Ok(Some(Vec::new())),
+            None => Ok(None),
+        }
+    }
+
     /// Add or replace a property; its length must be the number of parcels.
     pub fn set_field(&mut self, name: &str, data: CloudFieldData) -> Result<()> {
         if data.len() != self.len() {

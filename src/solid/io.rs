@@ -343,15 +343,9 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
     let c = Cloud::read(dir, &name, Some((&mesh.mesh, &mesh.geom.cell_centres)))?;
     let n = c.len();
     let here = dir.join("lagrangian").join(&name);
-    let sf = |key: &str| -> crate::foam::Result<Option<Vec<f64>>> {
-        match c.field(key) {
-            Some(CloudFieldData::Scalar(v)) => Ok(Some(v.clone())),
-            Some(_) => Err(FoamError::file(here.join(key), "expected a scalarField")),
-            None => Ok(None),
-        }
-    };
+    let sf = |key: &str| c.scalars(&here, key, false);
     let need = |key: &str| -> crate::foam::Result<Vec<f64>> {
-        sf(key)?.ok_or_else(|| FoamError::file(here.join(key), "required parcel field is missing"))
+        Ok(c.scalars(&here, key, true)?.unwrap_or_default())
     };
     let d = need("d")?;
     let np = need("nParticle")?;
@@ -363,20 +357,16 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
     };
     let cp = sf("Cp")?.unwrap_or_else(|| vec![cloud.config.cp0.unwrap_or(0.0); n]);
     let age = sf("age")?.unwrap_or_else(|| vec![0.0; n]);
-    let u = match c.field("U") {
-        Some(CloudFieldData::Vector(v)) => v.iter().map(|p| Vec3::new(p[0], p[1], p[2])).collect(),
-        _ => {
-            return Err(FoamError::file(here.join("U"), "required vectorField U is missing").into())
-        }
-    };
-    let u: Vec<Vec3> = u;
-    let lab = |key: &str| match c.field(key) {
-        Some(CloudFieldData::Label(v)) => Some(v.clone()),
-        _ => None,
-    };
-    let orig = lab("origId").unwrap_or_else(|| (0..n as i64).collect());
-    let active = lab("active").unwrap_or_else(|| vec![1; n]);
-    let type_id = lab("typeId").unwrap_or_else(|| vec![0; n]);
+    let u: Vec<Vec3> = c
+        .vectors(&here, "U", true)?
+        .unwrap_or_default()
+        .iter()
+        .map(|p| Vec3::new(p[0], p[1], p[2]))
+        .collect();
+    let lab = |key: &str| c.labels(&here, key, false);
+    let orig = lab("origId")?.unwrap_or_else(|| (0..n as i64).collect());
+    let active = lab("active")?.unwrap_or_else(|| vec![1; n]);
+    let type_id = lab("typeId")?.unwrap_or_else(|| vec![0; n]);
     for (i, &di) in d.iter().enumerate() {
         if di.is_nan() || di <= 0.0 {
             return Err(FoamError::file(
