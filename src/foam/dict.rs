@@ -35,6 +35,9 @@ use std::path::Path;
 pub struct Value {
     pub kind: ValueKind,
     pub loc: Loc,
+    /// A list written with its count in front (`3 (a b c)`, `loc` at the count). blockMesh needs
+    /// it: in `arc 2 3 (x y z)` the `3` is a vertex label, not the point's count.
+    pub counted: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -333,7 +336,11 @@ impl FoamError {
 
 impl Value {
     pub fn new(kind: ValueKind, loc: Loc) -> Self {
-        Value { kind, loc }
+        Value {
+            kind,
+            loc,
+            counted: false,
+        }
     }
 
     /// A short description of what this value is, for "expected X, found Y" messages.

@@ -950,12 +950,20 @@ impl<'a> Parser<'a> {
                                         // OpenFOAM's token streams.
                                         if h != Hint::None || bare {
                                             let v = self.list(ctx, Some(count as usize), h, lp)?;
-                                            out.push(Value { loc: l, ..v });
+                                            out.push(Value {
+                                                loc: l,
+                                                counted: true,
+                                                ..v
+                                            });
                                             return Ok(());
                                         }
                                         let v = self.list(ctx, None, h, lp)?;
                                         if counted && list_len(&v.kind) == Some(count as usize) {
-                                            out.push(Value { loc: l, ..v });
+                                            out.push(Value {
+                                                loc: l,
+                                                counted: true,
+                                                ..v
+                                            });
                                         } else {
                                             out.push(Value::new(ValueKind::Int(count), l));
                                             out.push(v);

@@ -146,29 +146,10 @@ fn list_of<'a>(d: &'a Dict, key: &str) -> Result<std::borrow::Cow<'a, [Value]>> 
 /// with N elements as a counted list, but in a blockMeshDict token stream such as
 /// `arc 2 3 (x y z)` the `3` is a vertex label: returns it so that it can be put back.
 fn absorbed_count(v: &Value) -> Option<i64> {
-    if !matches!(
-        v.kind,
-        ValueKind::List(_)
-            | ValueKind::Scalars(_)
-            | ValueKind::Labels(_)
-            | ValueKind::Vectors(_)
-            | ValueKind::LabelLists(_)
-    ) {
+    if !v.counted {
         return None;
     }
-    let line = v.loc.file.line_text(v.loc.line)?;
-    let rest = line.get(v.loc.col.saturating_sub(1) as usize..)?;
-    let digits: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
-    if digits.is_empty() {
-        return None;
-    }
-    let after = rest[digits.len()..].trim_start();
-    if !after.starts_with('(') {
-        return None;
-    }
-    let n: i64 = digits.parse().ok()?;
-    let len = v.as_list().ok()?.len() as i64;
-    (n == len).then_some(n)
+    Some(v.as_list().ok()?.len() as i64)
 }
 
 /// A token sequence with counted lists split back into the count (a label) and the list.
