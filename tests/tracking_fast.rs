@@ -66,6 +66,18 @@ fn step(tm: &TrackMesh, p: &mut Particles, dt: f64, hits: &mut [Vec<(u32, u32, f
 /// fractions to 1e-9 (the two paths differ only by round-off, ~1e-16 relative per operation,
 /// over a few hundred operations per particle).
 fn compare(name: &str, mesh: PolyMesh, n: usize, steps: usize, cells_per_step: f64) -> [usize; 3] {
+    compare_with(name, mesh, n, steps, cells_per_step, |_| {})
+}
+
+/// [`compare`], with the particles changed by `modify` before the first step.
+fn compare_with(
+    name: &str,
+    mesh: PolyMesh,
+    n: usize,
+    steps: usize,
+    cells_per_step: f64,
+    modify: impl Fn(&mut Particles),
+) -> [usize; 3] {
     let mut fast = TrackMesh::new(mesh).unwrap();
     let mut tets = fast.clone();
     tets.set_fast_path(FastPath::Off);
@@ -81,6 +93,7 @@ fn compare(name: &str, mesh: PolyMesh, n: usize, steps: usize, cells_per_step: f
     let h = typical_cell_size(&fast);
     let dt = cells_per_step * h;
     let mut a = random_particles(&fast, n, 1.0, 17);
+    modify(&mut a);
     let mut b = a.clone();
     let mut ha = vec![Vec::new(); n];
     let mut hb = vec![Vec::new(); n];
@@ -177,6 +190,59 @@ fn rotated_planar_cells_match_the_tet_walk() {
     }
     let counts = compare("rotated box (planar cells)", m, 3000, 15, 1.5);
     assert_eq!(counts, [0, 8 * 7 * 6, 0]);
+}
+
+/// A box whose right half (x >= 0.5) is sheared, `x += 0.3 y`: boxes on the left, planar
+/// (not axis-aligned) hexahedra on the right and at the interface, so that walks go from box
+/// cells to planar cells and back within one move.
+#[test]
+fn sheared_half_mixes_box_and_planar_cells() {
+    let mut m = box_mesh([10, 7, 6], &[("yMin", "symmetryPlane")]);
+    for p in m.points.iter_mut() {
+        if p.x > 0.5 - 1e-9 {
+            p.x += 0.3 * p.y;
+        }
+    }
+    let counts = compare("sheared half box (boxes, planar)", m, 3000, 15, 2.5);
+    // Columns 0-3 are boxes; column 4 has its right face sheared: planar, as are 5-9.
+    assert_eq!(counts, [0, 6 * 7 * 6, 4 * 7 * 6]);
+}
+
+/// Velocities with a component exactly zero (they take the general path, not the box and
+/// hexahedron walks, which assume none is zero), on boxes and on planar cells.
+#[test]
+fn zero_velocity_components_match_the_tet_walk() {
+    let zero_some = |p: &mut Particles| {
+        for (i, u) in p.velocity.iter_mut().enumerate() {
+            match i % 4 {
+                0 => u.x = 0.0,
+                1 => u.y = 0.0,
+                2 => {
+                    u.z = 0.0;
+                    u.x = 0.0;
+                }
+                _ => {}
+            }
+        }
+    };
+    let m = box_mesh([6, 5, 4], &[]);
+    compare_with("box, zero velocity components", m, 2000, 10, 1.5, zero_some);
+    let mut m = box_mesh([6, 5, 4], &[]);
+    let r = nalgebra::Rotation3::from_axis_angle(
+        &nalgebra::Unit::new_normalize(Vec3::new(1.0, 2.0, 3.0)),
+        0.7,
+    );
+    for p in m.points.iter_mut() {
+        *p = r * *p;
+    }
+    compare_with(
+        "rotated, zero velocity components",
+        m,
+        2000,
+        10,
+        1.5,
+        zero_some,
+    );
 }
 
 /// A box whose points with x > 0.45 (internal ones) are moved randomly by up to 25 % of the cell

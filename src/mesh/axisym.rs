@@ -126,7 +126,7 @@ impl Axisymmetric {
             let slot = planar.slots[c];
             let (mut zlo, mut zhi) = (f64::INFINITY, f64::NEG_INFINITY);
             for i in slot.start as usize..slot.start as usize + slot.n as usize {
-                let p = planar.planes[i];
+                let p = planar.plane(slot, i - slot.start as usize);
                 for &l in mesh.faces.get(planar.face[i] as usize) {
                     let z = mesh.points[l as usize].z;
                     zlo = zlo.min(z);

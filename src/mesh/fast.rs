@@ -62,8 +62,8 @@ pub enum FastPath {
     Auto,
 }
 
-/// Where a cell's data is: `start` indexes `planes`/`next`/`face` (Planar, `n` entries) or
-/// `boxes`/`box_next`/`box_face` (AxisBox).
+/// Where a cell's data is: `start` indexes `next`/`face` (Planar, `n` entries; the planes are
+/// `soa[4 start .. 4 (start + n)]`, see [`FastCells::soa`]) or `boxes`/`box_face` (AxisBox).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[repr(C)]
 pub struct CellSlot {
@@ -94,7 +94,11 @@ pub struct BoxCell {
 pub struct FastCells {
     pub mode: FastPath,
     pub slots: Vec<CellSlot>,
-    pub planes: Vec<Plane>,
+    /// The face planes of the planar cells, component-wise per cell (so that the tests against
+    /// all faces of a cell vectorise): a cell with `n` faces at `start` has its outward unit
+    /// normals' x components at `soa[4 start ..][..n]`, then the `n` y components, the `n` z
+    /// components and the `n` offsets `w` (`n . x = w` on the face).
+    pub soa: Vec<f64>,
     pub next: Vec<u32>,
     pub face: Vec<u32>,
     pub boxes: Vec<BoxCell>,
@@ -151,19 +155,22 @@ impl FastCells {
                 Class::Planar => {
                     let fs = cells.get(c);
                     me.slots[c] = CellSlot {
-                        start: me.planes.len() as u32,
+                        start: me.next.len() as u32,
                         n: fs.len() as u16,
                         kind: CellKind::Planar,
                     };
-                    for &f in fs {
+                    let n = fs.len();
+                    let base = me.soa.len();
+                    me.soa.resize(base + 4 * n, 0.0);
+                    for (k, &f) in fs.iter().enumerate() {
                         let fi = f as usize;
                         let p = face_planes[fi].expect("planar cells have non-degenerate faces");
                         let own = mesh.owner[fi] as usize == c;
                         let s = if own { 1.0 } else { -1.0 };
-                        me.planes.push(Plane {
-                            n: [s * p.n[0], s * p.n[1], s * p.n[2]],
-                            w: s * p.w,
-                        });
+                        me.soa[base + k] = s * p.n[0];
+                        me.soa[base + n + k] = s * p.n[1];
+                        me.soa[base + 2 * n + k] = s * p.n[2];
+                        me.soa[base + 3 * n + k] = s * p.w;
                         me.next.push(if fi < n_int {
                             if own {
                                 mesh.neighbour[fi]
@@ -201,6 +208,33 @@ impl FastCells {
             }
         }
         me
+    }
+
+    /// The outward unit normal of face `k` of the planar cell with slot `slot`.
+    #[inline]
+    pub fn plane_normal(&self, slot: CellSlot, k: usize) -> [f64; 3] {
+        self.plane(slot, k).n
+    }
+
+    /// The plane of face `k` (in the cell's face order) of the planar cell with slot `slot`.
+    #[inline]
+    pub fn plane(&self, slot: CellSlot, k: usize) -> Plane {
+        let n = slot.n as usize;
+        let p = &self.soa[4 * slot.start as usize..][..4 * n];
+        Plane {
+            n: [p[k], p[n + k], p[2 * n + k]],
+            w: p[3 * n + k],
+        }
+    }
+
+    /// The component-wise planes of a planar hexahedron (six faces), `None` for other cells.
+    #[inline(always)]
+    pub fn hex_planes(&self, slot: CellSlot) -> Option<&[f64; 24]> {
+        if slot.n != 6 || slot.kind != CellKind::Planar {
+            return None;
+        }
+        let s = 4 * slot.start as usize;
+        self.soa.get(s..s + 24).and_then(|p| p.try_into().ok())
     }
 
     /// The kind of cell `c`.

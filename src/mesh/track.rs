@@ -28,7 +28,7 @@
 
 use super::axisym::{check_wedges, remap, Axisymmetric, RadialWeighting};
 use super::boundary::{Boundary, BoundaryError, PatchKind};
-use super::fast::{CellKind, FastCells, FastPath, Plane, NO_CELL};
+use super::fast::{CellKind, FastCells, FastPath, NO_CELL};
 use super::geometry::{cross, dot, mag, MeshGeometry};
 use super::locate::{point_in_cell, Locator, Tet};
 use super::topology::CellFaces;
@@ -409,6 +409,55 @@ impl TrackMesh {
         fraction: f64,
         id: usize,
     ) -> Result<(Outcome, usize), TrackError> {
+        // The commonest move, inline: one that ends in the fast cell it starts in (no crossing).
+        // The same arithmetic as the first cell of `walk_fast`, so the result is the one the full
+        // path would give.
+        if self.axi.is_none() && self.boundary.empty_directions.is_empty() {
+            let c = tet.cell as usize;
+            if let Some(&slot) = self.fast.slots.get(c) {
+                let tau = dt * fraction;
+                // A velocity component exactly zero (rare in 3-D) takes the general path, so the
+                // walks below need no test for it.
+                if fraction > 0.0 && tau > 0.0 && (u.x != 0.0) & (u.y != 0.0) & (u.z != 0.0) {
+                    let e = *x + *u * tau;
+                    match slot.kind {
+                        CellKind::AxisBox => {
+                            if box_inside(&self.fast.boxes[slot.start as usize].b, &e) {
+                                *x = e;
+                                *tet = Tet::in_cell(c as u32);
+                                return Ok((Outcome::Done, 0));
+                            }
+                            return self.track_boxes(x, u, tet, dt, fraction, c, e, id);
+                        }
+                        CellKind::Planar => {
+                            if let Some(p) = self.fast.hex_planes(slot) {
+                                if hex_inside(p, &e) {
+                                    *x = e;
+                                    *tet = Tet::in_cell(c as u32);
+                                    return Ok((Outcome::Done, 0));
+                                }
+                                return self.track_hexes(x, u, tet, dt, fraction, c, id);
+                            }
+                        }
+                        CellKind::Tet => {}
+                    }
+                }
+            }
+        }
+        self.track_full(x, u, tet, dt, fraction, id)
+    }
+
+    /// [`TrackMesh::track`] past its inline first test.
+    #[inline(never)]
+    fn track_full(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        fraction: f64,
+        id: usize,
+    ) -> Result<(Outcome, usize), TrackError> {
         let mut st = MoveState {
             f: fraction,
             crossings: 0,
@@ -435,6 +484,205 @@ impl TrackMesh {
             return self.track_after_walk(x, u, ue, tet, dt, st, cell, tau, walk, id);
         }
         self.track_mixed(x, u, tet, dt, st, Leg::Tet { entered: 4 }, id)
+    }
+
+    /// A move from the box cell `c` whose end point `e` is outside it (3-D, not axisymmetric, no
+    /// empty directions; `fraction > 0`, `dt fraction > 0`, no zero component of `u`: checked by
+    /// [`TrackMesh::track`]): the walk of [`TrackMesh::walk_fast`] through box cells, the same
+    /// arithmetic in the same order, in a loop of its own (no per-cell kind dispatch, a small
+    /// frame); anything else (a boundary face, a cell of another kind, a stall) goes on in the
+    /// general path from where the walk stopped.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn track_boxes(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        fraction: f64,
+        c0: usize,
+        e0: Vec3,
+        id: usize,
+    ) -> Result<(Outcome, usize), TrackError> {
+        let fast = &self.fast;
+        let ue = *u;
+        let mut tau = dt * fraction;
+        let mut c = c0;
+        let mut e = e0;
+        let mut crossings = 0usize;
+        let mut stalled = 0usize;
+        // The side each axis moves towards (the exit sides do not change within the move).
+        let (sx, sy, sz) = (
+            if ue.x > 0.0 { 3 } else { 0 },
+            if ue.y > 0.0 { 4 } else { 1 },
+            if ue.z > 0.0 { 5 } else { 2 },
+        );
+        let stop = loop {
+            // Here the end point `e` is outside box `c`.
+            let start = fast.slots[c].start as usize;
+            let bc = &fast.boxes[start];
+            let b = &bc.b;
+            let mut tmin = tau;
+            let mut side = 6usize;
+            // `walk_fast`'s test `v != 0` is not needed: no component of `ue` is zero.
+            let mut axis = |v: f64, xk: f64, s: usize| {
+                let t = (b[s] - xk) / v;
+                let t = if t > 0.0 { t } else { 0.0 };
+                let closer = t < tmin;
+                tmin = if closer { t } else { tmin };
+                side = if closer { s } else { side };
+            };
+            axis(ue.x, x.x, sx);
+            axis(ue.y, x.y, sy);
+            axis(ue.z, x.z, sz);
+            if side == 6 {
+                *x = e;
+                *tet = Tet::in_cell(c as u32);
+                return Ok((Outcome::Done, crossings));
+            }
+            *x += ue * tmin;
+            // On the side exactly.
+            let k = if side >= 3 { side - 3 } else { side };
+            x[k] = b[side];
+            let next = bc.next[side];
+            tau -= tmin;
+            crossings += 1;
+            if next == NO_CELL {
+                let mut n = Vec3::zeros();
+                n[k] = if side >= 3 { 1.0 } else { -1.0 };
+                break Walk::Boundary {
+                    face: fast.box_face[start][side],
+                    n,
+                };
+            }
+            let nslot = fast.slots[next as usize];
+            if nslot.kind == CellKind::Tet {
+                c = next as usize;
+                break Walk::EnterTet {
+                    face: fast.box_face[start][side],
+                };
+            }
+            if tmin > 0.0 {
+                stalled = 0;
+            } else {
+                stalled += 1;
+            }
+            c = next as usize;
+            if crossings > self.max_crossings || stalled > STALL_CROSSINGS {
+                break Walk::Stalled;
+            }
+            if nslot.kind != CellKind::AxisBox {
+                // A planar cell: the general walk goes on from here.
+                let mut st = MoveState {
+                    f: fraction,
+                    crossings,
+                    stalled,
+                    relocated: false,
+                };
+                let walk = self.walk_fast(x, &ue, &mut tau, &mut c, &mut st);
+                if let Walk::Done = walk {
+                    *tet = Tet::in_cell(c as u32);
+                    return Ok((Outcome::Done, st.crossings));
+                }
+                return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
+            }
+            e = *x + ue * tau;
+            if box_inside(&fast.boxes[nslot.start as usize].b, &e) {
+                *x = e;
+                *tet = Tet::in_cell(c as u32);
+                return Ok((Outcome::Done, crossings));
+            }
+        };
+        let st = MoveState {
+            f: fraction,
+            crossings,
+            stalled,
+            relocated: false,
+        };
+        self.track_after_walk(x, u, ue, tet, dt, st, c, tau, stop, id)
+    }
+
+    /// A move from the planar hexahedron `c` whose end point is outside it (the conditions of
+    /// [`TrackMesh::track_boxes`]): the walk of [`TrackMesh::walk_fast`] through planar
+    /// hexahedra, the same arithmetic, in a loop of its own; anything else goes on in the general
+    /// path from where the walk stopped.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn track_hexes(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        fraction: f64,
+        c0: usize,
+        id: usize,
+    ) -> Result<(Outcome, usize), TrackError> {
+        let fast = &self.fast;
+        let ue = *u;
+        let mut tau = dt * fraction;
+        let mut c = c0;
+        let mut crossings = 0usize;
+        let mut stalled = 0usize;
+        let stop = loop {
+            let slot = fast.slots[c];
+            let Some(p6) = fast.hex_planes(slot) else {
+                // Not a hexahedron: the general walk goes on from here.
+                let mut st = MoveState {
+                    f: fraction,
+                    crossings,
+                    stalled,
+                    relocated: false,
+                };
+                let walk = self.walk_fast(x, &ue, &mut tau, &mut c, &mut st);
+                if let Walk::Done = walk {
+                    *tet = Tet::in_cell(c as u32);
+                    return Ok((Outcome::Done, st.crossings));
+                }
+                return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
+            };
+            let (tmin, best) = hex_exit(p6, x, &ue, tau);
+            if best == usize::MAX {
+                *x += ue * tau;
+                *tet = Tet::in_cell(c as u32);
+                return Ok((Outcome::Done, crossings));
+            }
+            *x += ue * tmin;
+            let s = slot.start as usize;
+            let next = fast.next[s + best];
+            tau -= tmin;
+            crossings += 1;
+            if next == NO_CELL {
+                let n = fast.plane_normal(slot, best);
+                break Walk::Boundary {
+                    face: fast.face[s + best],
+                    n: Vec3::new(n[0], n[1], n[2]),
+                };
+            }
+            if fast.slots[next as usize].kind == CellKind::Tet {
+                c = next as usize;
+                break Walk::EnterTet {
+                    face: fast.face[s + best],
+                };
+            }
+            if tmin > 0.0 {
+                stalled = 0;
+            } else {
+                stalled += 1;
+            }
+            c = next as usize;
+            if crossings > self.max_crossings || stalled > STALL_CROSSINGS {
+                break Walk::Stalled;
+            }
+        };
+        let st = MoveState {
+            f: fraction,
+            crossings,
+            stalled,
+            relocated: false,
+        };
+        self.track_after_walk(x, u, ue, tet, dt, st, c, tau, stop, id)
     }
 
     /// A move in the 2-D axisymmetric mode: the meridional path of the 3-D straight line through
@@ -771,33 +1019,29 @@ impl TrackMesh {
                     let b = &bc.b;
                     // The end point first: inside the box (most moves), done without a division;
                     // the six tests combined without branching.
-                    let e = [x.x + ue.x * *tau, x.y + ue.y * *tau, x.z + ue.z * *tau];
-                    let inside = (e[0] >= b[0])
-                        & (e[0] <= b[3])
-                        & (e[1] >= b[1])
-                        & (e[1] <= b[4])
-                        & (e[2] >= b[2])
-                        & (e[2] <= b[5]);
+                    let e = *x + *ue * *tau;
                     let mut tmin = *tau;
                     let mut side = 6usize;
-                    if !inside {
-                        // The side of each axis it moves towards, unrolled.
-                        let mut axis = |v: f64, xk: f64, k: usize| {
-                            if v != 0.0 {
-                                let s = if v > 0.0 { k + 3 } else { k };
-                                let t = ((b[s] - xk) / v).max(0.0);
-                                if t < tmin {
-                                    tmin = t;
-                                    side = s;
-                                }
-                            }
+                    if !box_inside(b, &e) {
+                        // The side of each axis it moves towards, without branches: a zero
+                        // velocity component never gives the exit.
+                        let axis = |v: f64, xk: f64, k: usize, tmin: &mut f64, side: &mut usize| {
+                            let pos = v > 0.0;
+                            let s = if pos { k + 3 } else { k };
+                            let bs = if pos { b[k + 3] } else { b[k] };
+                            let t = (bs - xk) / v;
+                            let t = if t > 0.0 { t } else { 0.0 };
+                            let t = if v != 0.0 { t } else { f64::INFINITY };
+                            let closer = t < *tmin;
+                            *tmin = if closer { t } else { *tmin };
+                            *side = if closer { s } else { *side };
                         };
-                        axis(ue.x, x.x, 0);
-                        axis(ue.y, x.y, 1);
-                        axis(ue.z, x.z, 2);
+                        axis(ue.x, x.x, 0, &mut tmin, &mut side);
+                        axis(ue.y, x.y, 1, &mut tmin, &mut side);
+                        axis(ue.z, x.z, 2, &mut tmin, &mut side);
                     }
                     if side == 6 {
-                        *x = Vec3::new(e[0], e[1], e[2]);
+                        *x = e;
                         *cell = c;
                         return Walk::Done;
                     }
@@ -829,11 +1073,12 @@ impl TrackMesh {
                 }
                 CellKind::Planar => {
                     let s = slot.start as usize;
-                    let planes = &fast.planes[s..s + slot.n as usize];
-                    // Hexahedra (six faces) get a copy of the exit search unrolled for six.
-                    let (tmin, best) = match <&[Plane; 6]>::try_from(planes) {
-                        Ok(p6) => plane_exit(&p6[..], x, ue, *tau),
-                        Err(_) => plane_exit(planes, x, ue, *tau),
+                    // Hexahedra (six faces) get the exit search unrolled and vectorised.
+                    let (tmin, best) = match fast.hex_planes(slot) {
+                        Some(p6) => hex_exit(p6, x, ue, *tau),
+                        None => {
+                            plane_exit(&fast.soa[4 * s..4 * (s + slot.n as usize)], x, ue, *tau)
+                        }
                     };
                     if best == usize::MAX {
                         *x += ue * *tau;
@@ -846,10 +1091,10 @@ impl TrackMesh {
                         *tau -= tmin;
                         *cell = c;
                         st.crossings += 1;
-                        let p = &planes[best];
+                        let n = fast.plane_normal(slot, best);
                         return Walk::Boundary {
                             face: fast.face[s + best],
-                            n: Vec3::new(p.n[0], p.n[1], p.n[2]),
+                            n: Vec3::new(n[0], n[1], n[2]),
                         };
                     }
                     if fast.slots[next as usize].kind == CellKind::Tet {
@@ -1177,16 +1422,13 @@ impl TrackMesh {
             .zip(outcome.par_chunks_mut(CHUNK))
             .enumerate()
             .map(|(ci, (((xs, us), ts), os))| {
+                let n = xs.len();
+                let (us, ts, os) = (&mut us[..n], &mut ts[..n], &mut os[..n]);
                 let mut c = 0u64;
-                for (j, (((x, u), t), o)) in xs
-                    .iter_mut()
-                    .zip(us.iter_mut())
-                    .zip(ts.iter_mut())
-                    .zip(os.iter_mut())
-                    .enumerate()
-                {
-                    let (res, cr) = self.track(x, u, t, dt, 1.0, ci * CHUNK + j)?;
-                    *o = res;
+                for j in 0..n {
+                    let (res, cr) =
+                        self.track(&mut xs[j], &mut us[j], &mut ts[j], dt, 1.0, ci * CHUNK + j)?;
+                    os[j] = res;
                     c += cr as u64;
                 }
                 Ok(c)
@@ -1233,23 +1475,28 @@ fn check_closed(mesh: &PolyMesh, cells: &CellFaces) -> Result<(), TrackError> {
     })
 }
 
-/// The exit of the path `x + ue t`, `0 <= t < tau`, from a convex cell with face `planes`: the time
-/// and the plane index, or `(tau, usize::MAX)` when the path ends inside. First pass: is the end
-/// point outside a face plane (no division, no branch per plane)? Only then the second pass: the
-/// first plane the path crosses, branch-free.
+/// The exit of the path `x + ue t`, `0 <= t < tau`, from a convex cell with the face planes `p`
+/// (component-wise, [`FastCells::soa`]: `n` x components, `n` y, `n` z, `n` offsets): the time and
+/// the plane index, or `(tau, usize::MAX)` when the path ends inside. First pass: is the end point
+/// outside a face plane (no division, no branch per plane)? Only then the second pass: the first
+/// plane the path crosses, branch-free.
 #[inline(always)]
-fn plane_exit(planes: &[Plane], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
+fn plane_exit(p: &[f64], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
+    let n = p.len() / 4;
+    let (nx, rest) = p.split_at(n);
+    let (ny, rest) = rest.split_at(n);
+    let (nz, w) = rest.split_at(n);
     let e = x + ue * tau;
     let mut out = false;
-    for p in planes {
-        out |= p.n[0] * e.x + p.n[1] * e.y + p.n[2] * e.z > p.w;
+    for k in 0..n {
+        out |= nx[k] * e.x + ny[k] * e.y + nz[k] * e.z > w[k];
     }
     let mut tmin = tau;
     let mut best = usize::MAX;
     if out {
-        for (k, p) in planes.iter().enumerate() {
-            let nd = p.n[0] * ue.x + p.n[1] * ue.y + p.n[2] * ue.z;
-            let gap = p.w - (p.n[0] * x.x + p.n[1] * x.y + p.n[2] * x.z);
+        for k in 0..n {
+            let nd = nx[k] * ue.x + ny[k] * ue.y + nz[k] * ue.z;
+            let gap = w[k] - (nx[k] * x.x + ny[k] * x.y + nz[k] * x.z);
             // Planes it does not move out through get nd = +0: t is +inf or NaN, never below
             // tmin.
             let ndp = if nd > 0.0 { nd } else { 0.0 };
@@ -1258,6 +1505,143 @@ fn plane_exit(planes: &[Plane], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
             tmin = if closer { t } else { tmin };
             best = if closer { k } else { best };
         }
+    }
+    (tmin, best)
+}
+
+/// Whether the end point `e` is inside the axis-aligned box `b` (`lo x y z`, `hi x y z`; the
+/// sides included), without branches.
+#[inline(always)]
+fn box_inside(b: &[f64; 6], e: &Vec3) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SSE2 (part of x86_64): x and y in one register, z in the low lane of another; "not
+        // greater or equal" and "not less or equal" are true for NaN, so a NaN end point is
+        // outside, as with the scalar comparisons.
+        #[allow(unused_unsafe)]
+        unsafe {
+            let q = b.as_ptr();
+            let exy = _mm_set_pd(e.y, e.x);
+            let ez = _mm_set_sd(e.z);
+            let out_xy = _mm_or_pd(
+                _mm_cmpnge_pd(exy, _mm_loadu_pd(q)),
+                _mm_cmpnle_pd(exy, _mm_loadu_pd(q.add(3))),
+            );
+            // The upper lanes of the scalar compares are those of `ez`: zero bits.
+            let out_z = _mm_or_pd(
+                _mm_cmpnge_sd(ez, _mm_load_sd(q.add(2))),
+                _mm_cmpnle_sd(ez, _mm_load_sd(q.add(5))),
+            );
+            _mm_movemask_pd(_mm_or_pd(out_xy, out_z)) == 0
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        (e.x >= b[0])
+            & (e.x <= b[3])
+            & (e.y >= b[1])
+            & (e.y <= b[4])
+            & (e.z >= b[2])
+            & (e.z <= b[5])
+    }
+}
+
+/// Whether the end point `e` is inside (on the inner side of, or on, every face plane of) the
+/// hexahedron with the component-wise planes `p` (six x, six y, six z, six offsets): the first
+/// pass of [`plane_exit`], vectorised.
+#[inline(always)]
+fn hex_inside(p: &[f64; 24], e: &Vec3) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SSE2 is part of x86_64: no feature detection. Two planes per register; the same
+        // operations in the same order as the scalar test, so the same result bit for bit.
+        #[allow(unused_unsafe)]
+        unsafe {
+            let q = p.as_ptr();
+            let ex = _mm_set1_pd(e.x);
+            let ey = _mm_set1_pd(e.y);
+            let ez = _mm_set1_pd(e.z);
+            let mut out = _mm_setzero_pd();
+            for j in 0..3 {
+                let d = _mm_add_pd(
+                    _mm_add_pd(
+                        _mm_mul_pd(_mm_loadu_pd(q.add(2 * j)), ex),
+                        _mm_mul_pd(_mm_loadu_pd(q.add(6 + 2 * j)), ey),
+                    ),
+                    _mm_mul_pd(_mm_loadu_pd(q.add(12 + 2 * j)), ez),
+                );
+                out = _mm_or_pd(out, _mm_cmpgt_pd(d, _mm_loadu_pd(q.add(18 + 2 * j))));
+            }
+            _mm_movemask_pd(out) == 0
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let mut out = false;
+        for k in 0..6 {
+            out |= p[k] * e.x + p[6 + k] * e.y + p[12 + k] * e.z > p[18 + k];
+        }
+        !out
+    }
+}
+
+/// [`plane_exit`] for a hexahedron (six planes), vectorised: the same operations in the same
+/// order, so the same result bit for bit.
+#[inline(always)]
+fn hex_exit(p: &[f64; 24], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
+    let e = x + ue * tau;
+    if hex_inside(p, &e) {
+        return (tau, usize::MAX);
+    }
+    let mut t = [0.0f64; 6];
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        #[allow(unused_unsafe)]
+        unsafe {
+            let q = p.as_ptr();
+            let (ux, uy, uz) = (_mm_set1_pd(ue.x), _mm_set1_pd(ue.y), _mm_set1_pd(ue.z));
+            let (xx, xy, xz) = (_mm_set1_pd(x.x), _mm_set1_pd(x.y), _mm_set1_pd(x.z));
+            let zero = _mm_setzero_pd();
+            for j in 0..3 {
+                let nx = _mm_loadu_pd(q.add(2 * j));
+                let ny = _mm_loadu_pd(q.add(6 + 2 * j));
+                let nz = _mm_loadu_pd(q.add(12 + 2 * j));
+                let w = _mm_loadu_pd(q.add(18 + 2 * j));
+                let nd = _mm_add_pd(
+                    _mm_add_pd(_mm_mul_pd(nx, ux), _mm_mul_pd(ny, uy)),
+                    _mm_mul_pd(nz, uz),
+                );
+                let gap = _mm_sub_pd(
+                    w,
+                    _mm_add_pd(
+                        _mm_add_pd(_mm_mul_pd(nx, xx), _mm_mul_pd(ny, xy)),
+                        _mm_mul_pd(nz, xz),
+                    ),
+                );
+                // nd > 0 ? nd : +0 (NaN gives +0); max(gap, 0) with NaN giving 0, as
+                // f64::max in `plane_exit` (maxpd returns the second operand on NaN).
+                let ndp = _mm_and_pd(nd, _mm_cmpgt_pd(nd, zero));
+                let gp = _mm_max_pd(gap, zero);
+                _mm_storeu_pd(t.as_mut_ptr().add(2 * j), _mm_div_pd(gp, ndp));
+            }
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for k in 0..6 {
+        let nd = p[k] * ue.x + p[6 + k] * ue.y + p[12 + k] * ue.z;
+        let gap = p[18 + k] - (p[k] * x.x + p[6 + k] * x.y + p[12 + k] * x.z);
+        let ndp = if nd > 0.0 { nd } else { 0.0 };
+        t[k] = gap.max(0.0) / ndp;
+    }
+    let mut tmin = tau;
+    let mut best = usize::MAX;
+    for (k, &tk) in t.iter().enumerate() {
+        let closer = tk < tmin;
+        tmin = if closer { tk } else { tmin };
+        best = if closer { k } else { best };
     }
     (tmin, best)
 }
