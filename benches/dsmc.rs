@@ -9,7 +9,11 @@
 //! (steps of freeSpacePeriodic for the dsmcFoam ratio, default 200; 0 skips it).
 //!
 //! Per core means particle-steps / (CPU seconds of the process), so that other load on the
-//! machine does not count against us; the wall-clock rate is printed beside it.
+//! machine does not count against us; the wall-clock rate is printed beside it. Each box case is
+//! run twice, for N and 2N steps: the whole-run rate (of the 2N run) includes the start-up
+//! (reading the mesh and the state, building the tracking mesh); the step rate, `(ps_2N -
+//! ps_N) / (cpu_2N - cpu_N)`, is that of the time loop alone, which is what SPARTA reports
+//! (`Particle-moves/CPU/sec` of its run loop).
 
 use rarefoam::run::{run_case, RunOptions};
 use std::fs;
@@ -24,14 +28,13 @@ fn env<T: std::str::FromStr>(key: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
-/// User + system CPU seconds of this process (all threads), from /proc/self/stat.
+/// User + system CPU seconds of this process (all threads), from getrusage (microseconds).
 fn cpu_seconds() -> f64 {
-    let s = fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let rest = s.rsplit(')').next().unwrap_or("");
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks: f64 = f.get(11).and_then(|x| x.parse().ok()).unwrap_or(0.0)
-        + f.get(12).and_then(|x| x.parse().ok()).unwrap_or(0.0);
-    ticks / 100.0
+    // SAFETY: getrusage only writes the struct it is given.
+    let mut r: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut r) };
+    let t = |v: libc::timeval| v.tv_sec as f64 + 1e-6 * v.tv_usec as f64;
+    t(r.ru_utime) + t(r.ru_stime)
 }
 
 fn copy_dir(from: &Path, to: &Path) {
@@ -131,18 +134,26 @@ fn main() {
             .split(',')
             .filter_map(|s| s.trim().parse::<usize>().ok())
         {
-            let dir = tmp
-                .path()
-                .join(format!("box-{}-{t}", model.unwrap_or("vss")));
-            prepare(&bx, &dir, steps, model);
-            let (ps, wall, cpu) = run(&dir, t);
+            let mut res = Vec::new();
+            for k in [1, 2] {
+                let dir = tmp
+                    .path()
+                    .join(format!("box-{}-{t}-{k}", model.unwrap_or("vss")));
+                prepare(&bx, &dir, k * steps, model);
+                res.push(run(&dir, t));
+                let _ = fs::remove_dir_all(&dir);
+            }
+            let (ps1, _, cpu1) = res[0];
+            let (ps, wall, cpu) = res[1];
             println!(
-                "  collideBox {label:<22} {t} threads: {:.3e} particle-steps/s/core (CPU), \
-                 {:.3e} particle-steps/s wall ({ps:.3e} particle-steps, {wall:.1} s wall, {cpu:.1} s CPU)",
+                "  collideBox {label:<22} {t} threads: step {:.3e} particle-steps/s/core (CPU), \
+                 whole run {:.3e} per core (CPU), {:.3e} particle-steps/s wall ({ps:.3e} \
+                 particle-steps, {wall:.1} s wall, {cpu:.2} s CPU; {:.2} s CPU for half the steps)",
+                (ps - ps1) / (cpu - cpu1).max(1e-9),
                 ps / cpu.max(1e-9),
-                ps / wall
+                ps / wall,
+                cpu1
             );
-            let _ = fs::remove_dir_all(&dir);
         }
     }
     if foam_steps == 0 {

@@ -604,6 +604,9 @@ impl Gas {
                     let c = b.c0 + j;
                     let lo = cs[c] as usize - base;
                     let hi = cs[c + 1] as usize - base;
+                    // The next particles' velocities (the candidates of the next cells), which
+                    // the octant pass of this cell hides the memory latency of.
+                    prefetch_lines(&b.vel[hi.min(b.vel.len())..(hi + 16).min(b.vel.len())]);
                     if hi - lo < 2 {
                         continue;
                     }
@@ -773,6 +776,26 @@ impl Gas {
     pub fn species(&self) -> &SpeciesTable {
         &self.props.species
     }
+}
+
+/// Ask the cache for the lines of `s` ahead of their use (a hint: no effect on the results).
+#[inline(always)]
+fn prefetch_lines<T>(s: &[T]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let p = s.as_ptr() as *const i8;
+        let bytes = std::mem::size_of_val(s);
+        let mut off = 0;
+        while off < bytes {
+            // SAFETY: a prefetch never faults and `p + off` is inside `s`.
+            unsafe {
+                std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.add(off))
+            };
+            off += 64;
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = s;
 }
 
 /// The cell sizes of [`Gas::cell_size`].

@@ -2,8 +2,8 @@
 //!
 //! Per particle: position (24 B), velocity (24 B), tet (12 B), species (2 B), rotational energy
 //! (8 B) and `vib_stride` vibrational levels (2 B each): 70 B for a species without vibration.
-//! The sort gathers one column at a time through a reusable scratch buffer, so it adds 4 B (the
-//! destination index) plus the widest column's scratch per particle, kept between steps.
+//! The sort gathers one column at a time through one reusable pool of 24 B per particle, so it
+//! adds 28 B per particle (4 B of destination index and the pool), kept between steps.
 
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::locate::Tet;
@@ -24,15 +24,16 @@ pub struct Particles {
     pub vib_stride: usize,
 }
 
-/// Reusable buffers of the sort.
+/// Reusable buffers of the sort: the destination order (4 B per particle) and one pool of 24 B
+/// per particle that every column is gathered through (the two 24 B columns by swapping, the
+/// narrower ones by gathering into the pool viewed as that column's type and copying back), so
+/// the sort keeps 28 B per particle between steps (more only for species with more than 12
+/// vibrational modes, whose levels need more than 24 B).
 #[derive(Default, Debug)]
 pub struct SortScratch {
     order: Vec<u32>,
     counts: Vec<u32>,
-    v3: Vec<Vec3>,
-    tet: Vec<Tet>,
-    f: Vec<f64>,
-    u: Vec<u16>,
+    pool: Vec<Vec3>,
 }
 
 impl Particles {
@@ -86,58 +87,97 @@ impl Particles {
     /// Drop the particles marked [`GONE`] and sort the rest by cell, keeping the order within a
     /// cell (stable); `cell_start` (length n_cells + 1) receives where each cell's particles begin.
     /// The result depends only on the particle order before the call, never on threads.
+    ///
+    /// A stable counting sort, its passes parallel over `K` contiguous chunks of the particles:
+    /// each chunk counts its particles per cell; cell `c`'s slots start, for chunk `k`, after
+    /// the cell's particles of chunks `0..k` (a serial pass over `K x n_cells` counts); each
+    /// chunk then writes the destination of its particles. The permutation of a stable sort is
+    /// unique, so it does not depend on `K` (nor on the threads).
     pub fn sort_by_cell(&mut self, n_cells: usize, cell_start: &mut Vec<u32>, s: &mut SortScratch) {
         let n = self.len();
+        let k_chunks = if n < PAR_MIN {
+            1
+        } else {
+            rayon::current_num_threads().clamp(1, MAX_SORT_CHUNKS)
+        };
+        let chunk = n.div_ceil(k_chunks).max(1);
         s.counts.clear();
-        s.counts.resize(n_cells + 1, 0);
-        for t in &self.tet {
-            if t.cell != GONE {
-                s.counts[t.cell as usize + 1] += 1;
+        s.counts.resize(k_chunks * n_cells, 0);
+        let tet = &self.tet;
+        let count = |(k, cnt): (usize, &mut [u32])| {
+            for t in &tet[(k * chunk).min(n)..((k + 1) * chunk).min(n)] {
+                if t.cell != GONE {
+                    cnt[t.cell as usize] += 1;
+                }
+            }
+        };
+        if k_chunks == 1 {
+            count((0, &mut s.counts[..]));
+        } else {
+            s.counts
+                .par_chunks_mut(n_cells.max(1))
+                .enumerate()
+                .for_each(count);
+        }
+        // counts[k][c] becomes the first slot of chunk k's particles of cell c.
+        cell_start.clear();
+        cell_start.reserve(n_cells + 1);
+        let mut next = 0u32;
+        for c in 0..n_cells {
+            cell_start.push(next);
+            for k in 0..k_chunks {
+                let v = &mut s.counts[k * n_cells + c];
+                let m = *v;
+                *v = next;
+                next += m;
             }
         }
-        for c in 0..n_cells {
-            s.counts[c + 1] += s.counts[c];
-        }
-        cell_start.clear();
-        cell_start.extend_from_slice(&s.counts);
-        let kept = s.counts[n_cells] as usize;
+        cell_start.push(next);
+        let kept = next as usize;
         // order[k] = old index of the particle that goes to k.
         s.order.clear();
         s.order.resize(kept, 0);
-        for (i, t) in self.tet.iter().enumerate() {
-            if t.cell != GONE {
-                let slot = &mut s.counts[t.cell as usize];
-                s.order[*slot as usize] = i as u32;
-                *slot += 1;
+        let dst = SyncPtr(s.order.as_mut_ptr());
+        let scatter = |(k, slot): (usize, &mut [u32])| -> bool {
+            let dst = &dst;
+            let i0 = (k * chunk).min(n);
+            let i1 = ((k + 1) * chunk).min(n);
+            let mut identity = true;
+            for (i, t) in tet[i0..i1].iter().enumerate() {
+                if t.cell != GONE {
+                    let j = &mut slot[t.cell as usize];
+                    identity &= *j as usize == i0 + i;
+                    // SAFETY: the slots of all chunks are disjoint and below `kept` (each is
+                    // the destination of exactly one kept particle: a counting sort), so no
+                    // two writes alias and every write is inside `order`.
+                    unsafe { *dst.0.add(*j as usize) = (i0 + i) as u32 };
+                    *j += 1;
+                } else {
+                    identity = false;
+                }
             }
-        }
-        if kept == n && s.order.iter().enumerate().all(|(k, &i)| k as u32 == i) {
+            identity
+        };
+        let identity = if k_chunks == 1 {
+            scatter((0, &mut s.counts[..]))
+        } else {
+            s.counts
+                .par_chunks_mut(n_cells.max(1))
+                .enumerate()
+                .map(scatter)
+                .reduce(|| true, |a, b| a & b)
+        };
+        if identity && kept == n {
             return;
         }
         let order = &s.order;
-        gather(&mut self.position, order, &mut s.v3);
-        gather(&mut self.velocity, order, &mut s.v3);
-        gather(&mut self.tet, order, &mut s.tet);
-        gather(&mut self.species, order, &mut s.u);
-        gather(&mut self.erot, order, &mut s.f);
-        let st = self.vib_stride;
-        if st > 0 {
-            let old = &self.vib;
-            if kept < PAR_MIN {
-                s.u.clear();
-                for &i in order {
-                    s.u.extend_from_slice(&old[i as usize * st..(i as usize + 1) * st]);
-                }
-            } else {
-                s.u.resize(kept * st, 0);
-                s.u.par_chunks_mut(st)
-                    .zip(order.par_iter())
-                    .with_min_len(4096)
-                    .for_each(|(dst, &i)| {
-                        dst.copy_from_slice(&old[i as usize * st..(i as usize + 1) * st])
-                    });
-            }
-            std::mem::swap(&mut self.vib, &mut s.u);
+        gather_swap(&mut self.position, order, &mut s.pool);
+        gather_swap(&mut self.velocity, order, &mut s.pool);
+        gather_copy(&mut self.tet, 1, order, &mut s.pool);
+        gather_copy(&mut self.species, 1, order, &mut s.pool);
+        gather_copy(&mut self.erot, 1, order, &mut s.pool);
+        if self.vib_stride > 0 {
+            gather_copy(&mut self.vib, self.vib_stride, order, &mut s.pool);
         }
     }
 
@@ -152,27 +192,158 @@ impl Particles {
 /// scheduled, milliseconds on a loaded machine) than the copy itself (~0.1 ms per 64k x 24 B).
 const PAR_MIN: usize = 1 << 16;
 
-fn gather<T: Copy + Send + Sync + Default>(col: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
+/// The most chunks the counting passes of the sort are split into (each holds one count per
+/// cell).
+const MAX_SORT_CHUNKS: usize = 16;
+
+/// The destination array of the sort's scatter pass, shared by its chunks (which write
+/// disjoint slots).
+struct SyncPtr(*mut u32);
+// SAFETY: only used for the disjoint writes of `sort_by_cell`'s scatter pass.
+unsafe impl Sync for SyncPtr {}
+
+/// Gather a 24 B column through the pool: `col[k] = old col[order[k]]`, the pool keeping the
+/// old column.
+fn gather_swap(col: &mut Vec<Vec3>, order: &[u32], pool: &mut Vec<Vec3>) {
     let old = &*col;
     if order.len() < PAR_MIN {
-        scratch.clear();
-        scratch.extend(order.iter().map(|&i| old[i as usize]));
+        pool.clear();
+        pool.extend(order.iter().map(|&i| old[i as usize]));
     } else {
-        // After the first sort `scratch` is an old column at least this long: `resize` only
+        // After the first sort the pool is an old column at least this long: `resize` only
         // truncates (no fill pass).
-        scratch.resize(order.len(), T::default());
-        scratch
-            .par_iter_mut()
+        pool.resize(order.len(), Vec3::zeros());
+        pool.par_iter_mut()
             .zip(order.par_iter())
             .with_min_len(8192)
             .for_each(|(d, &i)| *d = old[i as usize]);
     }
-    std::mem::swap(col, scratch);
+    std::mem::swap(col, pool);
+}
+
+/// Column types that may be gathered through the pool: plain data, every bit pattern valid,
+/// alignment at most the pool's (8).
+trait Plain: Copy + Send + Sync {}
+impl Plain for Tet {}
+impl Plain for f64 {}
+impl Plain for u16 {}
+
+/// Gather a column of `stride` values per particle through the pool viewed as `[T]`, then copy
+/// the result back into the column (which keeps its allocation).
+fn gather_copy<T: Plain>(col: &mut Vec<T>, stride: usize, order: &[u32], pool: &mut Vec<Vec3>) {
+    const { assert!(std::mem::align_of::<T>() <= std::mem::align_of::<Vec3>()) };
+    let kept = order.len();
+    let len = kept * stride;
+    let words = (len * std::mem::size_of::<T>()).div_ceil(std::mem::size_of::<Vec3>());
+    if pool.len() < words {
+        pool.resize(words, Vec3::zeros());
+    }
+    // SAFETY: the pool holds at least `len` values of `T` (size checked above, alignment by the
+    // assertion); `T` is plain data, so the view is valid whatever the pool held, and it is
+    // written before it is read. The view ends before the pool is used again.
+    let view: &mut [T] =
+        unsafe { std::slice::from_raw_parts_mut(pool.as_mut_ptr() as *mut T, len) };
+    let old = &col[..];
+    if kept < PAR_MIN {
+        if stride == 1 {
+            for (d, &i) in view.iter_mut().zip(order) {
+                *d = old[i as usize];
+            }
+        } else {
+            for (d, &i) in view.chunks_exact_mut(stride).zip(order) {
+                d.copy_from_slice(&old[i as usize * stride..(i as usize + 1) * stride]);
+            }
+        }
+        col.truncate(len);
+        col.copy_from_slice(view);
+    } else {
+        if stride == 1 {
+            view.par_iter_mut()
+                .zip(order.par_iter())
+                .with_min_len(8192)
+                .for_each(|(d, &i)| *d = old[i as usize]);
+        } else {
+            view.par_chunks_mut(stride)
+                .zip(order.par_iter())
+                .with_min_len(8192)
+                .for_each(|(d, &i)| {
+                    d.copy_from_slice(&old[i as usize * stride..(i as usize + 1) * stride])
+                });
+        }
+        col.truncate(len);
+        col.par_chunks_mut(8192 * stride)
+            .zip(view.par_chunks(8192 * stride))
+            .for_each(|(d, s)| d.copy_from_slice(s));
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The parallel passes (a cloud above `PAR_MIN`, 1 to 5 threads, 3 vibrational levels)
+    /// give the permutation of a reference stable sort, and a second sort of the sorted cloud
+    /// changes nothing.
+    #[test]
+    fn parallel_sort_matches_a_stable_sort() {
+        let n = 3 * PAR_MIN + 17;
+        let n_cells = 5000;
+        let mut p = Particles::new(3);
+        let mut x = 12345u64;
+        for i in 0..n {
+            // A linear congruential sequence: cells in no order, some particles gone.
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let c = (x >> 33) as u32 % (n_cells as u32 + 50);
+            let cell = if c >= n_cells as u32 { GONE } else { c };
+            let f = i as f64;
+            p.push(
+                Vec3::new(f, -f, 2.0 * f),
+                Vec3::new(3.0 * f, f + 0.5, -f),
+                Tet {
+                    cell,
+                    face: i as u32,
+                    pt: 7,
+                },
+                (i % 65536) as u16,
+                0.25 * f,
+                &[i as u16, (i >> 16) as u16, 9],
+            );
+        }
+        let mut want: Vec<usize> = (0..n).filter(|&i| p.tet[i].cell != GONE).collect();
+        want.sort_by_key(|&i| p.tet[i].cell);
+        for threads in [1, 2, 5] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut q = p.clone();
+            let mut cs = Vec::new();
+            let mut s = SortScratch::default();
+            pool.install(|| q.sort_by_cell(n_cells, &mut cs, &mut s));
+            assert_eq!(q.len(), want.len());
+            for (k, &i) in want.iter().enumerate() {
+                assert_eq!(q.tet[k], p.tet[i]);
+                assert_eq!(q.position[k], p.position[i]);
+                assert_eq!(q.velocity[k], p.velocity[i]);
+                assert_eq!(q.species[k], p.species[i]);
+                assert_eq!(q.erot[k], p.erot[i]);
+                assert_eq!(q.vib[3 * k..3 * k + 3], p.vib[3 * i..3 * i + 3]);
+            }
+            for c in 0..n_cells {
+                for k in cs[c] as usize..cs[c + 1] as usize {
+                    assert_eq!(q.tet[k].cell as usize, c);
+                }
+            }
+            assert_eq!(cs[n_cells] as usize, want.len());
+            let before = q.clone();
+            pool.install(|| q.sort_by_cell(n_cells, &mut cs, &mut s));
+            assert_eq!(q.tet, before.tet);
+            assert_eq!(q.position, before.position);
+            assert_eq!(q.vib, before.vib);
+        }
+    }
 
     #[test]
     fn sort_is_stable_and_drops_gone() {

@@ -25,6 +25,10 @@ struct Scratch {
     order: Vec<u32>,
 }
 
+/// Up to this many candidates a cell finds partners by scanning the octants instead of sorting
+/// the molecules by octant.
+const SCAN_MAX_CANDIDATES: u64 = 4;
+
 thread_local! {
     static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
 }
@@ -121,8 +125,11 @@ impl CollisionModel {
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
             let Scratch { octant, order } = &mut *scratch;
-            // Octants about the cell centre (dsmcFoam: pos0(x) + 2 pos0(y) + 4 pos0(z)), and the
-            // molecules sorted by octant (counting sort).
+            // Octants about the cell centre (dsmcFoam: pos0(x) + 2 pos0(y) + 4 pos0(z)), and,
+            // for more than a few candidates, the molecules sorted by octant (counting sort).
+            // A partner is the `r`-th molecule of its octant in index order either way: the
+            // sorted list when it exists, else a scan of the octants (cheaper for the one or
+            // two candidates of a typical cell). Both give the same molecule.
             octant.clear();
             let mut start = [0u32; 9];
             for x in cell.position {
@@ -134,22 +141,42 @@ impl CollisionModel {
             for k in 0..8 {
                 start[k + 1] += start[k];
             }
-            order.clear();
-            order.resize(n, 0);
-            let mut fill = start;
-            for (i, &o) in octant.iter().enumerate() {
-                order[fill[o as usize] as usize] = i as u32;
-                fill[o as usize] += 1;
+            let sorted = candidates > SCAN_MAX_CANDIDATES;
+            if sorted {
+                order.clear();
+                order.resize(n, 0);
+                let mut fill = start;
+                for (i, &o) in octant.iter().enumerate() {
+                    order[fill[o as usize] as usize] = i as u32;
+                    fill[o as usize] += 1;
+                }
             }
+            // The `r`-th molecule (0-based, index order) of octant `o`.
+            let member = |o: u8, r: usize| -> usize {
+                if sorted {
+                    order[start[o as usize] as usize + r] as usize
+                } else {
+                    let mut left = r;
+                    for (i, &x) in octant.iter().enumerate() {
+                        if x == o {
+                            if left == 0 {
+                                return i;
+                            }
+                            left -= 1;
+                        }
+                    }
+                    unreachable!("octant {o} holds fewer than {} molecules", r + 1)
+                }
+            };
             let stride = cell.vib_stride;
             let mut accepted = 0u64;
             for _ in 0..candidates {
                 let p = rng.gen_range(0..n);
-                let o = octant[p] as usize;
-                let (lo, hi) = (start[o] as usize, start[o + 1] as usize);
+                let o = octant[p];
+                let (lo, hi) = (start[o as usize] as usize, start[o as usize + 1] as usize);
                 let q = if hi - lo > 1 {
                     loop {
-                        let q = order[rng.gen_range(lo..hi)] as usize;
+                        let q = member(o, rng.gen_range(lo..hi) - lo);
                         if q != p {
                             break q;
                         }
