@@ -610,7 +610,7 @@ impl Gas {
                     if hi - lo < 2 {
                         continue;
                     }
-                    let mut rng: Rng = stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64);
+                    let mut rng: Option<Rng> = None;
                     let cell = CellParticles {
                         position: &b.pos[lo..hi],
                         velocity: &mut b.vel[lo..hi],
@@ -620,8 +620,14 @@ impl Gas {
                         species: &b.sp[lo..hi],
                         cell_centre: centres[c],
                     };
-                    let k =
-                        model.collide_cell(species, cell, fnum / vols[c], ctx.dt, state, &mut rng);
+                    let k = model.collide_cell_with(
+                        species,
+                        cell,
+                        fnum / vols[c],
+                        ctx.dt,
+                        state,
+                        || rng.insert(stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64)),
+                    );
                     let n = hi - lo;
                     if worst.is_none() && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64 {
                         worst = Some((c, k, n));

@@ -78,6 +78,21 @@ impl CollisionModel {
         state: &mut CellCollisionState,
         rng: &mut Rng,
     ) -> u64 {
+        self.collide_cell_with(table, cell, weight_over_volume, dt, state, || rng)
+    }
+
+    /// [`CollisionModel::collide_cell`] with the cell's stream made by `rng` only when the cell
+    /// has a candidate pair (about a third of the cells of a gas at 10 molecules per cell have
+    /// none this step, and a keyed stream costs five 64-bit mixes). The draws are the same.
+    pub fn collide_cell_with<'r>(
+        &self,
+        table: &SpeciesTable,
+        cell: CellParticles,
+        weight_over_volume: f64,
+        dt: f64,
+        state: &mut CellCollisionState,
+        rng: impl FnOnce() -> &'r mut Rng,
+    ) -> u64 {
         if self.is_none() {
             return 0;
         }
@@ -122,6 +137,7 @@ impl CollisionModel {
         if candidates == 0 {
             return 0;
         }
+        let rng = rng();
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
             let Scratch { octant, order } = &mut *scratch;
