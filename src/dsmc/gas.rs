@@ -627,10 +627,13 @@ impl Gas {
                     let c = b.c0 + j;
                     let lo = cs[c] as usize - base;
                     let hi = cs[c + 1] as usize - base;
+                    // The next particles' velocities (the candidates of the next cells), which
+                    // the octant pass of this cell hides the memory latency of.
+                    prefetch_lines(&b.vel[hi.min(b.vel.len())..(hi + 16).min(b.vel.len())]);
                     if hi - lo < 2 {
                         continue;
                     }
-                    let mut rng: Rng = stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64);
+                    let mut rng: Option<Rng> = None;
                     let cell = CellParticles {
                         position: &b.pos[lo..hi],
                         velocity: &mut b.vel[lo..hi],
@@ -640,8 +643,14 @@ impl Gas {
                         species: &b.sp[lo..hi],
                         cell_centre: centres[c],
                     };
-                    let k =
-                        model.collide_cell(species, cell, fnum / vols[c], ctx.dt, state, &mut rng);
+                    let k = model.collide_cell_with(
+                        species,
+                        cell,
+                        fnum / vols[c],
+                        ctx.dt,
+                        state,
+                        || rng.insert(stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64)),
+                    );
                     let n = hi - lo;
                     if worst.is_none() && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64 {
                         worst = Some((c, k, n));
@@ -796,6 +805,26 @@ impl Gas {
     pub fn species(&self) -> &SpeciesTable {
         &self.props.species
     }
+}
+
+/// Ask the cache for the lines of `s` ahead of their use (a hint: no effect on the results).
+#[inline(always)]
+fn prefetch_lines<T>(s: &[T]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let p = s.as_ptr() as *const i8;
+        let bytes = std::mem::size_of_val(s);
+        let mut off = 0;
+        while off < bytes {
+            // SAFETY: a prefetch never faults and `p + off` is inside `s`.
+            unsafe {
+                std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.add(off))
+            };
+            off += 64;
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = s;
 }
 
 /// The cell sizes of [`Gas::cell_size`].
