@@ -12,9 +12,7 @@ use super::models::{CellCollisionState, CellParticles, SpeciesTable, KB};
 use super::particles::{Particles, SortScratch, GONE};
 use super::props::{BoundaryData, DsmcProperties, WallModel};
 use crate::foam::mesh_io::Vec3;
-use crate::mesh::boundary::PatchKind;
 use crate::mesh::geometry::{cross, dot};
-use crate::mesh::locate::Tet;
 use crate::mesh::track::{Outcome, TrackMesh};
 use crate::rng::{stream, Purpose, Rng};
 use crate::scene::{RunError, RunResult, StepContext};
@@ -175,16 +173,16 @@ impl Gas {
         let n_int = mesh.mesh.n_internal_faces();
         let nb = mesh.mesh.n_faces() - n_int;
         let ns = props.species.species.len();
-        let mut inflow_faces = Vec::new();
-        if props.inflow.is_some() {
-            for (pi, patch) in mesh.mesh.patches.iter().enumerate() {
-                if mesh.boundary.kinds[pi] == PatchKind::Outflow {
-                    inflow_faces.extend(
-                        (patch.start_face..patch.start_face + patch.n_faces).map(|f| f as u32),
-                    );
-                }
+        let mut bdata = bdata;
+        if !bdata.inflow.resolved {
+            // Built without `BoundaryData::with_inflow`: resolve here, and report a failure at
+            // the first inflow step (this constructor cannot fail).
+            match super::inflow::InflowFaces::resolve(&props, &mesh, &bdata.t, &bdata.u) {
+                Ok(i) => bdata.inflow = i,
+                Err(e) => bdata.inflow.error = Some(e.to_string()),
             }
         }
+        let inflow_faces = bdata.inflow.faces.clone();
         let n_in = inflow_faces.len();
         let stride = props.species.vib_stride;
         let mut g = Gas {
@@ -257,125 +255,29 @@ impl Gas {
         Ok(())
     }
 
-    /// FreeStream inflow (dsmcFoam's `FreeStream::inflow`, Bird 1994 eqs 4.22 and 12.5): the
-    /// number flux of each species through every face of every `patch` patch is accumulated and
-    /// its whole part inserted on the face, with the fractional part inserted with that
-    /// probability. The new particles are moved with the others in this step, each for a
-    /// uniformly random fraction of the step: molecules cross the face at uniformly distributed
-    /// times within the step. (dsmcFoam moves them the whole step, which puts every entering
-    /// molecule half a step ahead and biases the number in the domain low by dt / (2 x mean
-    /// residence time): 1 % in a box crossed in 50 steps, measured in tests/dsmc_inflow.rs.)
+    /// Inflow (src/dsmc/inflow.rs: FreeStream, NozzleInflow). The new particles are moved with
+    /// the others in this step, each for a uniformly random fraction of the step: molecules cross
+    /// the face at uniformly distributed times within the step. (dsmcFoam moves them the whole
+    /// step, which puts every entering molecule half a step ahead and biases the number in the
+    /// domain low by dt / (2 x mean residence time): 1 % in a box crossed in 50 steps, measured
+    /// in tests/dsmc_inflow.rs.)
     fn inflow(&mut self, ctx: &StepContext) -> RunResult<()> {
-        let Some(fs) = &self.props.inflow else {
+        if self.inflow_faces.is_empty() && self.bdata.inflow.error.is_none() {
             return Ok(());
-        };
-        let mesh = &*self.mesh;
-        let n_int = mesh.mesh.n_internal_faces();
-        let ns = self.props.species.species.len();
-        let sqrt_pi = std::f64::consts::PI.sqrt();
+        }
         self.inserted.clear();
         self.inserted_fraction.clear();
         self.first_inserted = self.p.len();
-        for (k, &f) in self.inflow_faces.iter().enumerate() {
-            let f = f as usize;
-            let b = f - n_int;
-            let area_v = mesh.geom.face_areas[f];
-            let fa = area_v.norm();
-            if fa <= 0.0 {
-                continue;
-            }
-            let n_in = -area_v / fa;
-            let temp = self.bdata.t[b];
-            let uf = self.bdata.u[b];
-            let mut rng = stream(ctx.seed, ctx.step, Purpose::GasInflow, f as u64);
-            let fc = mesh.geom.face_centres[f];
-            let pts = mesh.mesh.faces.get(f);
-            let t1v = fc - mesh.mesh.points[pts[0] as usize];
-            let t1 = t1v / t1v.norm();
-            let t2v = cross(&n_in, &t1);
-            let t2 = t2v / t2v.norm();
-            // Triangle (fc, p_i, p_i+1) area fractions, cumulative: the tets of the tracker.
-            let nt = pts.len();
-            let owner = mesh.mesh.owner[f];
-            for &(s, nd) in &fs.densities {
-                let sp = &self.props.species.species[s];
-                let mps = (2.0 * KB * temp / sp.mass).sqrt();
-                let s_cos = dot(&uf, &n_in) / mps;
-                let acc = &mut self.inflow_acc[k * ns + s];
-                *acc += fa
-                    * nd
-                    * ctx.dt
-                    * mps
-                    * ((-s_cos * s_cos).exp() + sqrt_pi * s_cos * (1.0 + erf(s_cos)))
-                    / (2.0 * sqrt_pi)
-                    / self.props.n_equivalent;
-                let mut ni = acc.max(0.0).floor();
-                if *acc - ni > rng.gen::<f64>() {
-                    ni += 1.0;
-                }
-                *acc -= ni;
-                let ca = s_cos + (s_cos * s_cos + 2.0).sqrt();
-                let cb = 0.5 * (1.0 + s_cos * (s_cos - (s_cos * s_cos + 2.0).sqrt()));
-                let scaling = if s_cos < -3.0 { s_cos.abs() + 1.0 } else { 3.0 };
-                let stride = self.props.species.vib_stride;
-                let mut vib = [0u16; 16];
-                for _ in 0..ni as u64 {
-                    // Triangle by area.
-                    let sel = rng.gen::<f64>();
-                    let mut cum = 0.0;
-                    let mut tri = nt - 1;
-                    for i in 0..nt {
-                        let a = mesh.mesh.points[pts[i] as usize];
-                        let c = mesh.mesh.points[pts[(i + 1) % nt] as usize];
-                        cum += 0.5 * cross(&(a - fc), &(c - fc)).norm() / fa;
-                        if cum >= sel {
-                            tri = i;
-                            break;
-                        }
-                    }
-                    let a = mesh.mesh.points[pts[tri] as usize];
-                    let c = mesh.mesh.points[pts[(tri + 1) % nt] as usize];
-                    let s1 = rng.gen::<f64>().sqrt();
-                    let t = rng.gen::<f64>();
-                    let x = fc * (1.0 - s1) + a * (s1 * (1.0 - t)) + c * (s1 * t);
-                    let un = loop {
-                        let th = scaling * (2.0 * rng.gen::<f64>() - 1.0);
-                        let un = th + s_cos;
-                        let p = if un < 0.0 {
-                            -1.0
-                        } else {
-                            2.0 * un / ca * (cb - th * th).exp()
-                        };
-                        if p >= rng.gen::<f64>() {
-                            break un;
-                        }
-                    };
-                    let sig = (KB * temp / sp.mass).sqrt();
-                    let g1: f64 = StandardNormal.sample(&mut rng);
-                    let g2: f64 = StandardNormal.sample(&mut rng);
-                    let u = (t1 * g1 + t2 * g2) * sig
-                        + t1 * dot(&t1, &uf)
-                        + t2 * dot(&t2, &uf)
-                        + n_in * (mps * un);
-                    let erot = sp.sample_rotational_energy(temp, &mut rng);
-                    sp.sample_vibrational_levels(temp, &mut rng, &mut vib[..stride]);
-                    // (0, 1]: a particle never stays exactly on the face.
-                    self.inserted_fraction.push(1.0 - rng.gen::<f64>());
-                    self.inserted.push(
-                        x,
-                        u,
-                        Tet {
-                            cell: owner,
-                            face: f as u32,
-                            pt: tri as u32,
-                        },
-                        s as u16,
-                        erot,
-                        &vib[..stride],
-                    );
-                }
-            }
-        }
+        super::inflow::inject(
+            &self.mesh,
+            &self.props.species,
+            self.props.n_equivalent,
+            &mut self.bdata.inflow,
+            &mut self.inflow_acc,
+            ctx,
+            &mut self.inserted,
+            &mut self.inserted_fraction,
+        )?;
         self.p.append(&self.inserted);
         Ok(())
     }
@@ -394,7 +296,7 @@ impl Gas {
         let n_int = mesh.mesh.n_internal_faces();
         let weight = self.props.n_equivalent / ctx.dt;
         let stride = species.vib_stride;
-        let first_new = if self.props.inflow.is_some() {
+        let first_new = if !self.inflow_faces.is_empty() {
             self.first_inserted.min(n)
         } else {
             n

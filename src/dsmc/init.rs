@@ -268,7 +268,7 @@ pub fn command(case_dir: &std::path::Path) -> RunResult<String> {
     let init = InitialiseDict::read(&case, &props)?;
     let rt = RunTime::start(&case)?;
     let start_dir = case.time_dir(rt.start_dir().unwrap_or(rt.name()));
-    let bdata = BoundaryData::read(&start_dir, &mesh)?;
+    let bdata = BoundaryData::read(&start_dir, &mesh)?.with_inflow(&props, &mesh)?;
     super::check_memory_for(&props, &mesh, &init)?;
     let (p, coll) = fill(&mesh, &props, &init, seed, rt.index().max(0) as u64);
     let n = p.len();

@@ -3,6 +3,7 @@
 
 pub mod collision;
 pub mod gas;
+pub mod inflow;
 pub mod init;
 pub mod io;
 pub mod models;
@@ -10,11 +11,11 @@ pub mod particles;
 pub mod props;
 pub mod species;
 pub mod verify;
+pub mod verify_inflow;
 
 use crate::foam::case::{Case, RunTime};
 use crate::foam::dict::{Dict, EntryKind};
 use crate::foam::error::{FoamError, Result};
-use crate::mesh::boundary::PatchKind;
 use crate::mesh::track::TrackMesh;
 use crate::rng::{stream, Purpose};
 use crate::scene::{Phase, RunError, RunResult, StepContext, WriteContext};
@@ -155,22 +156,11 @@ pub fn build_gas(case: &Case, mesh: &Arc<TrackMesh>, run_time: &RunTime) -> RunR
             "the start time directory does not exist (run dsmcInitialise first?)",
         )));
     }
-    let bdata = BoundaryData::read(&dir, mesh)?;
+    let bdata = BoundaryData::read(&dir, mesh)?.with_inflow(&props, mesh)?;
     let averaging = read_averaging(case)?;
     let ns = props.species.species.len();
     let stride = props.species.vib_stride;
-    let n_inflow = if props.inflow.is_some() {
-        mesh.mesh
-            .patches
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| mesh.boundary.kinds[*i] == PatchKind::Outflow)
-            .map(|(_, p)| p.n_faces)
-            .sum::<usize>()
-            * ns
-    } else {
-        0
-    };
+    let n_inflow = bdata.inflow.faces.len() * ns;
     if let Some(n) = particles_in(&dir) {
         check_memory(n, mesh, &dir)?;
     }
@@ -238,7 +228,7 @@ pub fn build_preview(
     };
     let seed = crate::run::run_seed(case)?;
     let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
-    let bdata = BoundaryData::read(&dir, mesh)?;
+    let bdata = BoundaryData::read(&dir, mesh)?.with_inflow(&props, mesh)?;
     let init = init::InitialiseDict::read(case, &props)?;
     check_memory_for(&props, mesh, &init)?;
     let (p, coll) = init::fill(mesh, &props, &init, seed, run_time.index().max(0) as u64);
@@ -449,7 +439,15 @@ impl Phase for GasPhase {
             }
         ));
         match &p.inflow {
-            None => out.push("  InflowBoundaryModel none".into()),
+            None => out.push(match &g.bdata.inflow.nozzle_patch {
+                None => "  InflowBoundaryModel none".into(),
+                Some(patch) => format!(
+                    "  InflowBoundaryModel NozzleInflow on patch {patch} ({} faces, {} profile \
+                     time(s))",
+                    g.inflow_faces.len(),
+                    g.bdata.inflow.profiles.len()
+                ),
+            }),
             Some(fs) => out.push(format!(
                 "  InflowBoundaryModel FreeStream on {} faces: {}",
                 g.inflow_faces.len(),

@@ -1,9 +1,10 @@
 //! constant/dsmcProperties in dsmcFoam v1912's schema, and the boundary data (`boundaryT`,
 //! `boundaryU`) of the start time.
 
+use super::inflow::{InflowFaces, NozzleInflow};
 use super::models::{CollisionModel, SpeciesTable};
 use crate::foam::dict::Dict;
-use crate::foam::error::{FoamError, Result};
+use crate::foam::error::{FoamError, Loc, Result};
 use crate::foam::field_io::VolField;
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::boundary::PatchKind;
@@ -26,13 +27,17 @@ pub const WALL_MODELS: &[&str] = &[
     "SpecularReflection",
     "MixedDiffuseSpecular",
 ];
-pub const INFLOW_MODELS: &[&str] = &["none", "FreeStream"];
+pub const INFLOW_MODELS: &[&str] = &["none", "FreeStream", "NozzleInflow"];
 
-/// `InflowBoundaryModel FreeStream`: number densities by species on every `patch`-type patch.
+/// `InflowBoundaryModel FreeStream`: number densities by species on every `patch`-type patch
+/// (dsmcFoam), or on those of the optional `patches (a b ..)` list (the other `patch` patches are
+/// then outflow only).
 #[derive(Clone, Debug)]
 pub struct FreeStream {
     /// (species index, number density m^-3).
     pub densities: Vec<(usize, f64)>,
+    /// `FreeStreamCoeffs/patches`: the inflow patches (name, where written); `None`: all.
+    pub patches: Option<Vec<(String, Loc)>>,
 }
 
 /// Everything constant/dsmcProperties says.
@@ -47,7 +52,10 @@ pub struct DsmcProperties {
     /// `Tref` of the collision model's coefficients (VHS reference temperature), K.
     pub t_ref: Option<f64>,
     pub wall: WallModel,
+    /// `InflowBoundaryModel FreeStream`.
     pub inflow: Option<FreeStream>,
+    /// `InflowBoundaryModel NozzleInflow` (src/dsmc/inflow.rs).
+    pub nozzle: Option<NozzleInflow>,
 }
 
 impl DsmcProperties {
@@ -99,8 +107,21 @@ impl DsmcProperties {
                 }
             }
         };
-        let inflow = match d.lookup_choice("InflowBoundaryModel", INFLOW_MODELS)? {
-            "none" => None,
+        let root = path
+            .parent()
+            .and_then(|c| c.parent())
+            .unwrap_or_else(|| Path::new("."));
+        let model = d.lookup_choice("InflowBoundaryModel", INFLOW_MODELS)?;
+        let nozzle = match model {
+            "NozzleInflow" => Some(NozzleInflow::from_dict(
+                d.sub_dict("NozzleInflowCoeffs")?,
+                &species,
+                root,
+            )?),
+            _ => None,
+        };
+        let inflow = match model {
+            "none" | "NozzleInflow" => None,
             _ => {
                 let c = d.sub_dict("FreeStreamCoeffs")?;
                 let nd = c.sub_dict("numberDensities")?;
@@ -143,7 +164,28 @@ impl DsmcProperties {
                         "FreeStream needs the number density of at least one species",
                     ));
                 }
-                Some(FreeStream { densities })
+                let patches = match c.get("patches") {
+                    None => None,
+                    Some(_) => {
+                        let v = c.value("patches")?;
+                        let mut list = Vec::new();
+                        for e in v.as_list().map_err(|e| e.with_key("patches"))?.iter() {
+                            let w = e.as_word().map_err(|x| x.with_key("patches"))?;
+                            list.push((w.to_string(), e.loc.clone()));
+                        }
+                        if list.is_empty() {
+                            return Err(FoamError::at_key(
+                                &v.loc,
+                                "patches",
+                                "an empty list: name the inflow patches, or leave `patches` out \
+                                 for every `patch` patch (dsmcFoam), or use \
+                                 `InflowBoundaryModel none`",
+                            ));
+                        }
+                        Some(list)
+                    }
+                };
+                Some(FreeStream { densities, patches })
             }
         };
         Ok(DsmcProperties {
@@ -155,6 +197,7 @@ impl DsmcProperties {
             t_ref,
             wall,
             inflow,
+            nozzle,
         })
     }
 }
@@ -167,6 +210,8 @@ pub struct BoundaryData {
     pub u: Vec<Vec3>,
     pub field_t: VolField,
     pub field_u: VolField,
+    /// The inflow faces and their state ([`BoundaryData::with_inflow`]).
+    pub inflow: InflowFaces,
 }
 
 impl BoundaryData {
@@ -226,7 +271,16 @@ impl BoundaryData {
             u,
             field_t: ft,
             field_u: fu,
+            inflow: InflowFaces::default(),
         })
+    }
+
+    /// Resolve the inflow of `props` on the mesh (which faces inject, and their number
+    /// densities, temperatures and velocities): errors for a patch that does not exist, profile
+    /// lengths that do not match the patch, radii outside the table ...
+    pub fn with_inflow(mut self, props: &DsmcProperties, mesh: &TrackMesh) -> Result<Self> {
+        self.inflow = InflowFaces::resolve(props, mesh, &self.t, &self.u)?;
+        Ok(self)
     }
 }
 
