@@ -45,6 +45,8 @@ pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
         ("vibrationalEquilibrium", "H2O equilibrium with three quantised vibrational modes (physics.md 8 row 3)", crate::dsmc::collision::verify::vibrational_equilibrium),
         ("haffCooling", "granular cooling under stochastic hard-sphere collisions vs Haff's law", crate::solid::verify::haff_cooling),
         ("inflowFlux", "FreeStream inflow keeps an open box at the free-stream density", crate::dsmc::verify::inflow_flux),
+        ("couette-fm", "free-molecular Couette shear stress between diffuse plates (physics.md 8 row 5)", crate::dsmc::verify_fm::couette_fm),
+        ("fourier-fm", "free-molecular Fourier heat flux between diffuse plates (physics.md 8 row 6)", crate::dsmc::verify_fm::fourier_fm),
         ("nozzleInflowFlux", "NozzleInflow number and normal-momentum flux per face and species vs the drifting Maxwellian", crate::dsmc::verify_inflow::nozzle_inflow_flux),
         ("sedimentation", "MPPIC settling column in vacuum (Snider 2001): bed top, kinematic fronts, max alpha, restitution", crate::solid::mppic::verify::verify),
     ]

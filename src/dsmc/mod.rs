@@ -11,6 +11,7 @@ pub mod particles;
 pub mod props;
 pub mod species;
 pub mod verify;
+pub mod verify_fm;
 pub mod verify_inflow;
 
 use crate::foam::case::{Case, RunTime};
