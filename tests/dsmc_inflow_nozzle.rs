@@ -539,3 +539,121 @@ fn bad_nozzle_input_names_the_file_line_and_key() {
     let e = check_fails(&RADIAL.replace("patch nozzle;", "patch walls;"), &[]);
     assert!(e.contains("of type wall"), "{e}");
 }
+
+#[test]
+fn axisymmetric_nozzle_faces_inject_through_their_surface_of_revolution() {
+    // A 2-D axisymmetric mesh (x axis, y radius, one cell thick in z), radial weighting 1 + 10 r/R:
+    // face k of the nozzle (x = 0, y in [y0, y1]) stands for the annulus pi (y1^2 - y0^2), and a
+    // simulator in its owner cell for w = 1 + 10 r_cell / R molecules per nEquivalentParticles.
+    let d = tempfile::tempdir().unwrap();
+    let c = d.path().join("c");
+    fs::create_dir_all(c.join("system")).unwrap();
+    fs::create_dir_all(c.join("constant")).unwrap();
+    fs::create_dir_all(c.join("0")).unwrap();
+    fs::write(
+        c.join("system/blockMeshDict"),
+        format!(
+            "{}scale 0.01;\nvertices ( (0 0 -0.05) (2 0 -0.05) (2 2 -0.05) (0 2 -0.05) (0 0 0.05) (2 0 0.05) (2 2 0.05) (0 2 0.05) );\n\
+             blocks ( hex (0 1 2 3 4 5 6 7) (2 4 1) simpleGrading (1 1 1) );\n\
+             boundary ( nozzle {{ type patch; faces ( (0 4 7 3) ); }}\n outer {{ type patch; faces ( (1 2 6 5) (3 7 6 2) ); }}\n\
+             axis {{ type symmetryPlane; faces ( (0 1 5 4) ); }}\n frontAndBack {{ type empty; faces ( (0 3 2 1) (4 5 6 7) ); }} );\n",
+            header("dictionary", "blockMeshDict")
+        ),
+    )
+    .unwrap();
+    fs::write(
+        c.join("constant/axisymmetricProperties"),
+        format!(
+            "{}radialExtent 0.02;\nmaxRadialWeightingFactor 10;\n",
+            header("dictionary", "axisymmetricProperties")
+        ),
+    )
+    .unwrap();
+    nozzle_case(&c.join("tmp"), "");
+    for f in ["system/controlDict", "system/dsmcInitialiseDict"] {
+        fs::copy(c.join("tmp").join(f), c.join(f)).unwrap();
+    }
+    let props = fs::read_to_string(c.join("tmp/constant/dsmcProperties")).unwrap().replace(
+        "BinaryCollisionModel none;\n",
+        "BinaryCollisionModel none;\nInflowBoundaryModel NozzleInflow;\nNozzleInflowCoeffs { patch nozzle; species (Ar); temperatureModel equilibrium; profile table; coordinate radius; origin (0 0 0); axis (1 0 0); table ( (0 1e20 300 (1000 0 0)) (0.02 1e20 300 (1000 0 0)) ); }\n",
+    );
+    fs::write(c.join("constant/dsmcProperties"), props).unwrap();
+    fs::write(
+        c.join("0/boundaryT"),
+        format!("{}dimensions [0 0 0 1 0 0 0];\ninternalField uniform 0;\nboundaryField {{ nozzle {{ type fixedValue; value uniform 300; }} outer {{ type fixedValue; value uniform 300; }} axis {{ type symmetryPlane; }} frontAndBack {{ type empty; }} }}\n", header("volScalarField", "boundaryT")),
+    )
+    .unwrap();
+    fs::write(
+        c.join("0/boundaryU"),
+        format!("{}dimensions [0 1 -1 0 0 0 0];\ninternalField uniform (0 0 0);\nboundaryField {{ nozzle {{ type fixedValue; value uniform (0 0 0); }} outer {{ type fixedValue; value uniform (0 0 0); }} axis {{ type symmetryPlane; }} frontAndBack {{ type empty; }} }}\n", header("volVectorField", "boundaryU")),
+    )
+    .unwrap();
+    fs::remove_dir_all(c.join("tmp")).unwrap();
+    let (mut inf, mesh) = resolve(&c).unwrap();
+    assert!(mesh.axi.is_some());
+    assert_eq!(inf.faces.len(), 4);
+    let (n_eq, dt, steps) = (1e11, 1e-6, 2000u64);
+    let ns = 1;
+    let mut acc = vec![0.0; inf.faces.len() * ns];
+    let species = rarefoam::dsmc::props::DsmcProperties::read_case(&c)
+        .unwrap()
+        .unwrap()
+        .species;
+    let mut out = rarefoam::dsmc::particles::Particles::new(species.vib_stride);
+    let mut frac = Vec::new();
+    let nf = inf.faces.len();
+    let (mut count, mut sum_y, mut sum_y2) = (vec![0.0; nf], vec![0.0; nf], vec![0.0; nf]);
+    for step in 1..=steps {
+        out.clear();
+        frac.clear();
+        let ctx = rarefoam::scene::StepContext {
+            seed: 9,
+            step,
+            time: (step - 1) as f64 * dt,
+            dt,
+        };
+        inflow::inject(
+            &mesh, &species, n_eq, &mut inf, &mut acc, &ctx, &mut out, &mut frac,
+        )
+        .unwrap();
+        for i in 0..out.len() {
+            let k = inf
+                .faces
+                .iter()
+                .position(|&f| f == out.tet[i].face)
+                .unwrap();
+            count[k] += 1.0;
+            sum_y[k] += out.position[i].y;
+            sum_y2[k] += out.position[i].y * out.position[i].y;
+        }
+    }
+    let m: f64 = 66.3e-27;
+    let sigma = (KB * 300.0 / m).sqrt();
+    let (m1, _) = half_moments(1000.0, sigma);
+    for (k, &f) in inf.faces.iter().enumerate() {
+        let f = f as usize;
+        let (mut y0, mut y1) = (f64::INFINITY, 0.0f64);
+        for &p in mesh.mesh.faces.get(f) {
+            y0 = y0.min(mesh.mesh.points[p as usize].y);
+            y1 = y1.max(mesh.mesh.points[p as usize].y);
+        }
+        let owner = mesh.mesh.owner[f] as usize;
+        let w = 1.0 + 10.0 * mesh.geom.cell_centres[owner].y / 0.02;
+        let annulus = std::f64::consts::PI * (y1 * y1 - y0 * y0);
+        let e = 1e20 * m1 * annulus * dt * steps as f64 / (n_eq * w);
+        let n = count[k];
+        assert!(
+            (n - e).abs() < 2.0,
+            "face {k}: {n} molecules, expected {e} (annulus {annulus:e}, w {w})"
+        );
+        // Entry radius: density ~ y on [y0, y1].
+        let mean_y = 2.0 / 3.0 * (y1.powi(3) - y0.powi(3)) / (y1 * y1 - y0 * y0);
+        let my = sum_y[k] / n;
+        let sd = (sum_y2[k] / n - my * my).sqrt();
+        let z = (my - mean_y) / (sd / n.sqrt());
+        eprintln!(
+            "face {k}: N {n} E {e:.1}; mean entry radius {my:.6e} vs {mean_y:.6e} (z {z:.2})"
+        );
+        assert!(z.abs() < 4.0, "face {k}: entry radius z {z}");
+    }
+}
