@@ -21,8 +21,7 @@ fn nozzle_faces_inject_the_maxwellian_flux_of_their_own_state() {
     let d = tempfile::tempdir().unwrap();
     let t = nozzle_flux_run(&d.path().join("c"), 2.5e11, 1e-6, 400).unwrap();
     let mut worst = 0.0f64;
-    for k in 0..4 {
-        let (_, _, tt, trot, u) = FACES[k];
+    for (k, &(_, _, tt, trot, u)) in FACES.iter().enumerate() {
         for (s, m) in [M_AR, M_N2].into_iter().enumerate() {
             let j = k * 2 + s;
             let (n, e) = (t.count[j], t.expected[j]);

@@ -624,7 +624,7 @@ fn check_times(t: &[f64], loc: &Loc) -> Result<()> {
         ));
     }
     for i in 1..t.len() {
-        if !(t[i] > t[i - 1]) {
+        if t[i].partial_cmp(&t[i - 1]) != Some(std::cmp::Ordering::Greater) {
             return Err(err(
                 loc,
                 "times",
@@ -818,6 +818,36 @@ impl InflowFaces {
         Ok(me)
     }
 
+    /// Simulators entering per step of length `dt` with the faces' state now (for reports).
+    pub fn simulators_per_step(
+        &self,
+        mesh: &TrackMesh,
+        species: &SpeciesTable,
+        n_equivalent: f64,
+        dt: f64,
+    ) -> f64 {
+        let ns = species.species.len();
+        let mut total = 0.0;
+        for (k, &f) in self.faces.iter().enumerate() {
+            let f = f as usize;
+            let a = mesh.geom.face_areas[f];
+            if a.norm() <= 0.0 {
+                continue;
+            }
+            let n_in = -a / a.norm();
+            let (fa, _) = flux_area(mesh, f);
+            for (s, sp) in species.species.iter().enumerate() {
+                let nd = self.now.n[k * ns + s];
+                if nd > 0.0 {
+                    let mps = (2.0 * KB * self.now.t[k][0] / sp.mass).sqrt();
+                    total += fa * number_flux(nd, mps, dot(&self.now.u[k], &n_in) / mps) * dt
+                        / n_equivalent;
+                }
+            }
+        }
+        total
+    }
+
     /// Set [`InflowFaces::now`] for the step starting at `time` of length `dt` (nozzle profiles:
     /// linear in time at the middle of the step).
     pub fn update(&mut self, time: f64, dt: f64) -> RunResult<()> {
@@ -942,7 +972,7 @@ fn resolve_profile(
                                 ),
                             )
                         })?;
-                        let ax = if mesh.axi.is_some() { Vec3::x() } else { *axis };
+                        let ax = *axis;
                         let u = ax * row.u.x + er * row.u.y + es * row.u.z;
                         (row, u)
                     }
@@ -1021,14 +1051,14 @@ fn resolve_profile(
             };
             for (j, &s) in nz.species.iter().enumerate() {
                 let v = values(&names.n[j], 1)?;
-                for k in 0..nf {
-                    if v[k] < 0.0 {
+                for (k, &x) in v.iter().enumerate() {
+                    if x < 0.0 {
                         return Err(bad(
                             &names.n[j],
-                            format!("face {k}: negative number density {}", v[k]),
+                            format!("face {k}: negative number density {x}"),
                         ));
                     }
-                    st.n[k * ns + s] = v[k];
+                    st.n[k * ns + s] = x;
                 }
             }
             for k in 0..nf {
@@ -1043,14 +1073,14 @@ fn resolve_profile(
             }
             for m in 0..3 {
                 let v = values(&names.t[m], 1)?;
-                for k in 0..nf {
-                    if v[k] <= 0.0 {
+                for (k, &x) in v.iter().enumerate() {
+                    if x <= 0.0 {
                         return Err(bad(
                             &names.t[m],
-                            format!("face {k}: the temperature must be positive, not {}", v[k]),
+                            format!("face {k}: the temperature must be positive, not {x}"),
                         ));
                     }
-                    st.t[k][m] = v[k];
+                    st.t[k][m] = x;
                 }
             }
             let v = values(&names.u, 3)?;
@@ -1125,7 +1155,7 @@ pub fn flux_area(mesh: &TrackMesh, f: usize) -> (f64, f64) {
         ymax = ymax.max(p.y);
     }
     let h = zhi - zlo;
-    if !(h > 0.0) {
+    if h.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         // A front/back face (normal to z) cannot be an inflow face of the axisymmetric mode.
         return (0.0, ymax);
     }

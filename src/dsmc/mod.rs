@@ -444,9 +444,15 @@ impl Phase for GasPhase {
                 None => "  InflowBoundaryModel none".into(),
                 Some(patch) => format!(
                     "  InflowBoundaryModel NozzleInflow on patch {patch} ({} faces, {} profile \
-                     time(s))",
+                     time(s)): {:.1} simulators enter per step (first profile)",
                     g.inflow_faces.len(),
-                    g.bdata.inflow.profiles.len()
+                    g.bdata.inflow.profiles.len(),
+                    g.bdata.inflow.simulators_per_step(
+                        &g.mesh,
+                        &p.species,
+                        p.n_equivalent,
+                        g.last_dt
+                    )
                 ),
             }),
             Some(fs) => out.push(format!(
