@@ -656,3 +656,74 @@ fn axisymmetric_nozzle_faces_inject_through_their_surface_of_revolution() {
         assert!(z.abs() < 4.0, "face {k}: entry radius z {z}");
     }
 }
+
+#[test]
+fn the_nozzle_slot_tutorial_starts_and_its_exit_cells_carry_the_table() {
+    // tutorials/dsmc/nozzleSlot for 60 steps (the jet front is 9 mm from the exit): the exit
+    // cells' density is the table's within the statistics of one window.
+    let d = tempfile::tempdir().unwrap();
+    let c = d.path().join("nozzleSlot");
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tutorials/dsmc/nozzleSlot");
+    fs::create_dir_all(c.join("0")).unwrap();
+    for sub in ["system", "constant", "0"] {
+        fs::create_dir_all(c.join(sub)).unwrap();
+        for e in fs::read_dir(src.join(sub)).unwrap() {
+            let e = e.unwrap();
+            if e.file_type().unwrap().is_file() {
+                fs::copy(e.path(), c.join(sub).join(e.file_name())).unwrap();
+            }
+        }
+    }
+    let cd = fs::read_to_string(c.join("system/controlDict")).unwrap();
+    let cd = cd
+        .replace("endTime         1e-4;", "endTime         3e-6;")
+        .replace("writeInterval   2e-5;", "writeInterval   3e-6;")
+        .replace("restartTime     8e-5;", "restartTime     1.5e-6;")
+        .replace("writeFormat     binary;", "writeFormat     ascii;");
+    fs::write(c.join("system/controlDict"), cd).unwrap();
+    for args in [
+        &["blockMesh"][..],
+        &["check"],
+        &["dsmcInitialise"],
+        &["run"],
+    ] {
+        let (ok, t) = run(&c, args);
+        assert!(ok, "{args:?}: {t}");
+        if args[0] == "check" {
+            assert!(
+                t.contains("NozzleInflow on patch nozzle (16 faces, 1 profile time(s))"),
+                "{t}"
+            );
+        }
+    }
+    let t = fs::read_to_string(c.join("3e-06/rhoNMean")).unwrap();
+    let i = t.find("internalField").unwrap();
+    let body = &t[i..];
+    let open = body.find("(\n").unwrap();
+    let vals: Vec<f64> = body[open + 2..]
+        .lines()
+        .take(2400)
+        .map(|l| l.trim().parse().unwrap())
+        .collect();
+    // Cells of block A are numbered x fastest (40 per row); the exit column is i = 39, rows
+    // j = 0..8 (r < 4.5 mm, where the table says 2e21 within 0.5 %).
+    let exit: Vec<f64> = (0..9).map(|j| vals[j * 40 + 39]).collect();
+    let mean = exit.iter().sum::<f64>() / exit.len() as f64;
+    // In vacuum the exit cells hold only molecules that entered: at the exit's s = U/c_mp = 7.4
+    // practically every molecule of the drifting Maxwellian moves inwards (erfc(7.4) ~ 1e-25),
+    // so their density is the table's n. Statistics: N = 25 simulators per cell, 9 cells; a
+    // molecule crosses a 0.5 mm cell in 3.3 steps, so the 30 averaged steps hold about 9
+    // independent fillings: sigma = 1/sqrt(9 x 9 x N) (Poisson, an upper bound: the inflow count
+    // itself is kept within 1 of its expectation); the tolerance is 4 sigma (8.9 %).
+    let per_cell: f64 = 2e21 * 0.5e-3 * 0.5e-3 * 0.5e-3 / 1e10;
+    let tol = 4.0 / (81.0 * per_cell).sqrt();
+    eprintln!(
+        "exit density {mean:e}: {:.2} % off, tolerance {:.2} % ({per_cell:.0} per cell)",
+        (mean / 2e21 - 1.0) * 100.0,
+        tol * 100.0
+    );
+    assert!(
+        (mean / 2e21 - 1.0).abs() < tol,
+        "exit density {mean:e} ({exit:?})"
+    );
+}
