@@ -44,6 +44,8 @@ pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
         ("rotationalRelaxation", "Larsen-Borgnakke rotational relaxation rate, zeta 3, omega 1, Z 5 (physics.md 8 row 2)", crate::dsmc::collision::verify::rotational_relaxation),
         ("vibrationalEquilibrium", "H2O equilibrium with three quantised vibrational modes (physics.md 8 row 3)", crate::dsmc::collision::verify::vibrational_equilibrium),
         ("haffCooling", "granular cooling under stochastic hard-sphere collisions vs Haff's law", crate::solid::verify::haff_cooling),
+        ("axisymCollisionRate", "NTC collision rate with radial weighting factor 10 in the axisymmetric mode vs kinetic theory (physics.md 6.1, 7.2)", crate::dsmc::verify_axisym::verify_collision_rate),
+        ("axisymUniform", "a stationary gas in an axisymmetric cylinder with radial weighting stays uniform per unit volume of revolution", crate::dsmc::verify_axisym::verify_uniform),
         ("inflowFlux", "FreeStream inflow keeps an open box at the free-stream density", crate::dsmc::verify::inflow_flux),
         ("sedimentation", "MPPIC settling column in vacuum (Snider 2001): bed top, kinematic fronts, max alpha, restitution", crate::solid::mppic::verify::verify),
     ]

@@ -160,6 +160,9 @@ pub struct Gas {
     inserted_fraction: Vec<f64>,
     first_inserted: usize,
     step_collisions: Vec<u64>,
+    /// The axisymmetric mode's factors (the 3-D ones without it): volumes and areas of
+    /// revolution, radial weights, the clone lists of the move (`super::axisym`).
+    pub axi: super::axisym::AxiGas,
 }
 
 impl Gas {
@@ -187,7 +190,9 @@ impl Gas {
         }
         let n_in = inflow_faces.len();
         let stride = props.species.vib_stride;
+        let axi = super::axisym::AxiGas::new(&mesh, props.n_equivalent);
         let mut g = Gas {
+            axi,
             mesh,
             bdata,
             p,
@@ -287,6 +292,11 @@ impl Gas {
             let n_in = -area_v / fa;
             let temp = self.bdata.t[b];
             let uf = self.bdata.u[b];
+            // Flux area (of revolution in the axisymmetric mode) and the owner's weight.
+            let (flux_area, w_owner) = (
+                self.axi.bface_area[b],
+                self.axi.w(mesh.mesh.owner[f] as usize),
+            );
             let mut rng = stream(ctx.seed, ctx.step, Purpose::GasInflow, f as u64);
             let fc = mesh.geom.face_centres[f];
             let pts = mesh.mesh.faces.get(f);
@@ -302,13 +312,13 @@ impl Gas {
                 let mps = (2.0 * KB * temp / sp.mass).sqrt();
                 let s_cos = dot(&uf, &n_in) / mps;
                 let acc = &mut self.inflow_acc[k * ns + s];
-                *acc += fa
+                *acc += flux_area
                     * nd
                     * ctx.dt
                     * mps
                     * ((-s_cos * s_cos).exp() + sqrt_pi * s_cos * (1.0 + erf(s_cos)))
                     / (2.0 * sqrt_pi)
-                    / self.props.n_equivalent;
+                    / (self.props.n_equivalent * w_owner);
                 let mut ni = acc.max(0.0).floor();
                 if *acc - ni > rng.gen::<f64>() {
                     ni += 1.0;
@@ -320,24 +330,31 @@ impl Gas {
                 let stride = self.props.species.vib_stride;
                 let mut vib = [0u16; 16];
                 for _ in 0..ni as u64 {
-                    // Triangle by area.
-                    let sel = rng.gen::<f64>();
-                    let mut cum = 0.0;
-                    let mut tri = nt - 1;
-                    for i in 0..nt {
-                        let a = mesh.mesh.points[pts[i] as usize];
-                        let c = mesh.mesh.points[pts[(i + 1) % nt] as usize];
-                        cum += 0.5 * cross(&(a - fc), &(c - fc)).norm() / fa;
-                        if cum >= sel {
-                            tri = i;
-                            break;
+                    // Uniform on the face (the axisymmetric mode keeps a point with
+                    // probability y / y_max: uniform over the surface of revolution).
+                    let (x, tri) = loop {
+                        // Triangle by area.
+                        let sel = rng.gen::<f64>();
+                        let mut cum = 0.0;
+                        let mut tri = nt - 1;
+                        for i in 0..nt {
+                            let a = mesh.mesh.points[pts[i] as usize];
+                            let c = mesh.mesh.points[pts[(i + 1) % nt] as usize];
+                            cum += 0.5 * cross(&(a - fc), &(c - fc)).norm() / fa;
+                            if cum >= sel {
+                                tri = i;
+                                break;
+                            }
                         }
-                    }
-                    let a = mesh.mesh.points[pts[tri] as usize];
-                    let c = mesh.mesh.points[pts[(tri + 1) % nt] as usize];
-                    let s1 = rng.gen::<f64>().sqrt();
-                    let t = rng.gen::<f64>();
-                    let x = fc * (1.0 - s1) + a * (s1 * (1.0 - t)) + c * (s1 * t);
+                        let a = mesh.mesh.points[pts[tri] as usize];
+                        let c = mesh.mesh.points[pts[(tri + 1) % nt] as usize];
+                        let s1 = rng.gen::<f64>().sqrt();
+                        let t = rng.gen::<f64>();
+                        let x = fc * (1.0 - s1) + a * (s1 * (1.0 - t)) + c * (s1 * t);
+                        if !self.axi.active || self.axi.accept_radius(b, &x, rng.gen()) {
+                            break (x, tri);
+                        }
+                    };
                     let un = loop {
                         let th = scaling * (2.0 * rng.gen::<f64>() - 1.0);
                         let un = th + s_cos;
@@ -387,6 +404,12 @@ impl Gas {
         if self.hits.len() < n_chunks {
             self.hits.resize_with(n_chunks, Vec::new);
         }
+        // Radial weighting: per chunk, the simulators to clone (`super::axisym`).
+        self.axi.clear_clones(n_chunks);
+        let weighted = self.axi.weighted;
+        let cell_w = &self.axi.weight;
+        let bface_area = &self.axi.bface_area;
+        let clone_lists = &mut self.axi.clones[..n_chunks];
         let mesh = &*self.mesh;
         let species = &self.props.species;
         let wall = self.props.wall;
@@ -415,97 +438,125 @@ impl Gas {
             .zip(p.erot.par_chunks_mut(CHUNK))
             .zip(vib_chunks.into_par_iter())
             .zip(self.hits[..n_chunks].par_iter_mut())
+            .zip(clone_lists.par_iter_mut())
             .enumerate()
-            .try_for_each(|(k, ((((((xs, us), tets), sps), ers), vibs), hits))| {
-                hits.clear();
-                let mut rng = stream(ctx.seed, ctx.step, Purpose::GasWall, k as u64);
-                for i in 0..xs.len() {
-                    let id = k * CHUNK + i;
-                    let mut frac = if id >= first_new {
-                        new_fraction[id - first_new]
-                    } else {
-                        1.0
-                    };
-                    let mut n_hits = 0usize;
-                    loop {
-                        let (out, _) =
-                            mesh.track(&mut xs[i], &mut us[i], &mut tets[i], ctx.dt, frac, id)?;
-                        match out {
-                            Outcome::Done => break,
-                            Outcome::Left { .. } => {
-                                tets[i].cell = GONE;
-                                break;
-                            }
-                            Outcome::Wall { face, fraction, .. } => {
-                                n_hits += 1;
-                                if n_hits > MAX_WALL_HITS {
-                                    return Err(RunError::Watchdog {
-                                        phase: "gas",
-                                        time: ctx.time,
-                                        step: ctx.step,
-                                        message: format!(
+            .try_for_each(
+                |(k, (((((((xs, us), tets), sps), ers), vibs), hits), clones))| {
+                    hits.clear();
+                    let mut rng = stream(ctx.seed, ctx.step, Purpose::GasWall, k as u64);
+                    // Clone/delete draws: one per simulator that changed cell, in chunk order.
+                    let mut rw_rng = stream(ctx.seed, ctx.step, Purpose::RadialWeighting, k as u64);
+                    for i in 0..xs.len() {
+                        let id = k * CHUNK + i;
+                        // The cell (and weight) the simulator had at the start of the step.
+                        let c_old = tets[i].cell as usize;
+                        let mut frac = if id >= first_new {
+                            new_fraction[id - first_new]
+                        } else {
+                            1.0
+                        };
+                        let mut n_hits = 0usize;
+                        loop {
+                            let (out, _) =
+                                mesh.track(&mut xs[i], &mut us[i], &mut tets[i], ctx.dt, frac, id)?;
+                            match out {
+                                Outcome::Done => break,
+                                Outcome::Left { .. } => {
+                                    tets[i].cell = GONE;
+                                    break;
+                                }
+                                Outcome::Wall { face, fraction, .. } => {
+                                    n_hits += 1;
+                                    if n_hits > MAX_WALL_HITS {
+                                        return Err(RunError::Watchdog {
+                                            phase: "gas",
+                                            time: ctx.time,
+                                            step: ctx.step,
+                                            message: format!(
                                             "particle {id} hit walls {n_hits} times in one step \
                                              near ({} {} {}) (face {face})",
                                             xs[i].x, xs[i].y, xs[i].z
                                         ),
-                                        cause: "a wall face that is not planar or a corner \
+                                            cause: "a wall face that is not planar or a corner \
                                                 that traps the particle; check the mesh"
-                                            .into(),
+                                                .into(),
+                                        });
+                                    }
+                                    frac = fraction;
+                                    let f = face as usize;
+                                    let b = f - n_int;
+                                    let sp = &species.species[sps[i] as usize];
+                                    let av = mesh.geom.face_areas[f];
+                                    let fa = av.norm();
+                                    let nw = av / fa;
+                                    let v = &mut vibs[i * stride..(i + 1) * stride];
+                                    let pre_e = 0.5 * sp.mass * us[i].norm_squared()
+                                        + ers[i]
+                                        + sp.vibrational_energy(v);
+                                    let pre_m = us[i] * sp.mass;
+                                    let diffuse = match wall {
+                                        WallModel::MaxwellianThermal => true,
+                                        WallModel::Specular => false,
+                                        WallModel::Mixed { diffuse_fraction } => {
+                                            diffuse_fraction > rng.gen::<f64>()
+                                        }
+                                    };
+                                    if diffuse {
+                                        let tw = bdata.t[b];
+                                        let (t1, t2) = tangents(&nw);
+                                        let sig = (KB * tw / sp.mass).sqrt();
+                                        let g1: f64 = StandardNormal.sample(&mut rng);
+                                        let g2: f64 = StandardNormal.sample(&mut rng);
+                                        let un = (-2.0 * (1.0 - rng.gen::<f64>()).max(1e-300).ln())
+                                            .sqrt();
+                                        us[i] = (t1 * g1 + t2 * g2 - nw * un) * sig + bdata.u[b];
+                                        ers[i] = sp.sample_rotational_energy(tw, &mut rng);
+                                        sp.sample_vibrational_levels(tw, &mut rng, v);
+                                    } else {
+                                        let un = dot(&us[i], &nw);
+                                        if un > 0.0 {
+                                            us[i] -= nw * (2.0 * un);
+                                        }
+                                    }
+                                    let post_e = 0.5 * sp.mass * us[i].norm_squared()
+                                        + ers[i]
+                                        + sp.vibrational_energy(v);
+                                    let post_m = us[i] * sp.mass;
+                                    // Fn w / (dt A): the simulator's weight over the face's area
+                                    // (of revolution, in the axisymmetric mode).
+                                    let w = weight * cell_w[c_old] / bface_area[b];
+                                    hits.push(WallHit {
+                                        bface: b as u32,
+                                        dq: w * (pre_e - post_e),
+                                        dfd: (pre_m - post_m) * w,
                                     });
                                 }
-                                frac = fraction;
-                                let f = face as usize;
-                                let b = f - n_int;
-                                let sp = &species.species[sps[i] as usize];
-                                let av = mesh.geom.face_areas[f];
-                                let fa = av.norm();
-                                let nw = av / fa;
-                                let v = &mut vibs[i * stride..(i + 1) * stride];
-                                let pre_e = 0.5 * sp.mass * us[i].norm_squared()
-                                    + ers[i]
-                                    + sp.vibrational_energy(v);
-                                let pre_m = us[i] * sp.mass;
-                                let diffuse = match wall {
-                                    WallModel::MaxwellianThermal => true,
-                                    WallModel::Specular => false,
-                                    WallModel::Mixed { diffuse_fraction } => {
-                                        diffuse_fraction > rng.gen::<f64>()
-                                    }
-                                };
-                                if diffuse {
-                                    let tw = bdata.t[b];
-                                    let (t1, t2) = tangents(&nw);
-                                    let sig = (KB * tw / sp.mass).sqrt();
-                                    let g1: f64 = StandardNormal.sample(&mut rng);
-                                    let g2: f64 = StandardNormal.sample(&mut rng);
-                                    let un =
-                                        (-2.0 * (1.0 - rng.gen::<f64>()).max(1e-300).ln()).sqrt();
-                                    us[i] = (t1 * g1 + t2 * g2 - nw * un) * sig + bdata.u[b];
-                                    ers[i] = sp.sample_rotational_energy(tw, &mut rng);
-                                    sp.sample_vibrational_levels(tw, &mut rng, v);
-                                } else {
-                                    let un = dot(&us[i], &nw);
-                                    if un > 0.0 {
-                                        us[i] -= nw * (2.0 * un);
-                                    }
+                            }
+                        }
+                        if weighted {
+                            let c_new = tets[i].cell;
+                            if c_new != GONE && c_new as usize != c_old {
+                                let ratio = cell_w[c_old] / cell_w[c_new as usize];
+                                match crate::mesh::axisym::copies(ratio, rw_rng.gen()) {
+                                    0 => tets[i].cell = GONE,
+                                    1 => {}
+                                    m => clones.push((i as u32, (m - 1) as u32)),
                                 }
-                                let post_e = 0.5 * sp.mass * us[i].norm_squared()
-                                    + ers[i]
-                                    + sp.vibrational_energy(v);
-                                let post_m = us[i] * sp.mass;
-                                let w = weight / fa;
-                                hits.push(WallHit {
-                                    bface: b as u32,
-                                    dq: w * (pre_e - post_e),
-                                    dfd: (pre_m - post_m) * w,
-                                });
                             }
                         }
                     }
-                }
-                Ok(())
-            });
+                    Ok(())
+                },
+            );
         res?;
+        if weighted {
+            super::axisym::append_clones(
+                &mut self.p,
+                &self.axi.clones[..n_chunks],
+                CHUNK,
+                &self.mesh,
+            );
+        }
         self.wall_q.fill(0.0);
         self.wall_fd.fill(Vec3::zeros());
         for h in self.hits[..n_chunks].iter().flatten() {
@@ -590,8 +641,9 @@ impl Gas {
         }
         let model = &self.props.collision;
         let species = &self.props.species;
-        let fnum = self.props.n_equivalent;
-        let vols = &self.mesh.geom.cell_volumes;
+        // Fn w_c / V_c: the cell's real molecules per simulator over its volume (of
+        // revolution, in the axisymmetric mode; `super::axisym`).
+        let real_per_volume = &self.axi.real_per_volume;
         let centres = &self.mesh.geom.cell_centres;
         // The first cell (lowest index, whatever the threads) whose pair count explodes.
         let exploded = blocks
@@ -617,8 +669,14 @@ impl Gas {
                         species: &b.sp[lo..hi],
                         cell_centre: centres[c],
                     };
-                    let k =
-                        model.collide_cell(species, cell, fnum / vols[c], ctx.dt, state, &mut rng);
+                    let k = model.collide_cell(
+                        species,
+                        cell,
+                        real_per_volume[c],
+                        ctx.dt,
+                        state,
+                        &mut rng,
+                    );
                     let n = hi - lo;
                     if worst.is_none() && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64 {
                         worst = Some((c, k, n));

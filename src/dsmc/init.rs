@@ -195,6 +195,29 @@ where
                 state(c, &mut st);
                 let mut rng = stream(seed, step, Purpose::Initialise, c as u64);
                 let cc = mesh.geom.cell_centres[c];
+                // Axisymmetric mode: each tet holds n V_rev(tet) / (Fn w_c) simulators, V_rev(tet)
+                // = the cell's volume of revolution shared by the tets' y moments (exact:
+                // int y dV = vol ybar), placed with a density proportional to y.
+                let axi = mesh.axi.as_ref().map(|a| {
+                    let mut moment = 0.0;
+                    for &f in mesh.cells.get(c) {
+                        let fc = mesh.geom.face_centres[f as usize];
+                        let pts = mesh.mesh.faces.get(f as usize);
+                        let n = pts.len();
+                        for i in 0..n {
+                            let pa = mesh.mesh.points[pts[i] as usize];
+                            let pb = mesh.mesh.points[pts[(i + 1) % n] as usize];
+                            let vol = ((fc - cc).cross(&(pa - cc))).dot(&(pb - cc)).abs() / 6.0;
+                            moment += super::axisym::tet_y_moment(&cc, &fc, &pa, &pb, vol);
+                        }
+                    }
+                    let scale = if moment > 0.0 {
+                        a.cell_volumes[c] / moment
+                    } else {
+                        0.0
+                    };
+                    (scale, props.n_equivalent * mesh.radial_weight(c))
+                });
                 for &f in mesh.cells.get(c) {
                     let fc = mesh.geom.face_centres[f as usize];
                     let pts = mesh.mesh.faces.get(f as usize);
@@ -203,16 +226,29 @@ where
                         let pa = mesh.mesh.points[pts[i] as usize];
                         let pb = mesh.mesh.points[pts[(i + 1) % n] as usize];
                         let vol = ((fc - cc).cross(&(pa - cc))).dot(&(pb - cc)).abs() / 6.0;
+                        let ymax = cc.y.max(fc.y).max(pa.y).max(pb.y);
+                        let vol_rev = axi.map(|(scale, _)| {
+                            scale * super::axisym::tet_y_moment(&cc, &fc, &pa, &pb, vol)
+                        });
                         for &(s, nd) in &st.densities {
                             let sp = &props.species.species[s];
-                            let required = nd / props.n_equivalent * vol;
+                            let required = match (axi, vol_rev) {
+                                (Some((_, fw)), Some(vr)) => nd / fw * vr,
+                                _ => nd / props.n_equivalent * vol,
+                            };
                             let mut k = required.floor();
                             if required - k > rng.gen::<f64>() {
                                 k += 1.0;
                             }
                             let sig = (KB * st.temperature / sp.mass).sqrt();
                             for _ in 0..k as u64 {
-                                let x = random_point_in_tet(&cc, &fc, &pa, &pb, &mut rng);
+                                let x = loop {
+                                    let x = random_point_in_tet(&cc, &fc, &pa, &pb, &mut rng);
+                                    // Axisymmetric: keep with probability y / y_max(tet).
+                                    if axi.is_none() || rng.gen::<f64>() * ymax < x.y {
+                                        break x;
+                                    }
+                                };
                                 let g: [f64; 3] = [
                                     StandardNormal.sample(&mut rng),
                                     StandardNormal.sample(&mut rng),
@@ -265,6 +301,7 @@ pub fn command(case_dir: &std::path::Path) -> RunResult<String> {
     };
     let seed = crate::run::run_seed(&case)?;
     let mesh = Arc::new(crate::scene::read_mesh(&case)?);
+    super::axisym::check_mesh(&mesh, &case)?;
     let init = InitialiseDict::read(&case, &props)?;
     let rt = RunTime::start(&case)?;
     let start_dir = case.time_dir(rt.start_dir().unwrap_or(rt.name()));
@@ -451,9 +488,8 @@ pub fn command_from_fields(case_dir: &std::path::Path) -> RunResult<String> {
     if all == 0.0 {
         total[0] = 1.0;
     }
-    let vol: f64 = (0..n_cells)
-        .map(|c| rho[c] * mesh.geom.cell_volumes[c])
-        .sum();
+    // Sum of n V_c / w_c (volumes of revolution and weights in the axisymmetric mode).
+    let vol = super::axisym::simulator_volume(&mesh, |c| rho[c]);
     super::check_memory(vol / gas.props.n_equivalent, &mesh, &gas.props.path)?;
     let p = fill_cells(
         &mesh,

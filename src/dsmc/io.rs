@@ -138,8 +138,8 @@ struct Densities {
 }
 
 fn densities(g: &Gas, sums: &[CellSum], steps: f64) -> Densities {
-    let fnum = g.props.n_equivalent;
-    let vols = &g.mesh.geom.cell_volumes;
+    // Fn w_c / V_c (volumes of revolution and radial weights in the axisymmetric mode).
+    let real_per_volume = &g.axi.real_per_volume;
     let n = sums.len();
     let mut d = Densities {
         rho_n: Vec::with_capacity(n),
@@ -154,7 +154,7 @@ fn densities(g: &Gas, sums: &[CellSum], steps: f64) -> Densities {
     };
     for (c, s) in sums.iter().enumerate() {
         let w = if steps > 0.0 {
-            fnum / vols[c] / steps
+            real_per_volume[c] / steps
         } else {
             0.0
         };

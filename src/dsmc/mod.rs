@@ -1,6 +1,7 @@
 //! The DSMC gas engine, compatible with dsmcFoam v1912 cases (`constant/dsmcProperties`,
 //! `system/dsmcInitialiseDict`, `boundaryT`, `boundaryU`, `lagrangian/dsmc`). See `docs/dsmc.md`.
 
+pub mod axisym;
 pub mod collision;
 pub mod gas;
 pub mod init;
@@ -10,6 +11,7 @@ pub mod particles;
 pub mod props;
 pub mod species;
 pub mod verify;
+pub mod verify_axisym;
 
 use crate::foam::case::{Case, RunTime};
 use crate::foam::dict::{Dict, EntryKind};
@@ -109,7 +111,8 @@ pub fn check_memory_for(
     mesh: &TrackMesh,
     init: &init::InitialiseDict,
 ) -> Result<()> {
-    let vol: f64 = mesh.geom.cell_volumes.iter().sum();
+    // Sum of V_c / w_c (volumes of revolution and radial weights in the axisymmetric mode).
+    let vol = axisym::simulator_volume(mesh, |_| 1.0);
     let n: f64 = init.densities.iter().map(|(_, n)| n).sum::<f64>() * vol / props.n_equivalent;
     check_memory(n, mesh, &props.path)
 }
@@ -147,6 +150,7 @@ pub fn build_gas(case: &Case, mesh: &Arc<TrackMesh>, run_time: &RunTime) -> RunR
     let Some(props) = DsmcProperties::read_case(case.root())? else {
         return Ok(None);
     };
+    axisym::check_mesh(mesh, case)?;
     let seed = crate::run::run_seed(case)?;
     let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
     if !dir.is_dir() {
@@ -236,6 +240,7 @@ pub fn build_preview(
     let Some(props) = DsmcProperties::read_case(case.root())? else {
         return Ok(None);
     };
+    axisym::check_mesh(mesh, case)?;
     let seed = crate::run::run_seed(case)?;
     let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
     let bdata = BoundaryData::read(&dir, mesh)?;
@@ -271,9 +276,8 @@ pub fn estimates(g: &Gas) -> Estimates {
     let mut lines = Vec::new();
     let mut warnings = Vec::new();
     let sp = &g.props.species.species;
-    let fnum = g.props.n_equivalent;
     let dt = g.last_dt;
-    let vols = &g.mesh.geom.cell_volumes;
+    let real_per_volume = &g.axi.real_per_volume;
     // Gas-wide mixture properties by number.
     let mut counts = vec![0.0; sp.len()];
     for &s in &g.p.species {
@@ -314,7 +318,7 @@ pub fn estimates(g: &Gas) -> Estimates {
             continue;
         }
         occupied += 1;
-        let n = s.n * fnum / vols[c];
+        let n = s.n * real_per_volume[c];
         let u = s.mom / s.mass;
         let t = (2.0 / (3.0 * KB * s.n) * (s.lke - 0.5 * s.mass * u.norm_squared())).max(1e-3);
         let tref = g.props.t_ref.unwrap_or(t);

@@ -1,0 +1,243 @@
+//! The gas engine's side of the 2-D axisymmetric mode (docs/dsmc.md, "Axisymmetric gas").
+//!
+//! The mesh side is in [`crate::mesh::axisym`]: with `constant/axisymmetricProperties` the
+//! [`TrackMesh`] is in the 2-D axisymmetric mode (x the axis, y the radius, one cell thick in z
+//! with empty front and back), `TrackMesh::track` follows the curved meridional path and rotates
+//! position and velocity back, `mesh.axi.cell_volumes` are the volumes of revolution `2 pi r_c A`
+//! and `mesh.radial_weight(c)` is the cell weight `1 + f r_c / r_max`.
+//!
+//! What the gas does with it (all in one place, [`AxiGas`], so that the move, the collisions, the
+//! sampling, the inflow and the initialisation use the same numbers):
+//! * a simulator in cell `c` stands for `Fn w_c` real molecules over the cell's volume of
+//!   revolution `V_c`: the per-cell factor `Fn w_c / V_c` ([`AxiGas::real_per_volume`]) turns
+//!   simulator sums into densities (sampling, output) and is the `Fn / V` of the NTC pair count;
+//! * wall fluxes (`q`, `fD`) and inflow fluxes go through the faces' areas of revolution
+//!   `2 pi r_f L` ([`AxiGas::bface_area`]);
+//! * after the move, a simulator that changed cell becomes [`crate::mesh::axisym::copies`]`(w_old
+//!   / w_new, u)` simulators (clone or delete); clones flip v_z (physics.md 7.2);
+//! * entering and initial simulators are placed with a point density proportional to r in the
+//!   meridional plane (uniform per unit volume of revolution), by rejection.
+//!
+//! Without the axisymmetric mode every factor is the 3-D one, computed with the same floating
+//! point operations as before, so 3-D runs are unchanged bit for bit.
+
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::track::TrackMesh;
+
+/// Per-cell and per-face factors of the gas in the current mesh mode.
+#[derive(Clone, Debug, Default)]
+pub struct AxiGas {
+    /// The 2-D axisymmetric mode is on.
+    pub active: bool,
+    /// Radial weighting is on (cell weights differ from 1).
+    pub weighted: bool,
+    /// Per cell: `Fn w_c / V_c`, real molecules per simulator per unit volume (`V_c` the volume
+    /// of revolution in the axisymmetric mode, the cell volume otherwise).
+    pub real_per_volume: Vec<f64>,
+    /// Per cell: the radial weight `w_c` (1 everywhere without weighting).
+    pub weight: Vec<f64>,
+    /// Per boundary face: the area fluxes go through (area of revolution `2 pi r_f L` in the
+    /// axisymmetric mode, `|S_f|` otherwise).
+    pub bface_area: Vec<f64>,
+    /// Per boundary face: the largest y of its points (the rejection bound of
+    /// [`AxiGas::accept_radius`]); empty without the axisymmetric mode.
+    pub bface_rmax: Vec<f64>,
+    /// Per move chunk: (index in the chunk, extra copies) of the simulators to clone, reused.
+    pub clones: Vec<Vec<(u32, u32)>>,
+}
+
+/// The volume each cell's densities divide by: the volume of revolution in the 2-D axisymmetric
+/// mode, the cell volume otherwise.
+pub fn cell_volumes(mesh: &TrackMesh) -> &[f64] {
+    match &mesh.axi {
+        Some(a) => &a.cell_volumes,
+        None => &mesh.geom.cell_volumes,
+    }
+}
+
+/// Sum over the cells of `density(c) V_c / w_c`: the simulators a fill of these densities makes
+/// per unit of `nEquivalentParticles` (memory checks).
+pub fn simulator_volume(mesh: &TrackMesh, density: impl Fn(usize) -> f64) -> f64 {
+    let v = cell_volumes(mesh);
+    (0..mesh.n_cells())
+        .map(|c| density(c) * v[c] / mesh.radial_weight(c))
+        .sum()
+}
+
+/// The z extent of face `f` (its thickness in the 2-D axisymmetric mode).
+fn face_thickness(mesh: &TrackMesh, f: usize) -> f64 {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &p in mesh.mesh.faces.get(f) {
+        let z = mesh.mesh.points[p as usize].z;
+        lo = lo.min(z);
+        hi = hi.max(z);
+    }
+    hi - lo
+}
+
+impl AxiGas {
+    /// The factors of `mesh` for a gas of `n_equivalent` real molecules per simulator.
+    pub fn new(mesh: &TrackMesh, n_equivalent: f64) -> AxiGas {
+        let n_cells = mesh.n_cells();
+        let n_int = mesh.mesh.n_internal_faces();
+        let nb = mesh.mesh.n_faces() - n_int;
+        let vols = cell_volumes(mesh);
+        let weight: Vec<f64> = (0..n_cells).map(|c| mesh.radial_weight(c)).collect();
+        // `fnum * 1.0 / v` is `fnum / v` exactly: 3-D runs keep their bits.
+        let real_per_volume = (0..n_cells)
+            .map(|c| n_equivalent * weight[c] / vols[c])
+            .collect();
+        let active = mesh.axi.is_some();
+        let mut bface_area = Vec::with_capacity(nb);
+        let mut bface_rmax = Vec::new();
+        for b in 0..nb {
+            let f = n_int + b;
+            let a = mesh.geom.face_areas[f].norm();
+            if active {
+                // A side face is a rectangle: its length in (x, r) is |S_f| / thickness, and the
+                // surface of revolution of a straight segment is 2 pi r_mid L (Pappus). Front
+                // and back (empty) faces get the 3-D area; nothing crosses them.
+                let t = face_thickness(mesh, f);
+                let fc = mesh.geom.face_centres[f];
+                let n = mesh.geom.face_areas[f] / a.max(f64::MIN_POSITIVE);
+                if t > 0.0 && n.z.abs() < 0.5 {
+                    bface_area.push(2.0 * std::f64::consts::PI * fc.y.max(0.0) * a / t);
+                } else {
+                    bface_area.push(a);
+                }
+                let rmax = mesh
+                    .mesh
+                    .faces
+                    .get(f)
+                    .iter()
+                    .map(|&p| mesh.mesh.points[p as usize].y)
+                    .fold(0.0f64, f64::max);
+                bface_rmax.push(rmax);
+            } else {
+                bface_area.push(a);
+            }
+        }
+        AxiGas {
+            active,
+            weighted: weight.iter().any(|&w| w != 1.0),
+            real_per_volume,
+            weight,
+            bface_area,
+            bface_rmax,
+            clones: Vec::new(),
+        }
+    }
+
+    /// The weight of cell `c`.
+    #[inline]
+    pub fn w(&self, c: usize) -> f64 {
+        self.weight[c]
+    }
+
+    /// Whether a point `x` drawn uniformly on boundary face `b` is kept, with a uniform `u` in
+    /// [0, 1): with probability `y / y_max(face)` in the axisymmetric mode (entry points with a
+    /// density proportional to r over the face, i.e. uniform over its surface of revolution),
+    /// always otherwise.
+    #[inline]
+    pub fn accept_radius(&self, b: usize, x: &Vec3, u: f64) -> bool {
+        !self.active || u * self.bface_rmax[b] < x.y
+    }
+
+    /// Make `clones` hold at least `n` empty lists.
+    pub fn clear_clones(&mut self, n: usize) {
+        if self.clones.len() < n {
+            self.clones.resize_with(n, Vec::new);
+        }
+        for c in &mut self.clones[..n] {
+            c.clear();
+        }
+    }
+}
+
+/// The volume of revolution of a tet of an extruded cell of the axisymmetric mode, relative to
+/// its 3-D volume: `2 pi ybar / thickness` would need the thickness; the caller scales the tets
+/// of a cell by `V_rev / sum(vol ybar)` instead, which is exact (`y` is linear over a tet, so
+/// `int y dV = vol ybar`) and sums to the cell's volume of revolution.
+#[inline]
+pub fn tet_y_moment(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3, vol: f64) -> f64 {
+    vol * 0.25 * (a.y + b.y + c.y + d.y).max(0.0)
+}
+
+/// Append the clones the move asked for (`lists[k]`: (index within chunk `k` of `chunk`
+/// simulators, extra copies)), in chunk order: exact copies with v_z (the azimuthal velocity)
+/// flipped, so that a clone and its original collide differently (physics.md 7.2). The arrays
+/// grow by amortised reallocation only.
+pub fn append_clones(
+    p: &mut super::particles::Particles,
+    lists: &[Vec<(u32, u32)>],
+    chunk: usize,
+    mesh: &TrackMesh,
+) {
+    let st = p.vib_stride;
+    for (k, list) in lists.iter().enumerate() {
+        for &(i, m) in list {
+            let id = k * chunk + i as usize;
+            // The clone's z mirrored about the cell's mid-plane: z is no coordinate of the
+            // axisymmetric flow (the tracker never changes it), but the collisions' sub-cells
+            // (octants about the cell centre) see it, so the clone is not its original's
+            // sub-cell partner (a clone pair collides with relative velocity 2 v_z only).
+            let zc = mesh.geom.cell_centres[p.tet[id].cell as usize].z;
+            for _ in 0..m {
+                let mut x = p.position[id];
+                x.z = 2.0 * zc - x.z;
+                let mut u = p.velocity[id];
+                u.z = -u.z;
+                p.position.push(x);
+                p.velocity.push(u);
+                p.tet.push(p.tet[id]);
+                p.species.push(p.species[id]);
+                p.erot.push(p.erot[id]);
+                if st > 0 {
+                    p.vib.extend_from_within(id * st..(id + 1) * st);
+                }
+            }
+        }
+    }
+}
+
+/// Refuse an axisymmetric mesh that is not one cell thick in z (every cell must span the mesh's
+/// whole z extent: the tracker never crosses a face normal to z in this mode, so a second layer
+/// of cells would hold its particles for ever). The error names `constant/axisymmetricProperties`
+/// (what switched the mode on) and the cell.
+pub fn check_mesh(
+    mesh: &TrackMesh,
+    case: &crate::foam::case::Case,
+) -> crate::foam::error::Result<()> {
+    if mesh.axi.is_none() {
+        return Ok(());
+    }
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for p in &mesh.mesh.points {
+        lo = lo.min(p.z);
+        hi = hi.max(p.z);
+    }
+    let tol = 1e-9 * (hi - lo).abs().max(f64::MIN_POSITIVE);
+    for c in 0..mesh.n_cells() {
+        let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &f in mesh.cells.get(c) {
+            for &p in mesh.mesh.faces.get(f as usize) {
+                let z = mesh.mesh.points[p as usize].z;
+                a = a.min(z);
+                b = b.max(z);
+            }
+        }
+        if (a - lo).abs() > tol || (b - hi).abs() > tol {
+            let cc = mesh.geom.cell_centres[c];
+            return Err(crate::foam::error::FoamError::file(
+                case.constant_dir().join("axisymmetricProperties"),
+                format!(
+                    "switches on the 2-D axisymmetric mode, which needs a mesh one cell thick in z \
+                     (x the axis, y the radius, empty front and back), but cell {c} (centre {} {} \
+                     {}) spans z {a} to {b} of the mesh's {lo} to {hi}",
+                    cc.x, cc.y, cc.z
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
