@@ -65,8 +65,8 @@ fn stationary_gas_stays_uniform_with_radial_weighting() {
             true,
         )
         .unwrap();
-        for b in 0..bins {
-            shapes[b].push(r.shape[b]);
+        for (s, x) in shapes.iter_mut().zip(&r.shape) {
+            s.push(*x);
         }
         dens.push(r.density);
         temps.push(r.temperature);
@@ -106,8 +106,8 @@ fn stationary_gas_stays_uniform_with_radial_weighting() {
             false,
         )
         .unwrap();
-        for b in 0..bins {
-            tbad = tbad.max(((r.shape[b] - 1.0) / ses[b]).abs());
+        for (x, se) in r.shape.iter().zip(&ses) {
+            tbad = tbad.max(((x - 1.0) / se).abs());
         }
     }
     println!("without clone/delete: max |t| {tbad:.1}");

@@ -456,10 +456,10 @@ pub fn uniform(
                 continue;
             }
             let (re, v) = radial_bins(&g.gas, bins, o.radius);
-            for b in 0..bins {
-                real[b] += re[b];
-                vol[b] = v[b];
+            for (a, x) in real.iter_mut().zip(&re) {
+                *a += x;
             }
+            vol.copy_from_slice(&v);
             tsum += temperature(&g.gas, AR_MASS);
             count += 1.0;
         }
@@ -561,8 +561,8 @@ pub fn verify_uniform(quick: bool) -> RunResult<Vec<CaseReport>> {
             )?;
             work += r.particle_steps;
             particles = r.particles;
-            for b in 0..bins {
-                shapes[b].push(r.shape[b]);
+            for (s, x) in shapes.iter_mut().zip(&r.shape) {
+                s.push(*x);
             }
         }
         // The bin with the largest deviation, and its replica standard error.
