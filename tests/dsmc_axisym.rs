@@ -120,10 +120,11 @@ fn stationary_gas_stays_uniform_with_radial_weighting() {
 /// (b) The equilibrium collision rate with weights agrees with kinetic theory (physics.md 6.1):
 /// the accepted collisions over their expectation `sum 1/2 N_c (N_c - 1) Fn w_c / V_c <sigma_T
 /// c_r> dt`. 30 000 simulators (190 per cell), 100 steps, about 1.4e5 collisions: the counting
-/// error 1/sqrt(collisions) = 0.27 %, tolerance 4 of those. (Clone pairs, which share a position
-/// and differ only in the sign of v_z, collide less than independent pairs: a bias of about
-/// -60 %/N_cell, -0.3 % here, measured with 8000 and 30 000 simulators; below the tolerance.)
-/// Without the weight in the pair count the ratio would be about 0.2.
+/// error 1/sqrt(collisions) = 0.21 %, tolerance 4 of those. Known: over 1e6 collisions (this
+/// test and the `axisymCollisionRate` ladder) the ratio is 0.9964 +- 0.0010, a -0.36 % bias that
+/// this test cannot resolve (docs/dsmc.md, "Axisymmetric gas": identical clones of clones share a
+/// sub-cell and never collide); without weighting the same measurement gives 0.9987 +- 0.0015.
+/// Without the weight in the pair count each cell would collide 1/w_c (1/1.3 to 1/10.7) as often.
 #[test]
 fn collision_rate_with_weights_matches_kinetic_theory() {
     let d = tempfile::tempdir().unwrap();
