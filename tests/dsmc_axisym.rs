@@ -439,3 +439,64 @@ fn bad_axisymmetric_input_is_an_error() {
     assert!(!good, "a mesh two cells thick in z was accepted:\n{text}");
     assert!(text.contains("axisymmetricProperties"), "{text}");
 }
+
+/// The tutorial tutorials/lunarPSI/axisymmetricPlume runs (200 steps instead of 3200) and the gas
+/// next to the nozzle exit has the exit density: the jet (s = U / sqrt(2kT/m) = 5.1) puts
+/// n_exit = 2e22 m^-3 into the cells it has filled (the backward half-range flux is exp(-26) of
+/// the forward one, and the lateral expansion from the lip reaches 0.2 x 1.5 mm = 0.3 mm in from
+/// r = 8.1 mm, outside the rows tested). Mean over the 16 rows r < 6.5 mm of the last cell before
+/// the exit plane, against 2e22 within 5 sigma, sigma^2 = sum_j rhoN_j^2 / N_j / 16^2 with N_j the
+/// row's simulators (Poisson per cell; the inflow's counts are below Poisson: a bound).
+#[test]
+fn plume_tutorial_runs_and_fills_the_exit_cells() {
+    let d = tempfile::tempdir().unwrap();
+    let c = d.path().join("plume");
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tutorials/lunarPSI/axisymmetricPlume");
+    copy_dir(&src, &c);
+    for f in ["constant/polyMesh"] {
+        let _ = fs::remove_dir_all(c.join(f));
+    }
+    let p = c.join("system/controlDict");
+    let s = fs::read_to_string(&p).unwrap();
+    let s = s
+        .replace("endTime         8e-06;", "endTime         5e-07;")
+        .replace("writeInterval   800;", "writeInterval   200;");
+    assert!(s.contains("5e-07"));
+    fs::write(&p, s).unwrap();
+    ok(&c, &["blockMesh"]);
+    ok(&c, &["check"]);
+    ok(&c, &["dsmcInitialise"]);
+    let log = ok(&c, &["run"]);
+    assert!(log.contains("step 200"), "{log}");
+    let read = |name: &str| -> Vec<f64> {
+        let txt = fs::read_to_string(c.join("5e-07").join(name)).unwrap();
+        let body = txt.split("internalField").nth(1).unwrap();
+        body.split('(')
+            .nth(1)
+            .unwrap()
+            .split(')')
+            .next()
+            .unwrap()
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect()
+    };
+    let rho = read("rhoN");
+    let sims = read("dsmcRhoN");
+    // Block A (cells 0..800: i + 40 j, i = 39 next to the exit plane, j = 0..19 up to 8.1 mm).
+    let rows: Vec<usize> = (0..16).map(|j| 39 + 40 * j).collect();
+    let mean = rows.iter().map(|&c| rho[c]).sum::<f64>() / rows.len() as f64;
+    let n: f64 = rows.iter().map(|&c| sims[c]).sum();
+    let var: f64 = rows
+        .iter()
+        .map(|&c| rho[c] * rho[c] / sims[c].max(1.0))
+        .sum::<f64>()
+        / (rows.len() * rows.len()) as f64;
+    let sigma = var.sqrt() / 2e22;
+    let rel = (mean / 2e22 - 1.0).abs();
+    println!(
+        "exit cells: rhoN {mean:.4e} from {n} simulators (relative error {rel:.4}, sigma {sigma:.4})"
+    );
+    assert!(n > 400.0, "too few simulators to test: {n}");
+    assert!(rel < 5.0 * sigma, "exit density {mean:e}, not 2e22");
+}
