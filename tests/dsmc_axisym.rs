@@ -453,9 +453,8 @@ fn plume_tutorial_runs_and_fills_the_exit_cells() {
     let c = d.path().join("plume");
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tutorials/lunarPSI/axisymmetricPlume");
     copy_dir(&src, &c);
-    for f in ["constant/polyMesh"] {
-        let _ = fs::remove_dir_all(c.join(f));
-    }
+    // A mesh or time directories left by a local ./Allrun are not the test's.
+    let _ = fs::remove_dir_all(c.join("constant/polyMesh"));
     let p = c.join("system/controlDict");
     let s = fs::read_to_string(&p).unwrap();
     let s = s
