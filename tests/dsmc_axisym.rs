@@ -452,9 +452,19 @@ fn plume_tutorial_runs_and_fills_the_exit_cells() {
     let d = tempfile::tempdir().unwrap();
     let c = d.path().join("plume");
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tutorials/lunarPSI/axisymmetricPlume");
-    copy_dir(&src, &c);
-    // A mesh or time directories left by a local ./Allrun are not the test's.
-    let _ = fs::remove_dir_all(c.join("constant/polyMesh"));
+    // Only the case's input (not a mesh, a filled start time or time directories a local
+    // ./Allrun may have left in the source tree).
+    for f in files(&src) {
+        let keep = f.starts_with("system")
+            || (f.starts_with("constant") && !f.starts_with("constant/polyMesh"))
+            || f == Path::new("0/boundaryT")
+            || f == Path::new("0/boundaryU");
+        if keep {
+            let t = c.join(&f);
+            fs::create_dir_all(t.parent().unwrap()).unwrap();
+            fs::copy(src.join(&f), t).unwrap();
+        }
+    }
     let p = c.join("system/controlDict");
     let s = fs::read_to_string(&p).unwrap();
     let s = s
