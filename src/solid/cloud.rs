@@ -785,6 +785,21 @@ impl SolidCloud {
         Ok(())
     }
 
+    /// The watchdog (issue 7): a parcel with a NaN or infinite velocity or temperature stops the
+    /// run, naming the parcel and its cell.
+    pub fn watchdog(&self, ctx: &StepContext) -> RunResult<()> {
+        match self.parcels.first_non_finite() {
+            Some((message, cause)) => Err(RunError::Watchdog {
+                phase: "solid",
+                time: ctx.time + ctx.dt,
+                step: ctx.step,
+                message,
+                cause: cause.into(),
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// One step of the cloud's own motion (the gas coupling comes before it: see `step`).
     pub fn advance(&mut self, ctx: &StepContext) -> RunResult<()> {
         if !self.config.active {
@@ -793,6 +808,8 @@ impl SolidCloud {
         let dt = ctx.dt;
         let t = ctx.time;
         self.inject_due(ctx)?;
+        // The gas coupling came before: a non-finite state must not reach the tracker.
+        self.watchdog(ctx)?;
 
         let clock = Instant::now();
         let fresh = self.fresh.clone();
@@ -833,29 +850,34 @@ impl SolidCloud {
             );
             self.stats.collide = self.stats.collide + counts;
             self.timings[3] += clock.elapsed();
+            if let Some(x) = counts.exploded {
+                let i = x.parcel;
+                let u = self.parcels.velocity[i];
+                return Err(RunError::Watchdog {
+                    phase: "solid",
+                    time: t + dt,
+                    step: ctx.step,
+                    message: format!(
+                        "cell {}: the stochastic collisions ask for {:e} candidate pairs among                          {} parcels in one step (more than {} per parcel; (sigma c_r)max {:e}                          m3/s); its fastest parcel {i} (origId {}) has velocity ({} {} {})",
+                        x.cell,
+                        x.expected,
+                        x.parcels,
+                        super::collide::MAX_CANDIDATES_PER_PARCEL,
+                        x.sigma_cr_max,
+                        self.parcels.orig_id[i],
+                        u.x,
+                        u.y,
+                        u.z
+                    ),
+                    cause: "an initialRelativeSpeed (stochasticHardSphereCoeffs) or a parcel \
+                            speed out of all proportion, a deltaT far longer than the \
+                            solid-solid collision time, or nParticle far larger than intended"
+                        .into(),
+                });
+            }
         }
-        // Watchdog: a NaN or inf velocity stops the run with the parcel named.
-        if let Some(i) = self
-            .parcels
-            .velocity
-            .iter()
-            .position(|u| !u.iter().all(|c| c.is_finite()))
-        {
-            return Err(RunError::Watchdog {
-                phase: "solid",
-                time: t + dt,
-                step: ctx.step,
-                message: format!(
-                    "parcel {} (origId {}) has velocity ({} {} {})",
-                    i,
-                    self.parcels.orig_id[i],
-                    self.parcels.velocity[i].x,
-                    self.parcels.velocity[i].y,
-                    self.parcels.velocity[i].z
-                ),
-                cause: "a force or MPPIC correction too large for the time step".into(),
-            });
-        }
+        // Watchdog: a NaN or inf velocity or temperature stops the run with the parcel named.
+        self.watchdog(ctx)?;
         Ok(())
     }
 }

@@ -26,11 +26,37 @@ use crate::rng::{stream, Purpose, Rng};
 use rand::Rng as _;
 use rayon::prelude::*;
 
+/// Candidate pairs per parcel allowed in one cell and step before the count is taken as
+/// exploded (the watchdog, issue 7): the collision probability per parcel and step should be far
+/// below one (physics.md 8 #8), so thousands of candidates per parcel mean a (sigma c_r)max or a
+/// time step out of all proportion. The gas uses the same idea (`MAX_COLLISIONS_PER_PARTICLE`).
+pub const MAX_CANDIDATES_PER_PARCEL: f64 = 1000.0;
+
+/// A cell whose candidate-pair count exploded: no pair was tried.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Exploded {
+    /// The cell (`usize::MAX` from [`collide_cell`], filled in by [`collide_all`]).
+    pub cell: usize,
+    /// Index of the fastest parcel within the cell's parcels.
+    pub parcel: usize,
+    pub parcels: usize,
+    /// Expected candidate pairs of the step.
+    pub expected: f64,
+    pub sigma_cr_max: f64,
+}
+
+/// Whether `expected` candidate pairs among `n` parcels are an exploded count.
+pub fn pair_count_exploded(expected: f64, n: usize) -> bool {
+    !(expected <= MAX_CANDIDATES_PER_PARCEL * n as f64)
+}
+
 /// Counts of one collision pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CollideCounts {
     pub candidates: u64,
     pub collisions: u64,
+    /// The first cell (lowest index) whose pair count exploded, if any.
+    pub exploded: Option<Exploded>,
 }
 
 impl std::ops::Add for CollideCounts {
@@ -39,6 +65,10 @@ impl std::ops::Add for CollideCounts {
         CollideCounts {
             candidates: self.candidates + o.candidates,
             collisions: self.collisions + o.collisions,
+            exploded: match (self.exploded, o.exploded) {
+                (Some(a), Some(b)) => Some(if b.cell < a.cell { b } else { a }),
+                (a, b) => a.or(b),
+            },
         }
     }
 }
@@ -80,6 +110,19 @@ pub fn collide_cell(
     }
     let nf = n as f64;
     let expected = 0.5 * nf * (nf - 1.0) * weight * *sigma_cr_max * dt / volume;
+    if pair_count_exploded(expected, n) {
+        let parcel = (0..n)
+            .max_by(|&a, &b| p.u[a].norm_squared().total_cmp(&p.u[b].norm_squared()))
+            .unwrap_or(0);
+        counts.exploded = Some(Exploded {
+            cell: usize::MAX,
+            parcel,
+            parcels: n,
+            expected,
+            sigma_cr_max: *sigma_cr_max,
+        });
+        return counts;
+    }
     let n_cand = (expected + rng.gen::<f64>()).floor() as u64;
     counts.candidates = n_cand;
     let pi = std::f64::consts::PI;
@@ -159,7 +202,7 @@ pub fn collide_all(
         .map(|(c, cu, ct, smax)| {
             let r = cell_start[c]..cell_start[c + 1];
             let mut rng = stream(seed, step, Purpose::SolidCollide, c as u64);
-            collide_cell(
+            let mut k = collide_cell(
                 CellParcels {
                     u: cu,
                     temperature: ct,
@@ -173,7 +216,12 @@ pub fn collide_all(
                 e,
                 smax,
                 &mut rng,
-            )
+            );
+            if let Some(x) = &mut k.exploded {
+                x.cell = c;
+                x.parcel += cell_start[c];
+            }
+            k
         })
         .reduce(CollideCounts::default, |a, b| a + b)
 }

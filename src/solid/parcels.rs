@@ -89,6 +89,39 @@ impl Parcels {
         self.type_id.push(p.type_id);
     }
 
+    /// The watchdog's check (issue 7): the first parcel whose velocity or temperature is NaN or
+    /// infinite, as (message naming the parcel and its cell, likely cause).
+    pub fn first_non_finite(&self) -> Option<(String, &'static str)> {
+        let bad_u = self
+            .velocity
+            .iter()
+            .position(|u| !u.iter().all(|c| c.is_finite()));
+        let bad_t = self.temperature.iter().position(|t| !t.is_finite());
+        let i = match (bad_u, bad_t) {
+            (Some(a), Some(b)) => a.min(b),
+            (a, b) => a.or(b)?,
+        };
+        let (u, t) = (self.velocity[i], self.temperature[i]);
+        let what = if bad_u == Some(i) {
+            "velocity"
+        } else {
+            "temperature"
+        };
+        Some((
+            format!(
+                "parcel {i} (origId {}) in cell {} has a non-finite {what}: velocity ({} {} {}) \
+                 m/s, temperature {t} K",
+                self.orig_id[i], self.tet[i].cell, u.x, u.y, u.z
+            ),
+            if what == "velocity" {
+                "a force or MPPIC correction too large for the time step"
+            } else {
+                "a heat input out of all proportion to the grain's heat capacity (Cp0, rho0, \
+                 the diameter, T0) or to the time step"
+            },
+        ))
+    }
+
     /// Mass of one grain of parcel i.
     #[inline]
     pub fn grain_mass(&self, i: usize) -> f64 {
