@@ -44,6 +44,8 @@ pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
         ("rotationalRelaxation", "Larsen-Borgnakke rotational relaxation rate, zeta 3, omega 1, Z 5 (physics.md 8 row 2)", crate::dsmc::collision::verify::rotational_relaxation),
         ("vibrationalEquilibrium", "H2O equilibrium with three quantised vibrational modes (physics.md 8 row 3)", crate::dsmc::collision::verify::vibrational_equilibrium),
         ("haffCooling", "granular cooling under stochastic hard-sphere collisions vs Haff's law", crate::solid::verify::haff_cooling),
+        ("fm-drag-sphere", "free-molecular drag on a fixed sphere in a drifting DSMC gas vs physics.md 1.3, s = 0.1-10", crate::solid::verify_gas::fm_drag_sphere),
+        ("fm-heat-sphere", "free-molecular heat to a fixed sphere in a drifting DSMC gas vs physics.md 1.3, s = 0.1-10", crate::solid::verify_gas::fm_heat_sphere),
         ("inflowFlux", "FreeStream inflow keeps an open box at the free-stream density", crate::dsmc::verify::inflow_flux),
         ("sedimentation", "MPPIC settling column in vacuum (Snider 2001): bed top, kinematic fronts, max alpha, restitution", crate::solid::mppic::verify::verify),
     ]

@@ -21,5 +21,6 @@ pub mod mppic;
 pub mod parcels;
 pub mod region;
 pub mod verify;
+pub mod verify_gas;
 
 pub use cloud::{build, SolidCloud};

@@ -1,0 +1,498 @@
+//! `rarefoam verify` cases of the solid phase that need a DSMC gas: `fm-drag-sphere`,
+//! `fm-heat-sphere`, `two-way-balance`, `stiff-drag`.
+//!
+//! Every case runs the real engines: a case directory is written into a temporary folder (an
+//! argon box with cyclic patches on all six sides, so the gas is closed and uniform, with VHS
+//! collisions), meshed by the built-in blockMesh, filled by dsmcInitialise with a drifting
+//! Maxwellian, and stepped through `Scene` phase by phase.
+//!
+//! Statistical errors are batch means: the run's steps are cut into [`BLOCKS`] consecutive
+//! blocks (each several collision times long, so the blocks are nearly independent), and the
+//! standard error of a mean is the scatter of the block means over sqrt(BLOCKS). Tolerances are
+//! [`K_SIGMA`] of those (the t distribution with 15 degrees of freedom puts 0.1 % beyond 4.07).
+#![allow(clippy::needless_range_loop)]
+
+use super::gallis::{
+    cell_sum, drag_coefficient, heat_hat, speed_moments, Exchange, GasCell, Surface, K_B,
+};
+use crate::dsmc::GasPhase;
+use crate::foam::case::{Case, RunTime};
+use crate::foam::mesh_io::Vec3;
+use crate::scene::{Phase, RunError, RunResult, Scene, StepContext};
+use crate::verify::{CaseReport, Rung};
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Batch-means blocks per run.
+pub const BLOCKS: usize = 16;
+/// Standard errors allowed.
+pub const K_SIGMA: f64 = 4.5;
+/// Argon (Bird 1994, table A1), as the DSMC tests use it.
+pub const AR_MASS: f64 = 66.3e-27;
+const T_GAS: f64 = 300.0;
+const N_GAS: f64 = 1e20;
+
+fn header(class: &str, object: &str) -> String {
+    format!(
+        "FoamFile\n{{\n    version 2.0;\n    format ascii;\n    class {class};\n    object {object};\n}}\n"
+    )
+}
+
+fn io<T>(r: std::io::Result<T>, p: &Path) -> RunResult<T> {
+    r.map_err(|e| RunError::Other(format!("{}: {e}", p.display())))
+}
+
+/// A periodic argon box.
+#[derive(Clone, Debug)]
+pub struct PeriodicBox {
+    pub cells: usize,
+    pub size: f64,
+    pub simulators: f64,
+    pub velocity: Vec3,
+    pub dt: f64,
+    pub steps: usize,
+    /// `constant/kinematicCloudProperties` body (no header) and `constant/parcelPositions`
+    /// points, if the case has a cloud.
+    pub cloud: Option<(String, Vec<Vec3>)>,
+    pub seed: u64,
+}
+
+/// Write the case into `dir`, mesh and initialise it, and build its scene.
+pub fn periodic_scene(dir: &Path, o: &PeriodicBox) -> RunResult<(Case, Scene)> {
+    let _ = fs::remove_dir_all(dir);
+    for d in ["system", "constant", "0"] {
+        io(fs::create_dir_all(dir.join(d)), dir)?;
+    }
+    let n = o.cells;
+    let l = o.size;
+    let n_eq = N_GAS * l * l * l / o.simulators;
+    let u = o.velocity;
+    let pairs = [
+        ("xMin", "xMax", "(0 4 7 3)", "(1 2 6 5)"),
+        ("yMin", "yMax", "(0 1 5 4)", "(3 7 6 2)"),
+        ("zMin", "zMax", "(0 3 2 1)", "(4 5 6 7)"),
+    ];
+    let mut patches = String::new();
+    let mut bt = String::new();
+    for (a, b, fa, fb) in pairs {
+        patches.push_str(&format!(
+            "  {a} {{ type cyclic; neighbourPatch {b}; faces ({fa}); }}\n  {b} {{ type cyclic; neighbourPatch {a}; faces ({fb}); }}\n"
+        ));
+        bt.push_str(&format!(
+            "  {a} {{ type cyclic; }}\n  {b} {{ type cyclic; }}\n"
+        ));
+    }
+    let mut files = vec![
+        (
+            "system/blockMeshDict".to_string(),
+            format!(
+                "{}scale {l};\nvertices ( (0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 1) (1 0 1) (1 1 1) (0 1 1) );\n\
+                 blocks ( hex (0 1 2 3 4 5 6 7) ({n} {n} {n}) simpleGrading (1 1 1) );\n\
+                 boundary (\n{patches});\n",
+                header("dictionary", "blockMeshDict")
+            ),
+        ),
+        (
+            "system/controlDict".to_string(),
+            format!(
+                "{}application dsmcFoam;\nstartFrom startTime;\nstartTime 0;\nstopAt endTime;\nendTime {:e};\n\
+                 deltaT {:e};\nwriteControl timeStep;\nwriteInterval {};\npurgeWrite 0;\nwriteFormat ascii;\n\
+                 writePrecision 12;\nwriteCompression off;\ntimeFormat general;\ntimePrecision 6;\n\
+                 runTimeModifiable false;\nseed {};\n",
+                header("dictionary", "controlDict"),
+                o.steps as f64 * o.dt,
+                o.dt,
+                o.steps,
+                o.seed
+            ),
+        ),
+        (
+            "constant/dsmcProperties".to_string(),
+            format!(
+                "{}nEquivalentParticles {n_eq:e};\nWallInteractionModel SpecularReflection;\n\
+                 BinaryCollisionModel VariableHardSphere;\nVariableHardSphereCoeffs {{ Tref 273; }}\n\
+                 InflowBoundaryModel none;\ntypeIdList (Ar);\n\
+                 moleculeProperties {{ Ar {{ mass {AR_MASS:e}; diameter 4.17e-10; internalDegreesOfFreedom 0; omega 0.81; }} }}\n",
+                header("dictionary", "dsmcProperties")
+            ),
+        ),
+        (
+            "system/dsmcInitialiseDict".to_string(),
+            format!(
+                "{}numberDensities {{ Ar {N_GAS:e}; }}\ntemperature {T_GAS};\nvelocity ({} {} {});\n",
+                header("dictionary", "dsmcInitialiseDict"),
+                u.x,
+                u.y,
+                u.z
+            ),
+        ),
+        (
+            "0/boundaryT".to_string(),
+            format!(
+                "{}dimensions [0 0 0 1 0 0 0];\ninternalField uniform 0;\nboundaryField {{\n{bt}}}\n",
+                header("volScalarField", "boundaryT")
+            ),
+        ),
+        (
+            "0/boundaryU".to_string(),
+            format!(
+                "{}dimensions [0 1 -1 0 0 0 0];\ninternalField uniform (0 0 0);\nboundaryField {{\n{bt}}}\n",
+                header("volVectorField", "boundaryU")
+            ),
+        ),
+    ];
+    if let Some((cloud, points)) = &o.cloud {
+        files.push((
+            "constant/kinematicCloudProperties".to_string(),
+            format!(
+                "{}{cloud}",
+                header("dictionary", "kinematicCloudProperties")
+            ),
+        ));
+        let mut s = format!(
+            "{}{}\n(\n",
+            header("vectorField", "parcelPositions"),
+            points.len()
+        );
+        for p in points {
+            s.push_str(&format!("({:e} {:e} {:e})\n", p.x, p.y, p.z));
+        }
+        s.push_str(")\n");
+        files.push(("constant/parcelPositions".to_string(), s));
+    }
+    for (f, text) in files {
+        let p = dir.join(f);
+        io(fs::write(&p, text), &p)?;
+    }
+    crate::foam::block_mesh::command(dir, None)?;
+    crate::dsmc::init::command(dir)?;
+    let case = Case::open(dir)?;
+    let rt = RunTime::start(&case)?;
+    let scene = Scene::build(&case, &rt)?;
+    Ok((case, scene))
+}
+
+/// A temporary case folder, removed on drop.
+pub struct TempCase(pub PathBuf);
+impl TempCase {
+    pub fn new(tag: &str) -> TempCase {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static N: AtomicU64 = AtomicU64::new(0);
+        TempCase(std::env::temp_dir().join(format!(
+            "rarefoam-verify-{tag}-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        )))
+    }
+}
+impl Drop for TempCase {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+fn gas_of(p: &dyn Phase) -> &crate::dsmc::gas::Gas {
+    &p.as_any()
+        .downcast_ref::<GasPhase>()
+        .expect("the first phase is the gas")
+        .gas
+}
+
+/// Mean and standard error by batch means of a per-step series.
+pub fn batch_mean(x: &[f64]) -> (f64, f64) {
+    let b = BLOCKS.min(x.len()).max(1);
+    let per = x.len() / b;
+    let means: Vec<f64> = (0..b)
+        .map(|k| x[k * per..(k + 1) * per].iter().sum::<f64>() / per as f64)
+        .collect();
+    let mean = means.iter().sum::<f64>() / b as f64;
+    let var = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (b as f64 - 1.0).max(1.0);
+    (mean, (var / b as f64).sqrt())
+}
+
+// ------------------------------------------------------------------------------------------
+// fm-drag-sphere, fm-heat-sphere
+
+/// The table of physics.md 1.3.
+pub const S_TABLE: [f64; 6] = [0.1, 0.5, 1.0, 2.0, 5.0, 10.0];
+
+/// The surfaces and sphere temperatures tried: (label, surface, T_p/T nominal).
+pub fn fm_surfaces() -> Vec<(&'static str, Surface, f64)> {
+    let diffuse = Surface {
+        specular: 0.0,
+        accommodation: 1.0,
+    };
+    vec![
+        ("diffuse Tp=T", diffuse, 1.0),
+        ("diffuse Tp=T/2", diffuse, 0.5),
+        (
+            "specular",
+            Surface {
+                specular: 1.0,
+                accommodation: 1.0,
+            },
+            1.0,
+        ),
+        (
+            "eps=0.2 alpha=0.89 Tp=T/2",
+            Surface {
+                specular: 0.2,
+                accommodation: 0.89,
+            },
+            0.5,
+        ),
+    ]
+}
+
+/// One run of a fixed sphere (at rest, one in every cell) in the drifting gas: per surface the
+/// measured and closed-form force along the drift and the measured and closed-form heat, in
+/// units of `pi R^2 n m v_m^3` (heat) and `1/2 n m U^2 pi R^2` (force, i.e. C_D).
+#[derive(Clone, Debug)]
+pub struct FmResult {
+    pub s: f64,
+    /// Per surface: (C_D measured, its standard error, C_D closed form, d C_D / d ln T).
+    pub drag: Vec<(f64, f64, f64, f64)>,
+    /// Per surface: (Q measured, standard error, closed form, incident energy flux, dQ/d ln T),
+    /// all over `pi R^2 n m v_m^3 (1-eps) alpha` (zero for the specular surface).
+    pub heat: Vec<(f64, f64, f64, f64, f64)>,
+    pub simulators: f64,
+    pub work: f64,
+    pub wall_s: f64,
+}
+
+/// Steps before the averaging starts (4 mean collision times): dsmcInitialise's sample of the
+/// Maxwellian has per-component variances that differ by O(sqrt(2/N)); the collisions relax
+/// that anisotropy, to which the closed forms at the measured (isotropic) T are sensitive at
+/// large s.
+pub const WARM_UP: usize = 4;
+
+/// Run the fixed-sphere case at speed ratio `s` with `simulators` DSMC simulators for `steps`.
+pub fn fm_sphere_run(s: f64, simulators: f64, steps: usize, seed: u64) -> RunResult<FmResult> {
+    let vm = (2.0 * K_B * T_GAS / AR_MASS).sqrt();
+    let lambda =
+        1.0 / (std::f64::consts::SQRT_2 * std::f64::consts::PI * 4.17e-10_f64.powi(2) * N_GAS);
+    let cbar = (8.0 * K_B * T_GAS / (std::f64::consts::PI * AR_MASS)).sqrt();
+    // dt = the mean collision time, so that a block of steps/16 >= 4 steps spans several
+    // correlation times of the cell sums (the molecules' velocities and the gas's stress
+    // relax in about one collision time): the block means are then nearly independent.
+    let dt = lambda / cbar;
+    let tmp = TempCase::new("fm");
+    let o = PeriodicBox {
+        cells: 5,
+        size: 0.05,
+        simulators,
+        velocity: Vec3::new(s * vm, 0.0, 0.0),
+        dt,
+        steps,
+        cloud: None,
+        seed,
+    };
+    let clock = Instant::now();
+    let (_case, mut scene) = periodic_scene(&tmp.0, &o)?;
+    let surfaces = fm_surfaces();
+    let d = 1e-5;
+    let area = std::f64::consts::PI * 0.25 * d * d;
+    let mut series_f = vec![Vec::with_capacity(steps); surfaces.len()];
+    let mut series_q = vec![Vec::with_capacity(steps); surfaces.len()];
+    let mut work = 0.0;
+    let (mut u_gas, mut t_gas, mut n_gas) = (0.0, 0.0, 0.0);
+    for step in 1..=(WARM_UP + steps) as u64 {
+        let ctx = StepContext {
+            seed,
+            step,
+            time: (step - 1) as f64 * dt,
+            dt,
+        };
+        scene.step(&ctx)?;
+        let gas = gas_of(&*scene.phases[0]);
+        let n_cells = gas.mesh.n_cells();
+        work += gas.p.len() as f64;
+        if step <= WARM_UP as u64 {
+            continue;
+        }
+        let sp = &gas.species().species;
+        let mass: Vec<f64> = sp.iter().map(|s| s.mass).collect();
+        let zeta: Vec<f64> = sp.iter().map(|s| s.rot_dof).collect();
+        // The gas state (conserved in the closed periodic box by the collisions and the move).
+        let np = gas.p.len() as f64;
+        let mean = gas.p.velocity.iter().fold(Vec3::zeros(), |a, v| a + v) / np;
+        let c2 = gas
+            .p
+            .velocity
+            .iter()
+            .map(|v| (v - mean).norm_squared())
+            .sum::<f64>()
+            / np;
+        u_gas = mean.x;
+        t_gas = AR_MASS * c2 / (3.0 * K_B);
+        let vol: f64 = gas.mesh.geom.cell_volumes.iter().sum();
+        n_gas = np * gas.props.n_equivalent / vol;
+        for (k, (_, surf, tr)) in surfaces.iter().enumerate() {
+            let mut sum = Exchange::default();
+            let tp = tr * T_GAS;
+            for c in 0..n_cells {
+                let r = gas.cell_start[c] as usize..gas.cell_start[c + 1] as usize;
+                let cell = GasCell {
+                    velocity: &gas.p.velocity[r.clone()],
+                    species: &gas.p.species[r.clone()],
+                    e_rot: &gas.p.erot[r.clone()],
+                    species_mass: &mass,
+                    species_zeta: &zeta,
+                    weight: gas.props.n_equivalent,
+                    volume: gas.mesh.geom.cell_volumes[c],
+                };
+                let x = cell_sum(&cell, &Vec3::zeros(), d, tp, *surf);
+                sum.force += x.force;
+                sum.heat_a += x.heat_a - x.heat_b * tp;
+            }
+            series_f[k].push(sum.force.x / n_cells as f64);
+            series_q[k].push(sum.heat_a / n_cells as f64);
+        }
+    }
+    let vm_m = (2.0 * K_B * t_gas / AR_MASS).sqrt();
+    let s_m = u_gas / vm_m;
+    let fscale = 0.5 * n_gas * AR_MASS * u_gas * u_gas * area;
+    let mut drag = Vec::new();
+    let mut heat = Vec::new();
+    for (k, (_, surf, tr)) in surfaces.iter().enumerate() {
+        let tp = tr * T_GAS;
+        // The closed forms as functions of the gas temperature (U, n, Tp fixed), for the
+        // sensitivity to the finite gas's departure from a Maxwellian at its measured T.
+        let cd = |t: f64| drag_coefficient(u_gas / (2.0 * K_B * t / AR_MASS).sqrt(), *surf, tp / t);
+        let qh = |t: f64| {
+            let v = (2.0 * K_B * t / AR_MASS).sqrt();
+            heat_hat(u_gas / v, tp / t) * (v / vm_m).powi(3)
+        };
+        let h = 1e-4;
+        let dlt =
+            |f: &dyn Fn(f64) -> f64| (f(t_gas * (1.0 + h)) - f(t_gas * (1.0 - h))) / (2.0 * h);
+        let (f, fe) = batch_mean(&series_f[k]);
+        drag.push((f / fscale, fe / fscale, cd(t_gas), dlt(&cd)));
+        let f_heat = (1.0 - surf.specular) * surf.accommodation;
+        let qscale = area * n_gas * AR_MASS * vm_m.powi(3) * f_heat;
+        let (q, qe) = batch_mean(&series_q[k]);
+        if f_heat > 0.0 {
+            heat.push((
+                q / qscale,
+                qe / qscale,
+                qh(t_gas),
+                0.5 * speed_moments(s_m).1,
+                dlt(&qh),
+            ));
+        } else {
+            heat.push((q, qe, 0.0, 0.0, 0.0));
+        }
+    }
+    Ok(FmResult {
+        s,
+        drag,
+        heat,
+        simulators,
+        work,
+        wall_s: clock.elapsed().as_secs_f64(),
+    })
+}
+
+fn fm_ladder(quick: bool) -> &'static [(f64, usize)] {
+    if quick {
+        &[(2000.0, 64), (8000.0, 64)]
+    } else {
+        &[(4000.0, 64), (16000.0, 128), (64000.0, 256), (64000.0, 512)]
+    }
+}
+
+fn fm_case(quick: bool, heat: bool) -> RunResult<Vec<CaseReport>> {
+    let ladder = fm_ladder(quick);
+    let surfaces = fm_surfaces();
+    // runs[rung][s]
+    let mut runs = Vec::new();
+    for (k, &(n, steps)) in ladder.iter().enumerate() {
+        let mut row = Vec::new();
+        for (j, &s) in S_TABLE.iter().enumerate() {
+            row.push(fm_sphere_run(s, n, steps, 100 + 10 * k as u64 + j as u64)?);
+        }
+        runs.push(row);
+    }
+    let mut out = Vec::new();
+    for (si, (label, surf, _)) in surfaces.iter().enumerate() {
+        if heat && surf.specular == 1.0 {
+            continue;
+        }
+        for (j, &s) in S_TABLE.iter().enumerate() {
+            let mut rungs = Vec::new();
+            for (k, &(n, steps)) in ladder.iter().enumerate() {
+                let r = &runs[k][j];
+                let (value, error, tolerance) = if heat {
+                    // Relative to the incident energy flux <|c|^3>/2: the net heat is the
+                    // difference of two fluxes of that size and vanishes near Tp = T at small s,
+                    // where a relative error of the net heat would not measure anything.
+                    let (q, qe, qc, qin, dq) = r.heat[si];
+                    let v = (q - qc) / qin;
+                    let _ = dq;
+                    (v, v.abs(), K_SIGMA * qe / qin)
+                } else {
+                    let (f, fe, fc, _) = r.drag[si];
+                    (f / fc, (f / fc - 1.0).abs(), K_SIGMA * fe / fc)
+                };
+                rungs.push(Rung {
+                    label: format!("simulators={n} steps={steps}"),
+                    work: r.work,
+                    run_time_s: r.wall_s,
+                    value,
+                    error,
+                    tolerance,
+                });
+            }
+            let pass = rungs.iter().all(|r| r.error <= r.tolerance)
+                && (quick || rungs.last().is_some_and(|r| r.error < 0.01));
+            out.push(CaseReport {
+                case: if heat { "fm-heat-sphere" } else { "fm-drag-sphere" }.into(),
+                quantity: if heat {
+                    format!(
+                        "(Q - Q_closed)/(incident energy flux), s = {s}, {label} (Q_closed/(pi R^2 \
+                         n m v_m^3 (1-eps) alpha) = {:.4} at the nominal state)",
+                        heat_hat(s, surfaces[si].2)
+                    )
+                } else {
+                    format!(
+                        "C_D/C_D,closed, s = {s}, {label} (C_D,closed = {:.4} at the nominal state)",
+                        drag_coefficient(s, *surf, surfaces[si].2)
+                    )
+                },
+                expected: if heat { 0.0 } else { 1.0 },
+                unit: "1".into(),
+                rungs,
+                pass,
+                notes: vec![
+                    "a sphere at rest in every cell of a closed periodic argon box (VHS \
+                     collisions, n = 1e20 m^-3, T = 300 K, drift s v_m along x), Gallis cell sums \
+                     (the production cell_sum) time-averaged; closed form of physics.md 1.3 at \
+                     the gas's own U and T (conserved by the closed box)"
+                        .into(),
+                    if heat {
+                        "error = |Q - Q_closed| / (the incident energy flux <|c|^3>/2 in the same \
+                         units); tolerance 4.5 batch-means standard errors (16 blocks) after 4 \
+                         warm-up steps"
+                            .into()
+                    } else {
+                        "error = |C_D/C_D,closed - 1|; tolerance 4.5 batch-means standard \
+                         errors (16 blocks) after 4 warm-up steps; the full ladder also requires < 1 % at its top"
+                            .into()
+                    },
+                ],
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// `fm-drag-sphere`.
+pub fn fm_drag_sphere(quick: bool) -> RunResult<Vec<CaseReport>> {
+    fm_case(quick, false)
+}
+
+/// `fm-heat-sphere`.
+pub fn fm_heat_sphere(quick: bool) -> RunResult<Vec<CaseReport>> {
+    fm_case(quick, true)
+}
