@@ -144,14 +144,24 @@ fn haff_cooling_e09() {
 }
 
 #[test]
-fn haff_cooling_verify_case_quick_ladder_passes() {
-    let r = rarefoam::solid::verify::haff_cooling(true).unwrap();
-    assert_eq!(r[0].case, "haffCooling");
-    for rung in &r[0].rungs {
-        assert!(rung.error <= rung.tolerance, "{rung:?}");
+fn haff_and_collision_rate_verify_cases_quick_ladders_pass() {
+    use rarefoam::solid::verify::{elastic_collision_rate, haff_e05, haff_e09};
+    for (name, r) in [
+        ("haff-e09", haff_e09(true).unwrap()),
+        ("haff-e05", haff_e05(true).unwrap()),
+        (
+            "elastic-collision-rate",
+            elastic_collision_rate(true).unwrap(),
+        ),
+    ] {
+        assert_eq!(r[0].case, name);
+        for rung in &r[0].rungs {
+            eprintln!("{name}: {rung:?}");
+            assert!(rung.error <= rung.tolerance, "{name}: {rung:?}");
+        }
+        assert!(r[0].pass);
+        assert!(rarefoam::verify::registry()
+            .iter()
+            .any(|(n, _, _)| *n == name));
     }
-    assert!(r[0].pass);
-    assert!(rarefoam::verify::registry()
-        .iter()
-        .any(|(n, _, _)| *n == "haffCooling"));
 }

@@ -1,9 +1,9 @@
 //! `rarefoam verify` cases of the solid phase, and the drivers the tests share.
 //!
-//! `haffCooling`: homogeneous cooling of a granular gas under the stochastic hard-sphere
+//! `haff-e09`, `haff-e05`: homogeneous cooling of a granular gas under the stochastic hard-sphere
 //! collisions (physics.md 3.2 and 8 #8): one cell of N parcels, Maxwellian start at theta0, the
 //! granular temperature against Haff's law theta0/(1 + t/tau)^2. A ladder of parcel counts gives
-//! the error against run time.
+//! the error against run time. `elastic-collision-rate`: the e = 1 collision rate.
 #![allow(clippy::needless_range_loop)]
 
 use super::collide::{collide_cell, granular_temperature, haff_tau, CellParcels, CollideCounts};
@@ -112,14 +112,20 @@ pub fn theta_rel_sigma(n: usize) -> f64 {
     (2.0 / (3.0 * n as f64)).sqrt()
 }
 
-/// The `haffCooling` case: e = 0.9, theta(2 tau)/theta0 against 1/9.
-pub fn haff_cooling(quick: bool) -> RunResult<Vec<CaseReport>> {
+/// Haff's law case at restitution `e`: theta(2 tau)/theta0 against 1/9, with the model's
+/// documented departure `departure` (relative) from the Maxwellian law.
+fn haff_case(
+    quick: bool,
+    name: &str,
+    e: f64,
+    departure: f64,
+    source: &str,
+) -> RunResult<Vec<CaseReport>> {
     let ladder: &[usize] = if quick {
         &[2000, 8000]
     } else {
         &[2000, 8000, 32000, 128000]
     };
-    let e = 0.9;
     let t = 2.0;
     let expected = 1.0 / 9.0;
     let mut rungs = Vec::new();
@@ -130,7 +136,7 @@ pub fn haff_cooling(quick: bool) -> RunResult<Vec<CaseReport>> {
         let error = (value - expected).abs();
         // 3 sigma of the estimate (its fluctuation about the run's own mean path is of the same
         // order; the factor 2 covers it) plus the model's documented departure from the law.
-        let tolerance = expected * (2.0 * 3.0 * theta_rel_sigma(n) + haff_model_departure(t));
+        let tolerance = expected * (2.0 * 3.0 * theta_rel_sigma(n) + departure);
         pass &= error <= tolerance;
         rungs.push(Rung {
             label: format!("parcels={n} steps={}", r.steps),
@@ -142,18 +148,130 @@ pub fn haff_cooling(quick: bool) -> RunResult<Vec<CaseReport>> {
         });
     }
     Ok(vec![CaseReport {
-        case: "haffCooling".into(),
-        quantity: "theta(2 tau)/theta0, stochastic hard spheres, e = 0.9".into(),
+        case: name.into(),
+        quantity: format!("theta(2 tau)/theta0, stochastic hard spheres, e = {e}"),
         expected,
         unit: "1".into(),
         rungs,
         pass,
         notes: vec![
-            "Haff's law theta0/(1+t/tau)^2, 1/tau = (4/3) sqrt(pi) n d^2 (1-e^2) sqrt(theta0) \
-             (physics.md 8 #8); tolerance = 6 sqrt(2/(3N)) + the isotropic model's departure \
-             from the Maxwellian law measured by the reference runs (+1.8 % at t/tau = 2)"
-                .into(),
+            format!(
+                "Haff's law theta0/(1+t/tau)^2, 1/tau = (4/3) sqrt(pi) n d^2 (1-e^2) sqrt(theta0) \
+                 (physics.md 8 #8); tolerance = 6 sqrt(2/(3N)) + the isotropic model's departure \
+                 from the Maxwellian law, {source}"
+            ),
             "dt = 1 % of the initial collision time; 0-D (one cell), parcels of one grain".into(),
+        ],
+    }])
+}
+
+/// The `haff-e09` case: e = 0.9.
+pub fn haff_e09(quick: bool) -> RunResult<Vec<CaseReport>> {
+    haff_case(
+        quick,
+        "haff-e09",
+        0.9,
+        haff_model_departure(2.0),
+        "measured by physics.md 8 #8's reference runs (+1.8 % at t/tau = 2)",
+    )
+}
+
+/// The `haff-e05` case: e = 0.5.
+pub fn haff_e05(quick: bool) -> RunResult<Vec<CaseReport>> {
+    haff_case(
+        quick,
+        "haff-e05",
+        0.5,
+        HAFF_E05_DEPARTURE,
+        "-2 to -4 % at e = 0.5 by physics.md 8 #8's reference runs (4 % allowed)",
+    )
+}
+
+/// physics.md 8 #8: at e = 0.5 the isotropic-restitution model runs 2 to 4 % below Haff's law.
+pub const HAFF_E05_DEPARTURE: f64 = 0.04;
+
+/// `elastic-collision-rate`: e = 1, Maxwellian parcels (theta = 1) in one cell; accepted
+/// collisions per step against kinetic theory N (N-1)/2 W pi d^2 <c_r> dt / V with
+/// <c_r> = 4 sqrt(theta/pi), theta set exactly (and kept by the elastic collisions).
+/// Tolerance: 4 Poisson sigma of the count.
+pub fn elastic_collision_rate(quick: bool) -> RunResult<Vec<CaseReport>> {
+    let ladder: &[(usize, u64)] = if quick {
+        &[(1000, 2000), (3000, 2000)]
+    } else {
+        &[(1000, 2000), (3000, 4000), (10000, 8000), (30000, 16000)]
+    };
+    let mut rungs = Vec::new();
+    for (k, &(n, steps)) in ladder.iter().enumerate() {
+        let clock = Instant::now();
+        let (d, w, vol, theta) = (1e-3, 2.0, 1.0, 1.0);
+        // dt so that about 1 % of the parcels collide per step.
+        let pi = std::f64::consts::PI;
+        let cr = 4.0 * (theta / pi).sqrt();
+        let nu = (n as f64 - 1.0) * w * pi * d * d * cr / vol;
+        let dt = 0.01 / nu;
+        let mut rng = stream(77 + k as u64, 0, Purpose::Initialise, 0);
+        let mut u: Vec<Vec3> = (0..n)
+            .map(|_| {
+                Vec3::new(
+                    StandardNormal.sample(&mut rng),
+                    StandardNormal.sample(&mut rng),
+                    StandardNormal.sample(&mut rng),
+                )
+            })
+            .collect();
+        // Zero mean and exactly theta: elastic collisions keep it, so <c_r> = 4 sqrt(theta/pi)
+        // once the collisions have made the distribution Maxwellian (it starts Maxwellian).
+        let mean = u.iter().fold(Vec3::zeros(), |a, b| a + b) / n as f64;
+        u.iter_mut().for_each(|v| *v -= mean);
+        let sc = (theta / granular_temperature(&u)).sqrt();
+        u.iter_mut().for_each(|v| *v *= sc);
+        let mut t = vec![0.0; n];
+        let (dd, rho, cp) = (vec![d; n], vec![1000.0; n], vec![1.0; n]);
+        let mut smax = pi * d * d * 3.0 * cr;
+        let mut coll = 0u64;
+        for s in 0..steps {
+            let mut r = stream(77 + k as u64, s + 1, Purpose::SolidCollide, 0);
+            coll += collide_cell(
+                CellParcels {
+                    u: &mut u,
+                    temperature: &mut t,
+                    d: &dd,
+                    rho: &rho,
+                    cp: &cp,
+                },
+                w,
+                vol,
+                dt,
+                1.0,
+                &mut smax,
+                &mut r,
+            )
+            .collisions;
+        }
+        let nf = n as f64;
+        let expected = steps as f64 * 0.5 * nf * (nf - 1.0) * w * pi * d * d * cr * dt / vol;
+        let value = coll as f64 / expected;
+        rungs.push(Rung {
+            label: format!("parcels={n} steps={steps}"),
+            work: nf * steps as f64,
+            run_time_s: clock.elapsed().as_secs_f64(),
+            value,
+            error: (value - 1.0).abs(),
+            tolerance: 4.0 / expected.sqrt(),
+        });
+    }
+    let pass = rungs.iter().all(|r| r.error <= r.tolerance);
+    Ok(vec![CaseReport {
+        case: "elastic-collision-rate".into(),
+        quantity: "accepted collisions / kinetic theory N(N-1)/2 W pi d^2 <c_r> dt/V, e = 1".into(),
+        expected: 1.0,
+        unit: "1".into(),
+        rungs,
+        pass,
+        notes: vec![
+            "0-D cell of Maxwellian parcels (theta = 1 m2/s2 exactly), <c_r> = 4 \
+             sqrt(theta/pi); tolerance 4/sqrt(count) (Poisson)"
+                .into(),
         ],
     }])
 }
