@@ -800,6 +800,89 @@ impl SolidCloud {
         }
     }
 
+    /// Two-way coupling `twoWayDirect` (Burt & Boyd 2004; [`super::gallis::deflect_cell_direct`]):
+    /// the parcels' momentum and heat come from the deflections themselves, exactly opposite to
+    /// the gas's change. Parcels in order, each with its own stream (seed, step, Coupling,
+    /// origId); the per-cell (sigma c_r)max as for `twoWayIndirect`.
+    pub fn deflect_gas_direct(
+        &mut self,
+        gas: &mut crate::dsmc::gas::Gas,
+        ctx: &StepContext,
+    ) -> RunResult<()> {
+        use super::gallis::{deflect_cell_direct, DirectParcel, Surface};
+        let Some(drag) = self.config.drag.clone() else {
+            return Ok(());
+        };
+        let surf = Surface {
+            specular: drag.specular_fraction,
+            accommodation: drag.accommodation,
+        };
+        let n_cells = self.mesh.n_cells();
+        if self.gas_sigma_cr_max.len() != n_cells {
+            self.gas_sigma_cr_max = vec![0.0; n_cells];
+        }
+        if gas.cell_start.len() != n_cells + 1 || gas.cell_start[n_cells] as usize != gas.p.len() {
+            return Err(RunError::Other(
+                "the gas simulators are not sorted by cell at the solid step (the gas phase must \
+                 step first)"
+                    .into(),
+            ));
+        }
+        let sp = &gas.props.species.species;
+        let mass: Vec<f64> = sp.iter().map(|s| s.mass).collect();
+        let zeta: Vec<f64> = sp.iter().map(|s| s.rot_dof).collect();
+        let w_g = gas.props.n_equivalent;
+        let heat = self.config.heat_transfer == "freeMolecular";
+        let cs = &gas.cell_start;
+        let p = &mut self.parcels;
+        for i in 0..p.len() {
+            if !p.active[i] {
+                continue;
+            }
+            let c = p.tet[i].cell as usize;
+            let r = cs[c] as usize..cs[c + 1] as usize;
+            if r.is_empty() {
+                continue;
+            }
+            let grain_mass = p.grain_mass(i);
+            let sigma = std::f64::consts::PI * 0.25 * p.d[i] * p.d[i];
+            let vp = p.velocity[i];
+            let smax = &mut self.gas_sigma_cr_max[c];
+            if *smax == 0.0 {
+                *smax = gas.p.velocity[r.clone()]
+                    .iter()
+                    .map(|v| sigma * (v - vp).norm())
+                    .fold(f64::MIN_POSITIVE, f64::max);
+            }
+            let mut rng = stream(ctx.seed, ctx.step, Purpose::Coupling, p.orig_id[i] as u64);
+            let (hits, dp, de) = deflect_cell_direct(
+                DirectParcel {
+                    velocity: &mut p.velocity[i],
+                    temperature: &mut p.temperature[i],
+                    d: p.d[i],
+                    grain_mass,
+                    cp: if heat { p.cp[i] } else { 0.0 },
+                    n_particle: p.n_particle[i],
+                },
+                w_g,
+                &mut gas.p.velocity[r.clone()],
+                &mut gas.p.erot[r.clone()],
+                &gas.p.species[r.clone()],
+                &mass,
+                &zeta,
+                self.mesh.geom.cell_volumes[c],
+                ctx.dt,
+                smax,
+                surf,
+                &mut rng,
+            );
+            self.stats.deflections += hits;
+            self.stats.gas_impulse += dp;
+            self.stats.gas_energy += de;
+        }
+        Ok(())
+    }
+
     /// One step of the cloud's own motion (the gas coupling comes before it: see `step`).
     pub fn advance(&mut self, ctx: &StepContext) -> RunResult<()> {
         if !self.config.active {
@@ -916,9 +999,13 @@ impl Phase for SolidCloud {
                 })?;
             self.inject_due(ctx)?;
             let clock = Instant::now();
-            self.couple(&gas.gas, ctx.dt)?;
-            if self.config.drag.as_ref().map(|d| d.coupling) == Some("twoWayIndirect") {
-                self.deflect_gas(&mut gas.gas, ctx)?;
+            match self.config.drag.as_ref().map(|d| d.coupling) {
+                Some("twoWayDirect") => self.deflect_gas_direct(&mut gas.gas, ctx)?,
+                Some("twoWayIndirect") => {
+                    self.couple(&gas.gas, ctx.dt)?;
+                    self.deflect_gas(&mut gas.gas, ctx)?;
+                }
+                _ => self.couple(&gas.gas, ctx.dt)?,
             }
             self.timings[5] += clock.elapsed();
         }

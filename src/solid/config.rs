@@ -69,8 +69,10 @@ pub const PATCH_INTERACTIONS: &[&str] = &["localInteraction", "standardWallInter
 pub const WALL_TYPES: &[&str] = &["rebound", "stick", "escape"];
 pub const HEAT_TRANSFER: &[&str] = &["none", "freeMolecular"];
 pub const COLLISION_MODELS: &[&str] = &["none", "stochasticHardSphere"];
-/// Gas-parcel coupling schemes available (twoWayDirect, Burt & Boyd: not yet in this build).
-pub const COUPLINGS: &[&str] = &["oneWay", "twoWayIndirect"];
+/// Gas-parcel coupling schemes: oneWay (the Gallis cell sum on the parcels only),
+/// twoWayIndirect (cell sum on the parcels, sampled deflections of the gas: conserving on
+/// average) and twoWayDirect (Burt & Boyd 2004: the sampled deflections act on both, exactly).
+pub const COUPLINGS: &[&str] = &["oneWay", "twoWayIndirect", "twoWayDirect"];
 /// Transition-regime corrections available in the run (Loth et al. 2021 is in `gallis.rs` as a
 /// function, not yet applied to the cell gas state).
 pub const TRANSITION: &[&str] = &["none"];

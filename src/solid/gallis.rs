@@ -370,3 +370,93 @@ pub fn deflect_cell(
     }
     hits
 }
+
+/// The parcel side of the direct two-way scheme ([`deflect_cell_direct`]).
+pub struct DirectParcel<'a> {
+    pub velocity: &'a mut Vec3,
+    pub temperature: &'a mut f64,
+    pub d: f64,
+    /// Mass of one grain, kg.
+    pub grain_mass: f64,
+    pub cp: f64,
+    /// Real grains in the parcel.
+    pub n_particle: f64,
+}
+
+/// The direct two-way scheme (Burt & Boyd 2004, physics.md 2.1-2.2) in one cell for one parcel:
+/// candidates and acceptance as in [`deflect_cell`]; each deflected simulator (of `w_g` real
+/// molecules) is re-emitted from the parcel's surface by the exact geometry of
+/// [`deflect_indirect`] (the polynomial angle of Burt & Boyd fits it, physics.md 2.2), and the
+/// parcel receives exactly the opposite change: `-w_g m (c' - c)` of momentum, shared by its
+/// `n_particle` grains, and the energy the simulator lost (kinetic and rotational) minus the
+/// parcel's kinetic gain as heat (`m_p c_p dT`; with `cp = 0`, no heat transfer, the parcel
+/// temperature stays). Momentum is conserved exactly and, with heat, energy too (to round-off).
+/// Returns (deflections, momentum and energy given to the parcel's grains).
+#[allow(clippy::too_many_arguments)]
+pub fn deflect_cell_direct(
+    parcel: DirectParcel,
+    w_g: f64,
+    gas_velocity: &mut [Vec3],
+    gas_erot: &mut [f64],
+    species: &[u16],
+    species_mass: &[f64],
+    species_zeta: &[f64],
+    volume: f64,
+    dt: f64,
+    sigma_cr_max: &mut f64,
+    s: Surface,
+    rng: &mut crate::rng::Rng,
+) -> (u64, Vec3, f64) {
+    use rand::Rng as _;
+    let ng = gas_velocity.len();
+    let (mut dp, mut de) = (Vec3::zeros(), 0.0);
+    if ng == 0 {
+        return (0, dp, de);
+    }
+    let w_s = parcel.n_particle;
+    let sigma = PI * 0.25 * parcel.d * parcel.d;
+    let expected = w_s * ng as f64 * *sigma_cr_max * dt / volume;
+    let n_cand = (expected + rng.gen::<f64>()).floor() as u64;
+    let m_all = parcel.grain_mass * w_s;
+    let mut hits = 0;
+    for _ in 0..n_cand {
+        let j = rng.gen_range(0..ng);
+        let vp = *parcel.velocity;
+        let c = gas_velocity[j] - vp;
+        let scr = sigma * c.norm();
+        if scr > *sigma_cr_max {
+            *sigma_cr_max = scr;
+        }
+        if scr < *sigma_cr_max * rng.gen::<f64>() {
+            continue;
+        }
+        let sp = species[j] as usize;
+        let m = species_mass[sp];
+        let (v_old, r_old) = (gas_velocity[j], gas_erot[j]);
+        let c2 = deflect_indirect(
+            &c,
+            m,
+            *parcel.temperature,
+            species_zeta[sp],
+            &mut gas_erot[j],
+            s,
+            rng,
+        );
+        gas_velocity[j] = vp + c2;
+        // What the gas lost, the parcel gains.
+        let gp = (v_old - gas_velocity[j]) * (w_g * m);
+        let ge = w_g
+            * (0.5 * m * (v_old.norm_squared() - gas_velocity[j].norm_squared()) + r_old
+                - gas_erot[j]);
+        let v_new = vp + gp / m_all;
+        let dke = 0.5 * m_all * (v_new.norm_squared() - vp.norm_squared());
+        *parcel.velocity = v_new;
+        if parcel.cp > 0.0 {
+            *parcel.temperature += (ge - dke) / (m_all * parcel.cp);
+        }
+        dp += gp;
+        de += if parcel.cp > 0.0 { ge } else { dke };
+        hits += 1;
+    }
+    (hits, dp, de)
+}
