@@ -785,47 +785,102 @@ impl SolidCloud {
         Ok(())
     }
 
-    /// Watchdog: a parcel with a non-finite velocity or a non-finite or negative temperature stops
-    /// the run with the parcel, its cell and the stage named. Called before the move (a NaN there
-    /// would stall the tracker or escape through a wall without a trace) and at the end of the
-    /// step.
-    pub fn watch(&self, ctx: &StepContext, stage: &str) -> RunResult<()> {
-        let p = &self.parcels;
-        let bad = (0..p.len())
-            .into_par_iter()
-            .with_min_len(4096)
-            .find_first(|&i| {
-                !(p.velocity[i].iter().all(|c| c.is_finite())
-                    && p.temperature[i].is_finite()
-                    && p.temperature[i] >= 0.0)
-            });
-        let Some(i) = bad else {
+    /// The watchdog (issue 7): a parcel with a NaN or infinite velocity or temperature stops the
+    /// run, naming the parcel and its cell.
+    pub fn watchdog(&self, ctx: &StepContext) -> RunResult<()> {
+        match self.parcels.first_non_finite() {
+            Some((message, cause)) => Err(RunError::Watchdog {
+                phase: "solid",
+                time: ctx.time + ctx.dt,
+                step: ctx.step,
+                message,
+                cause: cause.into(),
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// Two-way coupling `twoWayDirect` (Burt & Boyd 2004; [`super::gallis::deflect_cell_direct`]):
+    /// the parcels' momentum and heat come from the deflections themselves, exactly opposite to
+    /// the gas's change. Parcels in order, each with its own stream (seed, step, Coupling,
+    /// origId); the per-cell (sigma c_r)max as for `twoWayIndirect`.
+    pub fn deflect_gas_direct(
+        &mut self,
+        gas: &mut crate::dsmc::gas::Gas,
+        ctx: &StepContext,
+    ) -> RunResult<()> {
+        use super::gallis::{deflect_cell_direct, DirectParcel, Surface};
+        let Some(drag) = self.config.drag.clone() else {
             return Ok(());
         };
-        let u = p.velocity[i];
-        let tp = p.temperature[i];
-        let (what, cause) = if !(tp.is_finite() && tp >= 0.0) {
-            (
-                format!("temperature {tp} K (velocity ({} {} {}))", u.x, u.y, u.z),
-                "a heat input too large for the time step (the gas far hotter or denser than \
-                 intended), or a collision energy that the grains' heat capacity cannot take",
-            )
-        } else {
-            (
-                format!("velocity ({} {} {})", u.x, u.y, u.z),
-                "a force or MPPIC correction too large for the time step",
-            )
+        let surf = Surface {
+            specular: drag.specular_fraction,
+            accommodation: drag.accommodation,
         };
-        Err(RunError::Watchdog {
-            phase: "solid",
-            time: ctx.time + ctx.dt,
-            step: ctx.step,
-            message: format!(
-                "cell {}: parcel {i} (origId {}) has {what} {stage}",
-                p.tet[i].cell, p.orig_id[i]
-            ),
-            cause: cause.into(),
-        })
+        let n_cells = self.mesh.n_cells();
+        if self.gas_sigma_cr_max.len() != n_cells {
+            self.gas_sigma_cr_max = vec![0.0; n_cells];
+        }
+        if gas.cell_start.len() != n_cells + 1 || gas.cell_start[n_cells] as usize != gas.p.len() {
+            return Err(RunError::Other(
+                "the gas simulators are not sorted by cell at the solid step (the gas phase must \
+                 step first)"
+                    .into(),
+            ));
+        }
+        let sp = &gas.props.species.species;
+        let mass: Vec<f64> = sp.iter().map(|s| s.mass).collect();
+        let zeta: Vec<f64> = sp.iter().map(|s| s.rot_dof).collect();
+        let w_g = gas.props.n_equivalent;
+        let heat = self.config.heat_transfer == "freeMolecular";
+        let cs = &gas.cell_start;
+        let p = &mut self.parcels;
+        for i in 0..p.len() {
+            if !p.active[i] {
+                continue;
+            }
+            let c = p.tet[i].cell as usize;
+            let r = cs[c] as usize..cs[c + 1] as usize;
+            if r.is_empty() {
+                continue;
+            }
+            let grain_mass = p.grain_mass(i);
+            let sigma = std::f64::consts::PI * 0.25 * p.d[i] * p.d[i];
+            let vp = p.velocity[i];
+            let smax = &mut self.gas_sigma_cr_max[c];
+            if *smax == 0.0 {
+                *smax = gas.p.velocity[r.clone()]
+                    .iter()
+                    .map(|v| sigma * (v - vp).norm())
+                    .fold(f64::MIN_POSITIVE, f64::max);
+            }
+            let mut rng = stream(ctx.seed, ctx.step, Purpose::Coupling, p.orig_id[i] as u64);
+            let (hits, dp, de) = deflect_cell_direct(
+                DirectParcel {
+                    velocity: &mut p.velocity[i],
+                    temperature: &mut p.temperature[i],
+                    d: p.d[i],
+                    grain_mass,
+                    cp: if heat { p.cp[i] } else { 0.0 },
+                    n_particle: p.n_particle[i],
+                },
+                w_g,
+                &mut gas.p.velocity[r.clone()],
+                &mut gas.p.erot[r.clone()],
+                &gas.p.species[r.clone()],
+                &mass,
+                &zeta,
+                self.mesh.geom.cell_volumes[c],
+                ctx.dt,
+                smax,
+                surf,
+                &mut rng,
+            );
+            self.stats.deflections += hits;
+            self.stats.gas_impulse += dp;
+            self.stats.gas_energy += de;
+        }
+        Ok(())
     }
 
     /// One step of the cloud's own motion (the gas coupling comes before it: see `step`).
@@ -835,6 +890,8 @@ impl SolidCloud {
         }
         let dt = ctx.dt;
         self.inject_due(ctx)?;
+        // The gas coupling came before: a non-finite state must not reach the tracker.
+        self.watchdog(ctx)?;
 
         let clock = Instant::now();
         let fresh = self.fresh.clone();
@@ -845,7 +902,6 @@ impl SolidCloud {
                 .map_or(1.0, |r| r.2);
             *a += frac * dt;
         }
-        self.watch(ctx, "before the move")?;
         self.displace(dt, false)?;
         self.timings[1] += clock.elapsed();
 
@@ -876,8 +932,34 @@ impl SolidCloud {
             );
             self.stats.collide = self.stats.collide + counts;
             self.timings[3] += clock.elapsed();
+            if let Some(x) = counts.exploded {
+                let i = x.parcel;
+                let u = self.parcels.velocity[i];
+                return Err(RunError::Watchdog {
+                    phase: "solid",
+                    time: ctx.time + dt,
+                    step: ctx.step,
+                    message: format!(
+                        "cell {}: the stochastic collisions ask for {:e} candidate pairs among                          {} parcels in one step (more than {} per parcel; (sigma c_r)max {:e}                          m3/s); its fastest parcel {i} (origId {}) has velocity ({} {} {})",
+                        x.cell,
+                        x.expected,
+                        x.parcels,
+                        super::collide::MAX_CANDIDATES_PER_PARCEL,
+                        x.sigma_cr_max,
+                        self.parcels.orig_id[i],
+                        u.x,
+                        u.y,
+                        u.z
+                    ),
+                    cause: "an initialRelativeSpeed (stochasticHardSphereCoeffs) or a parcel \
+                            speed out of all proportion, a deltaT far longer than the \
+                            solid-solid collision time, or nParticle far larger than intended"
+                        .into(),
+                });
+            }
         }
-        self.watch(ctx, "at the end of the step")?;
+        // Watchdog: a NaN or inf velocity or temperature stops the run with the parcel named.
+        self.watchdog(ctx)?;
         Ok(())
     }
 }
@@ -916,9 +998,13 @@ impl Phase for SolidCloud {
                 })?;
             self.inject_due(ctx)?;
             let clock = Instant::now();
-            self.couple(&gas.gas, ctx.dt)?;
-            if self.config.drag.as_ref().map(|d| d.coupling) == Some("twoWayIndirect") {
-                self.deflect_gas(&mut gas.gas, ctx)?;
+            match self.config.drag.as_ref().map(|d| d.coupling) {
+                Some("twoWayDirect") => self.deflect_gas_direct(&mut gas.gas, ctx)?,
+                Some("twoWayIndirect") => {
+                    self.couple(&gas.gas, ctx.dt)?;
+                    self.deflect_gas(&mut gas.gas, ctx)?;
+                }
+                _ => self.couple(&gas.gas, ctx.dt)?,
             }
             self.timings[5] += clock.elapsed();
         }
