@@ -13,7 +13,7 @@
 //! 4. stochastic collisions per cell (physics.md 3.2).
 #![allow(clippy::needless_range_loop)]
 
-use super::collide::{collide_all, CollideCounts};
+use super::collide::CollideCounts;
 use super::config::{CloudConfig, FillAmount, InjectionKind, WallAction};
 use super::mppic::{Mppic, ParcelsView};
 use super::parcels::{Parcel, Parcels, Scratch};
@@ -124,7 +124,8 @@ impl SolidCloud {
         } else {
             None
         };
-        if mppic.is_some() && config.collisions.is_some() {
+        // [mppic hook] with `regimeSwitch` both act, each in its own cells (mppic/regime.rs).
+        if mppic.as_ref().is_some_and(|m| m.regime.is_none()) && config.collisions.is_some() {
             let sm = config.dict.sub_dict("subModels")?;
             return Err(FoamError::at_key(
                 &sm.value("stochasticCollisionModel")?.loc,
@@ -175,7 +176,12 @@ impl SolidCloud {
 
     /// Read the state of the start time directory, if it has one (see `io.rs`).
     pub fn restart(&mut self, time_dir: &Path, time: f64) -> RunResult<()> {
-        super::io::restart(self, time_dir, time)
+        super::io::restart(self, time_dir, time)?;
+        // [mppic hook] the regime switch's per-cell state (mppic/regime.rs).
+        if let Some(m) = self.mppic.as_mut() {
+            super::mppic::restart_state(m, time_dir)?;
+        }
+        Ok(())
     }
 
     fn t0(&self) -> f64 {
@@ -807,6 +813,15 @@ impl SolidCloud {
         self.timings[1] += clock.elapsed();
 
         let clock = Instant::now();
+        // [mppic hook] each cell's regime (stochastic or MPPIC) when the switch is on; when MPPIC
+        // acts, the parcels sorted by cell first (its passes then walk the mesh data in order:
+        // half the time of the random order, docs/mppic.md "Performance").
+        if let Some(m) = self.mppic.as_mut() {
+            if m.decide_regime(&self.mesh, &Self::view(&self.parcels)) {
+                self.parcels
+                    .sort_by_cell(self.mesh.n_cells(), &mut self.scratch);
+            }
+        }
         self.mppic_step(ctx)?;
         self.timings[2] += clock.elapsed();
 
@@ -816,7 +831,10 @@ impl SolidCloud {
             self.parcels.sort_by_cell(n_cells, &mut self.scratch);
             let w = self.parcels.n_particle.first().copied().unwrap_or(1.0);
             let p = &mut self.parcels;
-            let counts = collide_all(
+            // [mppic hook] with the regime switch, only cells in the stochastic regime collide.
+            let dense = self.mppic.as_ref().and_then(|m| m.regime.as_ref());
+            let counts = super::mppic::regime::collide_cells(
+                dense.map(|r| r.dense.as_slice()),
                 &mut p.velocity,
                 &mut p.temperature,
                 &p.d,
@@ -924,6 +942,10 @@ impl Phase for SolidCloud {
             });
         }
         super::io::write(self, ctx)?;
+        // [mppic hook] the regime switch's per-cell state (mppic/regime.rs).
+        if let Some(m) = &self.mppic {
+            super::mppic::write_state(m, ctx)?;
+        }
         self.timings[4] += clock.elapsed();
         Ok(())
     }

@@ -31,6 +31,7 @@ pub mod damping;
 pub mod isotropy;
 pub mod packing;
 pub mod particle_stress;
+pub mod regime;
 pub mod time_scale;
 pub mod verify;
 
@@ -44,6 +45,7 @@ use damping::Damping;
 use isotropy::Isotropy;
 use packing::Packing;
 use rayon::prelude::*;
+use regime::RegimeSwitch;
 use std::time::{Duration, Instant};
 
 /// The parcels, column-wise, as the solid engine holds them.
@@ -124,6 +126,9 @@ pub struct Mppic {
     pub avg: Averages,
     /// Gravity (m/s2) and carrier density (kg/m3) for the implicit model's gravity flux.
     pub gravity: Option<(Vec3, f64)>,
+    /// The per-cell regime switch (`subModels { regimeSwitch { ... } }`), if any: the corrections
+    /// then act on the parcels of MPPIC cells only, and nothing is computed while no cell is dense.
+    pub regime: Option<RegimeSwitch>,
     time: [Duration; 4],
 }
 
@@ -196,11 +201,23 @@ impl Mppic {
             m => Some(Isotropy::from_dict(m, coeffs(sub, "isotropyModel", m)?)?),
         };
         if packing.is_none() && damping.is_none() && isotropy.is_none() {
+            if let Some(e) = sub.get(regime::KEY) {
+                return Err(FoamError::at_key(
+                    &e.key_loc,
+                    regime::KEY,
+                    "regimeSwitch switches dense cells to MPPIC, but packingModel, dampingModel \
+                     and isotropyModel are all none: select an MPPIC model (valid choices: \
+                     packingModel explicit | implicit, dampingModel relaxation, isotropyModel \
+                     stochastic) or remove regimeSwitch",
+                ));
+            }
             return Ok(None);
         }
         let solution = cloud_properties.sub_dict("solution")?;
         let averaging = Averaging::from_dict(solution, mesh)?;
-        Ok(Some(Mppic::new(averaging, packing, damping, isotropy)))
+        let mut m = Mppic::new(averaging, packing, damping, isotropy);
+        m.regime = RegimeSwitch::from_dict(sub, mesh)?;
+        Ok(Some(m))
     }
 
     /// Assemble from models built in code.
@@ -244,6 +261,7 @@ impl Mppic {
             needs,
             avg: Averages::default(),
             gravity: None,
+            regime: None,
             time: [Duration::ZERO; 4],
         }
     }
@@ -275,11 +293,58 @@ impl Mppic {
         v
     }
 
+    /// With a regime switch: each cell's regime from its volume fraction (once per step, after the
+    /// normal move; [`regime`]). Returns whether any cell is in the MPPIC regime (always true
+    /// without a switch).
+    pub fn decide_regime(&mut self, mesh: &TrackMesh, p: &ParcelsView) -> bool {
+        match &mut self.regime {
+            Some(r) => r.decide(mesh, p) > 0,
+            None => true,
+        }
+    }
+
+    /// Whether the MPPIC models act this step: false only with a regime switch and no dense cell
+    /// (then every call below returns at once, nothing is deposited or allocated).
+    pub fn acts(&self) -> bool {
+        self.regime.as_ref().is_none_or(|r| r.n_dense > 0)
+    }
+
+    /// Zero the corrections of parcels outside the MPPIC regime.
+    fn mask_corrections(&self, p: &ParcelsView, out: &mut [Vec3]) {
+        if let Some(r) = &self.regime {
+            out[..p.len()]
+                .par_iter_mut()
+                .zip(p.tet.par_iter())
+                .with_min_len(MIN_LEN)
+                .for_each(|(o, t)| {
+                    if !r.is_dense(t.cell) {
+                        *o = Vec3::zeros();
+                    }
+                });
+        }
+    }
+
+    /// The regime switch's part of the restart state (`uniform/mppicState`), if there is a switch.
+    pub fn state_text(&self) -> Option<String> {
+        self.regime.as_ref().map(|r| r.state_text())
+    }
+
+    /// Restore the regime state from a `uniform/mppicState` dictionary.
+    pub fn read_state(&mut self, d: &Dict) -> Result<()> {
+        match &mut self.regime {
+            Some(r) => r.read_state(d),
+            None => Ok(()),
+        }
+    }
+
     /// Recompute every average from the parcels (OpenFOAM's `updateAverages`).
     /// An update with exactly the parcels (positions, cells, velocities, sizes, densities,
     /// counts) of the previous one is skipped: the averages are a function of those alone (the
     /// engine's update before damping, when damping is off, equals the one before packing).
     pub fn update_averages(&mut self, mesh: &TrackMesh, p: &ParcelsView) {
+        if !self.acts() {
+            return;
+        }
         let t0 = Instant::now();
         let a = &mut self.avg;
         let same = a.au.len() == self.averaging.n_slots()
@@ -323,11 +388,15 @@ impl Mppic {
         dt: f64,
         out: &mut [Vec3],
     ) -> bool {
+        if !self.acts() {
+            return false;
+        }
         let Some(d) = &mut self.damping else {
             return false;
         };
         let t0 = Instant::now();
         d.correct(&self.averaging, &self.avg, mesh, p, dt, out);
+        self.mask_corrections(p, out);
         self.time[2] += t0.elapsed();
         true
     }
@@ -340,11 +409,15 @@ impl Mppic {
         dt: f64,
         out: &mut [Vec3],
     ) -> bool {
+        if !self.acts() {
+            return false;
+        }
         let Some(pk) = &mut self.packing else {
             return false;
         };
         let t0 = Instant::now();
         pk.correct(&self.averaging, &self.avg, mesh, p, dt, self.gravity, out);
+        self.mask_corrections(p, out);
         self.time[1] += t0.elapsed();
         true
     }
@@ -361,6 +434,9 @@ impl Mppic {
         seed: u64,
         step: u64,
     ) -> bool {
+        if !self.acts() {
+            return false;
+        }
         let Some(iso) = &mut self.isotropy else {
             return false;
         };
@@ -375,6 +451,18 @@ impl Mppic {
             seed,
             step,
         );
+        if let Some(r) = &self.regime {
+            // Parcels of stochastic cells keep their velocity.
+            velocity_out[..p.len()]
+                .par_iter_mut()
+                .zip(p.velocity.par_iter().zip(p.tet.par_iter()))
+                .with_min_len(MIN_LEN)
+                .for_each(|(o, (u, t))| {
+                    if !r.is_dense(t.cell) {
+                        *o = *u;
+                    }
+                });
+        }
         self.time[3] += t0.elapsed();
         true
     }
@@ -440,7 +528,11 @@ impl Mppic {
     }
 
     /// Cell volume fraction sum(N V) / V_cell of the last averaging update.
+    /// Empty while the models do not act (a regime switch with no dense cell).
     pub fn alpha(&self) -> &[f64] {
+        if !self.acts() {
+            return &[];
+        }
         &self.avg.cell_alpha
     }
 
@@ -620,4 +712,41 @@ impl<T> SyncPtr<T> {
     pub fn get(&self) -> *mut T {
         self.0
     }
+}
+
+/// The restart file of the regime switch, in the time directory.
+pub const STATE_FILE: &str = "uniform/mppicState";
+
+/// Write `uniform/mppicState` (the regime switch's per-cell state) into the time being written;
+/// nothing without a regime switch.
+pub fn write_state(m: &Mppic, ctx: &crate::scene::WriteContext) -> crate::scene::RunResult<()> {
+    let Some(body) = m.state_text() else {
+        return Ok(());
+    };
+    let w = ctx.writer;
+    let mut s = crate::foam::format::foam_header(
+        "dictionary",
+        Some(&format!("{}/uniform", w.name())),
+        "mppicState",
+        false,
+        None,
+    );
+    s.push_str(&body);
+    s.push_str(crate::foam::format::FOOTER);
+    w.write_file(STATE_FILE, s.as_bytes(), ctx.options.compress)?;
+    Ok(())
+}
+
+/// Read `uniform/mppicState` of the start time directory when it exists (a start without it, or a
+/// restart of a run without the switch, begins with every cell stochastic).
+pub fn restart_state(m: &mut Mppic, time_dir: &std::path::Path) -> crate::scene::RunResult<()> {
+    if m.regime.is_none() {
+        return Ok(());
+    }
+    let f = time_dir.join(STATE_FILE);
+    if f.is_file() || f.with_extension("gz").is_file() {
+        let d = Dict::read(&f)?;
+        m.read_state(&d)?;
+    }
+    Ok(())
 }

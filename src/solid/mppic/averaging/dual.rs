@@ -27,6 +27,17 @@ pub struct Dual {
     pub n_cells: usize,
     pub measure: Vec<f64>,
     pub inv_measure: Vec<f64>,
+    /// Per cell-face slot `j` (the index into `mesh.cells.faces`): the first of its tets (one per
+    /// face edge) in `inv` and `degenerate`.
+    tet_base: Vec<u32>,
+    /// Per cell-face slot: the face area vector S and `S.(fc - cc)` (the ray test of
+    /// [`resolve_tet`]).
+    ray: Vec<[f64; 4]>,
+    /// Per tet: the inverse of its edge matrix (face centre, a, b minus the cell centre); zero
+    /// and `degenerate` for a tet without volume. Computed once: a parcel's weights are then a
+    /// matrix-vector product (the tet search and the weights were 35 % of a step before).
+    inv: Vec<Matrix3<f64>>,
+    degenerate: Vec<bool>,
 }
 
 /// Edge points of tet `t`.
@@ -73,11 +84,109 @@ impl Dual {
             .iter()
             .map(|m| if *m > 0.0 { 1.0 / m } else { 0.0 })
             .collect();
+        let n_slots = mesh.cells.faces.len();
+        let mut tet_base = Vec::with_capacity(n_slots);
+        let mut ray = Vec::with_capacity(n_slots);
+        let mut inv = Vec::new();
+        let mut degenerate = Vec::new();
+        for c in 0..n_cells {
+            let cc = g.cell_centres[c];
+            for &f in mesh.cells.get(c) {
+                let s = g.face_areas[f as usize];
+                let den = s.dot(&(g.face_centres[f as usize] - cc));
+                ray.push([s.x, s.y, s.z, den]);
+                tet_base.push(inv.len() as u32);
+                let n = mesh.mesh.faces.get(f as usize).len() as u32;
+                for pt in 0..n {
+                    let t = Tet {
+                        cell: c as u32,
+                        face: f,
+                        pt,
+                    };
+                    let (_, e, _, _) = Self::edges(mesh, &t);
+                    match e.try_inverse() {
+                        Some(m) => {
+                            inv.push(m);
+                            degenerate.push(false);
+                        }
+                        None => {
+                            inv.push(Matrix3::zeros());
+                            degenerate.push(true);
+                        }
+                    }
+                }
+            }
+        }
         Dual {
             n_cells,
             measure,
             inv_measure,
+            tet_base,
+            ray,
+            inv,
+            degenerate,
         }
+    }
+
+    /// The index of tet (cell, face, pt) in `inv`, if the face is one of the cell's.
+    #[inline]
+    fn tet_index(&self, mesh: &TrackMesh, t: &Tet) -> Option<u32> {
+        let c = t.cell as usize;
+        let o = mesh.cells.offsets[c];
+        let k = mesh.cells.get(c).iter().position(|&f| f == t.face)?;
+        Some(self.tet_base[o + k] + t.pt)
+    }
+
+    /// Barycentric coordinates of `d = x - cc` in tet `id`.
+    #[inline]
+    fn bary(&self, id: u32, d: &Vec3) -> [f64; 4] {
+        if self.degenerate[id as usize] {
+            return [1.0, 0.0, 0.0, 0.0];
+        }
+        let l = self.inv[id as usize] * d;
+        [1.0 - l.x - l.y - l.z, l.x, l.y, l.z]
+    }
+
+    /// [`resolve_tet`] with the precomputed ray data and inverses (the same tet and the same
+    /// weights, bit for bit): the tet and the weights, or None for the point-in-cell fallback.
+    #[inline]
+    fn resolve_fast(&self, mesh: &TrackMesh, c: usize, d: &Vec3) -> Option<(Tet, u32, [f64; 4])> {
+        let o = mesh.cells.offsets[c];
+        let faces = mesh.cells.get(c);
+        let mut best_k = usize::MAX;
+        let mut best_r = f64::NEG_INFINITY;
+        for (k, r) in self.ray[o..o + faces.len()].iter().enumerate() {
+            if r[3] != 0.0 {
+                let x = (r[0] * d.x + r[1] * d.y + r[2] * d.z) / r[3];
+                if x > best_r {
+                    best_r = x;
+                    best_k = k;
+                }
+            }
+        }
+        if best_k == usize::MAX {
+            return None;
+        }
+        let f = faces[best_k];
+        let base = self.tet_base[o + best_k];
+        let n = mesh.mesh.faces.get(f as usize).len() as u32;
+        let mut best = (0u32, f64::NEG_INFINITY, [0.0; 4]);
+        for pt in 0..n {
+            let b = self.bary(base + pt, d);
+            let m = b.iter().copied().fold(f64::INFINITY, f64::min);
+            if m > best.1 {
+                best = (pt, m, b);
+            }
+        }
+        if best.1 > -1e-9 {
+            let t = Tet {
+                cell: c as u32,
+                face: f,
+                pt: best.0,
+            };
+            return Some((t, base + best.0, best.2));
+        }
+        None
     }
 
     /// Edge matrix of the tet (columns: face centre, a, b minus the cell centre).
@@ -98,22 +207,25 @@ impl Dual {
 
     #[inline]
     pub fn stencil(&self, mesh: &TrackMesh, x: &Vec3, t: &Tet) -> Stencil {
-        let resolved;
-        let t = if t.is_resolved() {
-            t
+        let d = x - mesh.geom.cell_centres[t.cell as usize];
+        // A degenerate tet holds no volume: `bary` gives the deposit to the cell.
+        let found = if t.is_resolved() {
+            self.tet_index(mesh, t)
+                .map(|id| (*t, id, self.bary(id, &d)))
         } else {
-            resolved = resolve_tet(mesh, x, t.cell);
-            &resolved
+            self.resolve_fast(mesh, t.cell as usize, &d)
         };
-        let (cc, e, a, b) = Self::edges(mesh, t);
-        let w = match e.try_inverse() {
-            Some(inv) => {
-                let l = inv * (x - cc);
-                [1.0 - l.x - l.y - l.z, l.x, l.y, l.z]
+        let (t, id, w) = match found {
+            Some(r) => r,
+            None => {
+                let t = resolve_tet(mesh, x, t.cell);
+                let id = self
+                    .tet_index(mesh, &t)
+                    .expect("point_in_cell returns a tet of the cell");
+                (t, id, self.bary(id, &d))
             }
-            // A degenerate tet holds no volume: give the deposit to the cell.
-            None => [1.0, 0.0, 0.0, 0.0],
         };
+        let (a, b) = edge(mesh, &t);
         let mut st = Stencil {
             cell: t.cell,
             face: t.face,
@@ -123,6 +235,7 @@ impl Dual {
             pts: [0; 4],
             wp: [0.0; 4],
             n_pts: 0,
+            tet: id,
         };
         let fp = mesh.mesh.faces.get(t.face as usize);
         let n = fp.len();
@@ -238,20 +351,11 @@ impl Dual {
         data: &[[f64; K]],
         k: usize,
     ) -> Vec3 {
-        let t = Tet {
-            cell: s.cell,
-            face: s.face,
-            pt: 0,
-        };
         let nc = self.n_cells;
-        let cc = mesh.geom.cell_centres[s.cell as usize];
-        let fc = mesh.geom.face_centres[t.face as usize];
-        let pa = mesh.mesh.points[s.a as usize];
-        let pb = mesh.mesh.points[s.b as usize];
-        let e = Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc]);
-        let Some(inv) = e.try_inverse() else {
+        if self.degenerate[s.tet as usize] {
             return Vec3::zeros();
-        };
+        }
+        let inv = &self.inv[s.tet as usize];
         let phi_c = data[s.cell as usize][k];
         let d = Vec3::new(
             self.face_value(mesh, s.face, data)[k] - phi_c,

@@ -41,6 +41,8 @@ pub struct Stencil {
     pub pts: [u32; 4],
     pub wp: [f64; 4],
     pub n_pts: u32,
+    /// Dual: the tet's index in the precomputed inverses.
+    pub tet: u32,
 }
 
 /// The averaging method of a cloud (a closed set).
@@ -103,6 +105,7 @@ impl Averaging {
                 pts: [0; 4],
                 wp: [0.0; 4],
                 n_pts: 0,
+                tet: 0,
             },
             Averaging::Dual(d) => d.stencil(mesh, x, tet),
         }

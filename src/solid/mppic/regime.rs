@@ -1,0 +1,282 @@
+//! Per-cell regime switch between stochastic collisions and MPPIC (issue 6; no peer code has it).
+//!
+//! ```text
+//! subModels
+//! {
+//!     stochasticCollisionModel stochasticHardSphere;   // the dilute model (required)
+//!     packingModel explicit; ...                        // the dense model (MPPIC, required)
+//!     regimeSwitch
+//!     {
+//!         alphaMppic       0.3;    // a stochastic cell becomes MPPIC when alpha > alphaMppic
+//!         alphaStochastic  0.2;    // an MPPIC cell becomes stochastic when alpha < alphaStochastic
+//!     }
+//! }
+//! ```
+//!
+//! alpha is the cell volume fraction `sum(N w_r V_p) / V_cell` of the parcels in the cell after the
+//! step's normal move (`w_r` the radial weight and `V_cell` the volume of revolution in the
+//! axisymmetric mode). The two thresholds make a hysteresis loop: a cell whose fraction fluctuates
+//! about one threshold (the counting noise of a few tens of parcels) does not flicker between the
+//! models. Every cell starts stochastic. The state (each cell's regime and its number of switches)
+//! is kept across steps and written to `<time>/uniform/mppicState`, so a restart is bit-exact.
+//!
+//! What each model means for a parcel in a cell of the other regime:
+//! - the MPPIC averages are deposited by every parcel (the grid fields are the physical volume
+//!   fraction and mean velocity, and the packing stress gradient at the edge of a dense region needs
+//!   the dilute neighbours), but the packing, damping and isotropy corrections are applied only to
+//!   parcels whose cell is in the MPPIC regime: a parcel of a stochastic cell keeps its velocity;
+//! - stochastic collisions (NTC, `solid::collide::collide_cell`, the solid engine's model) run only
+//!   in stochastic cells, among the parcels there; an MPPIC cell has no collisions (its granular
+//!   pressure is the packing stress). A parcel moved by an MPPIC correction into a stochastic cell
+//!   in the same step takes part in that cell's collisions (a correction moves a parcel by
+//!   `|u_c| dt`, a fraction of a cell, so only the interface layer is concerned).
+//!
+//! Cost: while no cell is dense the MPPIC models do nothing at all: no average is deposited and
+//! none of the per-parcel or per-slot MPPIC arrays is allocated; the switch costs one pass over the
+//! parcels per step (the cell volume fractions).
+
+use crate::foam::dict::{Dict, EntryKind};
+use crate::foam::error::{FoamError, Result};
+use crate::foam::mesh_io::Vec3;
+use crate::mesh::track::TrackMesh;
+use crate::rng::{stream, Purpose};
+use crate::solid::collide::{collide_all, collide_cell, CellParcels, CollideCounts};
+use crate::solid::mppic::{parcel_volume, ParcelsView};
+use rayon::prelude::*;
+
+/// The keyword of the regime switch dictionary in `subModels`.
+pub const KEY: &str = "regimeSwitch";
+
+#[derive(Clone, Debug)]
+pub struct RegimeSwitch {
+    /// alpha above which a stochastic cell switches to MPPIC.
+    pub alpha_mppic: f64,
+    /// alpha below which an MPPIC cell switches back to stochastic collisions.
+    pub alpha_stochastic: f64,
+    /// Per cell: in the MPPIC regime.
+    pub dense: Vec<bool>,
+    /// Per cell: switches (either way) since the start of the run.
+    pub switches: Vec<u32>,
+    /// Cells in the MPPIC regime after the last decision.
+    pub n_dense: usize,
+    /// Cell volume fractions of the last decision.
+    pub alpha: Vec<f64>,
+    /// 1 / cell volume (of revolution in the axisymmetric mode).
+    inv_volume: Vec<f64>,
+}
+
+impl RegimeSwitch {
+    pub fn new(alpha_mppic: f64, alpha_stochastic: f64, mesh: &TrackMesh) -> RegimeSwitch {
+        let n = mesh.n_cells();
+        let vols = mesh
+            .axi
+            .as_ref()
+            .map_or(&mesh.geom.cell_volumes, |a| &a.cell_volumes);
+        RegimeSwitch {
+            alpha_mppic,
+            alpha_stochastic,
+            dense: vec![false; n],
+            switches: vec![0; n],
+            n_dense: 0,
+            alpha: vec![0.0; n],
+            inv_volume: vols.iter().map(|v| 1.0 / v).collect(),
+        }
+    }
+
+    /// `subModels { regimeSwitch { alphaMppic A; alphaStochastic B; } }`; `None` without the
+    /// entry. Errors: a value instead of a dictionary, a threshold outside (0, 1),
+    /// `alphaStochastic >= alphaMppic` (no hysteresis), no stochastic collision model.
+    pub fn from_dict(sub_models: &Dict, mesh: &TrackMesh) -> Result<Option<RegimeSwitch>> {
+        let Some(e) = sub_models.get(KEY) else {
+            return Ok(None);
+        };
+        let d = match &e.kind {
+            EntryKind::Dict(d) => d,
+            EntryKind::Value(_) => {
+                return Err(FoamError::at_key(
+                    &e.key_loc,
+                    KEY,
+                    "expected a dictionary 'regimeSwitch { alphaMppic A; alphaStochastic B; }'",
+                ))
+            }
+        };
+        let on = d.lookup_open("alphaMppic", 0.0, 1.0, "a volume fraction")?;
+        let off = d.lookup_open("alphaStochastic", 0.0, 1.0, "a volume fraction")?;
+        if off >= on {
+            return Err(FoamError::at_key(
+                &d.value("alphaStochastic")?.loc,
+                "alphaStochastic",
+                format!(
+                    "alphaStochastic {off} must be below alphaMppic {on}: a cell switches to MPPIC \
+                     above alphaMppic and back to stochastic collisions below alphaStochastic \
+                     (the gap is the hysteresis that keeps a cell from flickering)"
+                ),
+            ));
+        }
+        let collisions = match sub_models.get("stochasticCollisionModel") {
+            Some(_) => sub_models.value("stochasticCollisionModel")?.as_text()? != "none",
+            None => false,
+        };
+        if !collisions {
+            return Err(FoamError::at_key(
+                &e.key_loc,
+                KEY,
+                "regimeSwitch needs a stochastic collision model for the dilute cells: set \
+                 'stochasticCollisionModel stochasticHardSphere;' with its \
+                 stochasticHardSphereCoeffs (valid choices of the model: stochasticHardSphere)",
+            ));
+        }
+        Ok(Some(RegimeSwitch::new(on, off, mesh)))
+    }
+
+    /// Each cell's volume fraction from the parcels and the hysteresis update of its regime;
+    /// returns the number of cells in the MPPIC regime.
+    pub fn decide(&mut self, mesh: &TrackMesh, p: &ParcelsView) -> usize {
+        self.alpha.iter_mut().for_each(|a| *a = 0.0);
+        for i in 0..p.len() {
+            let c = p.tet[i].cell as usize;
+            self.alpha[c] += p.n_particle[i] * mesh.radial_weight(c) * parcel_volume(p.d[i]);
+        }
+        let mut n = 0;
+        for c in 0..self.alpha.len() {
+            let a = self.alpha[c] * self.inv_volume[c];
+            self.alpha[c] = a;
+            let was = self.dense[c];
+            let now = if was {
+                a >= self.alpha_stochastic
+            } else {
+                a > self.alpha_mppic
+            };
+            if now != was {
+                self.dense[c] = now;
+                self.switches[c] += 1;
+            }
+            n += now as usize;
+        }
+        self.n_dense = n;
+        n
+    }
+
+    /// Whether parcel `i` (in cell `cell`) takes the MPPIC corrections.
+    #[inline]
+    pub fn is_dense(&self, cell: u32) -> bool {
+        self.dense[cell as usize]
+    }
+
+    /// The state for `uniform/mppicState` (one line per list).
+    pub fn state_text(&self) -> String {
+        let mut s = String::new();
+        s.push_str(&format!("regime {}\n(\n", self.dense.len()));
+        for d in &self.dense {
+            s.push_str(if *d { "1\n" } else { "0\n" });
+        }
+        s.push_str(");\n");
+        s.push_str(&format!("regimeSwitches {}\n(\n", self.switches.len()));
+        for n in &self.switches {
+            s.push_str(&format!("{n}\n"));
+        }
+        s.push_str(");\n");
+        s
+    }
+
+    /// Restore the state written by [`RegimeSwitch::state_text`].
+    pub fn read_state(&mut self, d: &Dict) -> Result<()> {
+        let n = self.dense.len();
+        let read = |key: &str| -> Result<Vec<i64>> {
+            let v = d.value(key)?;
+            let l = v.as_label_list()?;
+            if l.len() != n {
+                return Err(FoamError::at_key(
+                    &v.loc,
+                    key,
+                    format!("{} values for {n} cells", l.len()),
+                ));
+            }
+            Ok(l)
+        };
+        let r = read("regime")?;
+        let s = read("regimeSwitches")?;
+        self.dense = r.iter().map(|x| *x != 0).collect();
+        self.switches = s.iter().map(|x| *x as u32).collect();
+        self.n_dense = self.dense.iter().filter(|d| **d).count();
+        Ok(())
+    }
+}
+
+/// Stochastic collisions of the solid engine (`collide_all`'s arguments) restricted to the cells
+/// not in the MPPIC regime (`dense[c]` false); `dense` None: every cell (exactly `collide_all`).
+/// Each cell draws from the same stream as in `collide_all` (seed, step, SolidCollide, cell), so
+/// the result does not depend on the thread count and a cell that is stochastic collides exactly
+/// as it would without the switch.
+#[allow(clippy::too_many_arguments)]
+pub fn collide_cells(
+    dense: Option<&[bool]>,
+    u: &mut [Vec3],
+    temperature: &mut [f64],
+    d: &[f64],
+    rho: &[f64],
+    cp: &[f64],
+    cell_start: &[usize],
+    volumes: &[f64],
+    sigma_cr_max: &mut [f64],
+    weight: f64,
+    dt: f64,
+    e: f64,
+    seed: u64,
+    step: u64,
+) -> CollideCounts {
+    let Some(dense) = dense else {
+        return collide_all(
+            u,
+            temperature,
+            d,
+            rho,
+            cp,
+            cell_start,
+            volumes,
+            sigma_cr_max,
+            weight,
+            dt,
+            e,
+            seed,
+            step,
+        );
+    };
+    let n_cells = cell_start.len() - 1;
+    let mut jobs: Vec<(usize, &mut [Vec3], &mut [f64], &mut f64)> = Vec::new();
+    let (mut ru, mut rt) = (u, temperature);
+    let mut rs: &mut [f64] = sigma_cr_max;
+    for c in 0..n_cells {
+        let len = cell_start[c + 1] - cell_start[c];
+        let (cu, tu) = std::mem::take(&mut ru).split_at_mut(len);
+        let (ct, tt) = std::mem::take(&mut rt).split_at_mut(len);
+        let (cs, ts) = std::mem::take(&mut rs).split_at_mut(1);
+        ru = tu;
+        rt = tt;
+        rs = ts;
+        if len >= 2 && !dense[c] {
+            jobs.push((c, cu, ct, &mut cs[0]));
+        }
+    }
+    jobs.into_par_iter()
+        .map(|(c, cu, ct, smax)| {
+            let r = cell_start[c]..cell_start[c + 1];
+            let mut rng = stream(seed, step, Purpose::SolidCollide, c as u64);
+            collide_cell(
+                CellParcels {
+                    u: cu,
+                    temperature: ct,
+                    d: &d[r.clone()],
+                    rho: &rho[r.clone()],
+                    cp: &cp[r],
+                },
+                weight,
+                volumes[c],
+                dt,
+                e,
+                smax,
+                &mut rng,
+            )
+        })
+        .reduce(CollideCounts::default, |a, b| a + b)
+}
