@@ -834,7 +834,7 @@ impl SolidCloud {
             // [mppic hook] with the regime switch, only cells in the stochastic regime collide.
             let dense = self.mppic.as_ref().and_then(|m| m.regime.as_ref());
             let counts = super::mppic::regime::collide_cells(
-                dense.map(|r| r.dense.as_slice()),
+                dense.map(|r| r.mppic.as_slice()),
                 &mut p.velocity,
                 &mut p.temperature,
                 &p.d,

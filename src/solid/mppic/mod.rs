@@ -317,7 +317,7 @@ impl Mppic {
                 .zip(p.tet.par_iter())
                 .with_min_len(MIN_LEN)
                 .for_each(|(o, t)| {
-                    if !r.is_dense(t.cell) {
+                    if !r.is_mppic(t.cell) {
                         *o = Vec3::zeros();
                     }
                 });
@@ -458,7 +458,7 @@ impl Mppic {
                 .zip(p.velocity.par_iter().zip(p.tet.par_iter()))
                 .with_min_len(MIN_LEN)
                 .for_each(|(o, (u, t))| {
-                    if !r.is_dense(t.cell) {
+                    if !r.is_mppic(t.cell) {
                         *o = *u;
                     }
                 });

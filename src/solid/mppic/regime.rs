@@ -20,13 +20,19 @@
 //! models. Every cell starts stochastic. The state (each cell's regime and its number of switches)
 //! is kept across steps and written to `<time>/uniform/mppicState`, so a restart is bit-exact.
 //!
+//! Which cells MPPIC treats: the dense cells (the hysteresis state) and every cell sharing a mesh
+//! point with a dense cell. The averages of a dense cell live on its points (dual averaging), so its
+//! packing stress gradient reaches into those neighbours; treating only the dense cells themselves
+//! lets grains fall unchecked into the top cell of a bed and over-pack it (alpha 0.8 in the settling
+//! column, against 0.6 with the one-cell halo).
+//!
 //! What each model means for a parcel in a cell of the other regime:
 //! - the MPPIC averages are deposited by every parcel (the grid fields are the physical volume
 //!   fraction and mean velocity, and the packing stress gradient at the edge of a dense region needs
 //!   the dilute neighbours), but the packing, damping and isotropy corrections are applied only to
-//!   parcels whose cell is in the MPPIC regime: a parcel of a stochastic cell keeps its velocity;
+//!   parcels whose cell is MPPIC-treated: a parcel of a stochastic cell keeps its velocity;
 //! - stochastic collisions (NTC, `solid::collide::collide_cell`, the solid engine's model) run only
-//!   in stochastic cells, among the parcels there; an MPPIC cell has no collisions (its granular
+//!   in the cells MPPIC does not treat, among the parcels there; an MPPIC cell has no collisions (its granular
 //!   pressure is the packing stress). A parcel moved by an MPPIC correction into a stochastic cell
 //!   in the same step takes part in that cell's collisions (a correction moves a parcel by
 //!   `|u_c| dt`, a fraction of a cell, so only the interface layer is concerned).
@@ -53,8 +59,14 @@ pub struct RegimeSwitch {
     pub alpha_mppic: f64,
     /// alpha below which an MPPIC cell switches back to stochastic collisions.
     pub alpha_stochastic: f64,
-    /// Per cell: in the MPPIC regime.
+    /// Per cell: dense by the hysteresis rule (the state carried from step to step).
     pub dense: Vec<bool>,
+    /// Per cell: treated by MPPIC this step: a dense cell or a cell sharing a mesh point with one
+    /// (the reach of the averages: a dense cell's packing stress lives on its points).
+    pub mppic: Vec<bool>,
+    /// Cells sharing a point with cell c: `near[near_start[c]..near_start[c + 1]]`.
+    near_start: Vec<u32>,
+    near: Vec<u32>,
     /// Per cell: switches (either way) since the start of the run.
     pub switches: Vec<u32>,
     /// Cells in the MPPIC regime after the last decision.
@@ -72,10 +84,41 @@ impl RegimeSwitch {
             .axi
             .as_ref()
             .map_or(&mesh.geom.cell_volumes, |a| &a.cell_volumes);
+        // Point -> cells, then cell -> cells sharing a point.
+        let n_points = mesh.mesh.points.len();
+        let mut point_cells: Vec<Vec<u32>> = vec![Vec::new(); n_points];
+        for c in 0..n {
+            for &f in mesh.cells.get(c) {
+                for &p in mesh.mesh.faces.get(f as usize) {
+                    let pc = &mut point_cells[p as usize];
+                    if pc.last() != Some(&(c as u32)) && !pc.contains(&(c as u32)) {
+                        pc.push(c as u32);
+                    }
+                }
+            }
+        }
+        let mut near_start = vec![0u32];
+        let mut near = Vec::new();
+        let mut buf: Vec<u32> = Vec::new();
+        for c in 0..n {
+            buf.clear();
+            for &f in mesh.cells.get(c) {
+                for &p in mesh.mesh.faces.get(f as usize) {
+                    buf.extend_from_slice(&point_cells[p as usize]);
+                }
+            }
+            buf.sort_unstable();
+            buf.dedup();
+            near.extend_from_slice(&buf);
+            near_start.push(near.len() as u32);
+        }
         RegimeSwitch {
             alpha_mppic,
             alpha_stochastic,
             dense: vec![false; n],
+            mppic: vec![false; n],
+            near_start,
+            near,
             switches: vec![0; n],
             n_dense: 0,
             alpha: vec![0.0; n],
@@ -154,13 +197,27 @@ impl RegimeSwitch {
             n += now as usize;
         }
         self.n_dense = n;
+        self.spread();
         n
     }
 
-    /// Whether parcel `i` (in cell `cell`) takes the MPPIC corrections.
+    /// The MPPIC cells of this step from the dense ones.
+    fn spread(&mut self) {
+        self.mppic.iter_mut().for_each(|m| *m = false);
+        for c in 0..self.dense.len() {
+            if self.dense[c] {
+                let r = self.near_start[c] as usize..self.near_start[c + 1] as usize;
+                for &k in &self.near[r] {
+                    self.mppic[k as usize] = true;
+                }
+            }
+        }
+    }
+
+    /// Whether the parcels of `cell` take the MPPIC corrections this step.
     #[inline]
-    pub fn is_dense(&self, cell: u32) -> bool {
-        self.dense[cell as usize]
+    pub fn is_mppic(&self, cell: u32) -> bool {
+        self.mppic[cell as usize]
     }
 
     /// The state for `uniform/mppicState` (one line per list).
@@ -199,18 +256,19 @@ impl RegimeSwitch {
         self.dense = r.iter().map(|x| *x != 0).collect();
         self.switches = s.iter().map(|x| *x as u32).collect();
         self.n_dense = self.dense.iter().filter(|d| **d).count();
+        self.spread();
         Ok(())
     }
 }
 
 /// Stochastic collisions of the solid engine (`collide_all`'s arguments) restricted to the cells
-/// not in the MPPIC regime (`dense[c]` false); `dense` None: every cell (exactly `collide_all`).
+/// not treated by MPPIC (`mppic[c]` false); `mppic` None: every cell (exactly `collide_all`).
 /// Each cell draws from the same stream as in `collide_all` (seed, step, SolidCollide, cell), so
 /// the result does not depend on the thread count and a cell that is stochastic collides exactly
 /// as it would without the switch.
 #[allow(clippy::too_many_arguments)]
 pub fn collide_cells(
-    dense: Option<&[bool]>,
+    mppic: Option<&[bool]>,
     u: &mut [Vec3],
     temperature: &mut [f64],
     d: &[f64],
@@ -225,7 +283,7 @@ pub fn collide_cells(
     seed: u64,
     step: u64,
 ) -> CollideCounts {
-    let Some(dense) = dense else {
+    let Some(mppic) = mppic else {
         return collide_all(
             u,
             temperature,
@@ -254,7 +312,7 @@ pub fn collide_cells(
         ru = tu;
         rt = tt;
         rs = ts;
-        if len >= 2 && !dense[c] {
+        if len >= 2 && !mppic[c] {
             jobs.push((c, cu, ct, &mut cs[0]));
         }
     }
