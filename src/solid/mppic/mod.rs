@@ -110,9 +110,9 @@ pub struct Averages {
     /// Updates skipped because nothing had changed since the last one.
     pub skipped: u64,
     /// Per-parcel scratch.
-    scratch: Vec<[f64; 2]>,
+    scratch: Vec<[f64; 3]>,
     sums7: Vec<[f64; 7]>,
-    sums2: Vec<[f64; 2]>,
+    sums3: Vec<[f64; 3]>,
 }
 
 /// The MPPIC sub-models of a cloud and their working fields.
@@ -626,32 +626,11 @@ fn update_averages(
     }
 
     let m_of = |i: usize| p.n_particle[i] * parcel_volume(p.d[i]) * p.rho[i];
-    a.scratch.resize(n, [0.0; 2]);
-    if needs.u_sqr {
-        // Mass-weighted squared deviation from the mean velocity at the parcel.
-        a.scratch
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, s)| {
-                let g = method.gather(mesh, &a.stencil[i], &a.au);
-                let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
-                s[0] = m_of(i) * du.norm_squared();
-            });
-        reset(&mut a.sums2, ns);
-        for i in 0..n {
-            method.scatter(mesh, &a.stencil[i], [a.scratch[i][0], 0.0], &mut a.sums2);
-        }
-        method.average(&mut a.sums2);
-        a.u_sqr.resize(ns, [0.0]);
-        for (k, s) in a.sums2.iter().enumerate() {
-            a.u_sqr[k] = [s[0] / a.mass[k].max(SMALL)];
-        }
-    } else {
-        a.u_sqr.clear();
-        a.u_sqr.resize(ns, [0.0]);
-    }
-    if needs.frequency {
+    if needs.u_sqr || needs.frequency {
+        // One pass for both: the mean velocity (and radius) read once per parcel, one deposit of
+        // (mass-weighted squared deviation, N f^2, N f).
+        a.scratch.resize(n, [0.0; 3]);
+        let freq = needs.frequency;
         a.scratch
             .par_iter_mut()
             .enumerate()
@@ -659,24 +638,40 @@ fn update_averages(
             .for_each(|(i, s)| {
                 let st = &a.stencil[i];
                 let g = method.gather(mesh, st, &a.au);
-                let r = method.gather(mesh, st, &a.radius)[0];
                 let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
-                let h = 0.5 * p.d[i] + r;
-                let f = if r > 0.0 {
-                    0.75 * g[0] / (r * r * r) * h * h * du.norm()
-                } else {
-                    0.0
-                };
-                *s = [p.n_particle[i] * f * f, p.n_particle[i] * f];
+                let du2 = du.norm_squared();
+                s[0] = m_of(i) * du2;
+                if freq {
+                    let r = method.gather(mesh, st, &a.radius)[0];
+                    let h = 0.5 * p.d[i] + r;
+                    let f = if r > 0.0 {
+                        0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
+                    } else {
+                        0.0
+                    };
+                    s[1] = p.n_particle[i] * f * f;
+                    s[2] = p.n_particle[i] * f;
+                }
             });
-        reset(&mut a.sums2, ns);
+        reset(&mut a.sums3, ns);
         for i in 0..n {
-            method.scatter(mesh, &a.stencil[i], a.scratch[i], &mut a.sums2);
+            method.scatter(mesh, &a.stencil[i], a.scratch[i], &mut a.sums3);
         }
-        method.average(&mut a.sums2);
+        method.average(&mut a.sums3);
+    }
+    if needs.u_sqr {
+        a.u_sqr.resize(ns, [0.0]);
+        for (k, s) in a.sums3.iter().enumerate() {
+            a.u_sqr[k] = [s[0] / a.mass[k].max(SMALL)];
+        }
+    } else {
+        a.u_sqr.clear();
+        a.u_sqr.resize(ns, [0.0]);
+    }
+    if needs.frequency {
         a.frequency.resize(ns, [0.0]);
-        for (k, s) in a.sums2.iter().enumerate() {
-            a.frequency[k] = [s[0] / s[1].max(SMALL)];
+        for (k, s) in a.sums3.iter().enumerate() {
+            a.frequency[k] = [s[1] / s[2].max(SMALL)];
         }
     }
 }

@@ -30,7 +30,7 @@ pub struct Dual {
     /// Per cell-face slot `j` (the index into `mesh.cells.faces`): the first of its tets (one per
     /// face edge) in `inv` and `degenerate`.
     tet_base: Vec<u32>,
-    /// Per cell-face slot: the face area vector S and `S.(fc - cc)` (the ray test of
+    /// Per cell-face slot: `S / (S.(fc - cc))` and `S.(fc - cc)` (the ray test of
     /// [`resolve_tet`]).
     ray: Vec<[f64; 4]>,
     /// Per tet: the inverse of its edge matrix (face centre, a, b minus the cell centre); zero
@@ -94,7 +94,9 @@ impl Dual {
             for &f in mesh.cells.get(c) {
                 let s = g.face_areas[f as usize];
                 let den = s.dot(&(g.face_centres[f as usize] - cc));
-                ray.push([s.x, s.y, s.z, den]);
+                // S / (S.(fc - cc)): the ray test is then one dot product (no division).
+                let k = if den != 0.0 { 1.0 / den } else { 0.0 };
+                ray.push([s.x * k, s.y * k, s.z * k, den]);
                 tet_base.push(inv.len() as u32);
                 let n = mesh.mesh.faces.get(f as usize).len() as u32;
                 for pt in 0..n {
@@ -147,8 +149,9 @@ impl Dual {
         [1.0 - l.x - l.y - l.z, l.x, l.y, l.z]
     }
 
-    /// [`resolve_tet`] with the precomputed ray data and inverses (the same tet and the same
-    /// weights, bit for bit): the tet and the weights, or None for the point-in-cell fallback.
+    /// [`resolve_tet`] with the precomputed ray data and inverses (the same tet up to round-off
+    /// in the face choice for a point on a cell diagonal, where both tets hold it): the tet and
+    /// the weights, or None for the point-in-cell fallback.
     #[inline]
     fn resolve_fast(&self, mesh: &TrackMesh, c: usize, d: &Vec3) -> Option<(Tet, u32, [f64; 4])> {
         let o = mesh.cells.offsets[c];
@@ -157,7 +160,7 @@ impl Dual {
         let mut best_r = f64::NEG_INFINITY;
         for (k, r) in self.ray[o..o + faces.len()].iter().enumerate() {
             if r[3] != 0.0 {
-                let x = (r[0] * d.x + r[1] * d.y + r[2] * d.z) / r[3];
+                let x = r[0] * d.x + r[1] * d.y + r[2] * d.z;
                 if x > best_r {
                     best_r = x;
                     best_k = k;
