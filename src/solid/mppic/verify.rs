@@ -1,11 +1,13 @@
-//! `rarefoam verify sedimentation`: the Snider (2001) settling column in vacuum (issue 6), run with
-//! the tutorial's MPPIC settings (`tutorials/sedimentation/constant/kinematicCloudProperties`, read
-//! as the case reads it) on the harness of [`super::column`].
+//! `rarefoam verify sedimentation`: the Snider (2001) settling column in vacuum (issue 6), run
+//! through the solid engine exactly as `rarefoam run` runs a case (`run::run_case` on a case
+//! directory written from `tutorials/sedimentation`: its blockMeshDict with a smaller
+//! cross-section, its controlDict, its kinematicCloudProperties as they are).
 //!
 //! The case: 0.3 m high, 40 layers, 0.3 mm grains at 2500 kg/m3, 749 grains per parcel, alpha0 =
 //! 0.3 at rest, g = 9.8 m/s2, dt = 1e-3 s. The ladder varies the cross-section (3 x 3 cells and
-//! 6,489 parcels; 15 x 15 cells and 162,232 parcels, the paper's case): the parcels per cell, and so
-//! the noise of the averages, are the same.
+//! 6,489 parcels; 6 x 6 cells and 25,957 parcels in the full ladder): the parcels per cell, and so
+//! the noise of the averages, are those of the paper's 15 x 15 case (the paper's case itself is
+//! `tutorials/sedimentation`, 162,232 parcels: `cargo bench --bench mppic` times it).
 //!
 //! Targets (physics.md section 4.2, vacuum variant):
 //! - the settled bed top at H alpha0 / alpha_cp = 0.150 m, within one cell layer (7.5 mm), read
@@ -16,6 +18,11 @@
 //! - the largest cell volume fraction never above 1;
 //! - restitution 1.0 bounces higher than 0.85: more solid in flight above the settled bed
 //!   (more than one layer above it), averaged over 0.2 < t <= 0.6 s.
+//!
+//! The engine run writes every 0.01 s up to 0.15 s (the fronts) and every 0.05 s after (a restart
+//! at 0.15 s: the second half also checks that a continuation runs); the profiles are read from
+//! the written `alpha.kinematicCloud` fields. [`run`] (the MPPIC harness of [`super::column`]) stays
+//! for the benchmark and the stability tests.
 
 use super::column::{front_from_bottom, front_from_top, uniform_positions, wall_box, Column};
 use super::Mppic;
@@ -23,12 +30,17 @@ use crate::foam::dict::Dict;
 use crate::foam::mesh_io::Vec3;
 use crate::scene::{RunError, RunResult};
 use crate::verify::{CaseReport, Rung};
+use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
 /// The tutorial's cloud properties (the verification runs what the tutorial documents).
 pub const TUTORIAL_CLOUD: &str =
     include_str!("../../../tutorials/sedimentation/constant/kinematicCloudProperties");
+const TUTORIAL_BLOCK_MESH: &str =
+    include_str!("../../../tutorials/sedimentation/system/blockMeshDict");
+const TUTORIAL_CONTROL: &str = include_str!("../../../tutorials/sedimentation/system/controlDict");
+const TUTORIAL_G: &str = include_str!("../../../tutorials/sedimentation/constant/g");
 
 pub const H: f64 = 0.3;
 pub const NZ: usize = 40;
@@ -191,6 +203,152 @@ pub fn run_text(
     Ok(out)
 }
 
+/// The column with `nxy` x `nxy` cells for 0.6 s through the engine (`run::run_case`), with every
+/// restitution `e` of the cloud file replaced when given. The case directory is a fresh folder
+/// under the system's temporary directory, removed afterwards.
+pub fn run_engine(nxy: usize, e: Option<f64>, seed: u64) -> RunResult<SedimentationRun> {
+    static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!(
+        "rarefoam-sedimentation-{}-{}",
+        std::process::id(),
+        COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    ));
+    let r = run_engine_in(&dir, nxy, e, seed);
+    let _ = std::fs::remove_dir_all(&dir);
+    r
+}
+
+fn io(dir: &Path, e: std::io::Error) -> RunError {
+    RunError::Foam(crate::foam::FoamError::io(dir, e))
+}
+
+fn run_engine_in(dir: &Path, nxy: usize, e: Option<f64>, seed: u64) -> RunResult<SedimentationRun> {
+    let l = DX * nxy as f64;
+    let write = |rel: &str, text: &str| -> RunResult<()> {
+        let p = dir.join(rel);
+        std::fs::create_dir_all(p.parent().expect("a file in the case")).map_err(|x| io(&p, x))?;
+        std::fs::write(&p, text).map_err(|x| io(&p, x))
+    };
+    let _ = std::fs::remove_dir_all(dir);
+    let block = TUTORIAL_BLOCK_MESH
+        .replace("0.069", &format!("{}", 0.5 * l))
+        .replace("(15 15 40)", &format!("({nxy} {nxy} 40)"));
+    if block == TUTORIAL_BLOCK_MESH {
+        return Err(RunError::Other(
+            "tutorials/sedimentation/system/blockMeshDict no longer has the half width 0.069 and \
+             (15 15 40) cells this verification edits"
+                .into(),
+        ));
+    }
+    write("system/blockMeshDict", &block)?;
+    write("constant/g", TUTORIAL_G)?;
+    let mut cloud = TUTORIAL_CLOUD.to_string();
+    if let Some(e) = e {
+        let re = regex::Regex::new(r"(?m)^(\s*e\s+)[0-9.eE+-]+;").expect("valid regex");
+        cloud = re.replace_all(&cloud, format!("${{1}}{e};")).into_owned();
+    }
+    write("constant/kinematicCloudProperties", &cloud)?;
+    let parcels = (N_PARCELS_FULL as f64 * (nxy * nxy) as f64 / 225.0).round() as usize;
+    let lo = Vec3::new(-0.5 * l, -0.5 * l, 0.0);
+    let hi = Vec3::new(0.5 * l, 0.5 * l, H);
+    let pos = uniform_positions(parcels, lo, hi, seed);
+    let mut t = String::from(
+        "FoamFile { version 2.0; format ascii; class vectorField; object kinematicCloudPositions; }\n",
+    );
+    let _ = writeln!(t, "{parcels}\n(");
+    for x in &pos {
+        let _ = writeln!(t, "({:e} {:e} {:e})", x.x, x.y, x.z);
+    }
+    t.push_str(")\n");
+    write("constant/kinematicCloudPositions", &t)?;
+    crate::foam::block_mesh::command(dir, None)?;
+    let control = |end: f64, every: usize, start: &str| {
+        TUTORIAL_CONTROL
+            .replace("endTime         0.6;", &format!("endTime         {end};"))
+            .replace("writeInterval   50;", &format!("writeInterval   {every};"))
+            .replace(
+                "startFrom       startTime;",
+                &format!("startFrom       {start};"),
+            )
+    };
+    let opts = crate::run::RunOptions {
+        threads: None,
+        quiet: true,
+    };
+    let t0 = Instant::now();
+    let mut sink = std::io::sink();
+    write("system/controlDict", &control(0.15, 10, "startTime"))?;
+    crate::run::run_case(dir, &opts, &mut sink)?;
+    write("system/controlDict", &control(0.6, 50, "latestTime"))?;
+    crate::run::run_case(dir, &opts, &mut sink)?;
+    let run_time_s = t0.elapsed().as_secs_f64();
+
+    let alpha0 = parcels as f64 * N_PARTICLE * super::parcel_volume(D) / (l * l * H);
+    let steps = (0.6 / DT).round() as usize;
+    let dz = H / NZ as f64;
+    let mut out = SedimentationRun {
+        parcels,
+        steps,
+        alpha0,
+        run_time_s,
+        ..Default::default()
+    };
+    let (mut airborne_sum, mut airborne_n) = (0.0, 0usize);
+    let n_layer = nxy * nxy;
+    for s in (10..=steps).step_by(10) {
+        if s > 150 && s % 50 != 0 {
+            continue;
+        }
+        let t = s as f64 * DT;
+        let name = crate::foam::case::time_name(t, crate::foam::case::TimeFormat::General, 6);
+        let f =
+            crate::foam::field_io::VolField::read(&dir.join(&name).join("alpha.kinematicCloud"))?;
+        let cells: Vec<f64> = match &f.internal {
+            crate::foam::field_io::FieldValues::Uniform(v) => vec![v[0]; n_layer * NZ],
+            crate::foam::field_io::FieldValues::Nonuniform(v) => v.clone(),
+        };
+        if cells.len() != n_layer * NZ {
+            return Err(RunError::Other(format!(
+                "{name}/alpha.kinematicCloud: {} values for {} cells",
+                cells.len(),
+                n_layer * NZ
+            )));
+        }
+        let max_alpha = cells.iter().copied().fold(0.0, f64::max);
+        out.max_alpha = out.max_alpha.max(max_alpha);
+        let prof: Vec<f64> = (0..NZ)
+            .map(|k| cells[k * n_layer..(k + 1) * n_layer].iter().sum::<f64>() / n_layer as f64)
+            .collect();
+        let top = front_from_top(&prof, dz, 0.5 * alpha0);
+        let bed = front_from_bottom(&prof, dz, 0.5 * (alpha0 + ALPHA_CP));
+        out.series.push((t, top, bed, max_alpha));
+        if s % 50 == 0 {
+            out.profiles.push((t, prof.clone()));
+        }
+        if t > 0.2 + 1e-9 {
+            let h_f = H * alpha0 / ALPHA_CP;
+            let above: f64 = prof
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| (*k as f64) * dz > h_f + dz)
+                .map(|(_, a)| a * dz)
+                .sum();
+            airborne_sum += above;
+            airborne_n += 1;
+        }
+        if s == steps {
+            out.final_top = front_from_top(&prof, dz, 0.5 * ALPHA_CP);
+            out.final_profile = prof;
+        }
+    }
+    out.airborne = airborne_sum / airborne_n.max(1) as f64;
+    // Parcels at the end (none may be lost in a closed box).
+    let state = Dict::read(&dir.join("0.6/uniform/solidState"))?;
+    let n_end: usize = state.lookup("parcels")?;
+    out.lost = parcels.saturating_sub(n_end);
+    Ok(out)
+}
+
 /// Kinematic fronts in vacuum: suspension top and bed top at `t`.
 pub fn kinematic(t: f64, alpha0: f64) -> (f64, f64) {
     let fall = 0.5 * G * t * t;
@@ -214,8 +372,7 @@ pub fn front_errors(r: &SedimentationRun, t_min: f64, t_max: f64) -> (f64, f64) 
 /// The verification case.
 pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
     let dz = H / NZ as f64;
-    let ladder: &[usize] = if quick { &[3] } else { &[3, 15] };
-    let end = 0.6;
+    let ladder: &[usize] = if quick { &[3] } else { &[3, 6] };
     let mut bed_rungs = Vec::new();
     let mut top_rungs = Vec::new();
     let mut front_rungs = Vec::new();
@@ -223,7 +380,7 @@ pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
     let mut notes = Vec::new();
     let mut pass = true;
     for &nxy in ladder {
-        let r = run(nxy, end, None, 1)?;
+        let r = run_engine(nxy, None, 1)?;
         let label = format!(
             "{nxy}x{nxy}x{NZ} cells, {} parcels, {} steps",
             r.parcels, r.steps
@@ -280,20 +437,18 @@ pub fn verify(quick: bool) -> RunResult<Vec<CaseReport>> {
             tolerance: 0.0,
         });
         notes.push(format!(
-            "{label}: suspension-top error {e_top:.4} m, bed-top error {e_bed:.4} m before the \
-             fronts meet; settled top {:.4} m; max cell alpha {:.3}; {:.2} us/parcel-step \
-             (MPPIC {:?}, moves {:.2} s)",
+            "{label} (the engine, rarefoam run's code path): suspension-top error {e_top:.4} m, \
+             bed-top error {e_bed:.4} m before the fronts meet; settled top {:.4} m; max cell \
+             alpha {:.3}; {:.2} us/parcel-step (wall, all threads, writes included)",
             r.final_top,
             r.max_alpha,
             r.run_time_s / work * 1e6,
-            r.mppic_timings,
-            r.move_s
         ));
     }
     // Restitution: 1.0 bounces higher than 0.85.
     let nxy = 3;
-    let a = run(nxy, end, Some(0.85), 1)?;
-    let b = run(nxy, end, Some(1.0), 1)?;
+    let a = run_engine(nxy, Some(0.85), 1)?;
+    let b = run_engine(nxy, Some(1.0), 1)?;
     let higher = b.airborne > a.airborne;
     notes.push(format!(
         "restitution 0.85: solid in flight above the bed, mean over 0.2-0.6 s, {:.3e} m; 1.0: \
