@@ -119,16 +119,14 @@ fn stationary_gas_stays_uniform_with_radial_weighting() {
 
 /// (b) The equilibrium collision rate with weights agrees with kinetic theory (physics.md 6.1):
 /// the accepted collisions over their expectation `sum 1/2 N_c (N_c - 1) Fn w_c / V_c <sigma_T
-/// c_r> dt`. 30 000 simulators (190 per cell), 100 steps, about 1.4e5 collisions: the counting
-/// error 1/sqrt(collisions) = 0.21 %, tolerance 4 of those. Known: over 1e6 collisions (this
-/// test and the `axisymCollisionRate` ladder) the ratio is 0.9964 +- 0.0010, a -0.36 % bias that
-/// this test cannot resolve (docs/dsmc.md, "Axisymmetric gas": identical clones of clones share a
-/// sub-cell and never collide); without weighting the same measurement gives 0.9987 +- 0.0015.
+/// c_r> dt`. 30 000 simulators (190 per cell), 20 warm-up steps (dsmcSigmaTcRMax grows to the
+/// cells' largest sigma_T c_r; before, the rate is low by 2-3 %), then 100 counted steps, about
+/// 2.2e5 collisions: the counting error 1/sqrt(collisions) = 0.21 %, tolerance 4 of those.
 /// Without the weight in the pair count each cell would collide 1/w_c (1/1.3 to 1/10.7) as often.
 #[test]
 fn collision_rate_with_weights_matches_kinetic_theory() {
     let d = tempfile::tempdir().unwrap();
-    let r = collision_rate(&d.path().join("c"), 3e4, 100, 10.0, 7).unwrap();
+    let r = collision_rate(&d.path().join("c"), 3e4, 20, 100, 10.0, 7).unwrap();
     let ratio = r.collisions / r.expected;
     let sigma = 1.0 / r.collisions.sqrt();
     println!(

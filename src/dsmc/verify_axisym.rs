@@ -12,7 +12,8 @@
 //!   collisions of a cell in a step, given its N_c simulators, is `1/2 N_c (N_c - 1) (Fn w_c / V_c)
 //!   <sigma_T c_r> dt` with `<sigma_T c_r> = 4 d_ref^2 sqrt(pi k T_ref / m) (T / T_ref)^(1 - omega)`
 //!   (physics.md 6.1: nu = n <sigma_T c_r>). Measured: the accepted collisions of the run over the
-//!   sum of that expectation over the cells and steps (T the gas temperature of the step). Its
+//!   sum of that expectation over the cells and steps (T the gas temperature of the step), after
+//!   20 warm-up steps in which `dsmcSigmaTcRMax` grows to the cells' largest sigma_T c_r. Its
 //!   statistical error is that of a count, 1/sqrt(collisions) (the acceptances are Bernoulli
 //!   given the candidates: the true error is a little below); tolerance 4 sigma. Omitting the
 //!   weight would give a ratio near 1/5 with factor 10.
@@ -352,11 +353,16 @@ pub struct RateResult {
     pub wall_s: f64,
 }
 
-/// The collision-rate measurement in a closed specular cylinder of `n` simulators, `steps`
-/// steps, weighting factor `factor`, seed `seed`, in `dir` (created and removed).
+/// The collision-rate measurement in a closed specular cylinder of `n` simulators, `warmup`
+/// steps not counted then `steps` counted, weighting factor `factor`, seed `seed`, in `dir`
+/// (created and removed). The warm-up lets `dsmcSigmaTcRMax` grow from dsmcInitialise's
+/// estimate to the largest `sigma_T c_r` of the cell's pairs: until then a candidate above it is
+/// accepted with probability 1 instead of its ratio, and the rate is low (by 2-3 % over the first
+/// 40 steps in this case).
 pub fn collision_rate(
     dir: &Path,
     n: f64,
+    warmup: usize,
     steps: usize,
     factor: f64,
     seed: u64,
@@ -375,9 +381,12 @@ pub fn collision_rate(
         let mut g = Opened::open(dir)?;
         let particles = g.gas.len();
         let (mut k, mut e, mut ps, mut nsum) = (0.0, 0.0, 0.0, 0.0);
-        for _ in 0..steps {
+        for s in 0..warmup + steps {
             ps += g.gas.len() as f64;
             g.step()?;
+            if s < warmup {
+                continue;
+            }
             let gas = &g.gas;
             let t = temperature(gas, AR_MASS);
             let sc = sigma_cr_mean(t);
@@ -499,7 +508,7 @@ pub fn verify_collision_rate(quick: bool) -> RunResult<Vec<CaseReport>> {
     let mut rungs = Vec::new();
     let mut notes = Vec::new();
     for (i, &n) in ladder.iter().enumerate() {
-        let r = collision_rate(&tmp("axirate", i as u64), n, steps, 10.0, 1 + i as u64)?;
+        let r = collision_rate(&tmp("axirate", i as u64), n, 20, steps, 10.0, 1 + i as u64)?;
         let ratio = r.collisions / r.expected;
         let sigma = 1.0 / r.collisions.sqrt();
         notes.push(format!(
@@ -508,7 +517,7 @@ pub fn verify_collision_rate(quick: bool) -> RunResult<Vec<CaseReport>> {
             r.particles, r.collisions, r.nu_ratio
         ));
         rungs.push(Rung {
-            label: format!("particles={} steps={steps}", r.particles),
+            label: format!("particles={} steps=20+{steps}", r.particles),
             work: r.particle_steps,
             run_time_s: r.wall_s,
             value: ratio,
