@@ -437,117 +437,114 @@ impl Gas {
             .zip(p.species.par_chunks(CHUNK))
             .zip(p.erot.par_chunks_mut(CHUNK))
             .zip(vib_chunks.into_par_iter())
-            .zip(self.hits[..n_chunks].par_iter_mut())
-            .zip(clone_lists.par_iter_mut())
+            .zip(self.hits[..n_chunks].par_iter_mut().zip(clone_lists))
             .enumerate()
-            .try_for_each(
-                |(k, (((((((xs, us), tets), sps), ers), vibs), hits), clones))| {
-                    hits.clear();
-                    let mut rng = stream(ctx.seed, ctx.step, Purpose::GasWall, k as u64);
-                    // Clone/delete draws: one per simulator that changed cell, in chunk order.
-                    let mut rw_rng = stream(ctx.seed, ctx.step, Purpose::RadialWeighting, k as u64);
-                    for i in 0..xs.len() {
-                        let id = k * CHUNK + i;
-                        // The cell (and weight) the simulator had at the start of the step.
-                        let c_old = tets[i].cell as usize;
-                        let mut frac = if id >= first_new {
-                            new_fraction[id - first_new]
-                        } else {
-                            1.0
-                        };
-                        let mut n_hits = 0usize;
-                        loop {
-                            let (out, _) =
-                                mesh.track(&mut xs[i], &mut us[i], &mut tets[i], ctx.dt, frac, id)?;
-                            match out {
-                                Outcome::Done => break,
-                                Outcome::Left { .. } => {
-                                    tets[i].cell = GONE;
-                                    break;
-                                }
-                                Outcome::Wall { face, fraction, .. } => {
-                                    n_hits += 1;
-                                    if n_hits > MAX_WALL_HITS {
-                                        return Err(RunError::Watchdog {
-                                            phase: "gas",
-                                            time: ctx.time,
-                                            step: ctx.step,
-                                            message: format!(
+            .try_for_each(|(k, ((((((xs, us), tets), sps), ers), vb), (hits, cl)))| {
+                hits.clear();
+                let mut rng = stream(ctx.seed, ctx.step, Purpose::GasWall, k as u64);
+                // Clone/delete draws: one per simulator that changed cell, in chunk order.
+                let mut rw = stream(ctx.seed, ctx.step, Purpose::RadialWeighting, k as u64);
+                for i in 0..xs.len() {
+                    let id = k * CHUNK + i;
+                    // The cell (and weight) the simulator had at the start of the step.
+                    let c_old = tets[i].cell as usize;
+                    let mut frac = if id >= first_new {
+                        new_fraction[id - first_new]
+                    } else {
+                        1.0
+                    };
+                    let mut n_hits = 0usize;
+                    loop {
+                        let (out, _) =
+                            mesh.track(&mut xs[i], &mut us[i], &mut tets[i], ctx.dt, frac, id)?;
+                        match out {
+                            Outcome::Done => break,
+                            Outcome::Left { .. } => {
+                                tets[i].cell = GONE;
+                                break;
+                            }
+                            Outcome::Wall { face, fraction, .. } => {
+                                n_hits += 1;
+                                if n_hits > MAX_WALL_HITS {
+                                    return Err(RunError::Watchdog {
+                                        phase: "gas",
+                                        time: ctx.time,
+                                        step: ctx.step,
+                                        message: format!(
                                             "particle {id} hit walls {n_hits} times in one step \
                                              near ({} {} {}) (face {face})",
                                             xs[i].x, xs[i].y, xs[i].z
                                         ),
-                                            cause: "a wall face that is not planar or a corner \
+                                        cause: "a wall face that is not planar or a corner \
                                                 that traps the particle; check the mesh"
-                                                .into(),
-                                        });
-                                    }
-                                    frac = fraction;
-                                    let f = face as usize;
-                                    let b = f - n_int;
-                                    let sp = &species.species[sps[i] as usize];
-                                    let av = mesh.geom.face_areas[f];
-                                    let fa = av.norm();
-                                    let nw = av / fa;
-                                    let v = &mut vibs[i * stride..(i + 1) * stride];
-                                    let pre_e = 0.5 * sp.mass * us[i].norm_squared()
-                                        + ers[i]
-                                        + sp.vibrational_energy(v);
-                                    let pre_m = us[i] * sp.mass;
-                                    let diffuse = match wall {
-                                        WallModel::MaxwellianThermal => true,
-                                        WallModel::Specular => false,
-                                        WallModel::Mixed { diffuse_fraction } => {
-                                            diffuse_fraction > rng.gen::<f64>()
-                                        }
-                                    };
-                                    if diffuse {
-                                        let tw = bdata.t[b];
-                                        let (t1, t2) = tangents(&nw);
-                                        let sig = (KB * tw / sp.mass).sqrt();
-                                        let g1: f64 = StandardNormal.sample(&mut rng);
-                                        let g2: f64 = StandardNormal.sample(&mut rng);
-                                        let un = (-2.0 * (1.0 - rng.gen::<f64>()).max(1e-300).ln())
-                                            .sqrt();
-                                        us[i] = (t1 * g1 + t2 * g2 - nw * un) * sig + bdata.u[b];
-                                        ers[i] = sp.sample_rotational_energy(tw, &mut rng);
-                                        sp.sample_vibrational_levels(tw, &mut rng, v);
-                                    } else {
-                                        let un = dot(&us[i], &nw);
-                                        if un > 0.0 {
-                                            us[i] -= nw * (2.0 * un);
-                                        }
-                                    }
-                                    let post_e = 0.5 * sp.mass * us[i].norm_squared()
-                                        + ers[i]
-                                        + sp.vibrational_energy(v);
-                                    let post_m = us[i] * sp.mass;
-                                    // Fn w / (dt A): the simulator's weight over the face's area
-                                    // (of revolution, in the axisymmetric mode).
-                                    let w = weight * cell_w[c_old] / bface_area[b];
-                                    hits.push(WallHit {
-                                        bface: b as u32,
-                                        dq: w * (pre_e - post_e),
-                                        dfd: (pre_m - post_m) * w,
+                                            .into(),
                                     });
                                 }
-                            }
-                        }
-                        if weighted {
-                            let c_new = tets[i].cell;
-                            if c_new != GONE && c_new as usize != c_old {
-                                let ratio = cell_w[c_old] / cell_w[c_new as usize];
-                                match crate::mesh::axisym::copies(ratio, rw_rng.gen()) {
-                                    0 => tets[i].cell = GONE,
-                                    1 => {}
-                                    m => clones.push((i as u32, (m - 1) as u32)),
+                                frac = fraction;
+                                let f = face as usize;
+                                let b = f - n_int;
+                                let sp = &species.species[sps[i] as usize];
+                                let av = mesh.geom.face_areas[f];
+                                let fa = av.norm();
+                                let nw = av / fa;
+                                let v = &mut vb[i * stride..(i + 1) * stride];
+                                let pre_e = 0.5 * sp.mass * us[i].norm_squared()
+                                    + ers[i]
+                                    + sp.vibrational_energy(v);
+                                let pre_m = us[i] * sp.mass;
+                                let diffuse = match wall {
+                                    WallModel::MaxwellianThermal => true,
+                                    WallModel::Specular => false,
+                                    WallModel::Mixed { diffuse_fraction } => {
+                                        diffuse_fraction > rng.gen::<f64>()
+                                    }
+                                };
+                                if diffuse {
+                                    let tw = bdata.t[b];
+                                    let (t1, t2) = tangents(&nw);
+                                    let sig = (KB * tw / sp.mass).sqrt();
+                                    let g1: f64 = StandardNormal.sample(&mut rng);
+                                    let g2: f64 = StandardNormal.sample(&mut rng);
+                                    let un =
+                                        (-2.0 * (1.0 - rng.gen::<f64>()).max(1e-300).ln()).sqrt();
+                                    us[i] = (t1 * g1 + t2 * g2 - nw * un) * sig + bdata.u[b];
+                                    ers[i] = sp.sample_rotational_energy(tw, &mut rng);
+                                    sp.sample_vibrational_levels(tw, &mut rng, v);
+                                } else {
+                                    let un = dot(&us[i], &nw);
+                                    if un > 0.0 {
+                                        us[i] -= nw * (2.0 * un);
+                                    }
                                 }
+                                let post_e = 0.5 * sp.mass * us[i].norm_squared()
+                                    + ers[i]
+                                    + sp.vibrational_energy(v);
+                                let post_m = us[i] * sp.mass;
+                                // Fn w / (dt A): the simulator's weight over the face's area
+                                // (of revolution, in the axisymmetric mode).
+                                let w = weight * cell_w[c_old] / bface_area[b];
+                                hits.push(WallHit {
+                                    bface: b as u32,
+                                    dq: w * (pre_e - post_e),
+                                    dfd: (pre_m - post_m) * w,
+                                });
                             }
                         }
                     }
-                    Ok(())
-                },
-            );
+                    if weighted {
+                        let c_new = tets[i].cell;
+                        if c_new != GONE && c_new as usize != c_old {
+                            let ratio = cell_w[c_old] / cell_w[c_new as usize];
+                            match crate::mesh::axisym::copies(ratio, rw.gen()) {
+                                0 => tets[i].cell = GONE,
+                                1 => {}
+                                m => cl.push((i as u32, (m - 1) as u32)),
+                            }
+                        }
+                    }
+                }
+                Ok(())
+            });
         res?;
         if weighted {
             super::axisym::append_clones(
