@@ -604,9 +604,11 @@ impl Gas {
                     let c = b.c0 + j;
                     let lo = cs[c] as usize - base;
                     let hi = cs[c + 1] as usize - base;
-                    // The next particles' velocities (the candidates of the next cells), which
-                    // the octant pass of this cell hides the memory latency of.
-                    prefetch_lines(&b.vel[hi.min(b.vel.len())..(hi + 16).min(b.vel.len())]);
+                    // The next particles' velocities and positions (the next cells' candidates
+                    // and octant pass), whose memory latency this cell's work hides.
+                    let ahead = hi..(hi + 16).min(b.vel.len());
+                    prefetch_lines(&b.vel[ahead.clone()]);
+                    prefetch_lines(&b.pos[ahead]);
                     if hi - lo < 2 {
                         continue;
                     }

@@ -25,8 +25,8 @@ struct Scratch {
     order: Vec<u32>,
 }
 
-/// Up to this many candidates a cell finds partners by scanning the octants instead of sorting
-/// the molecules by octant.
+/// Up to this many candidates a cell of at most 64 molecules finds partners from bit masks of
+/// the octants instead of sorting the molecules by octant.
 const SCAN_MAX_CANDIDATES: u64 = 4;
 
 thread_local! {
@@ -141,23 +141,26 @@ impl CollisionModel {
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
             let Scratch { octant, order } = &mut *scratch;
-            // Octants about the cell centre (dsmcFoam: pos0(x) + 2 pos0(y) + 4 pos0(z)), and,
-            // for more than a few candidates, the molecules sorted by octant (counting sort).
-            // A partner is the `r`-th molecule of its octant in index order either way: the
-            // sorted list when it exists, else a scan of the octants (cheaper for the one or
-            // two candidates of a typical cell). Both give the same molecule.
+            // Octants about the cell centre (dsmcFoam: pos0(x) + 2 pos0(y) + 4 pos0(z)). A
+            // partner is the `r`-th molecule of its octant in index order: for a cell of up to
+            // 64 molecules with a few candidates (the typical cell) found from a bit mask of
+            // each octant's molecules, else from the molecules sorted by octant (counting
+            // sort). Both give the same molecule.
             octant.clear();
             let mut start = [0u32; 9];
-            for x in cell.position {
+            let mut masks = [0u64; 8];
+            for (i, x) in cell.position.iter().enumerate() {
                 let r = x - cell.cell_centre;
                 let o = (r.x >= 0.0) as u8 + 2 * (r.y >= 0.0) as u8 + 4 * (r.z >= 0.0) as u8;
                 octant.push(o);
                 start[o as usize + 1] += 1;
+                // (Only read when n <= 64.)
+                masks[o as usize] |= 1u64 << (i & 63);
             }
             for k in 0..8 {
                 start[k + 1] += start[k];
             }
-            let sorted = candidates > SCAN_MAX_CANDIDATES;
+            let sorted = candidates > SCAN_MAX_CANDIDATES || n > 64;
             if sorted {
                 order.clear();
                 order.resize(n, 0);
@@ -172,16 +175,11 @@ impl CollisionModel {
                 if sorted {
                     order[start[o as usize] as usize + r] as usize
                 } else {
-                    let mut left = r;
-                    for (i, &x) in octant.iter().enumerate() {
-                        if x == o {
-                            if left == 0 {
-                                return i;
-                            }
-                            left -= 1;
-                        }
+                    let mut m = masks[o as usize];
+                    for _ in 0..r {
+                        m &= m - 1;
                     }
-                    unreachable!("octant {o} holds fewer than {} molecules", r + 1)
+                    m.trailing_zeros() as usize
                 }
             };
             let stride = cell.vib_stride;
