@@ -31,7 +31,7 @@
 //! Random numbers: face `f` draws from `stream(seed, step, GasInflow, f)`, so the inflow is the
 //! same for any number of threads and needs no state on restart beyond the remainders.
 
-use super::gas::erf;
+// The double-precision error function (the gas engine's `gas::erf` is good to 1.2e-7 only).
 use super::models::{SpeciesTable, KB};
 use super::particles::Particles;
 use crate::foam::dict::{Dict, Value, ValueKind};
@@ -44,6 +44,7 @@ use crate::mesh::locate::Tet;
 use crate::mesh::track::TrackMesh;
 use crate::rng::{stream, Purpose};
 use crate::scene::{RunError, RunResult, StepContext};
+use crate::solid::distribution::libm_erf as erf;
 use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
 use std::path::{Path, PathBuf};
