@@ -727,3 +727,52 @@ fn the_nozzle_slot_tutorial_starts_and_its_exit_cells_carry_the_table() {
         "exit density {mean:e} ({exit:?})"
     );
 }
+
+#[test]
+fn a_time_varying_nozzle_restarts_bit_exactly_and_does_not_depend_on_the_threads() {
+    // 20 steps in one run (2 threads) = 10 steps + restart + 10 steps (1 thread), byte for byte:
+    // the remainders are in uniform/dsmcState and the profile time comes from the step's time.
+    let d = tempfile::tempdir().unwrap();
+    let coeffs = "InflowBoundaryModel NozzleInflow;\nNozzleInflowCoeffs {\n  patch nozzle;\n  species (Ar);\n  temperatureModel equilibrium;\n  profile table;\n  coordinate radius;\n  origin (0 0 0);\n  axis (1 0 0);\n  times (0 1.5e-5);\n  outOfBounds clamp;\n  tables ( ( (0 1e20 300 (800 0 0)) (0.2 1e20 300 (800 0 0)) ) ( (0 3e20 600 (1500 50 0)) (0.2 2e20 500 (1000 50 0)) ) );\n}\n";
+    let (a, b) = (d.path().join("a"), d.path().join("b"));
+    for c in [&a, &b] {
+        nozzle_case(c, coeffs);
+        for args in [&["blockMesh"][..], &["dsmcInitialise"]] {
+            let (ok, t) = run(c, args);
+            assert!(ok, "{t}");
+        }
+    }
+    let (ok, t) = run(&a, &["run", "--threads", "2"]);
+    assert!(ok, "{t}");
+    let cd = fs::read_to_string(b.join("system/controlDict")).unwrap();
+    fs::write(
+        b.join("system/controlDict"),
+        cd.replace("endTime 2e-5;", "endTime 1e-5;")
+            .replace("writeInterval 20;", "writeInterval 10;"),
+    )
+    .unwrap();
+    let (ok, t) = run(&b, &["run", "--threads", "1"]);
+    assert!(ok, "{t}");
+    fs::write(
+        b.join("system/controlDict"),
+        cd.replace("writeInterval 20;", "writeInterval 10;"),
+    )
+    .unwrap();
+    let (ok, t) = run(&b, &["run", "--threads", "1"]);
+    assert!(ok, "{t}");
+    for f in [
+        "uniform/dsmcState",
+        "lagrangian/dsmc/positions",
+        "lagrangian/dsmc/U",
+        "rhoN",
+    ] {
+        let x = fs::read(a.join("2e-05").join(f)).unwrap();
+        let y = fs::read(b.join("2e-05").join(f)).unwrap();
+        assert!(x == y, "{f} differs");
+    }
+    let u = fs::read_to_string(a.join("2e-05/lagrangian/dsmc/U")).unwrap();
+    assert!(
+        u.lines().filter(|l| l.starts_with('(')).count() > 1000,
+        "too few particles entered"
+    );
+}
