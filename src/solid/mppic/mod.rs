@@ -63,6 +63,12 @@ pub struct ParcelsView<'a> {
 }
 
 impl ParcelsView<'_> {
+    /// Grains parcel `i` stands for: nParticle times the radial weight of its cell (1 outside the
+    /// axisymmetric mode with radial weighting).
+    #[inline]
+    pub fn grains(&self, mesh: &TrackMesh, i: usize) -> f64 {
+        self.n_particle[i] * mesh.radial_weight(self.tet[i].cell as usize)
+    }
     pub fn len(&self) -> usize {
         self.position.len()
     }
@@ -586,7 +592,7 @@ fn update_averages(
     a.cell_alpha.resize(mesh.n_cells(), 0.0);
     for i in 0..n {
         let v = parcel_volume(p.d[i]);
-        let nv = p.n_particle[i] * v;
+        let nv = p.grains(mesh, i) * v;
         let m = nv * p.rho[i];
         let u = p.velocity[i];
         method.scatter(
@@ -600,14 +606,18 @@ fn update_averages(
                 m * u.x,
                 m * u.y,
                 m * u.z,
-                p.n_particle[i] * PI6_23 * p.d[i] * p.d[i],
+                p.grains(mesh, i) * PI6_23 * p.d[i] * p.d[i],
             ],
             &mut a.sums7,
         );
         a.cell_alpha[p.tet[i].cell as usize] += nv;
     }
     let mut max_alpha = 0.0f64;
-    for (x, v) in a.cell_alpha.iter_mut().zip(&mesh.geom.cell_volumes) {
+    let vols = mesh
+        .axi
+        .as_ref()
+        .map_or(&mesh.geom.cell_volumes, |x| &x.cell_volumes);
+    for (x, v) in a.cell_alpha.iter_mut().zip(vols) {
         *x /= v;
         max_alpha = max_alpha.max(*x);
     }
@@ -625,7 +635,7 @@ fn update_averages(
         a.radius[k] = [s[0] / s[6].max(SMALL)];
     }
 
-    let m_of = |i: usize| p.n_particle[i] * parcel_volume(p.d[i]) * p.rho[i];
+    let m_of = |i: usize| p.grains(mesh, i) * parcel_volume(p.d[i]) * p.rho[i];
     if needs.u_sqr || needs.frequency {
         // One pass for both: the mean velocity (and radius) read once per parcel, one deposit of
         // (mass-weighted squared deviation, N f^2, N f).
@@ -649,8 +659,9 @@ fn update_averages(
                     } else {
                         0.0
                     };
-                    s[1] = p.n_particle[i] * f * f;
-                    s[2] = p.n_particle[i] * f;
+                    let w = p.grains(mesh, i);
+                    s[1] = w * f * f;
+                    s[2] = w * f;
                 }
             });
         reset(&mut a.sums3, ns);
@@ -688,7 +699,7 @@ pub(crate) fn velocity_average(
 ) {
     reset(sums, method.n_slots());
     for i in 0..p.len() {
-        let m = p.n_particle[i] * parcel_volume(p.d[i]) * p.rho[i];
+        let m = p.grains(mesh, i) * parcel_volume(p.d[i]) * p.rho[i];
         let u = velocity[i];
         method.scatter(mesh, &a.stencil[i], [0.0, m * u.x, m * u.y, m * u.z], sums);
     }

@@ -18,7 +18,11 @@ pub struct Basic {
 
 impl Basic {
     pub fn new(mesh: &TrackMesh) -> Basic {
-        let measure = mesh.geom.cell_volumes.clone();
+        // Volumes of revolution in the axisymmetric mode (grain counts carry the radial weight).
+        let measure = match &mesh.axi {
+            Some(a) => a.cell_volumes.clone(),
+            None => mesh.geom.cell_volumes.clone(),
+        };
         let inv_measure = measure.iter().map(|v| 1.0 / v.max(1e-300)).collect();
         let g = &mesh.geom;
         let face_weight = (0..mesh.mesh.n_internal_faces())

@@ -56,7 +56,13 @@ impl Dual {
         let mut measure = vec![0.0; n_cells + n_points];
         let g = &mesh.geom;
         for c in 0..n_cells {
-            measure[c] = 0.25 * g.cell_volumes[c];
+            // Axisymmetric mode: every tet of the cell counts for its share of the cell's volume
+            // of revolution (the factor 2 pi r_c A / V_c of its cell).
+            let k = mesh
+                .axi
+                .as_ref()
+                .map_or(1.0, |a| a.cell_volumes[c] / g.cell_volumes[c]);
+            measure[c] = 0.25 * g.cell_volumes[c] * k;
             let cc = g.cell_centres[c];
             for &f in mesh.cells.get(c) {
                 let pts = mesh.mesh.faces.get(f as usize);
@@ -70,7 +76,8 @@ impl Dual {
                     let v = Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc])
                         .determinant()
                         .abs()
-                        / 6.0;
+                        / 6.0
+                        * k;
                     measure[n_cells + a] += 0.25 * v;
                     measure[n_cells + b] += 0.25 * v;
                     let share = 0.25 * v / n as f64;

@@ -150,7 +150,7 @@ impl Stochastic {
                 .with_min_len(MIN_LEN)
                 .for_each(|(i, s)| {
                     let g = method.gather(mesh, &a.stencil[i], ut);
-                    let m = p.n_particle[i] * parcel_volume(p.d[i]) * p.rho[i];
+                    let m = p.grains(mesh, i) * parcel_volume(p.d[i]) * p.rho[i];
                     *s = m * (outr[i] - Vec3::new(g[1], g[2], g[3])).norm_squared();
                 });
         }

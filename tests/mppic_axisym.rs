@@ -1,0 +1,165 @@
+//! MPPIC averages in the 2-D axisymmetric mode (issue 6): a parcel in cell c stands for nParticle x
+//! radial_weight(c) grains, and the averages divide by volumes of revolution. A uniform bed (the
+//! same grains per volume of revolution everywhere) must give a uniform volume fraction.
+//!
+//! The bed: every cell of a 4 x 8 meridional mesh (x axis, y radius, radial weighting 1 + 3 r /
+//! r_max) holds an m x m midpoint grid of parcels, each standing for nParticle w_c grains with
+//! nParticle = alpha V_rev(c) / (V_grain w_c m^2): exactly alpha V_rev(c) of grain volume per cell.
+//! `basic` averaging must return alpha to round-off (the deposit and the measure are exact sums).
+//! Ignoring either factor makes alpha vary by a factor of 4 to 16 across the radius.
+use rarefoam::foam::mesh_io::Vec3;
+use rarefoam::mesh::axisym::RadialWeighting;
+use rarefoam::mesh::generate::hex_box;
+use rarefoam::mesh::locate::Tet;
+use rarefoam::mesh::track::TrackMesh;
+use rarefoam::solid::mppic::averaging::{basic::Basic, dual::Dual, Averaging};
+use rarefoam::solid::mppic::{parcel_volume, Mppic, ParcelsView};
+
+const ALPHA: f64 = 0.3;
+const D: f64 = 3e-4;
+const M: usize = 8;
+
+fn mesh(axi: bool) -> TrackMesh {
+    let mut m = hex_box(
+        [4, 8, 1],
+        Vec3::new(0.0, 0.0, -0.005),
+        Vec3::new(0.04, 0.08, 0.005),
+    );
+    for p in m.patches.iter_mut() {
+        p.patch_type = if p.name.starts_with('z') {
+            "empty"
+        } else {
+            "wall"
+        }
+        .into();
+    }
+    let mut tm = TrackMesh::new(m).unwrap();
+    if axi {
+        tm.set_axisymmetric().unwrap();
+        tm.set_radial_weighting(RadialWeighting {
+            max_factor: 3.0,
+            r_max: 0.08,
+        })
+        .unwrap();
+    }
+    tm
+}
+
+struct Bed {
+    x: Vec<Vec3>,
+    tet: Vec<Tet>,
+    u: Vec<Vec3>,
+    d: Vec<f64>,
+    rho: Vec<f64>,
+    n: Vec<f64>,
+}
+
+fn bed(tm: &TrackMesh) -> Bed {
+    let mut b = Bed {
+        x: vec![],
+        tet: vec![],
+        u: vec![],
+        d: vec![],
+        rho: vec![],
+        n: vec![],
+    };
+    let (dx, dy) = (0.01, 0.01);
+    for c in 0..tm.n_cells() {
+        let cc = tm.geom.cell_centres[c];
+        let v = tm
+            .axi
+            .as_ref()
+            .map_or(tm.geom.cell_volumes[c], |a| a.cell_volumes[c]);
+        let n = ALPHA * v / (parcel_volume(D) * tm.radial_weight(c) * (M * M) as f64);
+        for i in 0..M {
+            for j in 0..M {
+                let x = Vec3::new(
+                    cc.x - 0.5 * dx + (i as f64 + 0.5) * dx / M as f64,
+                    cc.y - 0.5 * dy + (j as f64 + 0.5) * dy / M as f64,
+                    0.0,
+                );
+                b.tet.push(tm.locate(&x).unwrap());
+                b.x.push(x);
+                b.u.push(Vec3::zeros());
+                b.d.push(D);
+                b.rho.push(2500.0);
+                b.n.push(n);
+            }
+        }
+    }
+    b
+}
+
+/// Largest relative deviation of the slot volume fractions from ALPHA, and the cell fractions'.
+fn deviation(tm: &TrackMesh, dual: bool) -> (f64, f64) {
+    deviation_of(&bed(tm), tm, dual)
+}
+
+/// The same for bed `b` (built on any mesh of the same cells) averaged on `tm`.
+fn deviation_of(b: &Bed, tm: &TrackMesh, dual: bool) -> (f64, f64) {
+    let avg = if dual {
+        Averaging::Dual(Dual::new(tm))
+    } else {
+        Averaging::Basic(Basic::new(tm))
+    };
+    let mut m = Mppic::new(avg, None, None, None);
+    let view = ParcelsView {
+        position: &b.x,
+        tet: &b.tet,
+        velocity: &b.u,
+        d: &b.d,
+        rho: &b.rho,
+        n_particle: &b.n,
+    };
+    m.update_averages(tm, &view);
+    let slots = m
+        .avg
+        .au
+        .iter()
+        .zip(m.averaging.measure())
+        .filter(|(_, w)| **w > 0.0)
+        .map(|(a, _)| (a[0] / ALPHA - 1.0).abs())
+        .fold(0.0, f64::max);
+    let cells = m
+        .alpha()
+        .iter()
+        .map(|a| (a / ALPHA - 1.0).abs())
+        .fold(0.0, f64::max);
+    (slots, cells)
+}
+
+#[test]
+fn a_uniform_axisymmetric_bed_has_a_uniform_volume_fraction() {
+    let axi = mesh(true);
+    let (basic, cells) = deviation(&axi, false);
+    assert!(
+        basic < 1e-12 && cells < 1e-12,
+        "basic: {basic:e}, {cells:e}"
+    );
+    // The control: the same parcels read without the weights and the volumes of revolution (the
+    // planar mesh) are far from uniform, so the check above sees both factors.
+    let (planar, _) = deviation_of(&bed(&axi), &mesh(false), false);
+    assert!(planar > 1.0, "planar deviation {planar}");
+}
+
+/// `dual` in the axisymmetric mode: parcels stay in the mid-plane of the one-cell-thick mesh, where
+/// the 3-D tet weights do not average to the slot shares; even the planar 2-D mesh reads a uniform
+/// bed 37.5 % off in its slots. The case is refused with the key and the valid choice.
+#[test]
+fn dual_averaging_is_refused_in_the_axisymmetric_mode() {
+    let (dual_planar, _) = deviation(&mesh(false), true);
+    assert!(dual_planar > 0.3, "{dual_planar}");
+    let axi = mesh(true);
+    let d = rarefoam::foam::dict::Dict::parse_str(
+        "solution { averagingMethod dual; }",
+        std::path::Path::new("constant/kinematicCloudProperties"),
+    )
+    .unwrap();
+    let e = Averaging::from_dict(d.sub_dict("solution").unwrap(), &axi)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("averagingMethod") && e.contains("basic") && e.contains(":1"),
+        "{e}"
+    );
+}
