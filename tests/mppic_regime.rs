@@ -260,3 +260,38 @@ fn bad_regime_switch_input_is_refused_with_the_key() {
         "{e}"
     );
 }
+
+/// The engine with the switch (parcels sorted by cell, MPPIC in the bed, collisions above it) gives
+/// the same parcels for 1 and 3 threads.
+#[test]
+fn the_switched_column_is_the_same_for_any_thread_count() {
+    let d = tempfile::tempdir().unwrap();
+    let c = d.path().join("col");
+    column_case(&c, 3, 0.3, 0.6, 0.6, |t| with_regime_switch(t, 0.5, 0.35));
+    run_bin(&c, &["blockMesh"]);
+    let mut out = Vec::new();
+    for threads in [1, 3] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let cloud = pool.install(|| {
+            let (_, mut cloud) = engine(&c);
+            steps(&mut cloud, 200, |_| {});
+            cloud
+        });
+        let n_dense = cloud
+            .mppic
+            .as_ref()
+            .unwrap()
+            .regime
+            .as_ref()
+            .unwrap()
+            .n_dense;
+        assert!(n_dense > 0 && cloud.stats.collide.collisions > 0);
+        out.push(cloud);
+    }
+    assert_eq!(out[0].parcels.position, out[1].parcels.position);
+    assert_eq!(out[0].parcels.velocity, out[1].parcels.velocity);
+    assert_eq!(out[0].parcels.temperature, out[1].parcels.temperature);
+}
