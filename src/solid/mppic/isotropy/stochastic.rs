@@ -39,6 +39,9 @@ pub struct Stochastic {
     u_tilde: Vec<[f64; 4]>,
     u_tilde_sqr: Vec<[f64; 1]>,
     scratch: Vec<f64>,
+    /// Per parcel: the mean velocity and the rms fluctuation read at it (u_x, u_y, u_z, rms).
+    mean: Vec<[f64; 4]>,
+    cursor: Vec<u32>,
     /// Parcels resampled in the last step.
     pub resampled: usize,
 }
@@ -53,6 +56,8 @@ impl Stochastic {
             u_tilde: Vec::new(),
             u_tilde_sqr: Vec::new(),
             scratch: Vec::new(),
+            mean: Vec::new(),
+            cursor: Vec::new(),
             resampled: 0,
         }
     }
@@ -92,7 +97,9 @@ impl Stochastic {
         }
         self.order.resize(n, 0);
         {
-            let mut cursor: Vec<u32> = self.start[..nc].to_vec();
+            let cursor = &mut self.cursor;
+            cursor.clear();
+            cursor.extend_from_slice(&self.start[..nc]);
             for (i, t) in p.tet.iter().enumerate() {
                 let c = t.cell as usize;
                 self.order[cursor[c] as usize] = i as u32;
@@ -100,7 +107,9 @@ impl Stochastic {
             }
         }
         // Resample.
+        self.mean.resize(n, [0.0; 4]);
         let ptr = SyncPtr(out.as_mut_ptr());
+        let mptr = SyncPtr(self.mean.as_mut_ptr());
         let (order, start, xs) = (&self.order, &self.start, &self.x);
         let resampled: usize = (0..nc)
             .into_par_iter()
@@ -117,10 +126,13 @@ impl Stochastic {
                     let st = &a.stencil[i];
                     let x = method.gather(mesh, st, xs)[0];
                     let u01: f64 = rng.gen();
+                    // The mean and rms read once per parcel: the conservation pass reuses them.
+                    let g = method.gather(mesh, st, &a.au);
+                    let u_rms = method.gather(mesh, st, &a.u_sqr)[0].max(0.0).sqrt();
+                    // SAFETY: as for `out` below (one writer per parcel index).
+                    unsafe { *mptr.get().add(i) = [g[1], g[2], g[3], u_rms] };
                     let v = if x < u01 {
                         count += 1;
-                        let g = method.gather(mesh, st, &a.au);
-                        let u_rms = method.gather(mesh, st, &a.u_sqr)[0].max(0.0).sqrt();
                         let xi = Vec3::new(
                             rng.sample(StandardNormal),
                             rng.sample(StandardNormal),
@@ -167,18 +179,18 @@ impl Stochastic {
         for (x, m) in self.u_tilde_sqr.iter_mut().zip(&a.mass) {
             x[0] /= m.max(SMALL);
         }
-        let (ut, uts) = (&self.u_tilde, &self.u_tilde_sqr);
+        let (ut, uts, mean) = (&self.u_tilde, &self.u_tilde_sqr, &self.mean);
         out[..n]
             .par_iter_mut()
             .enumerate()
             .with_min_len(MIN_LEN)
             .for_each(|(i, o)| {
                 let st = &a.stencil[i];
-                let g = method.gather(mesh, st, &a.au);
-                let u_rms = method.gather(mesh, st, &a.u_sqr)[0].max(0.0).sqrt();
+                let g = mean[i];
+                let u_rms = g[3];
                 let t = method.gather(mesh, st, ut);
                 let t_rms = method.gather(mesh, st, uts)[0].max(0.0).sqrt();
-                let u_mean = Vec3::new(g[1], g[2], g[3]);
+                let u_mean = Vec3::new(g[0], g[1], g[2]);
                 let u_tilde = Vec3::new(t[1], t[2], t[3]);
                 *o = u_mean + (*o - u_tilde) * (u_rms / t_rms.max(SMALL));
             });
