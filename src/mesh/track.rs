@@ -409,6 +409,20 @@ impl TrackMesh {
         fraction: f64,
         id: usize,
     ) -> Result<(Outcome, usize), TrackError> {
+        self.track_inline(x, u, tet, dt, fraction, id)
+    }
+
+    /// [`TrackMesh::track`], inlined into [`TrackMesh::move_all`]'s loop.
+    #[inline(always)]
+    fn track_inline(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        fraction: f64,
+        id: usize,
+    ) -> Result<(Outcome, usize), TrackError> {
         // The commonest move, inline: one that ends in the fast cell it starts in (no crossing).
         // The same arithmetic as the first cell of `walk_fast`, so the result is the one the full
         // path would give.
@@ -518,9 +532,9 @@ impl TrackMesh {
             if ue.y > 0.0 { 4 } else { 1 },
             if ue.z > 0.0 { 5 } else { 2 },
         );
+        let mut start = fast.slots[c].start as usize;
         let stop = loop {
-            // Here the end point `e` is outside box `c`.
-            let start = fast.slots[c].start as usize;
+            // Here the end point `e` is outside box `c` (its data at `start`).
             let bc = &fast.boxes[start];
             let b = &bc.b;
             let mut tmin = tau;
@@ -588,7 +602,8 @@ impl TrackMesh {
                 return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
             }
             e = *x + ue * tau;
-            if box_inside(&fast.boxes[nslot.start as usize].b, &e) {
+            start = nslot.start as usize;
+            if box_inside(&fast.boxes[start].b, &e) {
                 *x = e;
                 *tet = Tet::in_cell(c as u32);
                 return Ok((Outcome::Done, crossings));
@@ -625,6 +640,7 @@ impl TrackMesh {
         let mut c = c0;
         let mut crossings = 0usize;
         let mut stalled = 0usize;
+        let mut first = true;
         let stop = loop {
             let slot = fast.slots[c];
             let Some(p6) = fast.hex_planes(slot) else {
@@ -642,9 +658,17 @@ impl TrackMesh {
                 }
                 return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
             };
-            let (tmin, best) = hex_exit(p6, x, &ue, tau);
+            // `hex_exit`, with the end-point test skipped in the first cell (where `track` made
+            // it).
+            let e = *x + ue * tau;
+            let (tmin, best) = if !first && hex_inside(p6, &e) {
+                (tau, usize::MAX)
+            } else {
+                hex_crossing(p6, x, &ue, tau)
+            };
+            first = false;
             if best == usize::MAX {
-                *x += ue * tau;
+                *x = e;
                 *tet = Tet::in_cell(c as u32);
                 return Ok((Outcome::Done, crossings));
             }
@@ -1595,6 +1619,12 @@ fn hex_exit(p: &[f64; 24], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
     if hex_inside(p, &e) {
         return (tau, usize::MAX);
     }
+    hex_crossing(p, x, ue, tau)
+}
+
+/// The second pass of [`hex_exit`] (the end point is outside): the first plane crossed.
+#[inline(always)]
+fn hex_crossing(p: &[f64; 24], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
     let mut t = [0.0f64; 6];
     #[cfg(target_arch = "x86_64")]
     {
