@@ -25,6 +25,19 @@
 //! patch): points at y >= 0, one empty direction along z, convex cells with planar faces (so that
 //! the exit test above is exact), no wedge patches.
 //!
+//! **Why non-convex cells are refused.** The test above asks when the path leaves each face's
+//! half-plane `n_x x + n_y r <= w`; the first such time over the faces is the exit only when the
+//! cell is the intersection of those half-planes, i.e. convex. In a non-convex cell the path can
+//! leave the half-plane of a reflex-corner face while still inside the cell (that time is too
+//! early), and it can cross the line of a face outside the face's segment. The correct test for a
+//! non-convex polygon is the first outward crossing of any edge *segment* (the crossing point
+//! between the edge's end points), but closed segment tests leave gaps at shared vertices under
+//! round-off (a path through a vertex can miss both edges and leak), which the half-plane test of
+//! a convex cell cannot do; doing it robustly needs a vertex rule (a tie-break owning each vertex)
+//! that is not implemented. Such meshes should be re-meshed with convex (x, r) cells (a
+//! non-convex quadrilateral comes from a block distorted beyond 180 degrees at a corner), or
+//! written as a wedge mesh, which is tracked in 3-D through the tet walk for any cell shape.
+//!
 //! **Wedge meshes** (OpenFOAM `wedge` patches): tracked in 3-D, the wedge patches reflecting
 //! specularly (see [`super::boundary`]); [`check_wedges`] refuses a wedge that is not planar or not
 //! symmetric about the x-y plane with the axis along x (the dsmcFoam+ convention). Their cell
@@ -119,7 +132,8 @@ impl Axisymmetric {
             if planar.kind(c) != CellKind::Planar {
                 return err(format!(
                     "cell {c} (centre {} {} {}) is not convex with planar faces: the axisymmetric \
-                     tracker needs convex cells",
+                     tracker needs convex cells (re-mesh it into convex (x, r) cells, or use a \
+                     wedge mesh, tracked in 3-D for any cell shape)",
                     geom.cell_centres[c].x, geom.cell_centres[c].y, geom.cell_centres[c].z
                 ));
             }

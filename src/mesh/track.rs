@@ -1537,38 +1537,10 @@ fn plane_exit(p: &[f64], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
 /// sides included), without branches.
 #[inline(always)]
 fn box_inside(b: &[f64; 6], e: &Vec3) -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::*;
-        // SSE2 (part of x86_64): x and y in one register, z in the low lane of another; "not
-        // greater or equal" and "not less or equal" are true for NaN, so a NaN end point is
-        // outside, as with the scalar comparisons.
-        #[allow(unused_unsafe)]
-        unsafe {
-            let q = b.as_ptr();
-            let exy = _mm_set_pd(e.y, e.x);
-            let ez = _mm_set_sd(e.z);
-            let out_xy = _mm_or_pd(
-                _mm_cmpnge_pd(exy, _mm_loadu_pd(q)),
-                _mm_cmpnle_pd(exy, _mm_loadu_pd(q.add(3))),
-            );
-            // The upper lanes of the scalar compares are those of `ez`: zero bits.
-            let out_z = _mm_or_pd(
-                _mm_cmpnge_sd(ez, _mm_load_sd(q.add(2))),
-                _mm_cmpnle_sd(ez, _mm_load_sd(q.add(5))),
-            );
-            _mm_movemask_pd(_mm_or_pd(out_xy, out_z)) == 0
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        (e.x >= b[0])
-            & (e.x <= b[3])
-            & (e.y >= b[1])
-            & (e.y <= b[4])
-            & (e.z >= b[2])
-            & (e.z <= b[5])
-    }
+    // Scalar compares: an SSE2 compare-and-mask version had fewer instructions but ran 15 %
+    // slower on SPARTA's box (CPU time, session 3); NaN compares false, so a NaN end point is
+    // outside.
+    (e.x >= b[0]) & (e.x <= b[3]) & (e.y >= b[1]) & (e.y <= b[4]) & (e.z >= b[2]) & (e.z <= b[5])
 }
 
 /// Whether the end point `e` is inside (on the inner side of, or on, every face plane of) the
