@@ -409,6 +409,20 @@ impl TrackMesh {
         fraction: f64,
         id: usize,
     ) -> Result<(Outcome, usize), TrackError> {
+        self.track_inline(x, u, tet, dt, fraction, id)
+    }
+
+    /// [`TrackMesh::track`], inlined into [`TrackMesh::move_all`]'s loop.
+    #[inline(always)]
+    fn track_inline(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        fraction: f64,
+        id: usize,
+    ) -> Result<(Outcome, usize), TrackError> {
         // The commonest move, inline: one that ends in the fast cell it starts in (no crossing).
         // The same arithmetic as the first cell of `walk_fast`, so the result is the one the full
         // path would give.
@@ -518,9 +532,9 @@ impl TrackMesh {
             if ue.y > 0.0 { 4 } else { 1 },
             if ue.z > 0.0 { 5 } else { 2 },
         );
+        let mut start = fast.slots[c].start as usize;
         let stop = loop {
-            // Here the end point `e` is outside box `c`.
-            let start = fast.slots[c].start as usize;
+            // Here the end point `e` is outside box `c` (its data at `start`).
             let bc = &fast.boxes[start];
             let b = &bc.b;
             let mut tmin = tau;
@@ -588,7 +602,8 @@ impl TrackMesh {
                 return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
             }
             e = *x + ue * tau;
-            if box_inside(&fast.boxes[nslot.start as usize].b, &e) {
+            start = nslot.start as usize;
+            if box_inside(&fast.boxes[start].b, &e) {
                 *x = e;
                 *tet = Tet::in_cell(c as u32);
                 return Ok((Outcome::Done, crossings));
@@ -625,6 +640,7 @@ impl TrackMesh {
         let mut c = c0;
         let mut crossings = 0usize;
         let mut stalled = 0usize;
+        let mut first = true;
         let stop = loop {
             let slot = fast.slots[c];
             let Some(p6) = fast.hex_planes(slot) else {
@@ -642,9 +658,17 @@ impl TrackMesh {
                 }
                 return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
             };
-            let (tmin, best) = hex_exit(p6, x, &ue, tau);
+            // `hex_exit`, with the end-point test skipped in the first cell (where `track` made
+            // it).
+            let e = *x + ue * tau;
+            let (tmin, best) = if !first && hex_inside(p6, &e) {
+                (tau, usize::MAX)
+            } else {
+                hex_crossing(p6, x, &ue, tau)
+            };
+            first = false;
             if best == usize::MAX {
-                *x += ue * tau;
+                *x = e;
                 *tet = Tet::in_cell(c as u32);
                 return Ok((Outcome::Done, crossings));
             }
@@ -1513,38 +1537,10 @@ fn plane_exit(p: &[f64], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
 /// sides included), without branches.
 #[inline(always)]
 fn box_inside(b: &[f64; 6], e: &Vec3) -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::*;
-        // SSE2 (part of x86_64): x and y in one register, z in the low lane of another; "not
-        // greater or equal" and "not less or equal" are true for NaN, so a NaN end point is
-        // outside, as with the scalar comparisons.
-        #[allow(unused_unsafe)]
-        unsafe {
-            let q = b.as_ptr();
-            let exy = _mm_set_pd(e.y, e.x);
-            let ez = _mm_set_sd(e.z);
-            let out_xy = _mm_or_pd(
-                _mm_cmpnge_pd(exy, _mm_loadu_pd(q)),
-                _mm_cmpnle_pd(exy, _mm_loadu_pd(q.add(3))),
-            );
-            // The upper lanes of the scalar compares are those of `ez`: zero bits.
-            let out_z = _mm_or_pd(
-                _mm_cmpnge_sd(ez, _mm_load_sd(q.add(2))),
-                _mm_cmpnle_sd(ez, _mm_load_sd(q.add(5))),
-            );
-            _mm_movemask_pd(_mm_or_pd(out_xy, out_z)) == 0
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        (e.x >= b[0])
-            & (e.x <= b[3])
-            & (e.y >= b[1])
-            & (e.y <= b[4])
-            & (e.z >= b[2])
-            & (e.z <= b[5])
-    }
+    // Scalar compares: an SSE2 compare-and-mask version had fewer instructions but ran 15 %
+    // slower on SPARTA's box (CPU time, session 3); NaN compares false, so a NaN end point is
+    // outside.
+    (e.x >= b[0]) & (e.x <= b[3]) & (e.y >= b[1]) & (e.y <= b[4]) & (e.z >= b[2]) & (e.z <= b[5])
 }
 
 /// Whether the end point `e` is inside (on the inner side of, or on, every face plane of) the
@@ -1595,6 +1591,12 @@ fn hex_exit(p: &[f64; 24], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
     if hex_inside(p, &e) {
         return (tau, usize::MAX);
     }
+    hex_crossing(p, x, ue, tau)
+}
+
+/// The second pass of [`hex_exit`] (the end point is outside): the first plane crossed.
+#[inline(always)]
+fn hex_crossing(p: &[f64; 24], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
     let mut t = [0.0f64; 6];
     #[cfg(target_arch = "x86_64")]
     {
