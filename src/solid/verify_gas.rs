@@ -632,6 +632,10 @@ pub fn balance_run(
         let mut gas = scene.phases.remove(0);
         gas.step(&ctx, &mut scene.phases)?;
         let mut solid = scene.phases.remove(0);
+        if let Some(c) = solid.as_any_mut().downcast_mut::<super::SolidCloud>() {
+            // The parcels come with the first step's injection (idempotent within a step).
+            c.inject_due(&ctx)?;
+        }
         if first.is_none() {
             first = Some(totals(gas_of(&*gas), solid_of(&*solid)));
         }
