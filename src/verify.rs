@@ -46,6 +46,7 @@ pub fn registry() -> Vec<(&'static str, &'static str, VerifyFn)> {
         ("haff-e09", "granular cooling under stochastic hard-sphere collisions vs Haff's law, e = 0.9", crate::solid::verify::haff_e09),
         ("haff-e05", "granular cooling under stochastic hard-sphere collisions vs Haff's law, e = 0.5", crate::solid::verify::haff_e05),
         ("two-way-balance", "closed periodic gas + parcels: gas momentum/energy loss = parcels' gain, twoWayIndirect and twoWayDirect", crate::solid::verify_gas::two_way_balance),
+        ("stiff-drag", "parcels with a relaxation time 1000x shorter than the step relax to the gas velocity without overshoot", crate::solid::verify_gas::stiff_drag),
         ("elastic-collision-rate", "e = 1 equilibrium collision rate of the stochastic solid collisions vs kinetic theory", crate::solid::verify::elastic_collision_rate),
         ("fm-drag-sphere", "free-molecular drag on a fixed sphere in a drifting DSMC gas vs physics.md 1.3, s = 0.1-10", crate::solid::verify_gas::fm_drag_sphere),
         ("fm-heat-sphere", "free-molecular heat to a fixed sphere in a drifting DSMC gas vs physics.md 1.3, s = 0.1-10", crate::solid::verify_gas::fm_heat_sphere),

@@ -88,3 +88,11 @@ fn two_way_direct_is_exact_per_step_and_matches_the_gallis_force() {
         d.sigma_p
     );
 }
+
+#[test]
+fn stiff_drag_quick() {
+    check(
+        "stiff-drag",
+        &rarefoam::solid::verify_gas::stiff_drag(true).unwrap(),
+    );
+}
