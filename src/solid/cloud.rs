@@ -604,6 +604,7 @@ impl SolidCloud {
             accommodation: drag.accommodation,
         };
         let heat = self.config.heat_transfer == "freeMolecular";
+        let loth = drag.transition == "Loth";
         let cs = &gas.cell_start;
         let p = &mut self.parcels;
         type Sum = (Vec3, f64, u64);
@@ -636,15 +637,9 @@ impl SolidCloud {
                     weight,
                     volume: mesh.geom.cell_volumes[c],
                 };
-                let x = cell_sum(&cell, v, d, *t, surf);
+                let mut x = cell_sum(&cell, v, d, *t, surf);
                 let mp = rho * std::f64::consts::PI * d * d * d / 6.0;
                 let v0 = *v;
-                *v = advance_velocity(&v0, &x.force, x.beta_m, mp, dt);
-                let e0 = 0.5 * mp * v0.norm_squared() + mp * cp * *t;
-                if heat {
-                    *t = advance_temperature(*t, x.heat_a, x.heat_b, mp, cp, dt);
-                }
-                let e1 = 0.5 * mp * v.norm_squared() + mp * cp * *t;
                 // Hard-sphere mean free path of the cell's gas, 1/(sqrt 2 n pi d_ref^2), with the
                 // number-weighted mean cross-section.
                 let n_real = r.len() as f64 * weight / cell.volume;
@@ -654,6 +649,17 @@ impl SolidCloud {
                     .sum::<f64>()
                     / r.len() as f64;
                 let lambda = 1.0 / (std::f64::consts::SQRT_2 * n_real * sigma);
+                if loth {
+                    let k = loth_ratio(&cell, v, *t, lambda / d);
+                    x.force *= k;
+                    x.beta_m *= k;
+                }
+                *v = advance_velocity(&v0, &x.force, x.beta_m, mp, dt);
+                let e0 = 0.5 * mp * v0.norm_squared() + mp * cp * *t;
+                if heat {
+                    *t = advance_temperature(*t, x.heat_a, x.heat_b, mp, cp, dt);
+                }
+                let e1 = 0.5 * mp * v.norm_squared() + mp * cp * *t;
                 (
                     (*v - v0) * (mp * w),
                     (e1 - e0) * w,
@@ -963,6 +969,47 @@ impl SolidCloud {
         self.watchdog(ctx)?;
         Ok(())
     }
+}
+
+/// The Loth et al. (2021) transition-regime correction of the free-molecular drag (physics.md
+/// 1.5) for a parcel of velocity `vp` and temperature `tp` in a cell's gas at particle Knudsen
+/// number `kn`: `C_Loth(Re, M, gamma, Tp/T) / C_FM(s, Tp/T)`, from the cell's mean velocity,
+/// translational temperature, mean molecular mass and gamma = (5 + zeta)/(3 + zeta) (number-mean
+/// rotational degrees of freedom), `M = |u - v_p| / sqrt(gamma k T/m)`, `s = M sqrt(gamma/2)`,
+/// `Re = sqrt(pi gamma/2) M/Kn_p` (Loth's relation). Both coefficients grow as 1/M at small M
+/// with a finite ratio: M is floored at 1e-3. A cell of fewer than two simulators (no
+/// temperature) gives 1.
+pub fn loth_ratio(cell: &super::gallis::GasCell, vp: &Vec3, tp: f64, kn: f64) -> f64 {
+    use super::gallis::{c_fm, loth_cd, reynolds_from_knudsen, K_B};
+    let n = cell.velocity.len();
+    if n < 2 || !(kn > 0.0) {
+        return 1.0;
+    }
+    let (mut m_sum, mut mom, mut zeta) = (0.0, Vec3::zeros(), 0.0);
+    for j in 0..n {
+        let s = cell.species[j] as usize;
+        let m = cell.species_mass[s];
+        m_sum += m;
+        mom += cell.velocity[j] * m;
+        zeta += cell.species_zeta[s];
+    }
+    let u = mom / m_sum;
+    let e: f64 = (0..n)
+        .map(|j| {
+            cell.species_mass[cell.species[j] as usize] * (cell.velocity[j] - u).norm_squared()
+        })
+        .sum();
+    let t = e / (3.0 * (n as f64 - 1.0) * K_B);
+    let m_mean = m_sum / n as f64;
+    let zeta = zeta / n as f64;
+    let gamma = (5.0 + zeta) / (3.0 + zeta);
+    if !(t > 0.0) {
+        return 1.0;
+    }
+    let mach = ((u - vp).norm() / (gamma * K_B * t / m_mean).sqrt()).max(1e-3);
+    let s = mach * (gamma / 2.0).sqrt();
+    let re = reynolds_from_knudsen(kn, mach, gamma);
+    loth_cd(re, mach, gamma, tp / t) / c_fm(s, tp / t)
 }
 
 fn cell_bounds(mesh: &TrackMesh, c: usize) -> (Vec3, Vec3) {

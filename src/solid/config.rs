@@ -73,9 +73,10 @@ pub const COLLISION_MODELS: &[&str] = &["none", "stochasticHardSphere"];
 /// twoWayIndirect (cell sum on the parcels, sampled deflections of the gas: conserving on
 /// average) and twoWayDirect (Burt & Boyd 2004: the sampled deflections act on both, exactly).
 pub const COUPLINGS: &[&str] = &["oneWay", "twoWayIndirect", "twoWayDirect"];
-/// Transition-regime corrections available in the run (Loth et al. 2021 is in `gallis.rs` as a
-/// function, not yet applied to the cell gas state).
-pub const TRANSITION: &[&str] = &["none"];
+/// Transition-regime corrections of the drag: none, or Loth (Loth et al. 2021, physics.md 1.5:
+/// the free-molecular force scaled by C_Loth/C_FM at the cell's Kn_p and Mach number;
+/// `cloud::loth_ratio`).
+pub const TRANSITION: &[&str] = &["none", "Loth"];
 
 /// Gravity on the parcels, optionally switched off inside a region (the paper's dust layer).
 #[derive(Clone, Debug)]
