@@ -982,7 +982,7 @@ impl SolidCloud {
 pub fn loth_ratio(cell: &super::gallis::GasCell, vp: &Vec3, tp: f64, kn: f64) -> f64 {
     use super::gallis::{c_fm, loth_cd, reynolds_from_knudsen, K_B};
     let n = cell.velocity.len();
-    if n < 2 || !(kn > 0.0) {
+    if n < 2 || kn.is_nan() || kn <= 0.0 {
         return 1.0;
     }
     let (mut m_sum, mut mom, mut zeta) = (0.0, Vec3::zeros(), 0.0);
@@ -1003,7 +1003,7 @@ pub fn loth_ratio(cell: &super::gallis::GasCell, vp: &Vec3, tp: f64, kn: f64) ->
     let m_mean = m_sum / n as f64;
     let zeta = zeta / n as f64;
     let gamma = (5.0 + zeta) / (3.0 + zeta);
-    if !(t > 0.0) {
+    if t.is_nan() || t <= 0.0 {
         return 1.0;
     }
     let mach = ((u - vp).norm() / (gamma * K_B * t / m_mean).sqrt()).max(1e-3);

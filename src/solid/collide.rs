@@ -47,7 +47,7 @@ pub struct Exploded {
 
 /// Whether `expected` candidate pairs among `n` parcels are an exploded count.
 pub fn pair_count_exploded(expected: f64, n: usize) -> bool {
-    !(expected <= MAX_CANDIDATES_PER_PARCEL * n as f64)
+    expected.is_nan() || expected > MAX_CANDIDATES_PER_PARCEL * n as f64
 }
 
 /// Counts of one collision pass.
