@@ -103,6 +103,19 @@ pub fn build(
     if !file.is_file() && !file.with_extension("gz").is_file() {
         return Ok(None);
     }
+    if mesh.axi.is_some() {
+        // Refused rather than silently wrong: the cloud's cell sums would use planar volumes and
+        // unweighted parcels (the MPPIC averages alone know the weights, mppic.md).
+        return Err(FoamError::file(
+            file,
+            "the solid phase does not run in the 2-D axisymmetric mode yet (constant/\
+             axisymmetricProperties): its volume fraction, stochastic collisions and gas \
+             coupling do not use the volumes of revolution and radial weights, and parcels are \
+             not cloned or deleted when their weight changes. Run the regolith on a 3-D or a \
+             wedge mesh, or the gas alone in the axisymmetric mode",
+        )
+        .into());
+    }
     let config = CloudConfig::read(&constant, "kinematicCloud", mesh)?;
     let mut cloud = SolidCloud::new(config, mesh.clone())?;
     let dir = run_time.start_dir().unwrap_or(run_time.name());
