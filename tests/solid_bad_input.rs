@@ -245,3 +245,21 @@ fn mismatched_list_lengths_in_the_restart_state() {
     );
     assert!(e.contains("1 values for 2 parcels"), "{e}");
 }
+
+/// Loth's correction acts on the parcels only: with a two-way coupling it would be ignored
+/// (twoWayDirect) or unbalance the exchange (twoWayIndirect), so it is refused there.
+#[test]
+fn loth_with_two_way_coupling_is_refused() {
+    for coupling in ["twoWayDirect", "twoWayIndirect"] {
+        let e = err_of(
+            &format!(
+                "particleForces {{ freeMolecularDrag {{ specularFraction 0; thermalAccommodation \
+                 1; coupling {coupling}; transitionCorrection Loth; }} }}"
+            ),
+            "rho0 3000;",
+            &[],
+        );
+        located(&e, "transitionCorrection");
+        assert!(e.contains("needs coupling oneWay"), "{e}");
+    }
+}

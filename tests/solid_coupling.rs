@@ -228,3 +228,57 @@ fn two_way_indirect_gas_momentum_loss_equals_the_parcels_gain() {
         var.x.sqrt()
     );
 }
+
+/// The particle Knudsen number field is written in every coupling mode: with twoWayDirect too
+/// (its force comes from the deflections, not from the cell sums that computed Kn_p), equal to
+/// the oneWay run's on the same gas (the field depends only on the gas and the parcels' sizes).
+#[test]
+fn knudsen_field_is_written_with_every_coupling() {
+    let mut fields = Vec::new();
+    for coupling in ["oneWay", "twoWayDirect"] {
+        let dir = tempfile::tempdir().unwrap();
+        let o = BoxCase {
+            inflow: false,
+            velocity: [300.0, 0.0, 0.0],
+            n_eq: 2e12,
+            end_steps: 1,
+            write_steps: 1,
+            ..Default::default()
+        };
+        box_case(dir.path(), &o);
+        prepare(dir.path());
+        let n = write_positions(dir.path(), &o);
+        write_cloud(dir.path(), coupling, 1e3);
+        rarefoam(dir.path(), &["run"]);
+        let t = fs::read_dir(dir.path())
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().to_string())
+            .find(|s| s.parse::<f64>().is_ok_and(|x| x > 0.0))
+            .expect("a written time");
+        let text = fs::read_to_string(dir.path().join(&t).join("Knp.kinematicCloud"))
+            .unwrap_or_else(|e| panic!("{coupling}: no Knp field in {t}: {e}"));
+        let body = text.split("internalField").nth(1).unwrap();
+        let vals: Vec<f64> = body
+            .split('(')
+            .nth(1)
+            .unwrap()
+            .split(')')
+            .next()
+            .unwrap()
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let positive = vals.iter().filter(|&&k| k > 0.0).count();
+        // Every interior cell holds a parcel (and simulators at this density).
+        assert!(
+            positive >= n,
+            "{coupling}: {positive} cells with Kn_p of {n} with parcels"
+        );
+        fields.push(vals);
+    }
+    assert_eq!(
+        fields[0], fields[1],
+        "Kn_p differs between oneWay and twoWayDirect"
+    );
+}

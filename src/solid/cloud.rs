@@ -692,7 +692,18 @@ impl SolidCloud {
         self.stats.gas_impulse += impulse;
         self.stats.gas_energy += energy;
         self.stats.low_knudsen += low;
-        // Kn_p per cell for the output.
+        self.knudsen_field(gas);
+        Ok(())
+    }
+
+    /// The particle Knudsen number per cell for the output (`kn_cell`: the cell's hard-sphere
+    /// mean free path over its parcels' mean diameter); returns the parcels at Kn_p < 10.
+    pub fn knudsen_field(&mut self, gas: &crate::dsmc::gas::Gas) -> u64 {
+        let mesh = &*self.mesh;
+        let n_cells = mesh.n_cells();
+        let sp = &gas.species().species;
+        let weight = gas.props.n_equivalent;
+        let cs = &gas.cell_start;
         self.kn_cell.clear();
         self.kn_cell.resize(n_cells, 0.0);
         let mut dsum = vec![0.0; n_cells];
@@ -701,6 +712,7 @@ impl SolidCloud {
             dsum[t.cell as usize] += d;
             cnt[t.cell as usize] += 1.0;
         }
+        let mut lambda = vec![f64::INFINITY; n_cells];
         for c in 0..n_cells {
             let r = cs[c] as usize..cs[c + 1] as usize;
             if cnt[c] == 0.0 || r.is_empty() {
@@ -712,10 +724,15 @@ impl SolidCloud {
                 .map(|&s| sp[s as usize].sigma_t())
                 .sum::<f64>()
                 / r.len() as f64;
-            self.kn_cell[c] =
-                1.0 / (std::f64::consts::SQRT_2 * n_real * sigma) / (dsum[c] / cnt[c]);
+            lambda[c] = 1.0 / (std::f64::consts::SQRT_2 * n_real * sigma);
+            self.kn_cell[c] = lambda[c] / (dsum[c] / cnt[c]);
         }
-        Ok(())
+        self.parcels
+            .tet
+            .iter()
+            .zip(&self.parcels.d)
+            .filter(|(t, &d)| lambda[t.cell as usize] / d < 10.0)
+            .count() as u64
     }
 
     /// Inject the parcels of the injectors whose SOI falls before the end of this step (once per
@@ -1077,7 +1094,11 @@ impl Phase for SolidCloud {
             self.inject_due(ctx)?;
             let clock = Instant::now();
             match self.config.drag.as_ref().map(|d| d.coupling) {
-                Some("twoWayDirect") => self.deflect_gas_direct(&mut gas.gas, ctx)?,
+                Some("twoWayDirect") => {
+                    self.deflect_gas_direct(&mut gas.gas, ctx)?;
+                    let low = self.knudsen_field(&gas.gas);
+                    self.stats.low_knudsen += low;
+                }
                 Some("twoWayIndirect") => {
                     self.couple(&gas.gas, ctx.dt)?;
                     self.deflect_gas(&mut gas.gas, ctx)?;

@@ -334,6 +334,28 @@ impl CloudConfig {
                                  coupling; }",
                             ));
                         };
+                        let coupling = d.lookup_choice("coupling", COUPLINGS)?;
+                        let transition = if d.contains("transitionCorrection") {
+                            d.lookup_choice("transitionCorrection", TRANSITION)?
+                        } else {
+                            "none"
+                        };
+                        if transition == "Loth" && coupling != "oneWay" {
+                            // twoWayDirect takes the force from the sampled deflections (Loth
+                            // would be ignored) and twoWayIndirect deflects the gas with the
+                            // free-molecular kernel (the exchange would not balance).
+                            return Err(FoamError::at_key(
+                                &d.value("transitionCorrection")?.loc,
+                                "transitionCorrection",
+                                format!(
+                                    "transitionCorrection Loth is applied to the parcels only, so \
+                                     it needs coupling oneWay; with coupling {coupling} the gas \
+                                     side stays free-molecular and momentum would not balance. \
+                                     Valid: transitionCorrection none with any coupling, or Loth \
+                                     with oneWay"
+                                ),
+                            ));
+                        }
                         drag = Some(FreeMolecularDrag {
                             specular_fraction: unit_interval(
                                 d,
@@ -345,12 +367,8 @@ impl CloudConfig {
                                 "thermalAccommodation",
                                 "the thermal accommodation coefficient",
                             )?,
-                            coupling: d.lookup_choice("coupling", COUPLINGS)?,
-                            transition: if d.contains("transitionCorrection") {
-                                d.lookup_choice("transitionCorrection", TRANSITION)?
-                            } else {
-                                "none"
-                            },
+                            coupling,
+                            transition,
                         });
                     }
                     other => {
