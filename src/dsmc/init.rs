@@ -301,7 +301,6 @@ pub fn command(case_dir: &std::path::Path) -> RunResult<String> {
     };
     let seed = crate::run::run_seed(&case)?;
     let mesh = Arc::new(crate::scene::read_mesh(&case)?);
-    super::axisym::check_mesh(&mesh, &case)?;
     let init = InitialiseDict::read(&case, &props)?;
     let rt = RunTime::start(&case)?;
     let start_dir = case.time_dir(rt.start_dir().unwrap_or(rt.name()));

@@ -152,7 +152,6 @@ pub fn build_gas(case: &Case, mesh: &Arc<TrackMesh>, run_time: &RunTime) -> RunR
     let Some(props) = DsmcProperties::read_case(case.root())? else {
         return Ok(None);
     };
-    axisym::check_mesh(mesh, case)?;
     let seed = crate::run::run_seed(case)?;
     let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
     if !dir.is_dir() {
@@ -231,7 +230,6 @@ pub fn build_preview(
     let Some(props) = DsmcProperties::read_case(case.root())? else {
         return Ok(None);
     };
-    axisym::check_mesh(mesh, case)?;
     let seed = crate::run::run_seed(case)?;
     let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
     let bdata = BoundaryData::read(&dir, mesh)?.with_inflow(&props, mesh)?;

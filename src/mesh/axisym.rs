@@ -22,7 +22,7 @@
 //!
 //! Cell volumes of revolution: `2 pi r_c A` (Pappus; `A` the cell's area in (x, r), `r_c` its
 //! centroid radius), exact for straight edges. Requirements (errors name the point, cell or
-//! patch): points at y >= 0, one empty direction along z, convex cells with planar faces (so that
+//! patch): points at y >= 0, one empty direction along z and one cell thick in z, convex cells with planar faces (so that
 //! the exit test above is exact), no wedge patches.
 //!
 //! **Why non-convex cells are refused.** The test above asks when the path leaves each face's
@@ -101,6 +101,33 @@ impl Axisymmetric {
                     .map(|d| [d.x, d.y, d.z])
                     .collect::<Vec<_>>()
             ));
+        }
+        // One cell thick in z: every cell spans the mesh's whole z range (a mesh two cells thick
+        // has the same single empty direction but is not the 2-D mode).
+        let (mut z_lo, mut z_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in &mesh.points {
+            z_lo = z_lo.min(p.z);
+            z_hi = z_hi.max(p.z);
+        }
+        let z_tol = 1e-9 * (z_hi - z_lo).abs().max(f64::MIN_POSITIVE);
+        for c in 0..cells.len() {
+            let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
+            for &f in cells.get(c) {
+                for &l in mesh.faces.get(f as usize) {
+                    let z = mesh.points[l as usize].z;
+                    a = a.min(z);
+                    b = b.max(z);
+                }
+            }
+            if (a - z_lo).abs() > z_tol || (b - z_hi).abs() > z_tol {
+                let cc = geom.cell_centres[c];
+                return err(format!(
+                    "the 2-D axisymmetric mode needs a mesh one cell thick in z (x the axis, y the \
+                     radius, empty front and back), but cell {c} (centre {} {} {}) spans z {a} to \
+                     {b} of the mesh's {z_lo} to {z_hi}",
+                    cc.x, cc.y, cc.z
+                ));
+            }
         }
         // Points at y >= 0 (round-off allowed: 1e-12 of the mesh extent).
         let (mut lo, mut hi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
