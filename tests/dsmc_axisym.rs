@@ -2,6 +2,9 @@
 //! gas"). Cases from `rarefoam::dsmc::verify_axisym`: argon at 300 K and 1e20 m^-3 in the
 //! meridional rectangle x in [0, 0.1], r in [0, 0.1] m (10 x 16 cells), weighting factor 10.
 
+#[path = "common/dsmc.rs"]
+mod dsmc_common;
+use dsmc_common::cell_values;
 use rarefoam::dsmc::gas::erf;
 use rarefoam::dsmc::verify_axisym::*;
 use std::fs;
@@ -237,31 +240,9 @@ fn restart_is_bit_exact_for_1_and_2_threads() {
     // The fields are densities per unit volume of revolution: the initial rhoN is the
     // initial density within the Poisson error of the cell (the fill is per tet floor +
     // Bernoulli, below Poisson), 5 sigma.
-    let txt = fs::read_to_string(base.join("0/rhoN")).unwrap();
-    let body = txt.split("internalField").nth(1).unwrap();
-    let vals: Vec<f64> = body
-        .split('(')
-        .nth(1)
-        .unwrap()
-        .split(')')
-        .next()
-        .unwrap()
-        .split_whitespace()
-        .map(|v| v.parse().unwrap())
-        .collect();
+    let vals = cell_values(&base.join("0/rhoN"), 160);
     assert_eq!(vals.len(), 160);
-    let dsmc = fs::read_to_string(base.join("0/dsmcRhoN")).unwrap();
-    let body = dsmc.split("internalField").nth(1).unwrap();
-    let counts: Vec<f64> = body
-        .split('(')
-        .nth(1)
-        .unwrap()
-        .split(')')
-        .next()
-        .unwrap()
-        .split_whitespace()
-        .map(|v| v.parse().unwrap())
-        .collect();
+    let counts = cell_values(&base.join("0/dsmcRhoN"), 160);
     let mut worst = 0.0f64;
     for (v, n) in vals.iter().zip(&counts) {
         let t = (v / 1e20 - 1.0) * n.max(1.0).sqrt();
@@ -475,19 +456,10 @@ fn plume_tutorial_runs_and_fills_the_exit_cells() {
     ok(&c, &["dsmcInitialise"]);
     let log = ok(&c, &["run"]);
     assert!(log.contains("step 200"), "{log}");
-    let read = |name: &str| -> Vec<f64> {
-        let txt = fs::read_to_string(c.join("5e-07").join(name)).unwrap();
-        let body = txt.split("internalField").nth(1).unwrap();
-        body.split('(')
-            .nth(1)
-            .unwrap()
-            .split(')')
-            .next()
-            .unwrap()
-            .split_whitespace()
-            .map(|v| v.parse().unwrap())
-            .collect()
-    };
+    let n_cells = rarefoam::foam::mesh_io::PolyMesh::read(&c.join("constant/polyMesh"))
+        .unwrap()
+        .n_cells();
+    let read = |name: &str| cell_values(&c.join("5e-07").join(name), n_cells);
     let rho = read("rhoN");
     let sims = read("dsmcRhoN");
     // Block A (cells 0..800: i + 40 j, i = 39 next to the exit plane, j = 0..19 up to 8.1 mm).

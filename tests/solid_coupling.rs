@@ -256,19 +256,9 @@ fn knudsen_field_is_written_with_every_coupling() {
             .map(|e| e.file_name().to_string_lossy().to_string())
             .find(|s| s.parse::<f64>().is_ok_and(|x| x > 0.0))
             .expect("a written time");
-        let text = fs::read_to_string(dir.path().join(&t).join("Knp.kinematicCloud"))
-            .unwrap_or_else(|e| panic!("{coupling}: no Knp field in {t}: {e}"));
-        let body = text.split("internalField").nth(1).unwrap();
-        let vals: Vec<f64> = body
-            .split('(')
-            .nth(1)
-            .unwrap()
-            .split(')')
-            .next()
-            .unwrap()
-            .split_whitespace()
-            .map(|v| v.parse().unwrap())
-            .collect();
+        let path = dir.path().join(&t).join("Knp.kinematicCloud");
+        assert!(path.is_file(), "{coupling}: no Knp field in {t}");
+        let vals = cell_values(&path, o.cells.iter().product());
         let positive = vals.iter().filter(|&&k| k > 0.0).count();
         // Every interior cell holds a parcel (and simulators at this density).
         assert!(

@@ -252,3 +252,12 @@ pub fn copy_dir(from: &Path, to: &Path) {
         }
     }
 }
+
+/// The internal field of a volScalarField file, one value per cell (`uniform` expanded), read
+/// with the library's reader.
+pub fn cell_values(path: &Path, n_cells: usize) -> Vec<f64> {
+    rarefoam::foam::field_io::VolField::read(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .internal_data()
+        .expand(n_cells)
+}

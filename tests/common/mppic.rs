@@ -139,18 +139,10 @@ pub fn bed_top(layers: &[f64]) -> f64 {
     (top as f64 + 0.5) * DZ + DZ * (lo - 0.3) / (lo - hi).max(1e-12)
 }
 
-/// internalField of an ascii volScalarField file.
+/// internalField of a volScalarField file (`uniform`: one value), read with the library's reader.
 pub fn internal_field(path: &Path) -> Vec<f64> {
-    let f = fs::read_to_string(path).unwrap();
-    let body = &f[f.find("internalField").unwrap()..];
-    if let Some(u) = body.strip_prefix("internalField   uniform") {
-        let v: f64 = u.split(';').next().unwrap().trim().parse().unwrap();
-        return vec![v];
-    }
-    let open = body.find('(').unwrap();
-    let close = body.find(')').unwrap();
-    body[open + 1..close]
-        .split_whitespace()
-        .map(|x| x.parse().unwrap())
-        .collect()
+    let f = rarefoam::foam::field_io::VolField::read(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let d = f.internal_data();
+    d.expand(d.n_elements().unwrap_or(1))
 }
