@@ -607,16 +607,9 @@ impl SolidCloud {
             .expect("couple needs freeMolecularDrag");
         let mesh = &*self.mesh;
         let n_cells = mesh.n_cells();
-        if gas.cell_start.len() != n_cells + 1 || gas.cell_start[n_cells] as usize != gas.p.len() {
-            return Err(RunError::Other(
-                "the gas simulators are not sorted by cell at the solid step (the gas phase must \
-                 step first)"
-                    .into(),
-            ));
-        }
+        gas_sorted(gas, n_cells)?;
         let sp = &gas.species().species;
-        let mass: Vec<f64> = sp.iter().map(|s| s.mass).collect();
-        let zeta: Vec<f64> = sp.iter().map(|s| s.rot_dof).collect();
+        let (mass, zeta) = species_mass_zeta(sp);
         let weight = gas.props.n_equivalent;
         let surf = Surface {
             specular: drag.specular_fraction,
@@ -783,9 +776,8 @@ impl SolidCloud {
             self.gas_sigma_cr_max = vec![0.0; n_cells];
         }
         let sp = &gas.props.species.species;
-        let mass: Vec<f64> = sp.iter().map(|s| s.mass).collect();
-        let zeta: Vec<f64> = sp.iter().map(|s| s.rot_dof).collect();
-        let cs = gas.cell_start.clone();
+        let (mass, zeta) = species_mass_zeta(sp);
+        let cs = &gas.cell_start;
         let p = &self.parcels;
         for i in 0..p.len() {
             if !p.active[i] {
@@ -799,12 +791,7 @@ impl SolidCloud {
             let vp = p.velocity[i];
             let sigma = std::f64::consts::PI * 0.25 * p.d[i] * p.d[i];
             let smax = &mut self.gas_sigma_cr_max[c];
-            if *smax == 0.0 {
-                *smax = gas.p.velocity[r.clone()]
-                    .iter()
-                    .map(|v| sigma * (v - vp).norm())
-                    .fold(f64::MIN_POSITIVE, f64::max);
-            }
+            start_sigma_cr_max(smax, &gas.p.velocity[r.clone()], &vp, sigma);
             let mut rng = stream(ctx.seed, ctx.step, Purpose::Coupling, p.orig_id[i] as u64);
             let hits = deflect_cell(
                 &vp,
@@ -863,16 +850,9 @@ impl SolidCloud {
         if self.gas_sigma_cr_max.len() != n_cells {
             self.gas_sigma_cr_max = vec![0.0; n_cells];
         }
-        if gas.cell_start.len() != n_cells + 1 || gas.cell_start[n_cells] as usize != gas.p.len() {
-            return Err(RunError::Other(
-                "the gas simulators are not sorted by cell at the solid step (the gas phase must \
-                 step first)"
-                    .into(),
-            ));
-        }
+        gas_sorted(gas, n_cells)?;
         let sp = &gas.props.species.species;
-        let mass: Vec<f64> = sp.iter().map(|s| s.mass).collect();
-        let zeta: Vec<f64> = sp.iter().map(|s| s.rot_dof).collect();
+        let (mass, zeta) = species_mass_zeta(sp);
         let w_g = gas.props.n_equivalent;
         let heat = self.config.heat_transfer == "freeMolecular";
         let cs = &gas.cell_start;
@@ -890,12 +870,7 @@ impl SolidCloud {
             let sigma = std::f64::consts::PI * 0.25 * p.d[i] * p.d[i];
             let vp = p.velocity[i];
             let smax = &mut self.gas_sigma_cr_max[c];
-            if *smax == 0.0 {
-                *smax = gas.p.velocity[r.clone()]
-                    .iter()
-                    .map(|v| sigma * (v - vp).norm())
-                    .fold(f64::MIN_POSITIVE, f64::max);
-            }
+            start_sigma_cr_max(smax, &gas.p.velocity[r.clone()], &vp, sigma);
             let mut rng = stream(ctx.seed, ctx.step, Purpose::Coupling, p.orig_id[i] as u64);
             let (hits, dp, de) = deflect_cell_direct(
                 DirectParcel {
@@ -1057,6 +1032,37 @@ pub fn loth_ratio(cell: &super::gallis::GasCell, vp: &Vec3, tp: f64, kn: f64) ->
     let s = mach * (gamma / 2.0).sqrt();
     let re = reynolds_from_knudsen(kn, mach, gamma);
     loth_cd(re, mach, gamma, tp / t) / c_fm(s, tp / t)
+}
+
+/// The gas must have stepped (and sorted its simulators by cell) before the solid couples to it.
+fn gas_sorted(gas: &crate::dsmc::gas::Gas, n_cells: usize) -> RunResult<()> {
+    if gas.cell_start.len() != n_cells + 1 || gas.cell_start[n_cells] as usize != gas.p.len() {
+        return Err(RunError::Other(
+            "the gas simulators are not sorted by cell at the solid step (the gas phase must step \
+             first)"
+                .into(),
+        ));
+    }
+    Ok(())
+}
+
+/// Per-species molecular mass and rotational degrees of freedom for the coupling kernels.
+fn species_mass_zeta(sp: &[crate::dsmc::species::Species]) -> (Vec<f64>, Vec<f64>) {
+    (
+        sp.iter().map(|s| s.mass).collect(),
+        sp.iter().map(|s| s.rot_dof).collect(),
+    )
+}
+
+/// A cell's parcel-gas (sigma c_r)max starts, on first use, at the largest sigma c_r over the
+/// cell's simulators against the parcel velocity `vp`.
+fn start_sigma_cr_max(smax: &mut f64, gas_velocity: &[Vec3], vp: &Vec3, sigma: f64) {
+    if *smax == 0.0 {
+        *smax = gas_velocity
+            .iter()
+            .map(|v| sigma * (v - vp).norm())
+            .fold(f64::MIN_POSITIVE, f64::max);
+    }
 }
 
 fn cell_bounds(mesh: &TrackMesh, c: usize) -> (Vec3, Vec3) {
