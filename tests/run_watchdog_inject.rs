@@ -29,48 +29,8 @@ fn gas_and_parcels(dir: &Path) {
         ..Default::default()
     };
     box_case(dir, &o);
-    fs::write(
-        dir.join("constant/kinematicCloudProperties"),
-        format!(
-            "{}solution {{ active true; coupled true; transient yes; }}\n\
-             constantProperties {{ rho0 3000; T0 150; Cp0 800; }}\n\
-             subModels {{ particleForces {{ freeMolecularDrag {{ specularFraction 0; \
-             thermalAccommodation 1; coupling oneWay; }} }}\n\
-             injectionModels {{ m {{ type manualInjection; parcelBasisType fixed; nParticle 1e6; \
-             SOI 0; positionsFile \"parcelPositions\"; U0 (0 0 0); sizeDistribution {{ type \
-             fixedValue; fixedValueDistribution {{ value 1e-5; }} }} }} }}\n\
-             patchInteractionModel standardWallInteraction; standardWallInteractionCoeffs {{ \
-             type rebound; e 1; mu 0; }}\nheatTransferModel freeMolecular; }}\n",
-            header("dictionary", "constant", "kinematicCloudProperties")
-        ),
-    )
-    .unwrap();
-    let [nx, ny, nz] = o.cells;
-    let h = [o.size / nx as f64, o.size / ny as f64, o.size / nz as f64];
-    let mut pts = String::new();
-    let mut n = 0;
-    for k in 1..nz - 1 {
-        for j in 1..ny - 1 {
-            for i in 1..nx - 1 {
-                let p = [i, j, k].map(|x| x as f64 + 0.5);
-                pts.push_str(&format!(
-                    "({} {} {})\n",
-                    p[0] * h[0],
-                    p[1] * h[1],
-                    p[2] * h[2]
-                ));
-                n += 1;
-            }
-        }
-    }
-    fs::write(
-        dir.join("constant/parcelPositions"),
-        format!(
-            "{}{n}\n(\n{pts})\n",
-            header("vectorField", "constant", "parcelPositions")
-        ),
-    )
-    .unwrap();
+    write_cloud(dir, "oneWay", 1e6);
+    write_positions(dir, &o);
     prepare(dir);
 }
 

@@ -8,59 +8,6 @@ use rarefoam::foam::cloud_io::{Cloud, CloudFieldData, CloudGeometry};
 use rarefoam::solid::gallis::{drag_coefficient, heat_hat, Surface, K_B};
 use std::fs;
 
-/// The cloud file: parcels of `w_s` grains of 10 um at rest, T = 150 K, free-molecular drag and
-/// heat with the given coupling.
-fn write_cloud(dir: &std::path::Path, coupling: &str, w_s: f64) {
-    let (d, rho, cp, tp) = (1e-5, 3000.0, 800.0, 150.0);
-    let c = dir.join("constant");
-    fs::write(
-        c.join("kinematicCloudProperties"),
-        format!(
-            "{}solution {{ active true; coupled true; transient yes; }}\n\
-             constantProperties {{ rho0 {rho}; T0 {tp}; Cp0 {cp}; }}\n\
-             subModels {{ particleForces {{ freeMolecularDrag {{ specularFraction 0; \
-             thermalAccommodation 1; coupling {coupling}; }} }}\n\
-             injectionModels {{ m {{ type manualInjection; parcelBasisType fixed; nParticle {w_s}; \
-             SOI 0; positionsFile \"parcelPositions\"; U0 (0 0 0); sizeDistribution {{ type \
-             fixedValue; fixedValueDistribution {{ value {d}; }} }} }} }}\n\
-             patchInteractionModel standardWallInteraction; standardWallInteractionCoeffs {{ \
-             type rebound; e 1; mu 0; }}\nheatTransferModel freeMolecular; }}\n",
-            header("dictionary", "constant", "kinematicCloudProperties")
-        ),
-    )
-    .unwrap();
-}
-
-/// One parcel at the centre of every interior cell; returns how many.
-fn write_positions(dir: &std::path::Path, o: &BoxCase) -> usize {
-    let [nx, ny, nz] = o.cells;
-    let h = [o.size / nx as f64, o.size / ny as f64, o.size / nz as f64];
-    let mut pts = String::new();
-    let mut n = 0;
-    for k in 1..nz - 1 {
-        for j in 1..ny - 1 {
-            for i in 1..nx - 1 {
-                pts.push_str(&format!(
-                    "({} {} {})\n",
-                    (i as f64 + 0.5) * h[0],
-                    (j as f64 + 0.5) * h[1],
-                    (k as f64 + 0.5) * h[2]
-                ));
-                n += 1;
-            }
-        }
-    }
-    fs::write(
-        dir.join("constant/parcelPositions"),
-        format!(
-            "{}{n}\n(\n{pts})\n",
-            header("vectorField", "constant", "parcelPositions")
-        ),
-    )
-    .unwrap();
-    n
-}
-
 #[test]
 fn parcels_in_a_drifting_gas_get_the_closed_form_force_and_heat() {
     let dir = tempfile::tempdir().unwrap();
