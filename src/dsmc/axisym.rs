@@ -39,9 +39,6 @@ pub struct AxiGas {
     /// Per boundary face: the area fluxes go through (area of revolution `2 pi r_f L` in the
     /// axisymmetric mode, `|S_f|` otherwise).
     pub bface_area: Vec<f64>,
-    /// Per boundary face: the largest y of its points (the rejection bound of
-    /// [`AxiGas::accept_radius`]); empty without the axisymmetric mode.
-    pub bface_rmax: Vec<f64>,
     /// Per move chunk: (index in the chunk, extra copies) of the simulators to clone, reused.
     pub clones: Vec<Vec<(u32, u32)>>,
 }
@@ -89,7 +86,6 @@ impl AxiGas {
             .collect();
         let active = mesh.axi.is_some();
         let mut bface_area = Vec::with_capacity(nb);
-        let mut bface_rmax = Vec::new();
         for b in 0..nb {
             let f = n_int + b;
             let a = mesh.geom.face_areas[f].norm();
@@ -105,14 +101,6 @@ impl AxiGas {
                 } else {
                     bface_area.push(a);
                 }
-                let rmax = mesh
-                    .mesh
-                    .faces
-                    .get(f)
-                    .iter()
-                    .map(|&p| mesh.mesh.points[p as usize].y)
-                    .fold(0.0f64, f64::max);
-                bface_rmax.push(rmax);
             } else {
                 bface_area.push(a);
             }
@@ -123,7 +111,6 @@ impl AxiGas {
             real_per_volume,
             weight,
             bface_area,
-            bface_rmax,
             clones: Vec::new(),
         }
     }
@@ -132,15 +119,6 @@ impl AxiGas {
     #[inline]
     pub fn w(&self, c: usize) -> f64 {
         self.weight[c]
-    }
-
-    /// Whether a point `x` drawn uniformly on boundary face `b` is kept, with a uniform `u` in
-    /// [0, 1): with probability `y / y_max(face)` in the axisymmetric mode (entry points with a
-    /// density proportional to r over the face, i.e. uniform over its surface of revolution),
-    /// always otherwise.
-    #[inline]
-    pub fn accept_radius(&self, b: usize, x: &Vec3, u: f64) -> bool {
-        !self.active || u * self.bface_rmax[b] < x.y
     }
 
     /// Make `clones` hold at least `n` empty lists.
