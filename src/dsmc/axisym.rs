@@ -22,6 +22,7 @@
 //! point operations as before, so 3-D runs are unchanged bit for bit.
 
 use crate::foam::mesh_io::Vec3;
+use crate::mesh::axisym::revolution_area;
 use crate::mesh::track::TrackMesh;
 
 /// Per-cell and per-face factors of the gas in the current mesh mode.
@@ -61,17 +62,6 @@ pub fn simulator_volume(mesh: &TrackMesh, density: impl Fn(usize) -> f64) -> f64
         .sum()
 }
 
-/// The z extent of face `f` (its thickness in the 2-D axisymmetric mode).
-fn face_thickness(mesh: &TrackMesh, f: usize) -> f64 {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for &p in mesh.mesh.faces.get(f) {
-        let z = mesh.mesh.points[p as usize].z;
-        lo = lo.min(z);
-        hi = hi.max(z);
-    }
-    hi - lo
-}
-
 impl AxiGas {
     /// The factors of `mesh` for a gas of `n_equivalent` real molecules per simulator.
     pub fn new(mesh: &TrackMesh, n_equivalent: f64) -> AxiGas {
@@ -85,26 +75,16 @@ impl AxiGas {
             .map(|c| n_equivalent * weight[c] / vols[c])
             .collect();
         let active = mesh.axi.is_some();
-        let mut bface_area = Vec::with_capacity(nb);
-        for b in 0..nb {
-            let f = n_int + b;
-            let a = mesh.geom.face_areas[f].norm();
-            if active {
-                // A side face is a rectangle: its length in (x, r) is |S_f| / thickness, and the
-                // surface of revolution of a straight segment is 2 pi r_mid L (Pappus). Front
-                // and back (empty) faces get the 3-D area; nothing crosses them.
-                let t = face_thickness(mesh, f);
-                let fc = mesh.geom.face_centres[f];
-                let n = mesh.geom.face_areas[f] / a.max(f64::MIN_POSITIVE);
-                if t > 0.0 && n.z.abs() < 0.5 {
-                    bface_area.push(2.0 * std::f64::consts::PI * fc.y.max(0.0) * a / t);
-                } else {
-                    bface_area.push(a);
-                }
-            } else {
-                bface_area.push(a);
-            }
-        }
+        // Areas of revolution for the side faces in the axisymmetric mode; front and back
+        // (empty) faces keep the 3-D area (nothing crosses them).
+        let bface_area = (n_int..n_int + nb)
+            .map(|f| {
+                let rev = active
+                    .then(|| revolution_area(&mesh.mesh, &mesh.geom, f))
+                    .flatten();
+                rev.unwrap_or_else(|| mesh.geom.face_areas[f].norm())
+            })
+            .collect();
         AxiGas {
             active,
             weighted: weight.iter().any(|&w| w != 1.0),

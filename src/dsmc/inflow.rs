@@ -38,6 +38,7 @@ use crate::foam::dict::{Dict, Value, ValueKind};
 use crate::foam::error::{FoamError, Loc, Result, SourceFile};
 use crate::foam::field_io::VolField;
 use crate::foam::mesh_io::Vec3;
+use crate::mesh::axisym::revolution_area;
 use crate::mesh::boundary::PatchKind;
 use crate::mesh::geometry::{cross, dot};
 use crate::mesh::locate::Tet;
@@ -1147,25 +1148,17 @@ pub fn flux_area(mesh: &TrackMesh, f: usize) -> (f64, f64) {
     let Some(_) = &mesh.axi else {
         return (a, 0.0);
     };
-    let pts = mesh.mesh.faces.get(f);
-    let (mut zlo, mut zhi, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-    for &l in pts {
-        let p = mesh.mesh.points[l as usize];
-        zlo = zlo.min(p.z);
-        zhi = zhi.max(p.z);
-        ymax = ymax.max(p.y);
-    }
-    let h = zhi - zlo;
-    if h.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-        // A front/back face (normal to z) cannot be an inflow face of the axisymmetric mode.
-        return (0.0, ymax);
-    }
+    let ymax = mesh
+        .mesh
+        .faces
+        .get(f)
+        .iter()
+        .map(|&l| mesh.mesh.points[l as usize].y)
+        .fold(0.0f64, f64::max);
+    // A front/back face (normal to z) cannot be an inflow face of the axisymmetric mode.
+    let rev = revolution_area(&mesh.mesh, &mesh.geom, f).unwrap_or(0.0);
     let owner = mesh.mesh.owner[f] as usize;
-    let rc = mesh.geom.face_centres[f].y.max(0.0);
-    (
-        2.0 * std::f64::consts::PI * rc * a / h / mesh.radial_weight(owner),
-        ymax,
-    )
+    (rev / mesh.radial_weight(owner), ymax)
 }
 
 /// Insert this step's entering molecules of every inflow face into `out` (and their entry

@@ -443,3 +443,27 @@ pub fn copies(ratio: f64, u: f64) -> usize {
         usize::from(u < ratio)
     }
 }
+
+/// The area of revolution of face `f` of a one-cell-thick 2-D axisymmetric mesh: a side face (a
+/// rectangle of thickness `t` in z, normal in the x-y plane) sweeps `2 pi r_f |S_f| / t` (Pappus:
+/// its length in (x, r) is `|S_f| / t`, its centroid radius `r_f`). `None` for a front or back face
+/// (normal along z, or no extent in z): nothing crosses those in the axisymmetric mode. The gas's
+/// wall and inflow fluxes and the solid's face sums all use this one definition.
+pub fn revolution_area(
+    mesh: &PolyMesh,
+    geom: &super::geometry::MeshGeometry,
+    f: usize,
+) -> Option<f64> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &p in mesh.faces.get(f) {
+        let z = mesh.points[p as usize].z;
+        lo = lo.min(z);
+        hi = hi.max(z);
+    }
+    let t = hi - lo;
+    let s = geom.face_areas[f];
+    let a = s.norm();
+    let nz = s.z / a.max(f64::MIN_POSITIVE);
+    (t > 0.0 && nz.abs() < 0.5)
+        .then(|| 2.0 * std::f64::consts::PI * geom.face_centres[f].y.max(0.0) * a / t)
+}
