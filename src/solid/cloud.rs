@@ -20,6 +20,7 @@ use super::parcels::{Parcel, Parcels, Scratch};
 use crate::foam::case::{Case, RunTime};
 use crate::foam::mesh_io::Vec3;
 use crate::foam::FoamError;
+use crate::mesh::axisym::copies;
 use crate::mesh::locate::Tet;
 use crate::mesh::track::{Outcome, TrackError, TrackMesh};
 use crate::rng::{stream, Purpose};
@@ -60,6 +61,10 @@ pub struct Stats {
     pub gas_energy: f64,
     /// Gas simulators deflected by the parcels (two-way coupling).
     pub deflections: u64,
+    /// Parcels cloned and deleted on a radial-weight change (axisymmetric mode; this run only,
+    /// not part of the restart state).
+    pub cloned: u64,
+    pub deleted: u64,
 }
 
 /// The solid phase.
@@ -90,6 +95,17 @@ pub struct SolidCloud {
     /// The step whose injection is done.
     inject_step: Option<u64>,
     timings: [Duration; 6],
+    /// The volume a cell's stochastic collisions divide the pair count by: `V_c / w_c`, with
+    /// `V_c` the volume of revolution and `w_c` the radial weight in the axisymmetric mode (the
+    /// cell volume in 3-D), see docs/solid.md "Axisymmetric mode".
+    collide_volume: Vec<f64>,
+    /// Per parcel: its cell before the move (radial weighting), reused.
+    old_cell: Vec<u32>,
+    /// (parcel, extra copies) of the clones a move asks for (radial weighting), reused.
+    clones: Vec<(u32, u32)>,
+    /// Clone/delete on a radial-weight change (true; false only for the tests' negative control,
+    /// the classic radial-weighting failure).
+    pub clone_delete: bool,
 }
 
 /// Build the solid phase of a case: None without `constant/kinematicCloudProperties`.
@@ -102,19 +118,6 @@ pub fn build(
     let file = constant.join("kinematicCloudProperties");
     if !file.is_file() && !file.with_extension("gz").is_file() {
         return Ok(None);
-    }
-    if mesh.axi.is_some() {
-        // Refused rather than silently wrong: the cloud's cell sums would use planar volumes and
-        // unweighted parcels (the MPPIC averages alone know the weights, mppic.md).
-        return Err(FoamError::file(
-            file,
-            "the solid phase does not run in the 2-D axisymmetric mode yet (constant/\
-             axisymmetricProperties): its volume fraction, stochastic collisions and gas \
-             coupling do not use the volumes of revolution and radial weights, and parcels are \
-             not cloned or deleted when their weight changes. Run the regolith on a 3-D or a \
-             wedge mesh, or the gas alone in the axisymmetric mode",
-        )
-        .into());
     }
     let config = CloudConfig::read(&constant, "kinematicCloud", mesh)?;
     let mut cloud = SolidCloud::new(config, mesh.clone())?;
@@ -166,6 +169,11 @@ impl SolidCloud {
             .unwrap_or(0.0);
         let n_cells = mesh.n_cells();
         let n_inj = config.injections.len();
+        // `v / 1.0` is `v`: 3-D runs keep their bits.
+        let vols = crate::dsmc::axisym::cell_volumes(&mesh);
+        let collide_volume = (0..n_cells)
+            .map(|c| vols[c] / mesh.radial_weight(c))
+            .collect();
         Ok(SolidCloud {
             config,
             mesh,
@@ -184,6 +192,10 @@ impl SolidCloud {
             kn_cell: Vec::new(),
             gas_sigma_cr_max: Vec::new(),
             inject_step: None,
+            collide_volume,
+            old_cell: Vec::new(),
+            clones: Vec::new(),
+            clone_delete: true,
         })
     }
 
@@ -279,11 +291,14 @@ impl SolidCloud {
                             if !mask[c] {
                                 continue;
                             }
-                            let vol = mesh.geom.cell_volumes[c];
+                            // Axisymmetric mode: the volume of revolution, and parcels of
+                            // nParticle w_c grains (`wc * 1.0`, `vol`: 3-D bits kept).
+                            let vol = crate::dsmc::axisym::cell_volumes(&mesh)[c];
+                            let wc = w * mesh.radial_weight(c);
                             let (lo, hi) = cell_bounds(&mesh, c);
                             let mut done = 0.0;
                             let target = match amount {
-                                FillAmount::NumberDensity(n) => n * vol / w,
+                                FillAmount::NumberDensity(n) => n * vol / wc,
                                 FillAmount::VolumeFraction(a) => a * vol,
                             };
                             let n_target = match amount {
@@ -297,9 +312,11 @@ impl SolidCloud {
                                     if done >= target {
                                         break;
                                     }
-                                    done += w * pi * d.powi(3) / 6.0;
+                                    done += wc * pi * d.powi(3) / 6.0;
                                 }
-                                // Uniform in the cell by rejection from its bounding box.
+                                // Uniform in the cell by rejection from its bounding box (per
+                                // volume of revolution in the axisymmetric mode: accepted with
+                                // probability r / r_hi, the point density proportional to r).
                                 let mut tries = 0;
                                 loop {
                                     let x = Vec3::new(
@@ -307,7 +324,9 @@ impl SolidCloud {
                                         lo.y + (hi.y - lo.y) * rng.gen::<f64>(),
                                         lo.z + (hi.z - lo.z) * rng.gen::<f64>(),
                                     );
-                                    if let Some(p) = emit(x, Some(c)) {
+                                    let radial_ok =
+                                        mesh.axi.is_none() || rng.gen::<f64>() * hi.y <= x.y;
+                                    if let Some(p) = emit(x, Some(c)).filter(|_| radial_ok) {
                                         points.push(p);
                                         diam.push(d);
                                         break;
@@ -323,6 +342,25 @@ impl SolidCloud {
                                 }
                                 count += 1.0;
                             }
+                        }
+                    }
+                    _ if mesh.axi.is_some() => {
+                        let outside = self.fill_meridional(
+                            region,
+                            amount,
+                            &inj,
+                            &mut rng,
+                            &mut points,
+                            &mut diam,
+                        );
+                        if outside > 0 {
+                            self.warnings.push(format!(
+                                "injector '{}': the {} extends outside the mesh: {outside} \
+                                 parcels fell outside and were dropped (the density inside is \
+                                 as given)",
+                                inj.name,
+                                region.describe()
+                            ));
                         }
                     }
                     _ => {
@@ -376,6 +414,111 @@ impl SolidCloud {
         Ok(self.parcels.len() - start)
     }
 
+    /// Fill a box or cylinder region in the 2-D axisymmetric mode (docs/solid.md "Axisymmetric
+    /// mode"). The region is read in the meridional plane: the ring through (x, r) is inside when
+    /// the point (x, r, 0) is, so the region should be axisymmetric about the x axis (a box
+    /// containing z = 0, a cylinder along x). Candidates are drawn uniformly in the region's
+    /// meridional bounding box (x, r in [r_lo, r_hi]; z uniform in the one-cell-thick slab) and
+    /// kept with probability `(r / r_hi) (w_min / w(r))`: the kept points have the density
+    /// `r / w(r)`, i.e. uniform per volume of revolution after each stands for `nParticle w`
+    /// grains. A number-density fill draws `n / nParticle * A_box 2 pi r_hi / w_min` candidates
+    /// (the expected parcel count is then `n/nParticle * int 2 pi r / w dA` over the region); a
+    /// volume-fraction fill draws until the grains' volume reaches `alpha V_rev`, `V_rev =
+    /// int 2 pi r dA` over the region (midpoint rule on a 512 x 512 grid of the box: exact for
+    /// a box and a cylinder along x, whose sections are rectangles). As in 3-D, candidates kept
+    /// outside the mesh count towards the target and are dropped. Returns how many were dropped.
+    fn fill_meridional(
+        &self,
+        region: &super::region::Region,
+        amount: &FillAmount,
+        inj: &super::config::Injection,
+        rng: &mut crate::rng::Rng,
+        points: &mut Vec<(Vec3, Tet)>,
+        diam: &mut Vec<f64>,
+    ) -> usize {
+        use super::region::Region;
+        let mesh = &*self.mesh;
+        let (mlo, mhi) = mesh_bounds(mesh);
+        let (lo, hi) = match region {
+            Region::Box { min, max } => (Vec3::new(min.x, min.y.max(0.0), 0.0), *max),
+            Region::Cylinder { p1, p2, radius } => {
+                let ea = (p2 - p1).normalize();
+                let ext = |k: usize| radius * (1.0 - ea[k] * ea[k]).max(0.0).sqrt();
+                (
+                    Vec3::new(
+                        p1.x.min(p2.x) - ext(0),
+                        (p1.y.min(p2.y) - ext(1)).max(0.0),
+                        0.0,
+                    ),
+                    Vec3::new(p1.x.max(p2.x) + ext(0), p1.y.max(p2.y) + ext(1), 0.0),
+                )
+            }
+            Region::CellZone { .. } => return 0,
+        };
+        let inside = |x: f64, r: f64| region.contains(&Vec3::new(x, r, 0.0), usize::MAX);
+        let two_pi = std::f64::consts::TAU;
+        let (wx, wr) = (hi.x - lo.x, hi.y - lo.y);
+        if !(wx > 0.0 && wr > 0.0) {
+            return 0;
+        }
+        let w_at = |r: f64| mesh.radial.as_ref().map_or(1.0, |rw| rw.weight(r));
+        let w_min = (0..mesh.n_cells())
+            .map(|c| mesh.radial_weight(c))
+            .fold(f64::INFINITY, f64::min)
+            .min(w_at(lo.y));
+        let envelope = wx * wr * two_pi * hi.y / w_min;
+        let pi6 = std::f64::consts::PI / 6.0;
+        let (mut outside, mut done) = (0usize, 0.0);
+        let (n_cand, vol_target) = match amount {
+            FillAmount::NumberDensity(n) => (
+                (n / inj.n_particle * envelope + rng.gen::<f64>()).floor() as u64,
+                f64::INFINITY,
+            ),
+            FillAmount::VolumeFraction(a) => {
+                const K: usize = 512;
+                let (hx, hr) = (wx / K as f64, wr / K as f64);
+                let mut v = 0.0;
+                for i in 0..K {
+                    for j in 0..K {
+                        let (x, r) = (lo.x + (i as f64 + 0.5) * hx, lo.y + (j as f64 + 0.5) * hr);
+                        if inside(x, r) {
+                            v += two_pi * r * hx * hr;
+                        }
+                    }
+                }
+                (u64::MAX, a * v)
+            }
+        };
+        let mut k = 0u64;
+        while k < n_cand && done < vol_target {
+            k += 1;
+            let x = Vec3::new(
+                lo.x + wx * rng.gen::<f64>(),
+                lo.y + wr * rng.gen::<f64>(),
+                mlo.z + (mhi.z - mlo.z) * rng.gen::<f64>(),
+            );
+            let u: f64 = rng.gen();
+            if !inside(x.x, x.y) {
+                continue;
+            }
+            let t = mesh.locate(&x).ok();
+            let w = t.map_or_else(|| w_at(x.y), |t| mesh.radial_weight(t.cell as usize));
+            if u * hi.y * w > x.y * w_min {
+                continue;
+            }
+            let d = inj.size.sample(rng);
+            done += inj.n_particle * w * pi6 * d.powi(3);
+            match t {
+                Some(t) => {
+                    points.push((x, t));
+                    diam.push(d);
+                }
+                None => outside += 1,
+            }
+        }
+        outside
+    }
+
     fn push_parcel(&mut self, k: usize, x: Vec3, t: Tet, d: f64, inj: &super::config::Injection) {
         let p = Parcel {
             position: x,
@@ -411,7 +554,24 @@ impl SolidCloud {
     /// With `correction`, the displacement is `u_corr dt` (the MPPIC corrections), the wall model
     /// acts on `u_corr`, which is then added to the parcel velocity; otherwise the parcel moves
     /// with its own velocity and the forces' half kicks before and after.
-    fn displace(&mut self, dt: f64, correction: bool) -> RunResult<()> {
+    ///
+    /// In the axisymmetric mode with radial weighting, a parcel that ends the move in a cell of
+    /// another weight is cloned or deleted ([`SolidCloud::reweigh`]); `seed`, `step` and `pass`
+    /// (0 the move, 1 and 2 the MPPIC corrections) key its draws.
+    fn displace(
+        &mut self,
+        dt: f64,
+        correction: bool,
+        seed: u64,
+        step: u64,
+        pass: u64,
+    ) -> RunResult<()> {
+        let weighted = !self.mesh.cell_weights.is_empty() && self.clone_delete;
+        if weighted {
+            self.old_cell.clear();
+            self.old_cell
+                .extend(self.parcels.tet.iter().map(|t| t.cell));
+        }
         let mesh = &*self.mesh;
         let walls = &self.config.walls;
         let gravity = if correction {
@@ -532,22 +692,87 @@ impl SolidCloud {
         self.stats.escaped += escaped;
         self.stats.stuck += stuck;
         self.stats.bounces += bounces;
-        if escaped > 0 {
+        let (cloned, deleted) = if weighted {
+            self.reweigh(seed, step, pass)
+        } else {
+            (0, 0)
+        };
+        if escaped > 0 || cloned > 0 || deleted > 0 {
             self.parcels.retain(&self.keep);
-            if correction {
-                let keep = &self.keep;
-                let mut j = 0;
-                for i in 0..keep.len() {
-                    if keep[i] {
-                        self.u_corr[j] = self.u_corr[i];
-                        j += 1;
-                    }
-                }
-                self.u_corr.truncate(j);
-            }
+            // The corrections were added to the velocities above; the next MPPIC stage refills
+            // `u_corr` for the parcels as they are now.
+            self.u_corr.clear();
             // Fresh ranges no longer index the right parcels; they are only used in this move.
         }
         Ok(())
+    }
+
+    /// Radial weighting after a move (physics.md 7.2, as the gas does it: src/dsmc/axisym.rs): a
+    /// parcel that moved from a cell of weight `w_old` into one of weight `w_new` becomes
+    /// [`copies`]`(w_old / w_new, u)` parcels, so that its expected number of real grains (copies
+    /// times `nParticle w_new`) stays `nParticle w_old`: grains, momentum and energy are conserved
+    /// on average. Clones are appended in parcel order (the result does not depend on threads),
+    /// with new origIds, v_z (the azimuthal velocity) flipped and z mirrored about the cell
+    /// centre so that a clone is no exact twin; a deleted parcel is marked in `keep`. The draw of
+    /// each parcel comes from its own stream (seed, step, RadialWeighting, 4 origId + pass): a
+    /// restart needs no RNG state. Returns (clones made, parcels deleted).
+    fn reweigh(&mut self, seed: u64, step: u64, pass: u64) -> (u64, u64) {
+        let mesh = &*self.mesh;
+        let p = &mut self.parcels;
+        let n = p.len();
+        self.clones.clear();
+        let mut deleted = 0;
+        for i in 0..n {
+            let (c_old, c_new) = (self.old_cell[i] as usize, p.tet[i].cell as usize);
+            if c_old == c_new || !self.keep[i] || !p.active[i] {
+                continue;
+            }
+            let ratio = mesh.radial_weight(c_old) / mesh.radial_weight(c_new);
+            if ratio == 1.0 {
+                continue;
+            }
+            let key = (p.orig_id[i] as u64).wrapping_mul(4).wrapping_add(pass);
+            let u: f64 = stream(seed, step, Purpose::RadialWeighting, key).gen();
+            match copies(ratio, u) {
+                0 => {
+                    self.keep[i] = false;
+                    deleted += 1;
+                }
+                1 => {}
+                m => self.clones.push((i as u32, (m - 1) as u32)),
+            }
+        }
+        let mut cloned = 0;
+        for &(i, m) in &self.clones {
+            let i = i as usize;
+            let zc = mesh.geom.cell_centres[p.tet[i].cell as usize].z;
+            for _ in 0..m {
+                let mut x = p.position[i];
+                x.z = 2.0 * zc - x.z;
+                let mut u = p.velocity[i];
+                u.z = -u.z;
+                p.push(Parcel {
+                    position: x,
+                    velocity: u,
+                    tet: p.tet[i],
+                    d: p.d[i],
+                    rho: p.rho[i],
+                    temperature: p.temperature[i],
+                    cp: p.cp[i],
+                    n_particle: p.n_particle[i],
+                    age: p.age[i],
+                    active: p.active[i],
+                    orig_id: self.next_id,
+                    type_id: p.type_id[i],
+                });
+                self.next_id += 1;
+                self.keep.push(true);
+                cloned += 1;
+            }
+        }
+        self.stats.cloned += cloned;
+        self.stats.deleted += deleted;
+        (cloned, deleted)
     }
 
     /// The MPPIC corrections, in MPPICCloud::motion's order.
@@ -563,14 +788,14 @@ impl SolidCloud {
             self.u_corr.resize(self.parcels.len(), Vec3::zeros());
             if m.damping_correction(&mesh, &Self::view(&self.parcels), dt, &mut self.u_corr) {
                 self.fresh.clear();
-                self.displace(dt, true)?;
+                self.displace(dt, true, ctx.seed, ctx.step, 1)?;
             }
             m.update_averages(&mesh, &Self::view(&self.parcels));
             self.u_corr.clear();
             self.u_corr.resize(self.parcels.len(), Vec3::zeros());
             if m.packing_correction(&mesh, &Self::view(&self.parcels), dt, &mut self.u_corr) {
                 self.fresh.clear();
-                self.displace(dt, true)?;
+                self.displace(dt, true, ctx.seed, ctx.step, 2)?;
             }
             m.update_averages(&mesh, &Self::view(&self.parcels));
             let mut out = std::mem::take(&mut self.u_corr);
@@ -618,6 +843,7 @@ impl SolidCloud {
         let heat = self.config.heat_transfer == "freeMolecular";
         let loth = drag.transition == "Loth";
         let cs = &gas.cell_start;
+        let vols = crate::dsmc::axisym::cell_volumes(mesh);
         let p = &mut self.parcels;
         type Sum = (Vec3, f64, u64);
         let (impulse, energy, low): Sum = p
@@ -640,21 +866,25 @@ impl SolidCloud {
                 if r.is_empty() {
                     return (Vec3::zeros(), 0.0, 0);
                 }
+                // A simulator of cell c stands for Fn w_c molecules over the volume of
+                // revolution V_c in the axisymmetric mode (`AxiGas`); w_c = 1, V_c the cell
+                // volume in 3-D. A parcel stands for nParticle w_c grains.
+                let w_c = gas.axi.weight[c];
                 let cell = GasCell {
                     velocity: &gas.p.velocity[r.clone()],
                     species: &gas.p.species[r.clone()],
                     e_rot: &gas.p.erot[r.clone()],
                     species_mass: &mass,
                     species_zeta: &zeta,
-                    weight,
-                    volume: mesh.geom.cell_volumes[c],
+                    weight: weight * w_c,
+                    volume: vols[c],
                 };
                 let mut x = cell_sum(&cell, v, d, *t, surf);
                 let mp = rho * std::f64::consts::PI * d * d * d / 6.0;
                 let v0 = *v;
                 // Hard-sphere mean free path of the cell's gas, 1/(sqrt 2 n pi d_ref^2), with the
                 // number-weighted mean cross-section.
-                let n_real = r.len() as f64 * weight / cell.volume;
+                let n_real = r.len() as f64 * cell.weight / cell.volume;
                 let sigma: f64 = gas.p.species[r.clone()]
                     .iter()
                     .map(|&s| sp[s as usize].sigma_t())
@@ -672,6 +902,7 @@ impl SolidCloud {
                     *t = advance_temperature(*t, x.heat_a, x.heat_b, mp, cp, dt);
                 }
                 let e1 = 0.5 * mp * v.norm_squared() + mp * cp * *t;
+                let w = w * w_c;
                 (
                     (*v - v0) * (mp * w),
                     (e1 - e0) * w,
@@ -695,7 +926,6 @@ impl SolidCloud {
         let mesh = &*self.mesh;
         let n_cells = mesh.n_cells();
         let sp = &gas.species().species;
-        let weight = gas.props.n_equivalent;
         let cs = &gas.cell_start;
         self.kn_cell.clear();
         self.kn_cell.resize(n_cells, 0.0);
@@ -711,7 +941,7 @@ impl SolidCloud {
             if cnt[c] == 0.0 || r.is_empty() {
                 continue;
             }
-            let n_real = r.len() as f64 * weight / mesh.geom.cell_volumes[c];
+            let n_real = r.len() as f64 * gas.axi.real_per_volume[c];
             let sigma: f64 = gas.p.species[r.clone()]
                 .iter()
                 .map(|&s| sp[s as usize].sigma_t())
@@ -793,17 +1023,19 @@ impl SolidCloud {
             let smax = &mut self.gas_sigma_cr_max[c];
             start_sigma_cr_max(smax, &gas.p.velocity[r.clone()], &vp, sigma);
             let mut rng = stream(ctx.seed, ctx.step, Purpose::Coupling, p.orig_id[i] as u64);
+            // The parcel's real grains (nParticle w_c) over the cell's volume (of revolution in
+            // the axisymmetric mode) make the grain density each gas molecule sees.
             let hits = deflect_cell(
                 &vp,
                 p.d[i],
                 p.temperature[i],
-                p.n_particle[i],
+                p.n_particle[i] * self.mesh.radial_weight(c),
                 &mut gas.p.velocity[r.clone()],
                 &mut gas.p.erot[r.clone()],
                 &gas.p.species[r.clone()],
                 &mass,
                 &zeta,
-                self.mesh.geom.cell_volumes[c],
+                crate::dsmc::axisym::cell_volumes(&self.mesh)[c],
                 ctx.dt,
                 smax,
                 surf,
@@ -879,15 +1111,17 @@ impl SolidCloud {
                     d: p.d[i],
                     grain_mass,
                     cp: if heat { p.cp[i] } else { 0.0 },
-                    n_particle: p.n_particle[i],
+                    // Real grains and real molecules per simulator in this cell (radial weight
+                    // w_c in the axisymmetric mode, 1 in 3-D).
+                    n_particle: p.n_particle[i] * self.mesh.radial_weight(c),
                 },
-                w_g,
+                w_g * gas.axi.weight[c],
                 &mut gas.p.velocity[r.clone()],
                 &mut gas.p.erot[r.clone()],
                 &gas.p.species[r.clone()],
                 &mass,
                 &zeta,
-                self.mesh.geom.cell_volumes[c],
+                crate::dsmc::axisym::cell_volumes(&self.mesh)[c],
                 ctx.dt,
                 smax,
                 surf,
@@ -919,7 +1153,7 @@ impl SolidCloud {
                 .map_or(1.0, |r| r.2);
             *a += frac * dt;
         }
-        self.displace(dt, false)?;
+        self.displace(dt, false, ctx.seed, ctx.step, 0)?;
         self.timings[1] += clock.elapsed();
 
         let clock = Instant::now();
@@ -951,7 +1185,7 @@ impl SolidCloud {
                 &p.rho,
                 &p.cp,
                 &self.scratch.cell_start,
-                &self.mesh.geom.cell_volumes,
+                &self.collide_volume,
                 &mut self.sigma_cr_max,
                 w,
                 dt,
@@ -1063,6 +1297,16 @@ fn start_sigma_cr_max(smax: &mut f64, gas_velocity: &[Vec3], vp: &Vec3, sigma: f
             .map(|v| sigma * (v - vp).norm())
             .fold(f64::MIN_POSITIVE, f64::max);
     }
+}
+
+fn mesh_bounds(mesh: &TrackMesh) -> (Vec3, Vec3) {
+    let mut lo = Vec3::repeat(f64::INFINITY);
+    let mut hi = Vec3::repeat(f64::NEG_INFINITY);
+    for x in &mesh.mesh.points {
+        lo = lo.inf(x);
+        hi = hi.sup(x);
+    }
+    (lo, hi)
 }
 
 fn cell_bounds(mesh: &TrackMesh, c: usize) -> (Vec3, Vec3) {

@@ -207,6 +207,14 @@ pub fn read_g(constant: &Path) -> Result<Vec3> {
     vec3(&d, "value")
 }
 
+/// The location of the gravity value: `value` in `constant/g` (or in the `gravity` dictionary).
+fn g_loc(constant: &Path, d: Option<&Dict>) -> Result<crate::foam::Loc> {
+    match d {
+        Some(d) if d.contains("value") => Ok(d.value("value")?.loc.clone()),
+        _ => Ok(Dict::read(&constant.join("g"))?.value("value")?.loc.clone()),
+    }
+}
+
 impl CloudConfig {
     /// Read `<constant>/<name>Properties`.
     pub fn read(constant: &Path, name: &str, mesh: &TrackMesh) -> Result<CloudConfig> {
@@ -323,6 +331,30 @@ impl CloudConfig {
                                 (g, ex)
                             }
                         };
+                        // The 2-D axisymmetric mode (x the axis, y the radius): only a force
+                        // along the axis is the same on every meridional plane; a y or z
+                        // component would be a force towards one side of the axis, not
+                        // axisymmetric (the tracker rotates each parcel back to its own
+                        // meridional plane, where "y" is the local radius).
+                        if mesh.axi.is_some() && (g.y != 0.0 || g.z != 0.0) {
+                            let d = match &e.kind {
+                                EntryKind::Dict(d) => Some(d),
+                                _ => None,
+                            };
+                            return Err(FoamError::at_key(
+                                &g_loc(constant, d)?,
+                                "value",
+                                format!(
+                                    "gravity ({} {} {}) has a radial component, but in the 2-D \
+                                     axisymmetric mode (constant/axisymmetricProperties; x the \
+                                     axis, y the radius) only a body force along the axis (x) is \
+                                     axisymmetric: a y or z component would pull every \
+                                     meridional plane towards one side. Give (gx 0 0), or run a \
+                                     3-D mesh",
+                                    g.x, g.y, g.z
+                                ),
+                            ));
+                        }
                         gravity = Some(Gravity { g, exclude });
                     }
                     "freeMolecularDrag" => {

@@ -5,7 +5,9 @@
 //!   reads it): `positions` and `coordinates`, `U`, `d`, `dTarget`, `rho`, `nParticle`, `age`,
 //!   `active`, `typeId`, `origId`, `origProcId`, and `T`, `Cp` when the cloud has a temperature;
 //! * cell fields `alpha.<cloud>` (solid volume fraction), `nParcels.<cloud>`, `U.<cloud>` and
-//!   `T.<cloud>` (grain-mass-weighted means; zero in empty cells);
+//!   `T.<cloud>` (grain-mass-weighted means; zero in empty cells); in the axisymmetric mode a
+//!   parcel counts `nParticle` times its cell's radial weight in grains and `alpha` divides by
+//!   the volume of revolution (`nParticle` is written unweighted, as the restart reads it);
 //! * `uniform/solidState`: everything else a bit-exact continuation needs: the next origId, which
 //!   injectors have injected, the per-cell (sigma c_r)max, and every parcel column exactly
 //!   (shortest round-trip decimal form, tets included, so that the restart neither re-locates nor
@@ -65,7 +67,9 @@ pub fn cell_fields(cloud: &SolidCloud) -> (Vec<f64>, Vec<f64>, Vec<[f64; 3]>, Ve
     let mut heat = vec![0.0; n];
     for i in 0..p.len() {
         let c = p.tet[i].cell as usize;
-        let v = std::f64::consts::PI * p.d[i].powi(3) / 6.0 * p.n_particle[i];
+        // Real grains: nParticle times the cell's radial weight (1 in 3-D).
+        let v = std::f64::consts::PI * p.d[i].powi(3) / 6.0
+            * (p.n_particle[i] * cloud.mesh.radial_weight(c));
         alpha[c] += v;
         count[c] += 1.0;
         let m = v * p.rho[i];
@@ -73,7 +77,8 @@ pub fn cell_fields(cloud: &SolidCloud) -> (Vec<f64>, Vec<f64>, Vec<[f64; 3]>, Ve
         mom[c] += p.velocity[i] * m;
         heat[c] += p.temperature[i] * m;
     }
-    let vol = &cloud.mesh.geom.cell_volumes;
+    // Volumes of revolution in the axisymmetric mode.
+    let vol = crate::dsmc::axisym::cell_volumes(&cloud.mesh);
     let mut u = vec![[0.0; 3]; n];
     let mut t = vec![0.0; n];
     for c in 0..n {

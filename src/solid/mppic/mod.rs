@@ -192,6 +192,14 @@ impl Mppic {
         let sub = cloud_properties.sub_dict("subModels")?;
         let packing = match sub.lookup_choice("packingModel", PACKING)? {
             "none" => None,
+            // [solidaxi] docs/solid.md "Axisymmetric mode": implicit's finite-volume operator is planar.
+            "implicit" if mesh.axi.is_some() => {
+                return Err(FoamError::at_key(
+                    &sub.value("packingModel")?.loc,
+                    "packingModel",
+                    packing::implicit::AXISYMMETRIC_REFUSAL,
+                ))
+            }
             m => Some(Packing::from_dict(
                 m,
                 coeffs(sub, "packingModel", m)?,
@@ -505,7 +513,12 @@ impl Mppic {
             // The volume-weighted mean cell volume fraction of the solid (a bed at close packing
             // gives alpha_packed (1 + 1/n), n the parcels per cell, from the counting noise).
             let (mut s1, mut s2) = (0.0, 0.0);
-            for (a, v) in self.avg.cell_alpha.iter().zip(&mesh.geom.cell_volumes) {
+            for (a, v) in self
+                .avg
+                .cell_alpha
+                .iter()
+                .zip(crate::dsmc::axisym::cell_volumes(mesh))
+            {
                 s1 += a * v;
                 s2 += a * a * v;
             }

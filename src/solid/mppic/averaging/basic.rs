@@ -70,5 +70,13 @@ impl Basic {
         for (g, im) in out.iter_mut().zip(&self.inv_measure) {
             *g *= *im;
         }
+        // [solidaxi] Axisymmetric: the gradient in the meridional plane is the planar Gauss sum
+        // over the planar cell volume (the averages are per volume of revolution, the geometry is not).
+        if mesh.axi.is_some() {
+            out.iter_mut()
+                .zip(&self.measure)
+                .zip(&mesh.geom.cell_volumes)
+                .for_each(|((g, m), v)| *g *= m / v);
+        }
     }
 }

@@ -22,6 +22,16 @@
 //!
 //! Keywords: `alphaMin`, `rhoMin`, `applyLimiting`, `applyGravity`, `particleStressModel { ... }`.
 
+/// Why `packingModel implicit` is refused in the 2-D axisymmetric mode (docs/solid.md
+/// "Axisymmetric mode"): its finite-volume operator is built on the planar face areas and cell
+/// volumes, and its per-parcel correction (step 7) interpolates over the parcel's tet face,
+/// while the axisymmetric tracker keeps a parcel's cell only. A correct version needs the areas
+/// and volumes of revolution in steps 2-6 and a cell-face interpolation in step 7.
+pub const AXISYMMETRIC_REFUSAL: &str = "packingModel implicit is not available in the 2-D \
+    axisymmetric mode (constant/axisymmetricProperties): its finite-volume operator uses planar \
+    face areas and cell volumes, and its parcel correction interpolates over 3-D tet faces that \
+    the axisymmetric tracker does not keep. Valid choices here: none, explicit";
+
 use crate::foam::dict::Dict;
 use crate::foam::error::Result;
 use crate::foam::mesh_io::Vec3;
