@@ -163,3 +163,36 @@ fn dual_averaging_is_refused_in_the_axisymmetric_mode() {
         "{e}"
     );
 }
+
+/// The `basic` Gauss gradient in the axisymmetric mode is the gradient in the meridional plane:
+/// for a field linear in x and r it returns the slopes (exactly, up to round-off, in interior
+/// cells of the uniform mesh: linear face interpolation is exact there). The averages are per
+/// volume of revolution, but the gradient's face sum is planar and must divide by the planar
+/// volume; dividing by the volume of revolution (as before) scaled it by thickness / (2 pi r),
+/// 0.03 to 0.4 here, and made the explicit packing that much too weak.
+#[test]
+fn the_basic_gradient_is_the_meridional_gradient() {
+    let axi = mesh(true);
+    let b = Basic::new(&axi);
+    let data: Vec<[f64; 1]> = axi
+        .geom
+        .cell_centres
+        .iter()
+        .map(|c| [2.0 * c.x - 3.0 * c.y + 1.0])
+        .collect();
+    let mut g = Vec::new();
+    b.gauss_grad(&axi, &data, 0, &mut g);
+    let mut checked = 0;
+    for (c, gc) in g.iter().enumerate() {
+        let (i, j) = (c % 4, c / 4);
+        if i == 0 || i == 3 || j == 0 || j == 7 {
+            continue; // zero-gradient boundaries
+        }
+        assert!(
+            (gc.x - 2.0).abs() < 1e-9 && (gc.y + 3.0).abs() < 1e-9 && gc.z.abs() < 1e-9,
+            "cell {c}: {gc:?}"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 12);
+}

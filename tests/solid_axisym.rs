@@ -371,3 +371,380 @@ fn radial_gravity_and_implicit_packing_are_refused() {
         "{e}"
     );
 }
+
+/// The gas's and the parcels' momentum (x) and energy changes over the solid's coupling in one
+/// axisymmetric box run: (gas loss, parcels' gain, sigma of the gas change) for each.
+struct AxiBalance {
+    loss_p: f64,
+    gain_p: f64,
+    sigma_p: f64,
+    loss_e: f64,
+    gain_e: f64,
+    sigma_e: f64,
+    deflections: u64,
+}
+
+/// An argon cylinder (x in [0, 0.3], r in [0, 0.05], 5 x 8 cells, weighting factor 5, specular
+/// walls, 1e20 m^-3, 300 K, drifting at 300 m/s along the axis, no gas collisions; long enough
+/// that the drift reversed at the end walls reaches only the end cells' parcels) with a parcel
+/// of 1e6 grains (10 um, 3000 kg/m3, 150 K) at rest at every cell centre, `coupling`
+/// twoWayIndirect or twoWayDirect. Per step, the gas simulators' changes across the solid's step
+/// (each simulator of cell c weighs Fn w_c molecules) against the parcels' recorded gain
+/// (`stats.gas_impulse`, `gas_energy`, each parcel nParticle w_c grains).
+fn axi_balance(coupling: &str, steps: u64, seed: u64) -> AxiBalance {
+    use rarefoam::dsmc::verify_axisym::{prepare, write_case, AxiCase};
+    use rarefoam::dsmc::GasPhase;
+    let d = tempfile::tempdir().unwrap();
+    let o = AxiCase {
+        cells: [5, 8],
+        length: 0.3,
+        radius: 0.05,
+        n_eq: 1.2e12,
+        velocity: [300.0, 0.0, 0.0],
+        dt: 2e-6,
+        max_factor: Some(5.0),
+        collision: "none".into(),
+        seed,
+        ..Default::default()
+    };
+    write_case(d.path(), &o).unwrap();
+    prepare(d.path()).unwrap();
+    let mut pts = Vec::new();
+    for j in 0..8 {
+        for i in 0..5 {
+            pts.push([
+                (i as f64 + 0.5) * 0.06,
+                (j as f64 + 0.5) * 0.05 / 8.0,
+                0.5 * o.thickness,
+            ]);
+        }
+    }
+    std::fs::write(
+        d.path().join("constant/parcelPositions"),
+        format!("{HEADER}{}", positions(&pts)),
+    )
+    .unwrap();
+    std::fs::write(
+        d.path().join("constant/kinematicCloudProperties"),
+        format!(
+            "{HEADER}{}",
+            rarefoam::solid::verify_gas::coupled_cloud(coupling, 1e6, 1e-5, 3000.0, "")
+        ),
+    )
+    .unwrap();
+    let case = rarefoam::foam::case::Case::open(d.path()).unwrap();
+    let rt = rarefoam::foam::case::RunTime::start(&case).unwrap();
+    let mut scene = rarefoam::scene::Scene::build(&case, &rt).unwrap();
+    assert_eq!(scene.phases.len(), 2);
+    let mut b = AxiBalance {
+        loss_p: 0.0,
+        gain_p: 0.0,
+        sigma_p: 0.0,
+        loss_e: 0.0,
+        gain_e: 0.0,
+        sigma_e: 0.0,
+        deflections: 0,
+    };
+    let (mut v0, mut r0) = (Vec::new(), Vec::new());
+    for step in 1..=steps {
+        let cx = rarefoam::scene::StepContext {
+            seed,
+            step,
+            time: (step - 1) as f64 * o.dt,
+            dt: o.dt,
+        };
+        let mut gas = scene.phases.remove(0);
+        gas.step(&cx, &mut scene.phases).unwrap();
+        let mut solid = scene.phases.remove(0);
+        let (ip, ie) = {
+            let s = solid.as_any_mut().downcast_mut::<SolidCloud>().unwrap();
+            s.inject_due(&cx).unwrap();
+            (s.stats.gas_impulse.x, s.stats.gas_energy)
+        };
+        {
+            let g = &gas.as_any().downcast_ref::<GasPhase>().unwrap().gas;
+            v0.clear();
+            v0.extend_from_slice(&g.p.velocity);
+            r0.clear();
+            r0.extend_from_slice(&g.p.erot);
+        }
+        let mut others = vec![gas];
+        solid.step(&cx, &mut others).unwrap();
+        let gas = others.remove(0);
+        let g = &gas.as_any().downcast_ref::<GasPhase>().unwrap().gas;
+        let sp = &g.species().species;
+        for j in 0..g.p.len() {
+            let w = g.props.n_equivalent * g.mesh.radial_weight(g.p.tet[j].cell as usize);
+            let m = sp[g.p.species[j] as usize].mass;
+            let a = w * m * (g.p.velocity[j].x - v0[j].x);
+            let e = w
+                * (0.5 * m * (g.p.velocity[j].norm_squared() - v0[j].norm_squared()) + g.p.erot[j]
+                    - r0[j]);
+            b.loss_p -= a;
+            b.loss_e -= e;
+            b.sigma_p += a * a;
+            b.sigma_e += e * e;
+        }
+        let s = solid.as_any().downcast_ref::<SolidCloud>().unwrap();
+        b.gain_p += s.stats.gas_impulse.x - ip;
+        b.gain_e += s.stats.gas_energy - ie;
+        b.deflections = s.stats.deflections;
+        scene.phases.push(gas);
+        scene.phases.push(solid);
+    }
+    b.sigma_p = b.sigma_p.sqrt();
+    b.sigma_e = b.sigma_e.sqrt();
+    b
+}
+
+/// (d) Two-way coupling in the axisymmetric mode closes the balance: the gas's momentum and
+/// energy loss equals the parcels' gain. twoWayIndirect conserves on average: the tolerance is
+/// 4.5 sigma of the summed per-simulator changes (each deflection an independent draw; as
+/// src/solid/verify_gas.rs `two-way-balance` in 3-D). twoWayDirect conserves exactly per
+/// deflection: 1e-9 relative (round-off of the sums). Both need the gas simulator's weight
+/// Fn w_c and the parcel's nParticle w_c in the same cell: with either left unweighted the
+/// ratio would be off by the cell weights (1.3 to 4.7 here).
+#[test]
+fn two_way_coupling_balances_momentum_and_energy() {
+    let b = axi_balance("twoWayIndirect", 80, 11);
+    let (rp, re) = (b.loss_p / b.gain_p, b.loss_e / b.gain_e);
+    let (tp, te) = (4.5 * b.sigma_p / b.gain_p, 4.5 * b.sigma_e / b.gain_e.abs());
+    println!(
+        "twoWayIndirect: {} deflections; momentum loss/gain {rp:.4} (tol {tp:.4}), energy {re:.4} \
+         (tol {te:.4})",
+        b.deflections
+    );
+    assert!(b.deflections > 1000, "{} deflections", b.deflections);
+    assert!((rp - 1.0).abs() < tp, "momentum {rp} +- {tp}");
+    assert!((re - 1.0).abs() < te, "energy {re} +- {te}");
+    let b = axi_balance("twoWayDirect", 30, 12);
+    let (rp, re) = (b.loss_p / b.gain_p, b.loss_e / b.gain_e);
+    println!("twoWayDirect: momentum loss/gain {rp:.12}, energy {re:.12}");
+    assert!(
+        (rp - 1.0).abs() < 1e-9 && (re - 1.0).abs() < 1e-9,
+        "{rp} {re}"
+    );
+}
+
+fn tutorial_copy(dir: &std::path::Path, end: &str, write: &str) {
+    let src =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tutorials/lunarPSI/axisymmetricBed");
+    for sub in ["system", "constant"] {
+        copy_dir(&src.join(sub), &dir.join(sub));
+    }
+    let cd = std::fs::read_to_string(dir.join("system/controlDict"))
+        .unwrap()
+        .replace("endTime         0.6;", &format!("endTime         {end};"))
+        .replace("writeInterval   100;", &format!("writeInterval   {write};"));
+    std::fs::write(dir.join("system/controlDict"), cd).unwrap();
+}
+
+fn copy_dir(a: &std::path::Path, b: &std::path::Path) {
+    std::fs::create_dir_all(b).unwrap();
+    for e in std::fs::read_dir(a).unwrap() {
+        let e = e.unwrap();
+        let p = e.path();
+        if p.is_dir() {
+            copy_dir(&p, &b.join(e.file_name()));
+        } else {
+            std::fs::copy(&p, b.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+fn bin(dir: &std::path::Path, args: &[&str]) -> String {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rarefoam"))
+        .args(args)
+        .arg("-case")
+        .arg(dir)
+        .output()
+        .unwrap();
+    let log = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "{args:?}: {log}");
+    log
+}
+
+/// (e) The axisymmetric bed (tutorials/lunarPSI/axisymmetricBed: radial weighting, clone/delete,
+/// basic averaging, explicit packing, stochastic isotropy) restarts bit for bit: 40 steps in one
+/// run against 20 + restart + 20, and the same for 1 and 2 threads.
+#[test]
+fn restart_and_threads_are_bit_exact_in_the_axisymmetric_mode() {
+    let d = tempfile::tempdir().unwrap();
+    let a = d.path().join("a");
+    tutorial_copy(&a, "0.04", "20");
+    bin(&a, &["blockMesh"]);
+    let log = bin(&a, &["run", "-threads", "2"]);
+    assert!(log.contains("2-D axisymmetric"), "{log}");
+    let r = d.path().join("r");
+    for sub in ["system", "constant", "0.02"] {
+        copy_dir(&a.join(sub), &r.join(sub));
+    }
+    let cd = std::fs::read_to_string(r.join("system/controlDict"))
+        .unwrap()
+        .replace("startFrom       startTime;", "startFrom       latestTime;");
+    std::fs::write(r.join("system/controlDict"), cd).unwrap();
+    bin(&r, &["run", "-threads", "2"]);
+    let one = d.path().join("one");
+    for sub in ["system", "constant"] {
+        copy_dir(&a.join(sub), &one.join(sub));
+    }
+    bin(&one, &["run", "-threads", "1"]);
+    let state = std::fs::read_to_string(a.join("0.04/uniform/solidState")).unwrap();
+    let next: u64 = state
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("nextId ")
+                .map(|x| x.trim_end_matches(';').parse().unwrap())
+        })
+        .unwrap();
+    let parcels: u64 = state
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("parcels ")
+                .map(|x| x.trim_end_matches(';').parse().unwrap())
+        })
+        .unwrap();
+    // Clones took new origIds: the run did clone (and the count moved).
+    assert!(
+        next > parcels,
+        "no clone made: nextId {next}, {parcels} parcels"
+    );
+    for f in [
+        "uniform/solidState",
+        "alpha.kinematicCloud",
+        "lagrangian/kinematicCloud/positions",
+        "lagrangian/kinematicCloud/U",
+    ] {
+        let x = std::fs::read(a.join("0.04").join(f)).unwrap();
+        assert!(
+            x == std::fs::read(r.join("0.04").join(f)).unwrap(),
+            "0.04/{f} differs after the restart"
+        );
+        assert!(
+            x == std::fs::read(one.join("0.04").join(f)).unwrap(),
+            "0.04/{f} differs for 1 thread"
+        );
+    }
+}
+
+/// Volume-weighted axial layer profile (40 layers x 9 rings, blockMesh's x-fastest numbering)
+/// and the same over the inner (rings 0-3) and outer (rings 5-8) halves.
+fn bed_layers(alpha: &[f64], v: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let avg = |i: usize, rings: std::ops::Range<usize>| {
+        let (mut s, mut w) = (0.0, 0.0);
+        for j in rings {
+            s += alpha[j * 40 + i] * v[j * 40 + i];
+            w += v[j * 40 + i];
+        }
+        s / w
+    };
+    (
+        (0..40).map(|i| avg(i, 0..9)).collect(),
+        (0..40).map(|i| avg(i, 0..4)).collect(),
+        (0..40).map(|i| avg(i, 5..9)).collect(),
+    )
+}
+
+/// Highest point where the layer profile crosses `level`, interpolated (layers of 7.5 mm).
+fn front(l: &[f64], level: f64) -> f64 {
+    let dz = 0.3 / 40.0;
+    let k = (0..l.len()).rev().find(|&k| l[k] > level).unwrap_or(0);
+    let (lo, hi) = (l[k], l.get(k + 1).copied().unwrap_or(0.0));
+    (k as f64 + 0.5) * dz + dz * (lo - level) / (lo - hi).max(1e-12)
+}
+
+/// (c) Axisymmetric sedimentation (tutorials/lunarPSI/axisymmetricBed: the sedimentation case's
+/// grains, packing and isotropy as a cylinder of radius 0.07 m and height 0.3 m, alpha0 0.3,
+/// weighting factor 10, basic averaging). What it must show:
+/// * the falling top follows the kinematic solution 0.3 - g t^2/2 within one cell layer at
+///   t = 0.1 s (above the top front nothing but free fall acts);
+/// * the bed is uniform in r: over the bed's layers (x < 0.1 m at 0.6 s) the inner half's
+///   volume fraction minus the outer half's has a mean within 4.07 of its standard error over
+///   the 13 layers (t, 12 dof, two-sided 1e-3): the classic weighting failures pile grains on
+///   the axis or at the wall by far more;
+/// * the real grains are conserved within 4.5 sigma of the clone/delete martingale: each event
+///   changes the count by a zero-mean amount of variance at most (nParticle w_max)^2 / 4;
+/// * the cell volume fraction never exceeds 1.
+/// The settled top at 0.6 s is printed, not asserted: with `basic` averaging the cell-centred
+/// Gauss gradient of the packing stress (OpenFOAM's `fvc::grad`, central differences) does not
+/// see a cell's own value, so a packed cell between looser ones gets no push and the bed
+/// settles into alternating dense and loose layers with grains left above: the same in a planar
+/// slab without the axisymmetric mode (docs/solid.md "Axisymmetric mode"), which is why the
+/// issue's 0.150 m target needs `dual` averaging, refused here.
+#[test]
+fn an_axisymmetric_bed_falls_and_packs_uniformly_in_r() {
+    let d = tempfile::tempdir().unwrap();
+    let c = d.path().join("bed");
+    tutorial_copy(&c, "0.6", "100");
+    bin(&c, &["blockMesh"]);
+    let case = rarefoam::foam::case::Case::open(&c).unwrap();
+    let mesh = Arc::new(rarefoam::scene::read_mesh(&case).unwrap());
+    let config =
+        rarefoam::solid::config::CloudConfig::read(&case.constant_dir(), "kinematicCloud", &mesh)
+            .unwrap();
+    let mut cloud = SolidCloud::new(config, mesh.clone()).unwrap();
+    let v = mesh.axi.as_ref().unwrap().cell_volumes.clone();
+    let grains = |c: &SolidCloud| -> f64 {
+        (0..c.parcels.len())
+            .map(|i| c.parcels.n_particle[i] * mesh.radial_weight(c.parcels.tet[i].cell as usize))
+            .sum()
+    };
+    let dt = 1e-3;
+    let mut g0 = 0.0;
+    let mut max_alpha = 0.0f64;
+    for s in 1..=600u64 {
+        let mut cx = ctx(s, dt);
+        cx.seed = 1;
+        cloud.advance(&cx).unwrap();
+        if s == 1 {
+            g0 = grains(&cloud);
+        }
+        if s % 10 == 0 {
+            let (a, _, _, _) = rarefoam::solid::io::cell_fields(&cloud);
+            max_alpha = a.iter().fold(max_alpha, |m, &x| m.max(x));
+            if s == 100 {
+                let (l, _, _) = bed_layers(&a, &v);
+                let top = front(&l, 0.15);
+                let exact = 0.3 - 0.5 * 9.8 * 0.1 * 0.1;
+                let bed = front(&l, 0.45);
+                println!(
+                    "t = 0.1 s: top {top:.4} m (kinematic {exact:.4}), bed {bed:.4} m (kinematic \
+                     {:.4})",
+                    0.5 * 9.8 * 0.01
+                );
+                assert!((top - exact).abs() < 0.3 / 40.0, "top {top} vs {exact}");
+            }
+        }
+    }
+    let (a, _, _, _) = rarefoam::solid::io::cell_fields(&cloud);
+    let (l, inner, outer) = bed_layers(&a, &v);
+    println!("t = 0.6 s: layers {:.2?}", l);
+    println!(
+        "t = 0.6 s: bed top {:.4} m (H alpha0/alpha_cp = 0.150)",
+        front(&l, 0.3)
+    );
+    let diff: Vec<f64> = (0..13).map(|i| inner[i] - outer[i]).collect();
+    let (m, se) = mean_se(&diff);
+    println!(
+        "inner - outer over the bed: {m:+.4} +- {se:.4} (t {:+.2})",
+        m / se
+    );
+    assert!((m / se).abs() < 4.07, "not uniform in r: {m} +- {se}");
+    let g1 = grains(&cloud);
+    let w_max = (0..mesh.n_cells())
+        .map(|c| mesh.radial_weight(c))
+        .fold(0.0, f64::max);
+    let events = (cloud.stats.cloned + cloud.stats.deleted) as f64;
+    let sigma = 1500.0 * w_max * (events / 4.0).sqrt();
+    println!(
+        "grains {g0:.4e} -> {g1:.4e} ({} clones, {} deletions; sigma {sigma:.3e}); max alpha \
+         {max_alpha:.3}",
+        cloud.stats.cloned, cloud.stats.deleted
+    );
+    assert!((g1 - g0).abs() < 4.5 * sigma, "grains {g0} -> {g1}");
+    assert!(max_alpha <= 1.0, "max alpha {max_alpha}");
+}
