@@ -212,7 +212,7 @@ fn a_uniform_bed_stays_uniform_with_radial_weighting() {
     );
 }
 
-/// (b) Free fall under an axial gravity: every parcel (original or clone) follows the 3-D
+/// (b) Free fall under an axial gravity: every original parcel (clones are copies) follows the 3-D
 /// kinematic solution of its straight line, `x = x0 + u_x t + g t^2/2`, `r = |(r0 + v_y t, v_z t)|`,
 /// with its velocity rotated into the meridional plane: `v_r = ((r0 + v_y t) v_y + v_z^2 t)/r`,
 /// `v_phi = r0 v_z / r`. Round-off only: each step's remap and each face crossing is a few ulps
@@ -669,6 +669,7 @@ fn front(l: &[f64], level: f64) -> f64 {
 /// * the real grains are conserved within 4.5 sigma of the clone/delete martingale: each event
 ///   changes the count by a zero-mean amount of variance at most (nParticle w_max)^2 / 4;
 /// * the cell volume fraction never exceeds 1.
+///
 /// The settled top at 0.6 s is printed, not asserted: with `basic` averaging the cell-centred
 /// Gauss gradient of the packing stress (OpenFOAM's `fvc::grad`, central differences) does not
 /// see a cell's own value, so a packed cell between looser ones gets no push and the bed
