@@ -54,6 +54,17 @@ struct Bed {
     n: Vec<f64>,
 }
 
+fn view(b: &Bed) -> ParcelsView<'_> {
+    ParcelsView {
+        position: &b.x,
+        tet: &b.tet,
+        velocity: &b.u,
+        d: &b.d,
+        rho: &b.rho,
+        n_particle: &b.n,
+    }
+}
+
 fn bed(tm: &TrackMesh) -> Bed {
     let mut b = Bed {
         x: vec![],
@@ -195,4 +206,101 @@ fn the_basic_gradient_is_the_meridional_gradient() {
         checked += 1;
     }
     assert_eq!(checked, 12);
+}
+
+/// `packingModel implicit` in the axisymmetric mode solves its volume-fraction equation on the
+/// ring cells: with walls all round and no gravity flux, the equation moves grain volume between
+/// cells through the faces' areas of revolution, so the solved alpha keeps the grain volume
+/// `sum V_rev alpha` (to the solver's 1e-10), for a bed whose alpha rises with r (0.30 to 0.55:
+/// a strong packing-stress diffusion at deltaT 1e-2 s). The control: the planar measure
+/// `sum V alpha` is not kept (it changes by far more than the solver tolerance), so the test sees
+/// which volumes the operator uses. And with a uniform bed and gravity along the axis the
+/// correction is the gravity velocity `dt g (1 - rho_c/rho)` in every cell, as in 3-D.
+#[test]
+fn implicit_packing_conserves_the_grains_on_the_ring_cells() {
+    use rarefoam::solid::mppic::packing::implicit::Implicit;
+    use rarefoam::solid::mppic::packing::Packing;
+    use rarefoam::solid::mppic::particle_stress::{
+        harris_crighton::HarrisCrighton, ParticleStress,
+    };
+    let axi = mesh(true);
+    let mut b = bed(&axi);
+    // alpha_c = 0.30 + 0.25 r_c / 0.08: scale each cell's parcels.
+    for (n, t) in b.n.iter_mut().zip(&b.tet) {
+        let r = axi.geom.cell_centres[t.cell as usize].y;
+        *n *= (0.30 + 0.25 * r / 0.08) / ALPHA;
+    }
+    let stress = || {
+        ParticleStress::HarrisCrighton(HarrisCrighton {
+            p_solid: 10.0,
+            beta: 2.0,
+            alpha_packed: 0.6,
+            eps: 1e-7,
+        })
+    };
+    let imp = Implicit::new(stress(), 1e-4, 1.0, false, false, &axi);
+    let mut m = Mppic::new(
+        Averaging::Basic(Basic::new(&axi)),
+        Some(Packing::Implicit(Box::new(imp))),
+        None,
+        None,
+    );
+    m.update_averages(&axi, &view(&b));
+    let a0 = m.alpha().to_vec();
+    let mut out = vec![Vec3::zeros(); b.x.len()];
+    m.packing_correction(&axi, &view(&b), 1e-2, &mut out);
+    let Some(Packing::Implicit(imp)) = &m.packing else {
+        unreachable!()
+    };
+    let v_rev = &axi.axi.as_ref().unwrap().cell_volumes;
+    let v = &axi.geom.cell_volumes;
+    let sum = |a: &[f64], w: &[f64]| a.iter().zip(w).map(|(a, w)| a * w).sum::<f64>();
+    let moved: f64 = imp
+        .alpha
+        .iter()
+        .zip(&a0)
+        .map(|(a, b)| (a - b).abs())
+        .sum::<f64>();
+    let rev = (sum(&imp.alpha, v_rev) / sum(&a0, v_rev) - 1.0).abs();
+    let planar = (sum(&imp.alpha, v) / sum(&a0, v) - 1.0).abs();
+    println!(
+        "sum |d alpha| {moved:.3e}; grain volume change: revolution {rev:.2e}, planar {planar:.2e}"
+    );
+    assert!(moved > 1e-3, "the equation moved nothing");
+    assert!(rev < 1e-8, "grain volume of revolution not kept: {rev:e}");
+    assert!(
+        planar > 1e3 * rev.max(1e-12),
+        "the planar measure is kept too: {planar:e}"
+    );
+
+    // Uniform bed, gravity along the axis.
+    let b = bed(&axi);
+    let imp = Implicit::new(stress(), 1e-4, 1.0, false, true, &axi);
+    let mut m = Mppic::new(
+        Averaging::Basic(Basic::new(&axi)),
+        Some(Packing::Implicit(Box::new(imp))),
+        None,
+        None,
+    );
+    let g = Vec3::new(-9.8, 0.0, 0.0);
+    m.set_gravity(g, 1.2);
+    m.update_averages(&axi, &view(&b));
+    let mut out = vec![Vec3::zeros(); b.x.len()];
+    assert!(m.packing_correction(&axi, &view(&b), 1e-3, &mut out));
+    let want = g * (1e-3 * (1.0 - 1.2 / 2500.0));
+    let Some(Packing::Implicit(imp)) = &m.packing else {
+        unreachable!()
+    };
+    for (cell, u) in imp.u_c.iter().enumerate() {
+        assert!(
+            (u - want).norm() < 1e-9 * want.norm(),
+            "cell {cell}: {u:?} vs {want:?}"
+        );
+    }
+    for (i, o) in out.iter().enumerate() {
+        let f = b.tet[i].face as usize;
+        if b.tet[i].is_resolved() && f < axi.mesh.n_internal_faces() {
+            assert!((o - want).norm() < 1e-9 * want.norm(), "parcel {i}: {o:?}");
+        }
+    }
 }

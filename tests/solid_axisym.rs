@@ -296,10 +296,9 @@ fn config_err(dir: &std::path::Path, mesh: &Arc<TrackMesh>) -> String {
 }
 
 /// (f) Bad input in the axisymmetric mode: a gravity with a radial component (inline and from
-/// constant/g) names the file, line and key; implicit packing is refused with the reason and
-/// the valid choices.
+/// constant/g) names the file, line and key; an axial one and implicit packing are accepted.
 #[test]
-fn radial_gravity_and_implicit_packing_are_refused() {
+fn radial_gravity_is_refused_axial_gravity_and_implicit_packing_run() {
     let d = tempfile::tempdir().unwrap();
     let mesh = axi_mesh([4, 4], 0.1, 0.1, Some(2.0));
     let fill = format!(
@@ -360,16 +359,10 @@ fn radial_gravity_and_implicit_packing_are_refused() {
             ),
         )],
     );
+    // Implicit packing runs in the axisymmetric mode (its operator on the ring cells:
+    // tests/mppic_axisym.rs); dual averaging is refused (tests/mppic_axisym.rs).
     let c = read_config(d.path(), &mesh).unwrap();
-    let e = match SolidCloud::new(c, mesh.clone()) {
-        Ok(_) => panic!("implicit packing accepted in the axisymmetric mode"),
-        Err(e) => e.to_string(),
-    };
-    println!("{e}");
-    assert!(
-        e.contains("packingModel") && e.contains("explicit") && e.contains(":3"),
-        "{e}"
-    );
+    assert!(SolidCloud::new(c, mesh.clone()).is_ok());
 }
 
 /// The gas's and the parcels' momentum (x) and energy changes over the solid's coupling in one

@@ -192,14 +192,6 @@ impl Mppic {
         let sub = cloud_properties.sub_dict("subModels")?;
         let packing = match sub.lookup_choice("packingModel", PACKING)? {
             "none" => None,
-            // [solidaxi] docs/solid.md "Axisymmetric mode": implicit's finite-volume operator is planar.
-            "implicit" if mesh.axi.is_some() => {
-                return Err(FoamError::at_key(
-                    &sub.value("packingModel")?.loc,
-                    "packingModel",
-                    packing::implicit::AXISYMMETRIC_REFUSAL,
-                ))
-            }
             m => Some(Packing::from_dict(
                 m,
                 coeffs(sub, "packingModel", m)?,

@@ -21,16 +21,14 @@
 //! non-orthogonal mesh the Laplacian is the orthogonal part only.
 //!
 //! Keywords: `alphaMin`, `rhoMin`, `applyLimiting`, `applyGravity`, `particleStressModel { ... }`.
-
-/// Why `packingModel implicit` is refused in the 2-D axisymmetric mode (docs/solid.md
-/// "Axisymmetric mode"): its finite-volume operator is built on the planar face areas and cell
-/// volumes, and its per-parcel correction (step 7) interpolates over the parcel's tet face,
-/// while the axisymmetric tracker keeps a parcel's cell only. A correct version needs the areas
-/// and volumes of revolution in steps 2-6 and a cell-face interpolation in step 7.
-pub const AXISYMMETRIC_REFUSAL: &str = "packingModel implicit is not available in the 2-D \
-    axisymmetric mode (constant/axisymmetricProperties): its finite-volume operator uses planar \
-    face areas and cell volumes, and its parcel correction interpolates over 3-D tet faces that \
-    the axisymmetric tracker does not keep. Valid choices here: none, explicit";
+//!
+//! **2-D axisymmetric mode** (docs/solid.md "Axisymmetric mode"): the equation is integrated over
+//! the cells' volumes of revolution, and every face flux (diffusion, gravity, the limiter's
+//! `phi`) goes through the face's area of revolution `2 pi r_f L` (`area_factor` times |S_f|;
+//! none through the axis and the empty front and back). That is the exact finite-volume form of
+//! the scalar equation on the ring cells (a scalar divergence has no hoop term). The face-normal
+//! velocity `phi_c / A_f` feeds the reconstruct and step 7 as in 3-D; a parcel whose tet lies on
+//! an empty face (or the axis) gets the cell velocity `U_c`. In 3-D every factor is 1 (same bits).
 
 use crate::foam::dict::Dict;
 use crate::foam::error::Result;
@@ -55,7 +53,15 @@ pub struct Implicit {
     delta: Vec<f64>,
     /// Inverse of sum_f S S / |S| per cell (for reconstruct).
     recon: Vec<Matrix3<f64>>,
-    /// Last solution: corrected face flux and cell correction velocity.
+    /// Per face: the area the fluxes go through over |S_f|: 1 in 3-D; in the 2-D axisymmetric
+    /// mode `2 pi r_f / thickness` for side faces (the area of revolution `2 pi r_f L`, Pappus)
+    /// and 0 for the empty front and back.
+    area_factor: Vec<f64>,
+    /// Per cell: the volume the equation integrates over (of revolution in the axisymmetric mode).
+    volume: Vec<f64>,
+    /// Last solution: the solved cell volume fraction, corrected face flux and cell correction
+    /// velocity.
+    pub alpha: Vec<f64>,
     pub phi_c: Vec<f64>,
     pub u_c: Vec<Vec3>,
     /// Solver iterations of the last solve.
@@ -105,6 +111,27 @@ impl Implicit {
             let dn = dot(&(g.cell_centres[n] - g.cell_centres[o]), s).abs() / sm.max(1e-300);
             delta.push(sm / dn.max(1e-300));
         }
+        let area_factor: Vec<f64> = (0..m.n_faces())
+            .map(|f| {
+                if mesh.axi.is_none() {
+                    return 1.0;
+                }
+                let s = g.face_areas[f];
+                if s.z.abs() > 0.5 * s.norm() {
+                    return 0.0;
+                }
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                for &q in m.faces.get(f) {
+                    lo = lo.min(m.points[q as usize].z);
+                    hi = hi.max(m.points[q as usize].z);
+                }
+                2.0 * std::f64::consts::PI * g.face_centres[f].y.max(0.0) / (hi - lo).max(1e-300)
+            })
+            .collect();
+        for f in 0..nif {
+            delta[f] *= area_factor[f];
+        }
+        let volume = crate::dsmc::axisym::cell_volumes(mesh).to_vec();
         let mut sums = vec![Matrix3::<f64>::zeros(); mesh.n_cells()];
         for f in 0..m.n_faces() {
             let s = g.face_areas[f];
@@ -127,6 +154,9 @@ impl Implicit {
             weight,
             delta,
             recon,
+            area_factor,
+            volume,
+            alpha: Vec::new(),
             phi_c: Vec::new(),
             u_c: Vec::new(),
             iterations: 0,
@@ -185,16 +215,14 @@ impl Implicit {
             }
         };
         let phi_g: Vec<f64> = (0..nf)
-            .map(|f| dt * dot(&gvec, &g.face_areas[f]) * lin(f, &buoy))
+            .map(|f| dt * dot(&gvec, &g.face_areas[f]) * self.area_factor[f] * lin(f, &buoy))
             .collect();
         let gamma_f: Vec<f64> = (0..nif).map(|f| lin(f, &|c| gamma_c[c])).collect();
 
         // Matrix A alpha = b, A = diag + off-diagonal by faces (owner row: upper, neighbour row:
         // lower), divided through by the cell volume.
-        let mut diag: Vec<f64> = (0..nc).map(|c| g.cell_volumes[c] / dt).collect();
-        let b: Vec<f64> = (0..nc)
-            .map(|c| g.cell_volumes[c] / dt * alpha0[c])
-            .collect();
+        let mut diag: Vec<f64> = (0..nc).map(|c| self.volume[c] / dt).collect();
+        let b: Vec<f64> = (0..nc).map(|c| self.volume[c] / dt * alpha0[c]).collect();
         let mut upper = vec![0.0; nif];
         let mut lower = vec![0.0; nif];
         for f in 0..nif {
@@ -263,7 +291,7 @@ impl Implicit {
                     let w = self.weight[f];
                     let uo = Vec3::new(a.au[o][1], a.au[o][2], a.au[o][3]);
                     let un = Vec3::new(a.au[n][1], a.au[n][2], a.au[n][3]);
-                    dot(&(uo * w + un * (1.0 - w)), &g.face_areas[f])
+                    dot(&(uo * w + un * (1.0 - w)), &g.face_areas[f]) * self.area_factor[f]
                 } else {
                     0.0
                 };
@@ -277,11 +305,20 @@ impl Implicit {
                 self.phi_c[f] = c + phi_g[f];
             }
         }
+        self.alpha.clear();
+        self.alpha.extend_from_slice(&alpha);
         // Reconstruct the cell velocity.
         let mut sum = vec![Vec3::zeros(); nc];
         for f in 0..nf {
             let s = g.face_areas[f];
-            let v = s * (self.phi_c[f] / s.norm().max(1e-300));
+            // The face-normal velocity: the flux over the area it goes through (none through
+            // the axis and the empty faces of the axisymmetric mode).
+            let a_f = s.norm() * self.area_factor[f];
+            let v = if a_f > 0.0 {
+                s * (self.phi_c[f] / a_f)
+            } else {
+                Vec3::zeros()
+            };
             sum[m.owner[f] as usize] += v;
             if f < nif {
                 sum[m.neighbour[f] as usize] += v;
@@ -291,7 +328,7 @@ impl Implicit {
         self.u_c.extend((0..nc).map(|c| self.recon[c] * sum[c]));
 
         // Per parcel.
-        let (u_c, phi_c) = (&self.u_c, &self.phi_c);
+        let (u_c, phi_c, k) = (&self.u_c, &self.phi_c, &self.area_factor);
         out[..p.len()]
             .par_iter_mut()
             .enumerate()
@@ -309,7 +346,10 @@ impl Implicit {
                 let uc = u_c[t.cell as usize];
                 let s = g.face_areas[t.face as usize];
                 let smag = s.norm();
-                if smag == 0.0 {
+                // Axisymmetric mode: a tet on an empty (front or back) face or on the axis has
+                // no flux to interpolate towards: the cell's velocity.
+                let smag_flux = smag * k[t.face as usize];
+                if smag == 0.0 || smag_flux == 0.0 {
                     *o = uc;
                     return;
                 }
@@ -321,7 +361,7 @@ impl Implicit {
                     }
                     Averaging::Dual(_) => a.stencil[i].w[0],
                 };
-                *o = uc + n * ((1.0 - b0) * (phi_c[t.face as usize] / smag - uc.dot(&n)));
+                *o = uc + n * ((1.0 - b0) * (phi_c[t.face as usize] / smag_flux - uc.dot(&n)));
             });
     }
 }
