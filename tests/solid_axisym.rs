@@ -742,3 +742,76 @@ fn an_axisymmetric_bed_falls_and_packs_uniformly_in_r() {
     assert!((g1 - g0).abs() < 4.5 * sigma, "grains {g0} -> {g1}");
     assert!(max_alpha <= 1.0, "max alpha {max_alpha}");
 }
+
+/// Stochastic (NTC) collisions in the axisymmetric mode: a uniform bed of elastic (e = 1) grains
+/// (0.3 mm, 4e7 per m3 of revolution, Maxwellian 1 m/s per component, weighting factor 10) collides
+/// at the kinetic-theory rate of its real grains, `nu = n pi d^2 <c_r>`, `<c_r> = 4 s / sqrt(pi)`
+/// for s = 1 m/s: collisions per step `N_parcels n pi d^2 <c_r> dt / 2` with n the bed's real
+/// grain density (total real grains over the volume of revolution, each step). That is the
+/// pair count with `nParticle w_c` grains per parcel over `V_c`: with the weights or the volumes
+/// of revolution left out, the rate would be off by the cells' weights (1.5 to 10.5) or by
+/// `2 pi r / thickness`. Tolerance: 4.5 Poisson sigma of the expected count (the collisions of
+/// different pairs and steps are independent draws), plus the elastic model keeps the
+/// Maxwellian (checked: the mean square speed |u|^2, a chi-square of 3 dof per parcel, variance
+/// 6 s^4, within 4.5 sigma = 4.5 sqrt(6 / N) of 3 s^2).
+#[test]
+fn stochastic_collisions_happen_at_the_real_grains_rate() {
+    let d = tempfile::tempdir().unwrap();
+    let mesh = axi_mesh([10, 10], 0.1, 0.1, Some(10.0));
+    let dp = 3e-4;
+    let body = format!(
+        "injectionModels {{ fill {{ type regionFill; parcelBasisType fixed; nParticle 1; SOI 0; \
+         U0 (0 0 0); numberDensity {N_DENSITY}; region {{ type box; min (0 0 -1); max (0.1 0.1 \
+         1); }} sizeDistribution {{ type fixedValue; fixedValueDistribution {{ value {dp}; }} }} \
+         }} }} {} stochasticCollisionModel stochasticHardSphere; stochasticHardSphereCoeffs {{ e \
+         1; initialRelativeSpeed 8; }}",
+        rebound_all(1.0, 0.0)
+    );
+    write_constant(
+        d.path(),
+        &[(
+            "kinematicCloudProperties",
+            &cloud_text("rho0 3100; T0 300; Cp0 800;", &body),
+        )],
+    );
+    let mut c = cloud(d.path(), &mesh);
+    c.inject_due(&ctx(1, 1e-3)).unwrap();
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+    for u in c.parcels.velocity.iter_mut() {
+        *u = Vec3::new(
+            rng.sample(StandardNormal),
+            rng.sample(StandardNormal),
+            rng.sample(StandardNormal),
+        );
+    }
+    let v_rev: f64 = mesh.axi.as_ref().unwrap().cell_volumes.iter().sum();
+    let sigma_cr = std::f64::consts::PI * dp * dp * 4.0 / std::f64::consts::PI.sqrt();
+    let dt = 1e-3;
+    let mut expected = 0.0;
+    for s in 1..=150u64 {
+        let (_, grains) = layers(&c, 10, 10);
+        let n = grains / v_rev;
+        expected += 0.5 * c.parcels.len() as f64 * n * sigma_cr * dt;
+        c.advance(&ctx(s, dt)).unwrap();
+    }
+    let got = c.stats.collide.collisions as f64;
+    let msq = c
+        .parcels
+        .velocity
+        .iter()
+        .map(|u| u.norm_squared())
+        .sum::<f64>()
+        / c.parcels.len() as f64;
+    println!(
+        "collisions {got} against {expected:.0} (ratio {:.4} +- {:.4}); <u^2> {msq:.4} (3)",
+        got / expected,
+        expected.sqrt() / expected
+    );
+    assert!(got > 5000.0);
+    assert!(
+        (got - expected).abs() < 4.5 * expected.sqrt(),
+        "collisions {got} against {expected}"
+    );
+    let tol = 4.5 * (6.0 / c.parcels.len() as f64).sqrt();
+    assert!((msq - 3.0).abs() < tol, "<u^2> {msq} (tolerance {tol})");
+}
