@@ -926,6 +926,8 @@ impl SolidCloud {
         let mesh = &*self.mesh;
         let n_cells = mesh.n_cells();
         let sp = &gas.species().species;
+        let weight = gas.props.n_equivalent;
+        let vols = crate::dsmc::axisym::cell_volumes(mesh);
         let cs = &gas.cell_start;
         self.kn_cell.clear();
         self.kn_cell.resize(n_cells, 0.0);
@@ -941,7 +943,8 @@ impl SolidCloud {
             if cnt[c] == 0.0 || r.is_empty() {
                 continue;
             }
-            let n_real = r.len() as f64 * gas.axi.real_per_volume[c];
+            // Fn w_c / V_c (the gas's `real_per_volume`), in the 3-D order of operations.
+            let n_real = r.len() as f64 * (weight * gas.axi.weight[c]) / vols[c];
             let sigma: f64 = gas.p.species[r.clone()]
                 .iter()
                 .map(|&s| sp[s as usize].sigma_t())
