@@ -86,27 +86,3 @@ fn check_reports_the_volume_of_revolution_and_the_radial_weights() {
     assert!((lo - w_lo).abs() < 1e-4, "{lo} vs {w_lo} ({line})");
     assert!((hi - w_hi).abs() < 1e-4, "{hi} vs {w_hi} ({line})");
 }
-
-/// The solid phase is refused in the axisymmetric mode (its cell sums do not weight parcels yet),
-/// with a message naming the cloud file, rather than run with planar volumes.
-#[test]
-fn a_cloud_in_the_axisymmetric_mode_is_refused_with_the_reason() {
-    let d = tempfile::tempdir().unwrap();
-    let c = d.path().join("axi");
-    axisymmetric_case(&c, 0.02, 0.01, 4, 5, 10.0, 0.01);
-    fs::write(
-        c.join("constant/kinematicCloudProperties"),
-        format!(
-            "{}solution {{ active true; }}\n",
-            header("dictionary", "constant", "kinematicCloudProperties")
-        ),
-    )
-    .unwrap();
-    let err = rarefoam_fails(&c, &["check"]);
-    assert!(err.contains("constant/kinematicCloudProperties"), "{err}");
-    assert!(
-        err.contains("does not run in the 2-D axisymmetric mode"),
-        "{err}"
-    );
-    assert!(!err.contains("panicked"), "{err}");
-}

@@ -132,7 +132,7 @@ impl SolidCloud {
         // A kinematic cloud without any MPPIC keyword has no MPPIC models (MPPICFoam's clouds
         // name all three; the MPPIC reader then requires them).
         let sm = config.dict.sub_dict("subModels")?;
-        let mppic = if ["packingModel", "dampingModel", "isotropyModel"]
+        let mut mppic = if ["packingModel", "dampingModel", "isotropyModel"]
             .iter()
             .any(|k| sm.contains(k))
         {
@@ -140,6 +140,12 @@ impl SolidCloud {
         } else {
             None
         };
+        // The implicit packing model's `applyGravity` needs the cloud's gravity. The carrier
+        // density in its buoyancy factor (1 - rho_c / rho_p) is 0: exact in vacuum, and a gas
+        // rarefied enough for DSMC (well below 1 kg/m3) is under 1e-3 of a grain's density.
+        if let (Some(m), Some(g)) = (mppic.as_mut(), config.gravity.as_ref()) {
+            m.set_gravity(g.g, 0.0);
+        }
         // [mppic hook] with `regimeSwitch` both act, each in its own cells (mppic/regime.rs).
         if mppic.as_ref().is_some_and(|m| m.regime.is_none()) && config.collisions.is_some() {
             let sm = config.dict.sub_dict("subModels")?;
