@@ -5,8 +5,13 @@
 //! the same tutorial (freeSpacePeriodic, both on one core, CPU time of each process).
 //!
 //! `cargo bench --bench dsmc`. Knobs (environment): `DSMC_BENCH_STEPS` (steps on the box,
-//! default 20), `DSMC_BENCH_THREADS` (comma-separated, default "1,2"), `DSMC_BENCH_FOAM_STEPS`
-//! (steps of freeSpacePeriodic for the dsmcFoam ratio, default 200; 0 skips it).
+//! default 20), `DSMC_BENCH_THREADS` (comma-separated, default "1,2"), `DSMC_BENCH_CASES`
+//! (comma-separated, "collide,free" by default), `DSMC_BENCH_FOAM_STEPS` (steps of
+//! freeSpacePeriodic for the dsmcFoam ratio, default 200; 0 skips it).
+//!
+//! Each box run also prints the gas's own per-phase timings of its time loop (`Gas::timings`):
+//! wall and process CPU seconds of inflow, move, sort, collide and sample, and CPU / wall, the
+//! threads' parallel efficiency in each phase (2 at best with 2 threads on an idle machine).
 //!
 //! Per core means particle-steps / (CPU seconds of the process), so that other load on the
 //! machine does not count against us; the wall-clock rate is printed beside it. Each box case is
@@ -15,11 +20,26 @@
 //! ps_N) / (cpu_2N - cpu_N)`, is that of the time loop alone, which is what SPARTA reports
 //! (`Particle-moves/CPU/sec` of its run loop).
 
-use rarefoam::run::{run_case, RunOptions};
+use rarefoam::dsmc::gas::Timings;
+use rarefoam::dsmc::GasPhase;
+use rarefoam::run::{run_case_with_hook, RunOptions};
+use rarefoam::scene::Scene;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::Mutex;
 use std::time::Instant;
+
+/// The gas timings after the last step of the run in progress (set by [`keep_timings`]).
+static TIMINGS: Mutex<Option<Timings>> = Mutex::new(None);
+
+fn keep_timings(scene: &mut Scene, _step: u64) {
+    for p in &scene.phases {
+        if let Some(g) = p.as_any().downcast_ref::<GasPhase>() {
+            *TIMINGS.lock().unwrap() = Some(g.gas.timings);
+        }
+    }
+}
 
 fn env<T: std::str::FromStr>(key: &str, default: T) -> T {
     std::env::var(key)
@@ -77,8 +97,39 @@ fn set(path: &Path, key: &str, value: &str) {
     fs::write(path, t.join("\n") + "\n").unwrap();
 }
 
-fn prepare(src: &Path, dir: &Path, steps: usize, collisions: Option<&str>) {
-    copy_dir(src, dir);
+/// A copy of the initialised case `from` set to run `steps` steps: the start time directory
+/// `0` (the 1M particles) hard-linked, not copied (a run only writes new time directories);
+/// the rest copied.
+fn run_copy(from: &Path, to: &Path, steps: usize) {
+    fs::create_dir_all(to).unwrap();
+    for e in fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let t = to.join(e.file_name());
+        if e.file_name() == "0" {
+            link_dir(&e.path(), &t);
+        } else if e.path().is_dir() {
+            copy_dir(&e.path(), &t);
+        } else {
+            fs::copy(e.path(), &t).unwrap();
+        }
+    }
+    set_steps(to, steps);
+}
+
+fn link_dir(from: &Path, to: &Path) {
+    fs::create_dir_all(to).unwrap();
+    for e in fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let t = to.join(e.file_name());
+        if e.path().is_dir() {
+            link_dir(&e.path(), &t);
+        } else if fs::hard_link(e.path(), &t).is_err() {
+            fs::copy(e.path(), &t).unwrap();
+        }
+    }
+}
+
+fn set_steps(dir: &Path, steps: usize) {
     let cd = dir.join("system/controlDict");
     let text = fs::read_to_string(&cd).unwrap();
     let dt: f64 = text
@@ -90,6 +141,11 @@ fn prepare(src: &Path, dir: &Path, steps: usize, collisions: Option<&str>) {
     set(&cd, "endTime", &format!("{:e}", steps as f64 * dt));
     set(&cd, "writeControl", "timeStep");
     set(&cd, "writeInterval", &format!("{}", steps * 10));
+}
+
+fn prepare(src: &Path, dir: &Path, steps: usize, collisions: Option<&str>) {
+    copy_dir(src, dir);
+    set_steps(dir, steps);
     if let Some(c) = collisions {
         set(
             &dir.join("constant/dsmcProperties"),
@@ -110,9 +166,38 @@ fn run(dir: &Path, threads: usize) -> (f64, f64, f64) {
     let mut sink = std::io::sink();
     let c0 = cpu_seconds();
     let t0 = Instant::now();
-    let s = run_case(dir, &opts, &mut sink).unwrap();
+    *TIMINGS.lock().unwrap() = None;
+    let s = run_case_with_hook(dir, &opts, &mut sink, Some(keep_timings)).unwrap();
     let wall = t0.elapsed().as_secs_f64();
     (s.particle_steps, wall, cpu_seconds() - c0)
+}
+
+/// The per-phase line of the last run's gas timings.
+fn phase_line() -> String {
+    let Some(t) = *TIMINGS.lock().unwrap() else {
+        return "no gas timings".into();
+    };
+    let wall = [t.inflow, t.moving, t.sort, t.collide, t.sample];
+    let names = ["inflow", "move", "sort", "collide", "sample"];
+    let (mut tw, mut tc) = (0.0, 0.0);
+    let mut parts = Vec::new();
+    for k in 0..5 {
+        let (w, c) = (wall[k].as_secs_f64(), t.cpu[k].as_secs_f64());
+        tw += w;
+        tc += c;
+        if k > 0 || w > 0.0 {
+            parts.push(format!(
+                "{} {w:.3}/{c:.3} ({:.2})",
+                names[k],
+                c / w.max(1e-12)
+            ));
+        }
+    }
+    format!(
+        "phases wall/CPU s (CPU/wall): {}; step {tw:.3}/{tc:.3} ({:.2})",
+        parts.join(", "),
+        tc / tw.max(1e-12)
+    )
 }
 
 fn main() {
@@ -126,21 +211,28 @@ fn main() {
         "DSMC benchmark ({} steps; per core = particle-steps / CPU seconds)",
         steps
     );
-    for (label, model) in [
-        ("collide (VSS)", None),
-        ("free (no collisions)", Some("none")),
+    let cases: String = env("DSMC_BENCH_CASES", "collide,free".to_string());
+    for (key, label, model) in [
+        ("collide", "collide (VSS)", None),
+        ("free", "free (no collisions)", Some("none")),
     ] {
+        if !cases.split(',').any(|c| c.trim() == key) {
+            continue;
+        }
+        // One initialised case per model (1M particles), hard-linked into every run.
+        let template = tmp.path().join(format!("box-{key}"));
+        prepare(&bx, &template, steps, model);
         for t in threads
             .split(',')
             .filter_map(|s| s.trim().parse::<usize>().ok())
         {
             let mut res = Vec::new();
+            let mut phases = String::new();
             for k in [1, 2] {
-                let dir = tmp
-                    .path()
-                    .join(format!("box-{}-{t}-{k}", model.unwrap_or("vss")));
-                prepare(&bx, &dir, k * steps, model);
+                let dir = tmp.path().join(format!("box-{key}-{t}-{k}"));
+                run_copy(&template, &dir, k * steps);
                 res.push(run(&dir, t));
+                phases = phase_line();
                 let _ = fs::remove_dir_all(&dir);
             }
             let (ps1, _, cpu1) = res[0];
@@ -154,7 +246,9 @@ fn main() {
                 ps / wall,
                 cpu1
             );
+            println!("    {} steps, {phases}", 2 * steps);
         }
+        let _ = fs::remove_dir_all(&template);
     }
     if foam_steps == 0 {
         return;

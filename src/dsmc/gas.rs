@@ -126,7 +126,9 @@ pub struct Averaging {
     pub restart_time: Option<f64>,
 }
 
-/// Wall time by part of the step.
+/// Wall time by part of the step, and the CPU time of the process (all threads) in the same
+/// parts (`cpu`: inflow, move, sort, collide, sample), so that the work a thread count adds
+/// (CPU at 2 threads against 1) and the parallel efficiency (CPU / wall) can be read per phase.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Timings {
     pub inflow: Duration,
@@ -135,6 +137,17 @@ pub struct Timings {
     pub collide: Duration,
     pub sample: Duration,
     pub write: Duration,
+    pub cpu: [Duration; 5],
+}
+
+/// CPU time of the process, all threads (`CLOCK_PROCESS_CPUTIME_ID`; zero where unavailable).
+pub fn process_cpu_time() -> Duration {
+    // SAFETY: clock_gettime only writes the struct it is given.
+    let mut t: libc::timespec = unsafe { std::mem::zeroed() };
+    if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } != 0 {
+        return Duration::ZERO;
+    }
+    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
 }
 
 /// The gas phase.
@@ -255,25 +268,32 @@ impl Gas {
 
     /// One step of dsmcFoam's `evolve`.
     pub fn evolve(&mut self, ctx: &StepContext) -> RunResult<()> {
-        let t0 = Instant::now();
+        let (t0, c0) = (Instant::now(), process_cpu_time());
         self.last_dt = ctx.dt;
         self.inflow(ctx)?;
-        let t1 = Instant::now();
+        let (t1, c1) = (Instant::now(), process_cpu_time());
         self.move_particles(ctx)?;
-        let t2 = Instant::now();
+        let (t2, c2) = (Instant::now(), process_cpu_time());
         let n_cells = self.mesh.n_cells();
         self.p
             .sort_by_cell(n_cells, &mut self.cell_start, &mut self.sort);
-        let t3 = Instant::now();
+        let (t3, c3) = (Instant::now(), process_cpu_time());
         self.collide(ctx)?;
-        let t4 = Instant::now();
+        let (t4, c4) = (Instant::now(), process_cpu_time());
         self.sample(ctx)?;
-        let t5 = Instant::now();
-        self.timings.inflow += t1 - t0;
-        self.timings.moving += t2 - t1;
-        self.timings.sort += t3 - t2;
-        self.timings.collide += t4 - t3;
-        self.timings.sample += t5 - t4;
+        let (t5, c5) = (Instant::now(), process_cpu_time());
+        let t = &mut self.timings;
+        t.inflow += t1 - t0;
+        t.moving += t2 - t1;
+        t.sort += t3 - t2;
+        t.collide += t4 - t3;
+        t.sample += t5 - t4;
+        for (k, (a, b)) in [(c0, c1), (c1, c2), (c2, c3), (c3, c4), (c4, c5)]
+            .into_iter()
+            .enumerate()
+        {
+            t.cpu[k] += b.saturating_sub(a);
+        }
         Ok(())
     }
 
@@ -484,15 +504,22 @@ impl Gas {
         }
         let n_cells = self.mesh.n_cells();
         let cs = &self.cell_start;
-        // Blocks of whole cells with about 8192 particles each.
+        // Blocks of whole cells with about 8192 particles each, found by bisecting
+        // `cell_start` (no pass over the cells: the blocks only group work; every cell's result
+        // is its own, so they do not change the results).
         let mut bounds: Vec<usize> = vec![0];
-        let mut acc = 0u32;
-        for c in 0..n_cells {
-            acc += cs[c + 1] - cs[c];
-            if acc >= 8192 {
-                bounds.push(c + 1);
-                acc = 0;
+        let n_part = cs[n_cells] as usize;
+        let mut next = 8192usize;
+        while next < n_part {
+            // The first cell that starts at or after particle `next`.
+            let c = cs[..n_cells].partition_point(|&s| (s as usize) < next);
+            let last = *bounds.last().unwrap_or(&0);
+            let c = c.max(last + 1);
+            if c >= n_cells {
+                break;
             }
+            bounds.push(c);
+            next = cs[c] as usize + 8192;
         }
         if *bounds.last().unwrap_or(&0) != n_cells {
             bounds.push(n_cells);
@@ -631,44 +658,66 @@ impl Gas {
         let cs = &self.cell_start;
         let p = &self.p;
         let species = &self.props.species;
-        let stride = p.vib_stride;
-
         self.inst
             .par_iter_mut()
             .enumerate()
             .with_min_len(256)
-            .for_each(|(c, s)| {
-                let mut a = CellSum::default();
-                for i in cs[c] as usize..cs[c + 1] as usize {
-                    let sp = &species.species[p.species[i] as usize];
-                    let u = p.velocity[i];
-                    a.n += 1.0;
-                    a.mass += sp.mass;
-                    a.mom += u * sp.mass;
-                    a.lke += 0.5 * sp.mass * u.norm_squared();
-                    a.erot += p.erot[i];
-                    a.idof += sp.internal_dof();
-                    if stride > 0 {
-                        a.evib += sp.vibrational_energy(&p.vib[i * stride..(i + 1) * stride]);
-                    }
-                }
-                *s = a;
-            });
+            .for_each(|(c, s)| *s = cell_sum(p, species, cs, c));
     }
 
-    /// Sample the per-cell sums of this step and add them to the averages.
+    /// Sample the per-cell sums of this step and add them to the averages: one parallel pass
+    /// over the cells (the cell's sums, their addition to the window's sums, the species counts
+    /// and the watchdog's finiteness test), the averaging window's reset decided before it.
     fn sample(&mut self, ctx: &StepContext) -> RunResult<()> {
-        self.sample_now();
+        // Averaging windows.
+        let t_now = ctx.time + ctx.dt;
+        if let Some(rt) = self.averaging.restart_time {
+            if !self.restart_time_done && t_now > rt {
+                self.acc.reset();
+                self.restart_time_done = true;
+            }
+        }
+        if let Some(per) = self.averaging.restart_period {
+            if t_now > per * self.period_index as f64 {
+                self.acc.reset();
+                while t_now > per * self.period_index as f64 {
+                    self.period_index += 1;
+                }
+            }
+        }
         let cs = &self.cell_start;
         let p = &self.p;
-        let ns = self.props.species.species.len();
-        // Watchdog: a NaN or infinite value anywhere shows in the cell sums.
-        if let Some((c, _)) = self
-            .inst
-            .iter()
-            .enumerate()
-            .find(|(_, s)| !(s.lke.is_finite() && s.erot.is_finite() && s.evib.is_finite()))
-        {
+        let species = &self.props.species;
+        let ns = species.species.len();
+        // Watchdog: a NaN or infinite value anywhere shows in the cell sums; the lowest such
+        // cell is reported (whatever the threads).
+        let body = |c: usize, s: &mut CellSum, a: &mut CellSum, out: &mut [f64]| {
+            let sum = cell_sum(p, species, cs, c);
+            *s = sum;
+            a.add(&sum);
+            if !out.is_empty() {
+                for i in cs[c] as usize..cs[c + 1] as usize {
+                    out[p.species[i] as usize] += 1.0;
+                }
+            }
+            (!(sum.lke.is_finite() && sum.erot.is_finite() && sum.evib.is_finite())).then_some(c)
+        };
+        let cells = self.inst.par_iter_mut().zip(self.acc.cells.par_iter_mut());
+        let bad = if ns > 0 {
+            cells
+                .zip(self.acc.species.par_chunks_mut(ns))
+                .enumerate()
+                .with_min_len(256)
+                .filter_map(|(c, ((s, a), out))| body(c, s, a, out))
+                .min()
+        } else {
+            cells
+                .enumerate()
+                .with_min_len(256)
+                .filter_map(|(c, (s, a))| body(c, s, a, &mut []))
+                .min()
+        };
+        if let Some(c) = bad {
             let i = (self.cell_start[c] as usize..self.cell_start[c + 1] as usize)
                 .find(|&i| {
                     !self.p.velocity[i].norm_squared().is_finite() || !self.p.erot[i].is_finite()
@@ -688,43 +737,8 @@ impl Gas {
                     .into(),
             });
         }
-        // Averaging windows.
-        let t_now = ctx.time + ctx.dt;
-        if let Some(rt) = self.averaging.restart_time {
-            if !self.restart_time_done && t_now > rt {
-                self.acc.reset();
-                self.restart_time_done = true;
-            }
-        }
-        if let Some(per) = self.averaging.restart_period {
-            if t_now > per * self.period_index as f64 {
-                self.acc.reset();
-                while t_now > per * self.period_index as f64 {
-                    self.period_index += 1;
-                }
-            }
-        }
         self.acc.steps += 1;
         self.acc.time += ctx.dt;
-        let inst = &self.inst;
-        self.acc
-            .cells
-            .par_iter_mut()
-            .zip(inst.par_iter())
-            .with_min_len(1024)
-            .for_each(|(a, s)| a.add(s));
-        let acc_sp = &mut self.acc.species;
-        if ns > 0 {
-            acc_sp
-                .par_chunks_mut(ns)
-                .enumerate()
-                .with_min_len(256)
-                .for_each(|(c, out)| {
-                    for i in cs[c] as usize..cs[c + 1] as usize {
-                        out[p.species[i] as usize] += 1.0;
-                    }
-                });
-        }
         for (a, q) in self.acc.q.iter_mut().zip(&self.wall_q) {
             *a += q;
         }
@@ -766,6 +780,27 @@ fn prefetch_lines<T>(s: &[T]) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = s;
+}
+
+/// The sums of cell `c`'s particles (`cs`: the cells' first particles).
+#[inline]
+fn cell_sum(p: &Particles, species: &SpeciesTable, cs: &[u32], c: usize) -> CellSum {
+    let stride = p.vib_stride;
+    let mut a = CellSum::default();
+    for i in cs[c] as usize..cs[c + 1] as usize {
+        let sp = &species.species[p.species[i] as usize];
+        let u = p.velocity[i];
+        a.n += 1.0;
+        a.mass += sp.mass;
+        a.mom += u * sp.mass;
+        a.lke += 0.5 * sp.mass * u.norm_squared();
+        a.erot += p.erot[i];
+        a.idof += sp.internal_dof();
+        if stride > 0 {
+            a.evib += sp.vibrational_energy(&p.vib[i * stride..(i + 1) * stride]);
+        }
+    }
+    a
 }
 
 /// The cell sizes of [`Gas::cell_size`].

@@ -101,10 +101,15 @@ impl Particles {
             rayon::current_num_threads().clamp(1, MAX_SORT_CHUNKS)
         };
         let chunk = n.div_ceil(k_chunks).max(1);
-        s.counts.clear();
-        s.counts.resize(k_chunks * n_cells, 0);
+        // The counts only grow (each chunk zeroes its own in the parallel pass): no serial fill.
+        let n_counts = k_chunks * n_cells;
+        if s.counts.len() < n_counts {
+            s.counts.resize(n_counts, 0);
+        }
+        let counts = &mut s.counts[..n_counts];
         let tet = &self.tet;
         let count = |(k, cnt): (usize, &mut [u32])| {
+            cnt.fill(0);
             for t in &tet[(k * chunk).min(n)..((k + 1) * chunk).min(n)] {
                 if t.cell != GONE {
                     cnt[t.cell as usize] += 1;
@@ -112,32 +117,39 @@ impl Particles {
             }
         };
         if k_chunks == 1 {
-            count((0, &mut s.counts[..]));
+            count((0, &mut counts[..]));
         } else {
-            s.counts
+            counts
                 .par_chunks_mut(n_cells.max(1))
                 .enumerate()
                 .for_each(count);
         }
         // counts[k][c] becomes the first slot of chunk k's particles of cell c.
-        cell_start.clear();
-        cell_start.reserve(n_cells + 1);
-        let mut next = 0u32;
-        for c in 0..n_cells {
-            cell_start.push(next);
-            for k in 0..k_chunks {
-                let v = &mut s.counts[k * n_cells + c];
-                let m = *v;
-                *v = next;
-                next += m;
+        cell_start.resize(n_cells + 1, 0);
+        let kept = if k_chunks == 1 {
+            // SAFETY: `counts` holds `n_cells` values (one chunk), used by this thread only.
+            unsafe {
+                prefix_cells(
+                    counts.as_mut_ptr(),
+                    1,
+                    n_cells,
+                    0,
+                    &mut cell_start[..n_cells],
+                    0,
+                )
             }
+        } else {
+            prefix_parallel(counts, k_chunks, n_cells, cell_start)
+        };
+        cell_start[n_cells] = kept;
+        let kept = kept as usize;
+        // order[k] = old index of the particle that goes to k. The buffer only grows: every
+        // slot below `kept` is written by the scatter, so it needs no fill.
+        if s.order.len() < kept {
+            s.order.resize(kept, 0);
         }
-        cell_start.push(next);
-        let kept = next as usize;
-        // order[k] = old index of the particle that goes to k.
-        s.order.clear();
-        s.order.resize(kept, 0);
-        let dst = SyncPtr(s.order.as_mut_ptr());
+        let order = &mut s.order[..kept];
+        let dst = SyncPtr(order.as_mut_ptr());
         let scatter = |(k, slot): (usize, &mut [u32])| -> bool {
             let dst = &dst;
             let i0 = (k * chunk).min(n);
@@ -159,9 +171,9 @@ impl Particles {
             identity
         };
         let identity = if k_chunks == 1 {
-            scatter((0, &mut s.counts[..]))
+            scatter((0, &mut counts[..]))
         } else {
-            s.counts
+            counts
                 .par_chunks_mut(n_cells.max(1))
                 .enumerate()
                 .map(scatter)
@@ -170,15 +182,10 @@ impl Particles {
         if identity && kept == n {
             return;
         }
-        let order = &s.order;
+        let order = &s.order[..kept];
         gather_swap(&mut self.position, order, &mut s.pool);
         gather_swap(&mut self.velocity, order, &mut s.pool);
-        gather_copy(&mut self.tet, 1, order, &mut s.pool);
-        gather_copy(&mut self.species, 1, order, &mut s.pool);
-        gather_copy(&mut self.erot, 1, order, &mut s.pool);
-        if self.vib_stride > 0 {
-            gather_copy(&mut self.vib, self.vib_stride, order, &mut s.pool);
-        }
+        gather_narrow(self, order, &mut s.pool);
     }
 
     /// Bytes per particle of the stored state (without the sort scratch).
@@ -195,6 +202,85 @@ const PAR_MIN: usize = 1 << 16;
 /// The most chunks the counting passes of the sort are split into (each holds one count per
 /// cell).
 const MAX_SORT_CHUNKS: usize = 16;
+
+/// Cells per block of the parallel prefix pass of the sort.
+const PREFIX_BLOCK: usize = 4096;
+
+/// The serial prefix pass of the sort over cells `c0..c0 + starts.len()`: `starts[c - c0]` is
+/// cell `c`'s first slot, counting from `first`; each `counts[k * n_cells + c]` (k <
+/// `k_chunks`) is replaced by the first slot of chunk k's particles of cell c. Returns the slot
+/// after the last of these cells.
+///
+/// # Safety
+/// `counts` points to `k_chunks * n_cells` values, and no other thread touches those of these
+/// cells during the call.
+unsafe fn prefix_cells(
+    counts: *mut u32,
+    k_chunks: usize,
+    n_cells: usize,
+    c0: usize,
+    starts: &mut [u32],
+    first: u32,
+) -> u32 {
+    let mut next = first;
+    for (j, st) in starts.iter_mut().enumerate() {
+        *st = next;
+        for k in 0..k_chunks {
+            // SAFETY: inside the array (c0 + j < n_cells, k < k_chunks), by the contract.
+            let v = unsafe { &mut *counts.add(k * n_cells + c0 + j) };
+            let m = *v;
+            *v = next;
+            next += m;
+        }
+    }
+    next
+}
+
+/// [`prefix_cells`] over all cells in parallel blocks of [`PREFIX_BLOCK`] cells: each block's
+/// total (parallel), the blocks' first slots (serial, one value per block), then each block's
+/// own pass (parallel). Integer sums: the same slots as the serial pass. Returns the total.
+fn prefix_parallel(
+    counts: &mut [u32],
+    k_chunks: usize,
+    n_cells: usize,
+    cell_start: &mut [u32],
+) -> u32 {
+    let n_blocks = n_cells.div_ceil(PREFIX_BLOCK);
+    let totals: Vec<u32> = {
+        let counts = &*counts;
+        (0..n_blocks)
+            .into_par_iter()
+            .map(|b| {
+                let (c0, c1) = (b * PREFIX_BLOCK, ((b + 1) * PREFIX_BLOCK).min(n_cells));
+                (0..k_chunks)
+                    .map(|k| {
+                        counts[k * n_cells + c0..k * n_cells + c1]
+                            .iter()
+                            .sum::<u32>()
+                    })
+                    .sum()
+            })
+            .collect()
+    };
+    let mut firsts = Vec::with_capacity(n_blocks);
+    let mut next = 0u32;
+    for t in &totals {
+        firsts.push(next);
+        next += t;
+    }
+    let cp = SyncPtr(counts.as_mut_ptr());
+    cell_start[..n_cells]
+        .par_chunks_mut(PREFIX_BLOCK)
+        .zip(firsts.par_iter())
+        .enumerate()
+        .for_each(|(b, (starts, &first))| {
+            let cp = &cp;
+            // SAFETY: block b touches only the counts of its own cells (`k * n_cells + c` for
+            // c in its range), disjoint from every other block's.
+            unsafe { prefix_cells(cp.0, k_chunks, n_cells, b * PREFIX_BLOCK, starts, first) };
+        });
+    next
+}
 
 /// The destination array of the sort's scatter pass, shared by its chunks (which write
 /// disjoint slots).
@@ -219,6 +305,78 @@ fn gather_swap(col: &mut Vec<Vec3>, order: &[u32], pool: &mut Vec<Vec3>) {
             .for_each(|(d, &i)| *d = old[i as usize]);
     }
     std::mem::swap(col, pool);
+}
+
+/// Gather the tet, species and rotational-energy columns (22 B per particle) in one pass into
+/// three regions of the pool viewed as those types, then copy them back in one pass; then the
+/// vibrational levels ([`gather_copy`]).
+fn gather_narrow(p: &mut Particles, order: &[u32], pool: &mut Vec<Vec3>) {
+    const TET: usize = std::mem::size_of::<Tet>();
+    const {
+        assert!(8 + TET + 2 <= std::mem::size_of::<Vec3>());
+        assert!(std::mem::align_of::<Tet>() <= 8 && std::mem::align_of::<Vec3>() >= 8);
+    };
+    let kept = order.len();
+    if pool.len() < kept {
+        pool.resize(kept, Vec3::zeros());
+    }
+    let base = pool.as_mut_ptr() as *mut u8;
+    // SAFETY: the pool holds at least 24 * kept bytes, aligned to 8; the three regions
+    // [0, 8k), [8k, (8 + TET)k), [(8 + TET)k, (10 + TET)k) are disjoint, inside it and aligned
+    // for their types (8k is a multiple of 8, (8 + TET)k of 2). The types are plain data, so
+    // the views are valid whatever the pool held; they are written before they are read and
+    // end before the pool is used again.
+    let (er, tt, sp): (&mut [f64], &mut [Tet], &mut [u16]) = unsafe {
+        (
+            std::slice::from_raw_parts_mut(base as *mut f64, kept),
+            std::slice::from_raw_parts_mut(base.add(8 * kept) as *mut Tet, kept),
+            std::slice::from_raw_parts_mut(base.add((8 + TET) * kept) as *mut u16, kept),
+        )
+    };
+    let (oe, ot, os) = (&p.erot[..], &p.tet[..], &p.species[..]);
+    let get = |(((e, t), s), &i): (((&mut f64, &mut Tet), &mut u16), &u32)| {
+        let i = i as usize;
+        *e = oe[i];
+        *t = ot[i];
+        *s = os[i];
+    };
+    if kept < PAR_MIN {
+        er.iter_mut()
+            .zip(tt.iter_mut())
+            .zip(sp.iter_mut())
+            .zip(order)
+            .for_each(get);
+    } else {
+        er.par_iter_mut()
+            .zip(tt.par_iter_mut())
+            .zip(sp.par_iter_mut())
+            .zip(order.par_iter())
+            .with_min_len(8192)
+            .for_each(get);
+    }
+    p.erot.truncate(kept);
+    p.tet.truncate(kept);
+    p.species.truncate(kept);
+    if kept < PAR_MIN {
+        p.erot.copy_from_slice(er);
+        p.tet.copy_from_slice(tt);
+        p.species.copy_from_slice(sp);
+    } else {
+        const B: usize = 8192;
+        p.erot
+            .par_chunks_mut(B)
+            .zip(p.tet.par_chunks_mut(B))
+            .zip(p.species.par_chunks_mut(B))
+            .zip(er.par_chunks(B).zip(tt.par_chunks(B)).zip(sp.par_chunks(B)))
+            .for_each(|(((de, dt), ds), ((se, st), ss))| {
+                de.copy_from_slice(se);
+                dt.copy_from_slice(st);
+                ds.copy_from_slice(ss);
+            });
+    }
+    if p.vib_stride > 0 {
+        gather_copy(&mut p.vib, p.vib_stride, order, pool);
+    }
 }
 
 /// Column types that may be gathered through the pool: plain data, every bit pattern valid,
