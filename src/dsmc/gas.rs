@@ -278,9 +278,12 @@ impl Gas {
         self.p
             .sort_by_cell(n_cells, &mut self.cell_start, &mut self.sort);
         let (t3, c3) = (Instant::now(), process_cpu_time());
-        self.collide(ctx)?;
+        // With a collision model the cells are sampled by the collision pass, each right after
+        // its collisions (its particles are then in cache); `sample` only finishes the step.
+        self.averaging_window(ctx);
+        let sampled = self.collide(ctx)?;
         let (t4, c4) = (Instant::now(), process_cpu_time());
-        self.sample(ctx)?;
+        self.sample(ctx, sampled)?;
         let (t5, c5) = (Instant::now(), process_cpu_time());
         let t = &mut self.timings;
         t.inflow += t1 - t0;
@@ -497,11 +500,15 @@ impl Gas {
     }
 
     /// NTC collisions in every cell, in parallel over blocks of cells.
-    fn collide(&mut self, ctx: &StepContext) -> RunResult<()> {
+    /// With a collision model, also samples every cell after its collisions (as
+    /// [`Gas::sample`]'s pass would) and returns `Some(the lowest cell whose sums are not
+    /// finite)`; `None` when there are no collisions (nothing sampled).
+    fn collide(&mut self, ctx: &StepContext) -> RunResult<Option<Option<usize>>> {
         if self.props.collision.is_none() {
             self.last_collisions = 0;
-            return Ok(());
+            return Ok(None);
         }
+        let ns = self.props.species.species.len();
         let n_cells = self.mesh.n_cells();
         let cs = &self.cell_start;
         // Blocks of whole cells with about 8192 particles each, found by bisecting
@@ -534,6 +541,9 @@ impl Gas {
             sp: &'a [u16],
             st: &'a mut [CellCollisionState],
             ncoll: &'a mut u64,
+            inst: &'a mut [CellSum],
+            acc: &'a mut [CellSum],
+            acc_sp: &'a mut [f64],
         }
         let nb = bounds.len() - 1;
         self.step_collisions.clear();
@@ -547,6 +557,9 @@ impl Gas {
             let mut sp: &[u16] = &self.p.species;
             let mut st: &mut [CellCollisionState] = &mut self.coll;
             let mut nc: &mut [u64] = &mut self.step_collisions;
+            let mut inst: &mut [CellSum] = &mut self.inst;
+            let mut acc: &mut [CellSum] = &mut self.acc.cells;
+            let mut acc_sp: &mut [f64] = &mut self.acc.species;
             for w in bounds.windows(2) {
                 let (c0, c1) = (w[0], w[1]);
                 let np = (cs[c1] - cs[c0]) as usize;
@@ -564,6 +577,12 @@ impl Gas {
                 st = r;
                 let (n1, r) = std::mem::take(&mut nc).split_at_mut(1);
                 nc = r;
+                let (i1, r) = std::mem::take(&mut inst).split_at_mut(c1 - c0);
+                inst = r;
+                let (a1, r) = std::mem::take(&mut acc).split_at_mut(c1 - c0);
+                acc = r;
+                let (s1, r) = std::mem::take(&mut acc_sp).split_at_mut((c1 - c0) * ns);
+                acc_sp = r;
                 blocks.push(Block {
                     c0,
                     pos: a,
@@ -573,6 +592,9 @@ impl Gas {
                     sp: s,
                     st: t,
                     ncoll: &mut n1[0],
+                    inst: i1,
+                    acc: a1,
+                    acc_sp: s1,
                 });
             }
         }
@@ -583,10 +605,12 @@ impl Gas {
         let real_per_volume = &self.axi.real_per_volume;
         let centres = &self.mesh.geom.cell_centres;
         // The first cell (lowest index, whatever the threads) whose pair count explodes.
-        let exploded = blocks
+        // And the first cell whose sums are not finite.
+        let (exploded, bad) = blocks
             .into_par_iter()
             .map(|b| {
                 let mut worst: Option<(usize, u64, usize)> = None;
+                let mut bad: Option<usize> = None;
                 let base = cs[b.c0] as usize;
                 let mut total = 0u64;
                 for (j, state) in b.st.iter_mut().enumerate() {
@@ -598,37 +622,65 @@ impl Gas {
                     let ahead = hi..(hi + 16).min(b.vel.len());
                     prefetch_lines(&b.vel[ahead.clone()]);
                     prefetch_lines(&b.pos[ahead]);
-                    if hi - lo < 2 {
-                        continue;
+                    if hi - lo >= 2 {
+                        let mut rng: Option<Rng> = None;
+                        let cell = CellParticles {
+                            position: &b.pos[lo..hi],
+                            velocity: &mut b.vel[lo..hi],
+                            erot: &mut b.er[lo..hi],
+                            vib: &mut b.vib[lo * stride..hi * stride],
+                            vib_stride: stride,
+                            species: &b.sp[lo..hi],
+                            cell_centre: centres[c],
+                        };
+                        let k = model.collide_cell_with(
+                            species,
+                            cell,
+                            real_per_volume[c],
+                            ctx.dt,
+                            state,
+                            || {
+                                rng.insert(stream(
+                                    ctx.seed,
+                                    ctx.step,
+                                    Purpose::GasCollide,
+                                    c as u64,
+                                ))
+                            },
+                        );
+                        let n = hi - lo;
+                        if worst.is_none()
+                            && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64
+                        {
+                            worst = Some((c, k, n));
+                        }
+                        total += k;
                     }
-                    let mut rng: Option<Rng> = None;
-                    let cell = CellParticles {
-                        position: &b.pos[lo..hi],
-                        velocity: &mut b.vel[lo..hi],
-                        erot: &mut b.er[lo..hi],
-                        vib: &mut b.vib[lo * stride..hi * stride],
-                        vib_stride: stride,
-                        species: &b.sp[lo..hi],
-                        cell_centre: centres[c],
-                    };
-                    let k = model.collide_cell_with(
+                    // Sample the cell as it is after its collisions.
+                    let sum = sum_particles(
                         species,
-                        cell,
-                        real_per_volume[c],
-                        ctx.dt,
-                        state,
-                        || rng.insert(stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64)),
+                        &b.sp[lo..hi],
+                        &b.vel[lo..hi],
+                        &b.er[lo..hi],
+                        &b.vib[lo * stride..hi * stride],
+                        stride,
                     );
-                    let n = hi - lo;
-                    if worst.is_none() && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64 {
-                        worst = Some((c, k, n));
+                    b.inst[j] = sum;
+                    b.acc[j].add(&sum);
+                    if ns > 0 {
+                        let out = &mut b.acc_sp[j * ns..(j + 1) * ns];
+                        for &s in &b.sp[lo..hi] {
+                            out[s as usize] += 1.0;
+                        }
                     }
-                    total += k;
+                    if bad.is_none() && !sum_is_finite(&sum) {
+                        bad = Some(c);
+                    }
                 }
                 *b.ncoll = total;
-                worst
+                (worst, bad)
             })
-            .reduce(|| None, |a, b| a.or(b));
+            .reduce(|| (None, None), |a, b| (a.0.or(b.0), a.1.or(b.1)));
         self.last_collisions = self.step_collisions.iter().sum();
         self.total_collisions += self.last_collisions;
         if let Some((c, k, n)) = exploded {
@@ -648,7 +700,7 @@ impl Gas {
                     .into(),
             });
         }
-        Ok(())
+        Ok(Some(bad))
         // Per-cell collision counts for the collision-time quality field are not kept per
         // cell by the models; the mean collision time is estimated from the rate instead.
     }
@@ -665,11 +717,9 @@ impl Gas {
             .for_each(|(c, s)| *s = cell_sum(p, species, cs, c));
     }
 
-    /// Sample the per-cell sums of this step and add them to the averages: one parallel pass
-    /// over the cells (the cell's sums, their addition to the window's sums, the species counts
-    /// and the watchdog's finiteness test), the averaging window's reset decided before it.
-    fn sample(&mut self, ctx: &StepContext) -> RunResult<()> {
-        // Averaging windows.
+    /// The averaging window (restartTime, periodicRestart): reset the sums before this step's
+    /// sample is added where a window ends.
+    fn averaging_window(&mut self, ctx: &StepContext) {
         let t_now = ctx.time + ctx.dt;
         if let Some(rt) = self.averaging.restart_time {
             if !self.restart_time_done && t_now > rt {
@@ -685,6 +735,24 @@ impl Gas {
                 }
             }
         }
+    }
+
+    /// Sample the per-cell sums of this step and add them to the averages: one parallel pass
+    /// over the cells (the cell's sums, their addition to the window's sums, the species counts
+    /// and the watchdog's finiteness test), unless the collision pass did it (`sampled`: the
+    /// lowest cell whose sums are not finite, if any), the averaging window's reset decided
+    /// before.
+    fn sample(&mut self, ctx: &StepContext, sampled: Option<Option<usize>>) -> RunResult<()> {
+        let bad = match sampled {
+            Some(bad) => bad,
+            None => self.sample_cells(),
+        };
+        self.sample_finish(ctx, bad)
+    }
+
+    /// The sampling pass of [`Gas::sample`] alone; returns the lowest cell whose sums are not
+    /// finite.
+    fn sample_cells(&mut self) -> Option<usize> {
         let cs = &self.cell_start;
         let p = &self.p;
         let species = &self.props.species;
@@ -700,10 +768,10 @@ impl Gas {
                     out[p.species[i] as usize] += 1.0;
                 }
             }
-            (!(sum.lke.is_finite() && sum.erot.is_finite() && sum.evib.is_finite())).then_some(c)
+            (!sum_is_finite(&sum)).then_some(c)
         };
         let cells = self.inst.par_iter_mut().zip(self.acc.cells.par_iter_mut());
-        let bad = if ns > 0 {
+        if ns > 0 {
             cells
                 .zip(self.acc.species.par_chunks_mut(ns))
                 .enumerate()
@@ -716,7 +784,12 @@ impl Gas {
                 .with_min_len(256)
                 .filter_map(|(c, (s, a))| body(c, s, a, &mut []))
                 .min()
-        };
+        }
+    }
+
+    /// The watchdog's verdict on the sample (`bad`: the lowest cell whose sums are not
+    /// finite), then the step's count, time and wall fluxes added to the averages.
+    fn sample_finish(&mut self, ctx: &StepContext, bad: Option<usize>) -> RunResult<()> {
         if let Some(c) = bad {
             let i = (self.cell_start[c] as usize..self.cell_start[c + 1] as usize)
                 .find(|&i| {
@@ -785,22 +858,48 @@ fn prefetch_lines<T>(s: &[T]) {
 /// The sums of cell `c`'s particles (`cs`: the cells' first particles).
 #[inline]
 fn cell_sum(p: &Particles, species: &SpeciesTable, cs: &[u32], c: usize) -> CellSum {
+    let (lo, hi) = (cs[c] as usize, cs[c + 1] as usize);
     let stride = p.vib_stride;
+    sum_particles(
+        species,
+        &p.species[lo..hi],
+        &p.velocity[lo..hi],
+        &p.erot[lo..hi],
+        &p.vib[lo * stride..hi * stride],
+        stride,
+    )
+}
+
+/// The sums of one cell's particles, given as their columns.
+#[inline]
+fn sum_particles(
+    species: &SpeciesTable,
+    sps: &[u16],
+    vel: &[Vec3],
+    er: &[f64],
+    vib: &[u16],
+    stride: usize,
+) -> CellSum {
     let mut a = CellSum::default();
-    for i in cs[c] as usize..cs[c + 1] as usize {
-        let sp = &species.species[p.species[i] as usize];
-        let u = p.velocity[i];
+    for (i, ((&s, u), &e)) in sps.iter().zip(vel).zip(er).enumerate() {
+        let sp = &species.species[s as usize];
         a.n += 1.0;
         a.mass += sp.mass;
         a.mom += u * sp.mass;
         a.lke += 0.5 * sp.mass * u.norm_squared();
-        a.erot += p.erot[i];
+        a.erot += e;
         a.idof += sp.internal_dof();
         if stride > 0 {
-            a.evib += sp.vibrational_energy(&p.vib[i * stride..(i + 1) * stride]);
+            a.evib += sp.vibrational_energy(&vib[i * stride..(i + 1) * stride]);
         }
     }
     a
+}
+
+/// The watchdog's test of a cell's sums.
+#[inline]
+fn sum_is_finite(s: &CellSum) -> bool {
+    s.lke.is_finite() && s.erot.is_finite() && s.evib.is_finite()
 }
 
 /// The cell sizes of [`Gas::cell_size`].
