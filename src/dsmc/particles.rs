@@ -34,6 +34,9 @@ pub struct SortScratch {
     order: Vec<u32>,
     counts: Vec<u32>,
     pool: Vec<Vec3>,
+    /// Addresses of the column and pool buffers this sort allocated with the huge-page advice
+    /// ([`fresh_huge`]); a large buffer not in the list is moved into such one by the sort.
+    advised: Vec<usize>,
 }
 
 impl Particles {
@@ -183,9 +186,21 @@ impl Particles {
             return;
         }
         let order = &s.order[..kept];
+        ensure_huge_pool(&mut s.pool, n, &mut s.advised);
         gather_swap(&mut self.position, order, &mut s.pool);
+        ensure_huge_pool(&mut s.pool, n, &mut s.advised);
         gather_swap(&mut self.velocity, order, &mut s.pool);
-        gather_narrow(self, order, &mut s.pool);
+        gather_narrow(self, order, &mut s.pool, &mut s.advised);
+        let now = [
+            self.position.as_ptr() as usize,
+            self.velocity.as_ptr() as usize,
+            self.tet.as_ptr() as usize,
+            self.species.as_ptr() as usize,
+            self.erot.as_ptr() as usize,
+            self.vib.as_ptr() as usize,
+            s.pool.as_ptr() as usize,
+        ];
+        s.advised.retain(|a| now.contains(a));
     }
 
     /// Bytes per particle of the stored state (without the sort scratch).
@@ -202,6 +217,63 @@ const PAR_MIN: usize = 1 << 16;
 /// The most chunks the counting passes of the sort are split into (each holds one count per
 /// cell).
 const MAX_SORT_CHUNKS: usize = 16;
+
+/// Buffers from this size on are allocated with the transparent-huge-page advice.
+const HUGE_MIN_BYTES: usize = 4 << 20;
+const HUGE_PAGE: usize = 2 << 20;
+
+/// An empty vector of capacity `cap` whose memory the kernel is asked to back with transparent
+/// huge pages (`madvise(MADV_HUGEPAGE)`, before any page is touched), recorded in `advised`.
+/// The sort's gathers and the collision pass walk ~25 MB columns for 1M particles: with 4 KiB
+/// pages most of their accesses miss the TLB (docs/collisions.md, "Speed, session 4"). Only a
+/// hint: the contents and the results are the same with or without it.
+fn fresh_huge<T>(cap: usize, advised: &mut Vec<usize>) -> Vec<T> {
+    let v: Vec<T> = Vec::with_capacity(cap);
+    let bytes = v.capacity() * std::mem::size_of::<T>();
+    #[cfg(target_os = "linux")]
+    {
+        let start = v.as_ptr() as usize;
+        let a = start.div_ceil(HUGE_PAGE) * HUGE_PAGE;
+        let end = (start + bytes) / HUGE_PAGE * HUGE_PAGE;
+        if end > a {
+            // SAFETY: madvise only changes the kernel's paging policy of this range, which
+            // lies inside the vector's allocation; it never changes memory contents.
+            unsafe { libc::madvise(a as *mut libc::c_void, end - a, libc::MADV_HUGEPAGE) };
+        }
+    }
+    let _ = bytes;
+    advised.push(v.as_ptr() as usize);
+    v
+}
+
+/// Whether a buffer of (at least) `bytes` is large and was not allocated by [`fresh_huge`].
+fn wants_huge<T>(v: &Vec<T>, bytes: usize, advised: &[usize]) -> bool {
+    bytes.max(v.capacity() * std::mem::size_of::<T>()) >= HUGE_MIN_BYTES
+        && !advised.contains(&(v.as_ptr() as usize))
+}
+
+/// Replace a large pool not allocated by [`fresh_huge`] (the first sorts: the pool is empty, or
+/// an old column read from disk) by a fresh advised one for `n` particles; the old one is
+/// dropped first, so memory never holds both.
+fn ensure_huge_pool(pool: &mut Vec<Vec3>, n: usize, advised: &mut Vec<usize>) {
+    if wants_huge(pool, n * std::mem::size_of::<Vec3>(), advised) {
+        *pool = Vec::new();
+        *pool = fresh_huge(n, advised);
+    }
+}
+
+/// Copy `src` into `col` through a fresh advised buffer of `col`'s capacity if `col` is large
+/// and not advised yet (the old buffer dropped first); returns whether it did.
+fn migrate_huge<T: Copy>(col: &mut Vec<T>, src: &[T], advised: &mut Vec<usize>) -> bool {
+    if !wants_huge(col, 0, advised) {
+        return false;
+    }
+    let cap = col.capacity().max(src.len());
+    *col = Vec::new();
+    *col = fresh_huge(cap, advised);
+    col.extend_from_slice(src);
+    true
+}
 
 /// Cells per block of the parallel prefix pass of the sort.
 const PREFIX_BLOCK: usize = 4096;
@@ -310,7 +382,7 @@ fn gather_swap(col: &mut Vec<Vec3>, order: &[u32], pool: &mut Vec<Vec3>) {
 /// Gather the tet, species and rotational-energy columns (22 B per particle) in one pass into
 /// three regions of the pool viewed as those types, then copy them back in one pass; then the
 /// vibrational levels ([`gather_copy`]).
-fn gather_narrow(p: &mut Particles, order: &[u32], pool: &mut Vec<Vec3>) {
+fn gather_narrow(p: &mut Particles, order: &[u32], pool: &mut Vec<Vec3>, advised: &mut Vec<usize>) {
     const TET: usize = std::mem::size_of::<Tet>();
     const {
         assert!(8 + TET + 2 <= std::mem::size_of::<Vec3>());
@@ -354,15 +426,38 @@ fn gather_narrow(p: &mut Particles, order: &[u32], pool: &mut Vec<Vec3>) {
             .with_min_len(8192)
             .for_each(get);
     }
-    p.erot.truncate(kept);
-    p.tet.truncate(kept);
-    p.species.truncate(kept);
-    if kept < PAR_MIN {
+    // The first sort of a large cloud moves each column into an advised buffer (a serial copy,
+    // once); later sorts copy back in parallel.
+    let moved = [
+        migrate_huge(&mut p.erot, er, advised),
+        migrate_huge(&mut p.tet, tt, advised),
+        migrate_huge(&mut p.species, sp, advised),
+    ];
+    if moved.iter().any(|&m| m) {
+        if !moved[0] {
+            p.erot.truncate(kept);
+            p.erot.copy_from_slice(er);
+        }
+        if !moved[1] {
+            p.tet.truncate(kept);
+            p.tet.copy_from_slice(tt);
+        }
+        if !moved[2] {
+            p.species.truncate(kept);
+            p.species.copy_from_slice(sp);
+        }
+    } else if kept < PAR_MIN {
+        p.erot.truncate(kept);
+        p.tet.truncate(kept);
+        p.species.truncate(kept);
         p.erot.copy_from_slice(er);
         p.tet.copy_from_slice(tt);
         p.species.copy_from_slice(sp);
     } else {
         const B: usize = 8192;
+        p.erot.truncate(kept);
+        p.tet.truncate(kept);
+        p.species.truncate(kept);
         p.erot
             .par_chunks_mut(B)
             .zip(p.tet.par_chunks_mut(B))
@@ -375,7 +470,7 @@ fn gather_narrow(p: &mut Particles, order: &[u32], pool: &mut Vec<Vec3>) {
             });
     }
     if p.vib_stride > 0 {
-        gather_copy(&mut p.vib, p.vib_stride, order, pool);
+        gather_copy(&mut p.vib, p.vib_stride, order, pool, advised);
     }
 }
 
@@ -388,7 +483,13 @@ impl Plain for u16 {}
 
 /// Gather a column of `stride` values per particle through the pool viewed as `[T]`, then copy
 /// the result back into the column (which keeps its allocation).
-fn gather_copy<T: Plain>(col: &mut Vec<T>, stride: usize, order: &[u32], pool: &mut Vec<Vec3>) {
+fn gather_copy<T: Plain>(
+    col: &mut Vec<T>,
+    stride: usize,
+    order: &[u32],
+    pool: &mut Vec<Vec3>,
+    advised: &mut Vec<usize>,
+) {
     const { assert!(std::mem::align_of::<T>() <= std::mem::align_of::<Vec3>()) };
     let kept = order.len();
     let len = kept * stride;
@@ -412,8 +513,10 @@ fn gather_copy<T: Plain>(col: &mut Vec<T>, stride: usize, order: &[u32], pool: &
                 d.copy_from_slice(&old[i as usize * stride..(i as usize + 1) * stride]);
             }
         }
-        col.truncate(len);
-        col.copy_from_slice(view);
+        if !migrate_huge(col, view, advised) {
+            col.truncate(len);
+            col.copy_from_slice(view);
+        }
     } else {
         if stride == 1 {
             view.par_iter_mut()
@@ -428,10 +531,12 @@ fn gather_copy<T: Plain>(col: &mut Vec<T>, stride: usize, order: &[u32], pool: &
                     d.copy_from_slice(&old[i as usize * stride..(i as usize + 1) * stride])
                 });
         }
-        col.truncate(len);
-        col.par_chunks_mut(8192 * stride)
-            .zip(view.par_chunks(8192 * stride))
-            .for_each(|(d, s)| d.copy_from_slice(s));
+        if !migrate_huge(col, view, advised) {
+            col.truncate(len);
+            col.par_chunks_mut(8192 * stride)
+                .zip(view.par_chunks(8192 * stride))
+                .for_each(|(d, s)| d.copy_from_slice(s));
+        }
     }
 }
 
