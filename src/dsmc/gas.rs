@@ -126,7 +126,9 @@ pub struct Averaging {
     pub restart_time: Option<f64>,
 }
 
-/// Wall time by part of the step.
+/// Wall time by part of the step, and the CPU time of the process (all threads) in the same
+/// parts (`cpu`: inflow, move, sort, collide, sample), so that the work a thread count adds
+/// (CPU at 2 threads against 1) and the parallel efficiency (CPU / wall) can be read per phase.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Timings {
     pub inflow: Duration,
@@ -135,6 +137,17 @@ pub struct Timings {
     pub collide: Duration,
     pub sample: Duration,
     pub write: Duration,
+    pub cpu: [Duration; 5],
+}
+
+/// CPU time of the process, all threads (`CLOCK_PROCESS_CPUTIME_ID`; zero where unavailable).
+pub fn process_cpu_time() -> Duration {
+    // SAFETY: clock_gettime only writes the struct it is given.
+    let mut t: libc::timespec = unsafe { std::mem::zeroed() };
+    if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } != 0 {
+        return Duration::ZERO;
+    }
+    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
 }
 
 /// The gas phase.
@@ -255,25 +268,35 @@ impl Gas {
 
     /// One step of dsmcFoam's `evolve`.
     pub fn evolve(&mut self, ctx: &StepContext) -> RunResult<()> {
-        let t0 = Instant::now();
+        let (t0, c0) = (Instant::now(), process_cpu_time());
         self.last_dt = ctx.dt;
         self.inflow(ctx)?;
-        let t1 = Instant::now();
+        let (t1, c1) = (Instant::now(), process_cpu_time());
         self.move_particles(ctx)?;
-        let t2 = Instant::now();
+        let (t2, c2) = (Instant::now(), process_cpu_time());
         let n_cells = self.mesh.n_cells();
         self.p
             .sort_by_cell(n_cells, &mut self.cell_start, &mut self.sort);
-        let t3 = Instant::now();
-        self.collide(ctx)?;
-        let t4 = Instant::now();
-        self.sample(ctx)?;
-        let t5 = Instant::now();
-        self.timings.inflow += t1 - t0;
-        self.timings.moving += t2 - t1;
-        self.timings.sort += t3 - t2;
-        self.timings.collide += t4 - t3;
-        self.timings.sample += t5 - t4;
+        let (t3, c3) = (Instant::now(), process_cpu_time());
+        // With a collision model the cells are sampled by the collision pass, each right after
+        // its collisions (its particles are then in cache); `sample` only finishes the step.
+        self.averaging_window(ctx);
+        let sampled = self.collide(ctx)?;
+        let (t4, c4) = (Instant::now(), process_cpu_time());
+        self.sample(ctx, sampled)?;
+        let (t5, c5) = (Instant::now(), process_cpu_time());
+        let t = &mut self.timings;
+        t.inflow += t1 - t0;
+        t.moving += t2 - t1;
+        t.sort += t3 - t2;
+        t.collide += t4 - t3;
+        t.sample += t5 - t4;
+        for (k, (a, b)) in [(c0, c1), (c1, c2), (c2, c3), (c3, c4), (c4, c5)]
+            .into_iter()
+            .enumerate()
+        {
+            t.cpu[k] += b.saturating_sub(a);
+        }
         Ok(())
     }
 
@@ -477,22 +500,33 @@ impl Gas {
     }
 
     /// NTC collisions in every cell, in parallel over blocks of cells.
-    fn collide(&mut self, ctx: &StepContext) -> RunResult<()> {
+    /// With a collision model, also samples every cell after its collisions (as
+    /// [`Gas::sample`]'s pass would) and returns `Some(the lowest cell whose sums are not
+    /// finite)`; `None` when there are no collisions (nothing sampled).
+    fn collide(&mut self, ctx: &StepContext) -> RunResult<Option<Option<usize>>> {
         if self.props.collision.is_none() {
             self.last_collisions = 0;
-            return Ok(());
+            return Ok(None);
         }
+        let ns = self.props.species.species.len();
         let n_cells = self.mesh.n_cells();
         let cs = &self.cell_start;
-        // Blocks of whole cells with about 8192 particles each.
+        // Blocks of whole cells with about 8192 particles each, found by bisecting
+        // `cell_start` (no pass over the cells: the blocks only group work; every cell's result
+        // is its own, so they do not change the results).
         let mut bounds: Vec<usize> = vec![0];
-        let mut acc = 0u32;
-        for c in 0..n_cells {
-            acc += cs[c + 1] - cs[c];
-            if acc >= 8192 {
-                bounds.push(c + 1);
-                acc = 0;
+        let n_part = cs[n_cells] as usize;
+        let mut next = 8192usize;
+        while next < n_part {
+            // The first cell that starts at or after particle `next`.
+            let c = cs[..n_cells].partition_point(|&s| (s as usize) < next);
+            let last = *bounds.last().unwrap_or(&0);
+            let c = c.max(last + 1);
+            if c >= n_cells {
+                break;
             }
+            bounds.push(c);
+            next = cs[c] as usize + 8192;
         }
         if *bounds.last().unwrap_or(&0) != n_cells {
             bounds.push(n_cells);
@@ -507,6 +541,9 @@ impl Gas {
             sp: &'a [u16],
             st: &'a mut [CellCollisionState],
             ncoll: &'a mut u64,
+            inst: &'a mut [CellSum],
+            acc: &'a mut [CellSum],
+            acc_sp: &'a mut [f64],
         }
         let nb = bounds.len() - 1;
         self.step_collisions.clear();
@@ -520,6 +557,9 @@ impl Gas {
             let mut sp: &[u16] = &self.p.species;
             let mut st: &mut [CellCollisionState] = &mut self.coll;
             let mut nc: &mut [u64] = &mut self.step_collisions;
+            let mut inst: &mut [CellSum] = &mut self.inst;
+            let mut acc: &mut [CellSum] = &mut self.acc.cells;
+            let mut acc_sp: &mut [f64] = &mut self.acc.species;
             for w in bounds.windows(2) {
                 let (c0, c1) = (w[0], w[1]);
                 let np = (cs[c1] - cs[c0]) as usize;
@@ -537,6 +577,12 @@ impl Gas {
                 st = r;
                 let (n1, r) = std::mem::take(&mut nc).split_at_mut(1);
                 nc = r;
+                let (i1, r) = std::mem::take(&mut inst).split_at_mut(c1 - c0);
+                inst = r;
+                let (a1, r) = std::mem::take(&mut acc).split_at_mut(c1 - c0);
+                acc = r;
+                let (s1, r) = std::mem::take(&mut acc_sp).split_at_mut((c1 - c0) * ns);
+                acc_sp = r;
                 blocks.push(Block {
                     c0,
                     pos: a,
@@ -546,6 +592,9 @@ impl Gas {
                     sp: s,
                     st: t,
                     ncoll: &mut n1[0],
+                    inst: i1,
+                    acc: a1,
+                    acc_sp: s1,
                 });
             }
         }
@@ -556,10 +605,12 @@ impl Gas {
         let real_per_volume = &self.axi.real_per_volume;
         let centres = &self.mesh.geom.cell_centres;
         // The first cell (lowest index, whatever the threads) whose pair count explodes.
-        let exploded = blocks
+        // And the first cell whose sums are not finite.
+        let (exploded, bad) = blocks
             .into_par_iter()
             .map(|b| {
                 let mut worst: Option<(usize, u64, usize)> = None;
+                let mut bad: Option<usize> = None;
                 let base = cs[b.c0] as usize;
                 let mut total = 0u64;
                 for (j, state) in b.st.iter_mut().enumerate() {
@@ -571,37 +622,65 @@ impl Gas {
                     let ahead = hi..(hi + 16).min(b.vel.len());
                     prefetch_lines(&b.vel[ahead.clone()]);
                     prefetch_lines(&b.pos[ahead]);
-                    if hi - lo < 2 {
-                        continue;
+                    if hi - lo >= 2 {
+                        let mut rng: Option<Rng> = None;
+                        let cell = CellParticles {
+                            position: &b.pos[lo..hi],
+                            velocity: &mut b.vel[lo..hi],
+                            erot: &mut b.er[lo..hi],
+                            vib: &mut b.vib[lo * stride..hi * stride],
+                            vib_stride: stride,
+                            species: &b.sp[lo..hi],
+                            cell_centre: centres[c],
+                        };
+                        let k = model.collide_cell_with(
+                            species,
+                            cell,
+                            real_per_volume[c],
+                            ctx.dt,
+                            state,
+                            || {
+                                rng.insert(stream(
+                                    ctx.seed,
+                                    ctx.step,
+                                    Purpose::GasCollide,
+                                    c as u64,
+                                ))
+                            },
+                        );
+                        let n = hi - lo;
+                        if worst.is_none()
+                            && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64
+                        {
+                            worst = Some((c, k, n));
+                        }
+                        total += k;
                     }
-                    let mut rng: Option<Rng> = None;
-                    let cell = CellParticles {
-                        position: &b.pos[lo..hi],
-                        velocity: &mut b.vel[lo..hi],
-                        erot: &mut b.er[lo..hi],
-                        vib: &mut b.vib[lo * stride..hi * stride],
-                        vib_stride: stride,
-                        species: &b.sp[lo..hi],
-                        cell_centre: centres[c],
-                    };
-                    let k = model.collide_cell_with(
+                    // Sample the cell as it is after its collisions.
+                    let sum = sum_particles(
                         species,
-                        cell,
-                        real_per_volume[c],
-                        ctx.dt,
-                        state,
-                        || rng.insert(stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64)),
+                        &b.sp[lo..hi],
+                        &b.vel[lo..hi],
+                        &b.er[lo..hi],
+                        &b.vib[lo * stride..hi * stride],
+                        stride,
                     );
-                    let n = hi - lo;
-                    if worst.is_none() && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64 {
-                        worst = Some((c, k, n));
+                    b.inst[j] = sum;
+                    b.acc[j].add(&sum);
+                    if ns > 0 {
+                        let out = &mut b.acc_sp[j * ns..(j + 1) * ns];
+                        for &s in &b.sp[lo..hi] {
+                            out[s as usize] += 1.0;
+                        }
                     }
-                    total += k;
+                    if bad.is_none() && !sum_is_finite(&sum) {
+                        bad = Some(c);
+                    }
                 }
                 *b.ncoll = total;
-                worst
+                (worst, bad)
             })
-            .reduce(|| None, |a, b| a.or(b));
+            .reduce(|| (None, None), |a, b| (a.0.or(b.0), a.1.or(b.1)));
         self.last_collisions = self.step_collisions.iter().sum();
         self.total_collisions += self.last_collisions;
         if let Some((c, k, n)) = exploded {
@@ -621,7 +700,7 @@ impl Gas {
                     .into(),
             });
         }
-        Ok(())
+        Ok(Some(bad))
         // Per-cell collision counts for the collision-time quality field are not kept per
         // cell by the models; the mean collision time is estimated from the rate instead.
     }
@@ -631,44 +710,87 @@ impl Gas {
         let cs = &self.cell_start;
         let p = &self.p;
         let species = &self.props.species;
-        let stride = p.vib_stride;
-
         self.inst
             .par_iter_mut()
             .enumerate()
             .with_min_len(256)
-            .for_each(|(c, s)| {
-                let mut a = CellSum::default();
-                for i in cs[c] as usize..cs[c + 1] as usize {
-                    let sp = &species.species[p.species[i] as usize];
-                    let u = p.velocity[i];
-                    a.n += 1.0;
-                    a.mass += sp.mass;
-                    a.mom += u * sp.mass;
-                    a.lke += 0.5 * sp.mass * u.norm_squared();
-                    a.erot += p.erot[i];
-                    a.idof += sp.internal_dof();
-                    if stride > 0 {
-                        a.evib += sp.vibrational_energy(&p.vib[i * stride..(i + 1) * stride]);
-                    }
-                }
-                *s = a;
-            });
+            .for_each(|(c, s)| *s = cell_sum(p, species, cs, c));
     }
 
-    /// Sample the per-cell sums of this step and add them to the averages.
-    fn sample(&mut self, ctx: &StepContext) -> RunResult<()> {
-        self.sample_now();
+    /// The averaging window (restartTime, periodicRestart): reset the sums before this step's
+    /// sample is added where a window ends.
+    fn averaging_window(&mut self, ctx: &StepContext) {
+        let t_now = ctx.time + ctx.dt;
+        if let Some(rt) = self.averaging.restart_time {
+            if !self.restart_time_done && t_now > rt {
+                self.acc.reset();
+                self.restart_time_done = true;
+            }
+        }
+        if let Some(per) = self.averaging.restart_period {
+            if t_now > per * self.period_index as f64 {
+                self.acc.reset();
+                while t_now > per * self.period_index as f64 {
+                    self.period_index += 1;
+                }
+            }
+        }
+    }
+
+    /// Sample the per-cell sums of this step and add them to the averages: one parallel pass
+    /// over the cells (the cell's sums, their addition to the window's sums, the species counts
+    /// and the watchdog's finiteness test), unless the collision pass did it (`sampled`: the
+    /// lowest cell whose sums are not finite, if any), the averaging window's reset decided
+    /// before.
+    fn sample(&mut self, ctx: &StepContext, sampled: Option<Option<usize>>) -> RunResult<()> {
+        let bad = match sampled {
+            Some(bad) => bad,
+            None => self.sample_cells(),
+        };
+        self.sample_finish(ctx, bad)
+    }
+
+    /// The sampling pass of [`Gas::sample`] alone; returns the lowest cell whose sums are not
+    /// finite.
+    fn sample_cells(&mut self) -> Option<usize> {
         let cs = &self.cell_start;
         let p = &self.p;
-        let ns = self.props.species.species.len();
-        // Watchdog: a NaN or infinite value anywhere shows in the cell sums.
-        if let Some((c, _)) = self
-            .inst
-            .iter()
-            .enumerate()
-            .find(|(_, s)| !(s.lke.is_finite() && s.erot.is_finite() && s.evib.is_finite()))
-        {
+        let species = &self.props.species;
+        let ns = species.species.len();
+        // Watchdog: a NaN or infinite value anywhere shows in the cell sums; the lowest such
+        // cell is reported (whatever the threads).
+        let body = |c: usize, s: &mut CellSum, a: &mut CellSum, out: &mut [f64]| {
+            let sum = cell_sum(p, species, cs, c);
+            *s = sum;
+            a.add(&sum);
+            if !out.is_empty() {
+                for i in cs[c] as usize..cs[c + 1] as usize {
+                    out[p.species[i] as usize] += 1.0;
+                }
+            }
+            (!sum_is_finite(&sum)).then_some(c)
+        };
+        let cells = self.inst.par_iter_mut().zip(self.acc.cells.par_iter_mut());
+        if ns > 0 {
+            cells
+                .zip(self.acc.species.par_chunks_mut(ns))
+                .enumerate()
+                .with_min_len(256)
+                .filter_map(|(c, ((s, a), out))| body(c, s, a, out))
+                .min()
+        } else {
+            cells
+                .enumerate()
+                .with_min_len(256)
+                .filter_map(|(c, (s, a))| body(c, s, a, &mut []))
+                .min()
+        }
+    }
+
+    /// The watchdog's verdict on the sample (`bad`: the lowest cell whose sums are not
+    /// finite), then the step's count, time and wall fluxes added to the averages.
+    fn sample_finish(&mut self, ctx: &StepContext, bad: Option<usize>) -> RunResult<()> {
+        if let Some(c) = bad {
             let i = (self.cell_start[c] as usize..self.cell_start[c + 1] as usize)
                 .find(|&i| {
                     !self.p.velocity[i].norm_squared().is_finite() || !self.p.erot[i].is_finite()
@@ -688,43 +810,8 @@ impl Gas {
                     .into(),
             });
         }
-        // Averaging windows.
-        let t_now = ctx.time + ctx.dt;
-        if let Some(rt) = self.averaging.restart_time {
-            if !self.restart_time_done && t_now > rt {
-                self.acc.reset();
-                self.restart_time_done = true;
-            }
-        }
-        if let Some(per) = self.averaging.restart_period {
-            if t_now > per * self.period_index as f64 {
-                self.acc.reset();
-                while t_now > per * self.period_index as f64 {
-                    self.period_index += 1;
-                }
-            }
-        }
         self.acc.steps += 1;
         self.acc.time += ctx.dt;
-        let inst = &self.inst;
-        self.acc
-            .cells
-            .par_iter_mut()
-            .zip(inst.par_iter())
-            .with_min_len(1024)
-            .for_each(|(a, s)| a.add(s));
-        let acc_sp = &mut self.acc.species;
-        if ns > 0 {
-            acc_sp
-                .par_chunks_mut(ns)
-                .enumerate()
-                .with_min_len(256)
-                .for_each(|(c, out)| {
-                    for i in cs[c] as usize..cs[c + 1] as usize {
-                        out[p.species[i] as usize] += 1.0;
-                    }
-                });
-        }
         for (a, q) in self.acc.q.iter_mut().zip(&self.wall_q) {
             *a += q;
         }
@@ -766,6 +853,53 @@ fn prefetch_lines<T>(s: &[T]) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = s;
+}
+
+/// The sums of cell `c`'s particles (`cs`: the cells' first particles).
+#[inline]
+fn cell_sum(p: &Particles, species: &SpeciesTable, cs: &[u32], c: usize) -> CellSum {
+    let (lo, hi) = (cs[c] as usize, cs[c + 1] as usize);
+    let stride = p.vib_stride;
+    sum_particles(
+        species,
+        &p.species[lo..hi],
+        &p.velocity[lo..hi],
+        &p.erot[lo..hi],
+        &p.vib[lo * stride..hi * stride],
+        stride,
+    )
+}
+
+/// The sums of one cell's particles, given as their columns.
+#[inline]
+fn sum_particles(
+    species: &SpeciesTable,
+    sps: &[u16],
+    vel: &[Vec3],
+    er: &[f64],
+    vib: &[u16],
+    stride: usize,
+) -> CellSum {
+    let mut a = CellSum::default();
+    for (i, ((&s, u), &e)) in sps.iter().zip(vel).zip(er).enumerate() {
+        let sp = &species.species[s as usize];
+        a.n += 1.0;
+        a.mass += sp.mass;
+        a.mom += u * sp.mass;
+        a.lke += 0.5 * sp.mass * u.norm_squared();
+        a.erot += e;
+        a.idof += sp.internal_dof();
+        if stride > 0 {
+            a.evib += sp.vibrational_energy(&vib[i * stride..(i + 1) * stride]);
+        }
+    }
+    a
+}
+
+/// The watchdog's test of a cell's sums.
+#[inline]
+fn sum_is_finite(s: &CellSum) -> bool {
+    s.lke.is_finite() && s.erot.is_finite() && s.evib.is_finite()
 }
 
 /// The cell sizes of [`Gas::cell_size`].
