@@ -46,6 +46,15 @@ pub struct Column {
     pub seed: u64,
     pub step_index: u64,
     pub mppic: Option<Mppic>,
+    /// Sort the parcels by cell after the normal move, as the solid engine does when MPPIC acts
+    /// (`src/solid/cloud.rs`): the benchmark sets it to time what `rarefoam run` runs. Off by
+    /// default (the tests compare parcels by index).
+    pub sort_by_cell: bool,
+    order: Vec<u32>,
+    start: Vec<u32>,
+    tmp_v3: Vec<Vec3>,
+    tmp_tet: Vec<Tet>,
+    tmp_f: Vec<f64>,
     corr: Vec<Vec3>,
     vout: Vec<Vec3>,
     /// Wall time of the moves (normal and correction tracking).
@@ -97,6 +106,12 @@ impl Column {
             seed: 1,
             step_index: 0,
             mppic,
+            sort_by_cell: false,
+            order: Vec::new(),
+            start: Vec::new(),
+            tmp_v3: Vec::new(),
+            tmp_tet: Vec::new(),
+            tmp_f: Vec::new(),
             corr: vec![Vec3::zeros(); n],
             vout: vec![Vec3::zeros(); n],
             move_time: Duration::ZERO,
@@ -189,6 +204,9 @@ impl Column {
         let Some(mut m) = self.mppic.take() else {
             return Ok(());
         };
+        if self.sort_by_cell && m.acts() {
+            self.sort(mesh);
+        }
         let dt = self.dt;
         if m.damping.is_some() {
             m.update_averages(mesh, &self.view());
@@ -224,6 +242,40 @@ impl Column {
 
     /// Layer-averaged volume fraction of a box mesh with `nz` layers of `nxy` cells (cells
     /// ordered layer by layer, as `hex_box` numbers them).
+    /// Stable counting sort of the parcels by cell (the engine's `Parcels::sort_by_cell`).
+    fn sort(&mut self, mesh: &TrackMesh) {
+        let t0 = Instant::now();
+        let nc = mesh.n_cells();
+        let start = &mut self.start;
+        start.clear();
+        start.resize(nc + 1, 0);
+        for t in &self.tet {
+            start[t.cell as usize + 1] += 1;
+        }
+        for c in 0..nc {
+            start[c + 1] += start[c];
+        }
+        self.order.resize(self.tet.len(), 0);
+        for (k, t) in self.tet.iter().enumerate() {
+            let c = t.cell as usize;
+            self.order[start[c] as usize] = k as u32;
+            start[c] += 1;
+        }
+        fn permute<T: Copy>(v: &mut Vec<T>, order: &[u32], tmp: &mut Vec<T>) {
+            tmp.clear();
+            tmp.extend(order.iter().map(|&k| v[k as usize]));
+            std::mem::swap(v, tmp);
+        }
+        let order = &self.order;
+        permute(&mut self.position, order, &mut self.tmp_v3);
+        permute(&mut self.velocity, order, &mut self.tmp_v3);
+        permute(&mut self.tet, order, &mut self.tmp_tet);
+        permute(&mut self.d, order, &mut self.tmp_f);
+        permute(&mut self.rho, order, &mut self.tmp_f);
+        permute(&mut self.n_particle, order, &mut self.tmp_f);
+        self.move_time += t0.elapsed();
+    }
+
     pub fn layer_profile(&self, mesh: &TrackMesh, nxy: usize, nz: usize) -> Vec<f64> {
         let mut vol = vec![0.0; nz];
         let mut cellv = vec![0.0; nz];

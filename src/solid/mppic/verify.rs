@@ -61,6 +61,8 @@ pub struct SedimentationRun {
     pub parcels: usize,
     pub steps: usize,
     pub run_time_s: f64,
+    /// CPU time of the process over the same steps (all threads), s ([`run`] only).
+    pub cpu_s: f64,
     /// (t, suspension top, bed top, max cell alpha).
     pub series: Vec<(f64, f64, f64, f64)>,
     pub final_profile: Vec<f64>,
@@ -104,9 +106,29 @@ pub fn cloud_dict(text: &str, e: Option<f64>) -> RunResult<(Dict, f64)> {
     Ok((d, e_wall))
 }
 
+/// CPU time of this process (all threads), s.
+pub fn process_cpu_s() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes the timespec it is given.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64
+}
+
 /// Run the column with `nxy` x `nxy` cells for `end` seconds.
 pub fn run(nxy: usize, end: f64, e: Option<f64>, seed: u64) -> RunResult<SedimentationRun> {
     run_text(TUTORIAL_CLOUD, nxy, end, e, seed)
+}
+
+/// As [`run`] with the parcels sorted by cell every step, as the solid engine sorts them when MPPIC
+/// acts (the benchmark: the same memory order as `rarefoam run`).
+pub fn run_sorted(nxy: usize, end: f64, seed: u64) -> RunResult<SedimentationRun> {
+    run_impl(TUTORIAL_CLOUD, nxy, end, None, seed, true)
 }
 
 /// As [`run`] with the cloud properties given as text.
@@ -116,6 +138,17 @@ pub fn run_text(
     end: f64,
     e: Option<f64>,
     seed: u64,
+) -> RunResult<SedimentationRun> {
+    run_impl(text, nxy, end, e, seed, false)
+}
+
+fn run_impl(
+    text: &str,
+    nxy: usize,
+    end: f64,
+    e: Option<f64>,
+    seed: u64,
+    sort_by_cell: bool,
 ) -> RunResult<SedimentationRun> {
     let (dict, e_wall) = cloud_dict(text, e)?;
     let l = DX * nxy as f64;
@@ -137,6 +170,7 @@ pub fn run_text(
         mppic,
     )?;
     col.seed = seed;
+    col.sort_by_cell = sort_by_cell;
     let alpha0 = parcels as f64 * N_PARTICLE * super::parcel_volume(D) / (l * l * H);
     let steps = (end / DT).round() as usize;
     let dz = H / NZ as f64;
@@ -148,6 +182,7 @@ pub fn run_text(
     };
     let (mut airborne_sum, mut airborne_n) = (0.0, 0usize);
     let t0 = Instant::now();
+    let c0 = process_cpu_s();
     for s in 1..=steps {
         col.step(&mesh)?;
         let t = s as f64 * DT;
@@ -188,6 +223,7 @@ pub fn run_text(
         }
     }
     out.run_time_s = t0.elapsed().as_secs_f64();
+    out.cpu_s = process_cpu_s() - c0;
     out.airborne = airborne_sum / airborne_n.max(1) as f64;
     out.lost = parcels - col.len();
     out.final_profile = col.layer_profile(&mesh, nxy * nxy, NZ);
