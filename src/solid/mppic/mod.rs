@@ -115,6 +115,13 @@ pub struct Averages {
     last_cells: Vec<u32>,
     /// Updates skipped because nothing had changed since the last one.
     pub skipped: u64,
+    /// Per parcel of the last update: its mass N V rho (kg) and grains N (`ParcelsView::grains`),
+    /// computed once by the deposit and read by the later passes (the fluctuation deposit, the
+    /// isotropy's velocity averages) instead of recomputing them from four columns.
+    pub parcel_mass: Vec<f64>,
+    pub parcel_grains: Vec<f64>,
+    /// Per slot (alpha, u_x, u_y, u_z, radius): one gather reads the mean velocity and the radius.
+    au_r: Vec<[f64; 5]>,
     /// Per-parcel scratch.
     scratch: Vec<[f64; 3]>,
     sums7: Vec<[f64; 7]>,
@@ -590,10 +597,15 @@ fn update_averages(
     reset(&mut a.sums7, ns);
     a.cell_alpha.clear();
     a.cell_alpha.resize(mesh.n_cells(), 0.0);
+    a.parcel_mass.resize(n, 0.0);
+    a.parcel_grains.resize(n, 0.0);
     for i in 0..n {
         let v = parcel_volume(p.d[i]);
-        let nv = p.grains(mesh, i) * v;
+        let w = p.grains(mesh, i);
+        let nv = w * v;
         let m = nv * p.rho[i];
+        a.parcel_mass[i] = m;
+        a.parcel_grains[i] = w;
         let u = p.velocity[i];
         method.scatter(
             mesh,
@@ -606,7 +618,7 @@ fn update_averages(
                 m * u.x,
                 m * u.y,
                 m * u.z,
-                p.grains(mesh, i) * PI6_23 * p.d[i] * p.d[i],
+                w * PI6_23 * p.d[i] * p.d[i],
             ],
             &mut a.sums7,
         );
@@ -635,31 +647,36 @@ fn update_averages(
         a.radius[k] = [s[0] / s[6].max(SMALL)];
     }
 
-    let m_of = |i: usize| p.grains(mesh, i) * parcel_volume(p.d[i]) * p.rho[i];
     if needs.u_sqr || needs.frequency {
-        // One pass for both: the mean velocity (and radius) read once per parcel, one deposit of
-        // (mass-weighted squared deviation, N f^2, N f).
+        // One pass for both: the mean velocity and radius read once per parcel (one gather of
+        // (alpha, u, r): each component is the same weighted sum as a gather of its own field),
+        // one deposit of (mass-weighted squared deviation, N f^2, N f).
         a.scratch.resize(n, [0.0; 3]);
         let freq = needs.frequency;
+        a.au_r.resize(ns, [0.0; 5]);
+        for ((x, u), r) in a.au_r.iter_mut().zip(&a.au).zip(&a.radius) {
+            *x = [u[0], u[1], u[2], u[3], r[0]];
+        }
+        let (au_r, mass, grains) = (&a.au_r, &a.parcel_mass, &a.parcel_grains);
         a.scratch
             .par_iter_mut()
             .enumerate()
             .with_min_len(MIN_LEN)
             .for_each(|(i, s)| {
                 let st = &a.stencil[i];
-                let g = method.gather(mesh, st, &a.au);
+                let g = method.gather(mesh, st, au_r);
                 let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
                 let du2 = du.norm_squared();
-                s[0] = m_of(i) * du2;
+                s[0] = mass[i] * du2;
                 if freq {
-                    let r = method.gather(mesh, st, &a.radius)[0];
+                    let r = g[4];
                     let h = 0.5 * p.d[i] + r;
                     let f = if r > 0.0 {
                         0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
                     } else {
                         0.0
                     };
-                    let w = p.grains(mesh, i);
+                    let w = grains[i];
                     s[1] = w * f * f;
                     s[2] = w * f;
                 }
@@ -687,24 +704,28 @@ fn update_averages(
     }
 }
 
-/// Mass-weighted average of `velocity` (deposit, average, divide by the mass average) into `out`,
-/// reusing `sums`.
+/// Mass-weighted average of `velocity` (deposit, average, divide by the mass average) into `out`
+/// as (0, u_x, u_y, u_z), reusing `sums3`. The parcel masses are those of the last averaging
+/// update (`Averages::parcel_mass`, the same parcels).
 pub(crate) fn velocity_average(
     method: &Averaging,
     mesh: &TrackMesh,
     p: &ParcelsView,
     a: &Averages,
     velocity: &[Vec3],
-    sums: &mut Vec<[f64; 4]>,
+    sums3: &mut Vec<[f64; 3]>,
+    out: &mut Vec<[f64; 4]>,
 ) {
-    reset(sums, method.n_slots());
+    reset(sums3, method.n_slots());
     for i in 0..p.len() {
-        let m = p.grains(mesh, i) * parcel_volume(p.d[i]) * p.rho[i];
+        let m = a.parcel_mass[i];
         let u = velocity[i];
-        method.scatter(mesh, &a.stencil[i], [0.0, m * u.x, m * u.y, m * u.z], sums);
+        method.scatter(mesh, &a.stencil[i], [m * u.x, m * u.y, m * u.z], sums3);
     }
-    method.average(sums);
-    divide_by(sums, &a.mass);
+    method.average(sums3);
+    divide_by(sums3, &a.mass);
+    out.clear();
+    out.extend(sums3.iter().map(|s| [0.0, s[0], s[1], s[2]]));
 }
 
 /// A pointer that may be shared between rayon tasks writing disjoint elements.

@@ -186,6 +186,11 @@ impl Dual {
             let m = b.iter().copied().fold(f64::INFINITY, f64::min);
             if m > best.1 {
                 best = (pt, m, b);
+                if m >= 0.0 {
+                    // Inside this tet: no other tet of the face holds the point deeper (only a
+                    // point on a shared side is in two, with the same weights).
+                    break;
+                }
             }
         }
         if best.1 > -1e-9 {
@@ -350,6 +355,54 @@ impl Dual {
             r[k] = s.w[0] * c[k] + s.w[1] * fv[k] + s.w[2] * pa[k] + s.w[3] * pb[k];
         }
         r
+    }
+
+    /// The value of every component at the parcel and the gradients of components `k0` and `k1`,
+    /// reading the slots once: the same numbers as [`Dual::gather`] and two [`Dual::grad`] (each
+    /// is computed with the same operations in the same order).
+    #[inline]
+    pub fn gather_grad2<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        data: &[[f64; K]],
+        k0: usize,
+        k1: usize,
+    ) -> ([f64; K], Vec3, Vec3) {
+        let g = self.gather(mesh, s, data);
+        if self.degenerate[s.tet as usize] {
+            return (g, Vec3::zeros(), Vec3::zeros());
+        }
+        let nc = self.n_cells;
+        // The face value (mean of the face's points): for a face of at most 4 points the stencil
+        // holds them in the face's order.
+        let (mut f0, mut f1) = (0.0, 0.0);
+        let n = if s.n_pts > 0 {
+            for &p in &s.pts[..s.n_pts as usize] {
+                let d = &data[nc + p as usize];
+                f0 += d[k0];
+                f1 += d[k1];
+            }
+            s.n_pts as usize
+        } else {
+            let pts = mesh.mesh.faces.get(s.face as usize);
+            for &p in pts {
+                let d = &data[nc + p as usize];
+                f0 += d[k0];
+                f1 += d[k1];
+            }
+            pts.len()
+        };
+        let inv_n = 1.0 / n as f64;
+        let (f0, f1) = (f0 * inv_n, f1 * inv_n);
+        let inv = &self.inv[s.tet as usize];
+        let c = &data[s.cell as usize];
+        let pa = &data[nc + s.a as usize];
+        let pb = &data[nc + s.b as usize];
+        let d0 = Vec3::new(f0 - c[k0], pa[k0] - c[k0], pb[k0] - c[k0]);
+        let d1 = Vec3::new(f1 - c[k1], pa[k1] - c[k1], pb[k1] - c[k1]);
+        let it = inv.transpose();
+        (g, it * d0, it * d1)
     }
 
     /// Gradient of component `k` of the linear field in the parcel's tet.

@@ -22,9 +22,7 @@ use crate::rng::{stream, Purpose};
 use crate::solid::mppic::averaging::{reset, Averaging, SMALL};
 use crate::solid::mppic::damping::relaxation::fill_one_by_tau;
 use crate::solid::mppic::time_scale::TimeScale;
-use crate::solid::mppic::{
-    parcel_volume, velocity_average, Averages, ParcelsView, SyncPtr, MIN_LEN,
-};
+use crate::solid::mppic::{velocity_average, Averages, ParcelsView, SyncPtr, MIN_LEN};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
@@ -36,8 +34,13 @@ pub struct Stochastic {
     /// Parcels sorted by cell (counting sort, parcel order within a cell) and the cell starts.
     order: Vec<u32>,
     start: Vec<u32>,
+    /// Per slot (X, u_x, u_y, u_z, uSqr): one gather per parcel reads all five.
+    x_u: Vec<[f64; 5]>,
+    /// The mean velocity of the new velocities (0, u~_x, u~_y, u~_z); after the conservation
+    /// deposit, component 0 holds u~Sqr (one gather then reads both).
     u_tilde: Vec<[f64; 4]>,
     u_tilde_sqr: Vec<[f64; 1]>,
+    sums3: Vec<[f64; 3]>,
     scratch: Vec<f64>,
     /// Per parcel: the mean velocity and the rms fluctuation read at it (u_x, u_y, u_z, rms).
     mean: Vec<[f64; 4]>,
@@ -51,6 +54,8 @@ impl Stochastic {
         Stochastic {
             time_scale,
             x: Vec::new(),
+            x_u: Vec::new(),
+            sums3: Vec::new(),
             order: Vec::new(),
             start: Vec::new(),
             u_tilde: Vec::new(),
@@ -107,10 +112,14 @@ impl Stochastic {
             }
         }
         // Resample.
+        self.x_u.resize(self.x.len(), [0.0; 5]);
+        for (((o, x), u), q) in self.x_u.iter_mut().zip(&self.x).zip(&a.au).zip(&a.u_sqr) {
+            *o = [x[0], u[1], u[2], u[3], q[0]];
+        }
         self.mean.resize(n, [0.0; 4]);
         let ptr = SyncPtr(out.as_mut_ptr());
         let mptr = SyncPtr(self.mean.as_mut_ptr());
-        let (order, start, xs) = (&self.order, &self.start, &self.x);
+        let (order, start, xs) = (&self.order, &self.start, &self.x_u);
         let resampled: usize = (0..nc)
             .into_par_iter()
             .with_min_len(64)
@@ -124,11 +133,13 @@ impl Stochastic {
                 for &i in &order[s..e] {
                     let i = i as usize;
                     let st = &a.stencil[i];
-                    let x = method.gather(mesh, st, xs)[0];
+                    // X, the mean and the rms read once per parcel (one gather: each component is
+                    // the same weighted sum as a gather of its own field); the conservation pass
+                    // reuses the mean and rms.
+                    let g = method.gather(mesh, st, xs);
+                    let x = g[0];
                     let u01: f64 = rng.gen();
-                    // The mean and rms read once per parcel: the conservation pass reuses them.
-                    let g = method.gather(mesh, st, &a.au);
-                    let u_rms = method.gather(mesh, st, &a.u_sqr)[0].max(0.0).sqrt();
+                    let u_rms = g[4].max(0.0).sqrt();
                     // SAFETY: as for `out` below (one writer per parcel index).
                     unsafe { *mptr.get().add(i) = [g[1], g[2], g[3], u_rms] };
                     let v = if x < u01 {
@@ -151,7 +162,7 @@ impl Stochastic {
             .sum();
         self.resampled = resampled;
         // Conservation correction.
-        velocity_average(method, mesh, p, a, out, &mut self.u_tilde);
+        velocity_average(method, mesh, p, a, out, &mut self.sums3, &mut self.u_tilde);
         self.scratch.resize(n, 0.0);
         {
             let ut = &self.u_tilde;
@@ -162,8 +173,7 @@ impl Stochastic {
                 .with_min_len(MIN_LEN)
                 .for_each(|(i, s)| {
                     let g = method.gather(mesh, &a.stencil[i], ut);
-                    let m = p.grains(mesh, i) * parcel_volume(p.d[i]) * p.rho[i];
-                    *s = m * (outr[i] - Vec3::new(g[1], g[2], g[3])).norm_squared();
+                    *s = a.parcel_mass[i] * (outr[i] - Vec3::new(g[1], g[2], g[3])).norm_squared();
                 });
         }
         reset(&mut self.u_tilde_sqr, method.n_slots());
@@ -176,10 +186,16 @@ impl Stochastic {
             );
         }
         method.average(&mut self.u_tilde_sqr);
-        for (x, m) in self.u_tilde_sqr.iter_mut().zip(&a.mass) {
+        for ((x, m), t) in self
+            .u_tilde_sqr
+            .iter_mut()
+            .zip(&a.mass)
+            .zip(self.u_tilde.iter_mut())
+        {
             x[0] /= m.max(SMALL);
+            t[0] = x[0];
         }
-        let (ut, uts, mean) = (&self.u_tilde, &self.u_tilde_sqr, &self.mean);
+        let (ut, mean) = (&self.u_tilde, &self.mean);
         out[..n]
             .par_iter_mut()
             .enumerate()
@@ -189,7 +205,7 @@ impl Stochastic {
                 let g = mean[i];
                 let u_rms = g[3];
                 let t = method.gather(mesh, st, ut);
-                let t_rms = method.gather(mesh, st, uts)[0].max(0.0).sqrt();
+                let t_rms = t[0].max(0.0).sqrt();
                 let u_mean = Vec3::new(g[0], g[1], g[2]);
                 let u_tilde = Vec3::new(t[1], t[2], t[3]);
                 *o = u_mean + (*o - u_tilde) * (u_rms / t_rms.max(SMALL));

@@ -81,6 +81,9 @@ pub struct Explicit {
     pub stress: ParticleStress,
     pub limiter: Limiter,
     tau: Vec<[f64; 1]>,
+    /// Per slot (alpha, u_x, u_y, u_z, tau): the dual averaging reads the mean, alpha, and both
+    /// gradients from the slots of the parcel's tet once.
+    au_tau: Vec<[f64; 5]>,
     grad_alpha: Vec<Vec3>,
     grad_tau: Vec<Vec3>,
 }
@@ -91,6 +94,7 @@ impl Explicit {
             stress,
             limiter,
             tau: Vec::new(),
+            au_tau: Vec::new(),
             grad_alpha: Vec::new(),
             grad_tau: Vec::new(),
         }
@@ -123,18 +127,28 @@ impl Explicit {
             .for_each(|(k, t)| t[0] = st.tau(a.au[k][0], a.rho[k][0], a.u_sqr[k][0]));
         method.cell_gradients(mesh, &a.au, 0, &mut self.grad_alpha);
         method.cell_gradients(mesh, &self.tau, 0, &mut self.grad_tau);
+        self.au_tau.resize(ns, [0.0; 5]);
+        for ((x, u), t) in self.au_tau.iter_mut().zip(&a.au).zip(&self.tau) {
+            *x = [u[0], u[1], u[2], u[3], t[0]];
+        }
         let (tau, ga, gt, lim) = (&self.tau, &self.grad_alpha, &self.grad_tau, self.limiter);
+        let au_tau = &self.au_tau;
         out[..p.len()]
             .par_iter_mut()
             .enumerate()
             .with_min_len(MIN_LEN)
             .for_each(|(i, o)| {
                 let s = &a.stencil[i];
-                let g = method.gather(mesh, s, &a.au);
+                let (g, alpha_grad, tau_grad) = match method {
+                    Averaging::Dual(dl) => dl.gather_grad2(mesh, s, au_tau, 0, 4),
+                    Averaging::Basic(_) => (
+                        method.gather(mesh, s, au_tau),
+                        method.grad(mesh, s, &a.au, 0, ga),
+                        method.grad(mesh, s, tau, 0, gt),
+                    ),
+                };
                 let alpha = g[0];
                 let u_mean = Vec3::new(g[1], g[2], g[3]);
-                let alpha_grad = method.grad(mesh, s, &a.au, 0, ga);
-                let tau_grad = method.grad(mesh, s, tau, 0, gt);
                 let u_p = p.velocity[i];
                 let du = if (u_p - u_mean).dot(&alpha_grad) > 0.0 {
                     -dt * tau_grad / (p.rho[i] * (alpha + SMALL))
