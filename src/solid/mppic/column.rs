@@ -216,7 +216,7 @@ impl Column {
             self.move_all(mesh, true)?;
         }
         if m.packing.is_some() {
-            m.update_averages(mesh, &self.view());
+            m.update_averages_for_packing(mesh, &self.view());
             let mut corr = std::mem::take(&mut self.corr);
             m.packing_correction(mesh, &self.view(), dt, &mut corr);
             self.corr = corr;

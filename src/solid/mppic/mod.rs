@@ -80,9 +80,19 @@ impl ParcelsView<'_> {
 /// Which averages the selected models read.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Needs {
+    // (The fields in the order of `covers`.)
     pub u_sqr: bool,
     pub radius: bool,
     pub frequency: bool,
+}
+
+impl Needs {
+    /// Whether averages computed for `self` hold everything `other` reads.
+    fn covers(&self, other: &Needs) -> bool {
+        (self.u_sqr || !other.u_sqr)
+            && (self.radius || !other.radius)
+            && (self.frequency || !other.frequency)
+    }
 }
 
 /// The averaged fields of the cloud (OpenFOAM's `volumeAverage`, `massAverage`, `rhoAverage`,
@@ -113,6 +123,8 @@ pub struct Averages {
     last_rho: Vec<f64>,
     last_n: Vec<f64>,
     last_cells: Vec<u32>,
+    /// The averages the last update computed.
+    last_needs: Needs,
     /// Updates skipped because nothing had changed since the last one.
     pub skipped: u64,
     /// Per parcel of the last update: its mass N V rho (kg) and grains N (`ParcelsView::grains`),
@@ -355,12 +367,32 @@ impl Mppic {
     /// counts) of the previous one is skipped: the averages are a function of those alone (the
     /// engine's update before damping, when damping is off, equals the one before packing).
     pub fn update_averages(&mut self, mesh: &TrackMesh, p: &ParcelsView) {
+        self.update(mesh, p, self.needs);
+    }
+
+    /// [`Mppic::update_averages`] for a [`Mppic::packing_correction`] that follows: the fluctuation
+    /// and collision-frequency averages (a second deposit) are computed only when the packing
+    /// model reads them (`Lun`); else `u_sqr` and `frequency` are zero until the next full update.
+    /// The parcels then move by the correction, so the update before the isotropy or damping
+    /// model is a full one anyway.
+    pub fn update_averages_for_packing(&mut self, mesh: &TrackMesh, p: &ParcelsView) {
+        let u_sqr = self.packing.as_ref().is_some_and(|k| k.needs_usqr());
+        let lean = Needs {
+            u_sqr,
+            radius: self.needs.radius,
+            frequency: false,
+        };
+        self.update(mesh, p, lean);
+    }
+
+    fn update(&mut self, mesh: &TrackMesh, p: &ParcelsView, needs: Needs) {
         if !self.acts() {
             return;
         }
         let t0 = Instant::now();
         let a = &mut self.avg;
         let same = a.au.len() == self.averaging.n_slots()
+            && a.last_needs.covers(&needs)
             && a.last_position.as_slice() == p.position
             && a.last_velocity.as_slice() == p.velocity
             && a.last_d.as_slice() == p.d
@@ -371,7 +403,8 @@ impl Mppic {
         if same {
             a.skipped += 1;
         } else {
-            update_averages(&self.averaging, self.needs, mesh, p, a);
+            update_averages(&self.averaging, needs, mesh, p, a);
+            a.last_needs = needs;
             let copy = |dst: &mut Vec<Vec3>, src: &[Vec3]| {
                 dst.clear();
                 dst.extend_from_slice(src);
@@ -701,6 +734,9 @@ fn update_averages(
         for (k, s) in a.sums3.iter().enumerate() {
             a.frequency[k] = [s[1] / s[2].max(SMALL)];
         }
+    } else if !a.frequency.is_empty() {
+        a.frequency.clear();
+        a.frequency.resize(ns, [0.0]);
     }
 }
 
