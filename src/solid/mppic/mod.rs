@@ -137,7 +137,6 @@ pub struct Averages {
     /// Per-parcel scratch.
     scratch: Vec<[f64; 3]>,
     sums7: Vec<[f64; 7]>,
-    sums4: Vec<[f64; 4]>,
     sums3: Vec<[f64; 3]>,
 }
 
@@ -633,69 +632,30 @@ fn update_averages(
     a.cell_alpha.resize(mesh.n_cells(), 0.0);
     a.parcel_mass.resize(n, 0.0);
     a.parcel_grains.resize(n, 0.0);
-    // One size and one density for every parcel (the usual case): the volume, mass, density and
-    // radius-weight deposits are the grain count's times a constant, so one deposit of
-    // (N, N u) gives all seven sums (the same sums up to round-off: sum(N V) = V sum(N)).
-    let uniform = n > 0 && {
-        let (d0, r0) = (p.d[0], p.rho[0]);
-        p.d.iter().all(|&x| x == d0) && p.rho.iter().all(|&x| x == r0)
-    };
-    if uniform {
-        let (d0, r0) = (p.d[0], p.rho[0]);
-        let v = parcel_volume(d0);
-        reset(&mut a.sums4, ns);
-        for i in 0..n {
-            let w = p.grains(mesh, i);
-            let nv = w * v;
-            a.parcel_mass[i] = nv * r0;
-            a.parcel_grains[i] = w;
-            let u = p.velocity[i];
-            method.scatter(
-                mesh,
-                &a.stencil[i],
-                [w, w * u.x, w * u.y, w * u.z],
-                &mut a.sums4,
-            );
-            a.cell_alpha[p.tet[i].cell as usize] += nv;
-        }
-        let (vr, r23) = (v * r0, PI6_23 * d0 * d0);
-        for (o, s) in a.sums7.iter_mut().zip(&a.sums4) {
-            *o = [
-                v * s[0],
-                vr * s[0],
-                vr * r0 * s[0],
-                vr * s[1],
-                vr * s[2],
-                vr * s[3],
-                r23 * s[0],
-            ];
-        }
-    } else {
-        for i in 0..n {
-            let v = parcel_volume(p.d[i]);
-            let w = p.grains(mesh, i);
-            let nv = w * v;
-            let m = nv * p.rho[i];
-            a.parcel_mass[i] = m;
-            a.parcel_grains[i] = w;
-            let u = p.velocity[i];
-            method.scatter(
-                mesh,
-                &a.stencil[i],
-                // The last: the radius weight N V^(2/3), V^(2/3) = (pi/6)^(2/3) d^2.
-                [
-                    nv,
-                    m,
-                    m * p.rho[i],
-                    m * u.x,
-                    m * u.y,
-                    m * u.z,
-                    w * PI6_23 * p.d[i] * p.d[i],
-                ],
-                &mut a.sums7,
-            );
-            a.cell_alpha[p.tet[i].cell as usize] += nv;
-        }
+    for i in 0..n {
+        let v = parcel_volume(p.d[i]);
+        let w = p.grains(mesh, i);
+        let nv = w * v;
+        let m = nv * p.rho[i];
+        a.parcel_mass[i] = m;
+        a.parcel_grains[i] = w;
+        let u = p.velocity[i];
+        method.scatter(
+            mesh,
+            &a.stencil[i],
+            // The last: the radius weight N V^(2/3), V^(2/3) = (pi/6)^(2/3) d^2.
+            [
+                nv,
+                m,
+                m * p.rho[i],
+                m * u.x,
+                m * u.y,
+                m * u.z,
+                w * PI6_23 * p.d[i] * p.d[i],
+            ],
+            &mut a.sums7,
+        );
+        a.cell_alpha[p.tet[i].cell as usize] += nv;
     }
     let mut max_alpha = 0.0f64;
     let vols = mesh
