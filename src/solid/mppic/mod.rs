@@ -624,7 +624,9 @@ fn update_averages(
         .par_iter_mut()
         .enumerate()
         .with_min_len(MIN_LEN)
-        .for_each(|(i, s)| *s = method.stencil(mesh, &p.position[i], &p.tet[i]));
+        // The stencil at the same index of the previous update is a hint (checked: a tet of the
+        // parcel's cell that holds it well inside; `Dual::stencil_hint`): the same stencil.
+        .for_each(|(i, s)| *s = method.stencil_hint(mesh, &p.position[i], &p.tet[i], s));
 
     // Volume, mass, density and momentum, and the cell volume fraction.
     reset(&mut a.sums7, ns);

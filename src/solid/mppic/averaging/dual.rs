@@ -22,6 +22,10 @@ use crate::mesh::locate::Tet;
 use crate::mesh::track::TrackMesh;
 use nalgebra::Matrix3;
 
+/// The smallest barycentric weight a point must have in a hinted tet for the hint to be taken
+/// ([`Dual::stencil_hint`]): far above round-off, so that the search would find the same tet.
+pub const HINT_MARGIN: f64 = 1e-6;
+
 #[derive(Clone, Debug)]
 pub struct Dual {
     pub n_cells: usize,
@@ -38,6 +42,8 @@ pub struct Dual {
     /// matrix-vector product (the tet search and the weights were 35 % of a step before).
     inv: Vec<Matrix3<f64>>,
     degenerate: Vec<bool>,
+    /// Per tet: its face and edge points (face, a, b).
+    tet_fab: Vec<[u32; 3]>,
 }
 
 /// Edge points of tet `t`.
@@ -96,6 +102,7 @@ impl Dual {
         let mut ray = Vec::with_capacity(n_slots);
         let mut inv = Vec::new();
         let mut degenerate = Vec::new();
+        let mut tet_fab = Vec::new();
         for c in 0..n_cells {
             let cc = g.cell_centres[c];
             for &f in mesh.cells.get(c) {
@@ -112,7 +119,8 @@ impl Dual {
                         face: f,
                         pt,
                     };
-                    let (_, e, _, _) = Self::edges(mesh, &t);
+                    let (_, e, ea, eb) = Self::edges(mesh, &t);
+                    tet_fab.push([f, ea, eb]);
                     match e.try_inverse() {
                         Some(m) => {
                             inv.push(m);
@@ -134,6 +142,7 @@ impl Dual {
             ray,
             inv,
             degenerate,
+            tet_fab,
         }
     }
 
@@ -241,9 +250,57 @@ impl Dual {
             }
         };
         let (a, b) = edge(mesh, &t);
+        Self::build(mesh, t.cell, t.face, a, b, id, w)
+    }
+
+    /// [`Dual::stencil`], trying first the tet of `hint` (the stencil at the same index in the
+    /// previous update, whatever parcel it was): when the tracker left only the cell, the hint's
+    /// tet is one of that cell's and the point is inside it by a margin (every weight above
+    /// [`HINT_MARGIN`]), that tet is the one the search finds: the ray test picks its face (the
+    /// point is well inside the face's pyramid) and no other tet of the face holds the point.
+    /// The weights are then computed as the search computes them (the same numbers). The
+    /// packing correction moves a parcel a small fraction of a cell, so the update after it
+    /// mostly hits; a miss costs one matrix-vector product.
+    #[inline]
+    pub fn stencil_hint(&self, mesh: &TrackMesh, x: &Vec3, t: &Tet, hint: &Stencil) -> Stencil {
+        let id = hint.tet as usize;
+        if !t.is_resolved() && id < self.inv.len() && !self.degenerate[id] {
+            let c = t.cell as usize;
+            let o = mesh.cells.offsets[c];
+            let n = mesh.cells.get(c).len();
+            // The cell's tets: from its first face's first tet to the next cell's first.
+            let first = self.tet_base[o] as usize;
+            let end = if o + n < self.tet_base.len() {
+                self.tet_base[o + n] as usize
+            } else {
+                self.inv.len()
+            };
+            if id >= first && id < end {
+                let d = x - mesh.geom.cell_centres[c];
+                let w = self.bary(hint.tet, &d);
+                if w.iter().all(|&x| x > HINT_MARGIN) {
+                    let [f, a, b] = self.tet_fab[id];
+                    return Self::build(mesh, t.cell, f, a, b, hint.tet, w);
+                }
+            }
+        }
+        self.stencil(mesh, x, t)
+    }
+
+    /// The stencil of a parcel with weights `w` in tet `id` (cell, face, edge points a, b).
+    #[inline]
+    fn build(
+        mesh: &TrackMesh,
+        cell: u32,
+        face: u32,
+        a: u32,
+        b: u32,
+        id: u32,
+        w: [f64; 4],
+    ) -> Stencil {
         let mut st = Stencil {
-            cell: t.cell,
-            face: t.face,
+            cell,
+            face,
             a,
             b,
             w,
@@ -252,7 +309,7 @@ impl Dual {
             n_pts: 0,
             tet: id,
         };
-        let fp = mesh.mesh.faces.get(t.face as usize);
+        let fp = mesh.mesh.faces.get(face as usize);
         let n = fp.len();
         if n <= 4 {
             let share = w[1] / n as f64;

@@ -125,6 +125,17 @@ impl Averaging {
         }
     }
 
+    /// [`Averaging::stencil`] with the stencil at the same index of the previous update as a hint
+    /// (the same stencil, found faster when the parcel is well inside that tet; see
+    /// `Dual::stencil_hint`).
+    #[inline]
+    pub fn stencil_hint(&self, mesh: &TrackMesh, x: &Vec3, tet: &Tet, hint: &Stencil) -> Stencil {
+        match self {
+            Averaging::Dual(d) => d.stencil_hint(mesh, x, tet, hint),
+            Averaging::Basic(_) => self.stencil(mesh, x, tet),
+        }
+    }
+
     /// Add `v` (K components) with the parcel's weights into `data` (raw sums, not yet divided).
     #[inline]
     pub fn scatter<const K: usize>(
