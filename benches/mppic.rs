@@ -13,7 +13,7 @@
 //! - `--mppicfoam N` then builds the same case for Debian's MPPICFoam
 //!   (`tools/sedimentation_mppicfoam.py`'s case builder, the same models: dual averaging, explicit
 //!   Harris-Crighton with the absolute limiter e 0.85, stochastic isotropy with the isotropic time
-//!   scale), runs it for N steps from rest (needs `WM_PROJECT_DIR=/usr/share/openfoam`) and reports
+//!   scale; that builder sets the time scale's e to 0.9, the tutorial 0.85: the same work), runs it for N steps from rest (needs `WM_PROJECT_DIR=/usr/share/openfoam`) and reports
 //!   its CPU time per parcel-step, the median difference of successive `ExecutionTime` (CPU)
 //!   values of steps 2..N (step 1 holds the start-up), and the ratio to rarefoam: both measured in
 //!   the same run, under the same load.
