@@ -693,32 +693,44 @@ fn update_averages(
             *x = [u[0], u[1], u[2], u[3], r[0]];
         }
         let (au_r, mass, grains) = (&a.au_r, &a.parcel_mass, &a.parcel_grains);
-        a.scratch
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, s)| {
-                let st = &a.stencil[i];
-                let g = method.gather(mesh, st, au_r);
-                let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
-                let du2 = du.norm_squared();
-                s[0] = mass[i] * du2;
-                if freq {
-                    let r = g[4];
-                    let h = 0.5 * p.d[i] + r;
-                    let f = if r > 0.0 {
-                        0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
-                    } else {
-                        0.0
-                    };
-                    let w = grains[i];
-                    s[1] = w * f * f;
-                    s[2] = w * f;
-                }
-            });
+        // (mass-weighted squared deviation, N f^2, N f) of parcel `i`.
+        let fluct = |i: usize| -> [f64; 3] {
+            let st = &a.stencil[i];
+            let g = method.gather(mesh, st, au_r);
+            let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
+            let du2 = du.norm_squared();
+            let mut s = [mass[i] * du2, 0.0, 0.0];
+            if freq {
+                let r = g[4];
+                let h = 0.5 * p.d[i] + r;
+                let f = if r > 0.0 {
+                    0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
+                } else {
+                    0.0
+                };
+                let w = grains[i];
+                s[1] = w * f * f;
+                s[2] = w * f;
+            }
+            s
+        };
         reset(&mut a.sums3, ns);
-        for i in 0..n {
-            method.scatter(mesh, &a.stencil[i], a.scratch[i], &mut a.sums3);
+        if rayon::current_num_threads() == 1 {
+            // One thread: gather and deposit in one pass (the stencil read once); the same
+            // values deposited in the same order as the two passes below.
+            for i in 0..n {
+                let v = fluct(i);
+                method.scatter(mesh, &a.stencil[i], v, &mut a.sums3);
+            }
+        } else {
+            a.scratch
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .for_each(|(i, s)| *s = fluct(i));
+            for i in 0..n {
+                method.scatter(mesh, &a.stencil[i], a.scratch[i], &mut a.sums3);
+            }
         }
         method.average(&mut a.sums3);
     }

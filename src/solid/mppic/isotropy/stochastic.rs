@@ -163,27 +163,36 @@ impl Stochastic {
         self.resampled = resampled;
         // Conservation correction.
         velocity_average(method, mesh, p, a, out, &mut self.sums3, &mut self.u_tilde);
-        self.scratch.resize(n, 0.0);
+        reset(&mut self.u_tilde_sqr, method.n_slots());
         {
             let ut = &self.u_tilde;
             let outr: &[Vec3] = out;
-            self.scratch
-                .par_iter_mut()
-                .enumerate()
-                .with_min_len(MIN_LEN)
-                .for_each(|(i, s)| {
-                    let g = method.gather(mesh, &a.stencil[i], ut);
-                    *s = a.parcel_mass[i] * (outr[i] - Vec3::new(g[1], g[2], g[3])).norm_squared();
-                });
-        }
-        reset(&mut self.u_tilde_sqr, method.n_slots());
-        for i in 0..n {
-            method.scatter(
-                mesh,
-                &a.stencil[i],
-                [self.scratch[i]],
-                &mut self.u_tilde_sqr,
-            );
+            let dev = |i: usize| -> f64 {
+                let g = method.gather(mesh, &a.stencil[i], ut);
+                a.parcel_mass[i] * (outr[i] - Vec3::new(g[1], g[2], g[3])).norm_squared()
+            };
+            if rayon::current_num_threads() == 1 {
+                // One thread: gather and deposit in one pass; the same values in the same order.
+                for i in 0..n {
+                    let v = dev(i);
+                    method.scatter(mesh, &a.stencil[i], [v], &mut self.u_tilde_sqr);
+                }
+            } else {
+                self.scratch.resize(n, 0.0);
+                self.scratch
+                    .par_iter_mut()
+                    .enumerate()
+                    .with_min_len(MIN_LEN)
+                    .for_each(|(i, s)| *s = dev(i));
+                for i in 0..n {
+                    method.scatter(
+                        mesh,
+                        &a.stencil[i],
+                        [self.scratch[i]],
+                        &mut self.u_tilde_sqr,
+                    );
+                }
+            }
         }
         method.average(&mut self.u_tilde_sqr);
         for ((x, m), t) in self
