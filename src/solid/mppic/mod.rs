@@ -80,9 +80,19 @@ impl ParcelsView<'_> {
 /// Which averages the selected models read.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Needs {
+    // (The fields in the order of `covers`.)
     pub u_sqr: bool,
     pub radius: bool,
     pub frequency: bool,
+}
+
+impl Needs {
+    /// Whether averages computed for `self` hold everything `other` reads.
+    fn covers(&self, other: &Needs) -> bool {
+        (self.u_sqr || !other.u_sqr)
+            && (self.radius || !other.radius)
+            && (self.frequency || !other.frequency)
+    }
 }
 
 /// The averaged fields of the cloud (OpenFOAM's `volumeAverage`, `massAverage`, `rhoAverage`,
@@ -113,8 +123,17 @@ pub struct Averages {
     last_rho: Vec<f64>,
     last_n: Vec<f64>,
     last_cells: Vec<u32>,
+    /// The averages the last update computed.
+    last_needs: Needs,
     /// Updates skipped because nothing had changed since the last one.
     pub skipped: u64,
+    /// Per parcel of the last update: its mass N V rho (kg) and grains N (`ParcelsView::grains`),
+    /// computed once by the deposit and read by the later passes (the fluctuation deposit, the
+    /// isotropy's velocity averages) instead of recomputing them from four columns.
+    pub parcel_mass: Vec<f64>,
+    pub parcel_grains: Vec<f64>,
+    /// Per slot (alpha, u_x, u_y, u_z, radius): one gather reads the mean velocity and the radius.
+    au_r: Vec<[f64; 5]>,
     /// Per-parcel scratch.
     scratch: Vec<[f64; 3]>,
     sums7: Vec<[f64; 7]>,
@@ -348,12 +367,32 @@ impl Mppic {
     /// counts) of the previous one is skipped: the averages are a function of those alone (the
     /// engine's update before damping, when damping is off, equals the one before packing).
     pub fn update_averages(&mut self, mesh: &TrackMesh, p: &ParcelsView) {
+        self.update(mesh, p, self.needs);
+    }
+
+    /// [`Mppic::update_averages`] for a [`Mppic::packing_correction`] that follows: the fluctuation
+    /// and collision-frequency averages (a second deposit) are computed only when the packing
+    /// model reads them (`Lun`); else `u_sqr` and `frequency` are zero until the next full update.
+    /// The parcels then move by the correction, so the update before the isotropy or damping
+    /// model is a full one anyway.
+    pub fn update_averages_for_packing(&mut self, mesh: &TrackMesh, p: &ParcelsView) {
+        let u_sqr = self.packing.as_ref().is_some_and(|k| k.needs_usqr());
+        let lean = Needs {
+            u_sqr,
+            radius: self.needs.radius,
+            frequency: false,
+        };
+        self.update(mesh, p, lean);
+    }
+
+    fn update(&mut self, mesh: &TrackMesh, p: &ParcelsView, needs: Needs) {
         if !self.acts() {
             return;
         }
         let t0 = Instant::now();
         let a = &mut self.avg;
         let same = a.au.len() == self.averaging.n_slots()
+            && a.last_needs.covers(&needs)
             && a.last_position.as_slice() == p.position
             && a.last_velocity.as_slice() == p.velocity
             && a.last_d.as_slice() == p.d
@@ -364,7 +403,8 @@ impl Mppic {
         if same {
             a.skipped += 1;
         } else {
-            update_averages(&self.averaging, self.needs, mesh, p, a);
+            update_averages(&self.averaging, needs, mesh, p, a);
+            a.last_needs = needs;
             let copy = |dst: &mut Vec<Vec3>, src: &[Vec3]| {
                 dst.clear();
                 dst.extend_from_slice(src);
@@ -589,16 +629,23 @@ fn update_averages(
         .par_iter_mut()
         .enumerate()
         .with_min_len(MIN_LEN)
-        .for_each(|(i, s)| *s = method.stencil(mesh, &p.position[i], &p.tet[i]));
+        // The stencil at the same index of the previous update is a hint (checked: a tet of the
+        // parcel's cell that holds it well inside; `Dual::stencil_hint`): the same stencil.
+        .for_each(|(i, s)| *s = method.stencil_hint(mesh, &p.position[i], &p.tet[i], s));
 
     // Volume, mass, density and momentum, and the cell volume fraction.
     reset(&mut a.sums7, ns);
     a.cell_alpha.clear();
     a.cell_alpha.resize(mesh.n_cells(), 0.0);
+    a.parcel_mass.resize(n, 0.0);
+    a.parcel_grains.resize(n, 0.0);
     for i in 0..n {
         let v = parcel_volume(p.d[i]);
-        let nv = p.grains(mesh, i) * v;
+        let w = p.grains(mesh, i);
+        let nv = w * v;
         let m = nv * p.rho[i];
+        a.parcel_mass[i] = m;
+        a.parcel_grains[i] = w;
         let u = p.velocity[i];
         method.scatter(
             mesh,
@@ -611,7 +658,7 @@ fn update_averages(
                 m * u.x,
                 m * u.y,
                 m * u.z,
-                p.grains(mesh, i) * PI6_23 * p.d[i] * p.d[i],
+                w * PI6_23 * p.d[i] * p.d[i],
             ],
             &mut a.sums7,
         );
@@ -640,38 +687,55 @@ fn update_averages(
         a.radius[k] = [s[0] / s[6].max(SMALL)];
     }
 
-    let m_of = |i: usize| p.grains(mesh, i) * parcel_volume(p.d[i]) * p.rho[i];
     if needs.u_sqr || needs.frequency {
-        // One pass for both: the mean velocity (and radius) read once per parcel, one deposit of
-        // (mass-weighted squared deviation, N f^2, N f).
+        // One pass for both: the mean velocity and radius read once per parcel (one gather of
+        // (alpha, u, r): each component is the same weighted sum as a gather of its own field),
+        // one deposit of (mass-weighted squared deviation, N f^2, N f).
         a.scratch.resize(n, [0.0; 3]);
         let freq = needs.frequency;
-        a.scratch
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, s)| {
-                let st = &a.stencil[i];
-                let g = method.gather(mesh, st, &a.au);
-                let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
-                let du2 = du.norm_squared();
-                s[0] = m_of(i) * du2;
-                if freq {
-                    let r = method.gather(mesh, st, &a.radius)[0];
-                    let h = 0.5 * p.d[i] + r;
-                    let f = if r > 0.0 {
-                        0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
-                    } else {
-                        0.0
-                    };
-                    let w = p.grains(mesh, i);
-                    s[1] = w * f * f;
-                    s[2] = w * f;
-                }
-            });
+        a.au_r.resize(ns, [0.0; 5]);
+        for ((x, u), r) in a.au_r.iter_mut().zip(&a.au).zip(&a.radius) {
+            *x = [u[0], u[1], u[2], u[3], r[0]];
+        }
+        let (au_r, mass, grains) = (&a.au_r, &a.parcel_mass, &a.parcel_grains);
+        // (mass-weighted squared deviation, N f^2, N f) of parcel `i`.
+        let fluct = |i: usize| -> [f64; 3] {
+            let st = &a.stencil[i];
+            let g = method.gather(mesh, st, au_r);
+            let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
+            let du2 = du.norm_squared();
+            let mut s = [mass[i] * du2, 0.0, 0.0];
+            if freq {
+                let r = g[4];
+                let h = 0.5 * p.d[i] + r;
+                let f = if r > 0.0 {
+                    0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
+                } else {
+                    0.0
+                };
+                let w = grains[i];
+                s[1] = w * f * f;
+                s[2] = w * f;
+            }
+            s
+        };
         reset(&mut a.sums3, ns);
-        for i in 0..n {
-            method.scatter(mesh, &a.stencil[i], a.scratch[i], &mut a.sums3);
+        if rayon::current_num_threads() == 1 {
+            // One thread: gather and deposit in one pass (the stencil read once); the same
+            // values deposited in the same order as the two passes below.
+            for i in 0..n {
+                let v = fluct(i);
+                method.scatter(mesh, &a.stencil[i], v, &mut a.sums3);
+            }
+        } else {
+            a.scratch
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .for_each(|(i, s)| *s = fluct(i));
+            for i in 0..n {
+                method.scatter(mesh, &a.stencil[i], a.scratch[i], &mut a.sums3);
+            }
         }
         method.average(&mut a.sums3);
     }
@@ -689,27 +753,34 @@ fn update_averages(
         for (k, s) in a.sums3.iter().enumerate() {
             a.frequency[k] = [s[1] / s[2].max(SMALL)];
         }
+    } else if !a.frequency.is_empty() {
+        a.frequency.clear();
+        a.frequency.resize(ns, [0.0]);
     }
 }
 
-/// Mass-weighted average of `velocity` (deposit, average, divide by the mass average) into `out`,
-/// reusing `sums`.
+/// Mass-weighted average of `velocity` (deposit, average, divide by the mass average) into `out`
+/// as (0, u_x, u_y, u_z), reusing `sums3`. The parcel masses are those of the last averaging
+/// update (`Averages::parcel_mass`, the same parcels).
 pub(crate) fn velocity_average(
     method: &Averaging,
     mesh: &TrackMesh,
     p: &ParcelsView,
     a: &Averages,
     velocity: &[Vec3],
-    sums: &mut Vec<[f64; 4]>,
+    sums3: &mut Vec<[f64; 3]>,
+    out: &mut Vec<[f64; 4]>,
 ) {
-    reset(sums, method.n_slots());
+    reset(sums3, method.n_slots());
     for i in 0..p.len() {
-        let m = p.grains(mesh, i) * parcel_volume(p.d[i]) * p.rho[i];
+        let m = a.parcel_mass[i];
         let u = velocity[i];
-        method.scatter(mesh, &a.stencil[i], [0.0, m * u.x, m * u.y, m * u.z], sums);
+        method.scatter(mesh, &a.stencil[i], [m * u.x, m * u.y, m * u.z], sums3);
     }
-    method.average(sums);
-    divide_by(sums, &a.mass);
+    method.average(sums3);
+    divide_by(sums3, &a.mass);
+    out.clear();
+    out.extend(sums3.iter().map(|s| [0.0, s[0], s[1], s[2]]));
 }
 
 /// A pointer that may be shared between rayon tasks writing disjoint elements.

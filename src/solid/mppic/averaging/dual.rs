@@ -22,6 +22,10 @@ use crate::mesh::locate::Tet;
 use crate::mesh::track::TrackMesh;
 use nalgebra::Matrix3;
 
+/// The smallest barycentric weight a point must have in a hinted tet for the hint to be taken
+/// ([`Dual::stencil_hint`]): far above round-off, so that the search would find the same tet.
+pub const HINT_MARGIN: f64 = 1e-6;
+
 #[derive(Clone, Debug)]
 pub struct Dual {
     pub n_cells: usize,
@@ -38,6 +42,8 @@ pub struct Dual {
     /// matrix-vector product (the tet search and the weights were 35 % of a step before).
     inv: Vec<Matrix3<f64>>,
     degenerate: Vec<bool>,
+    /// Per tet: its face and edge points (face, a, b).
+    tet_fab: Vec<[u32; 3]>,
 }
 
 /// Edge points of tet `t`.
@@ -96,6 +102,7 @@ impl Dual {
         let mut ray = Vec::with_capacity(n_slots);
         let mut inv = Vec::new();
         let mut degenerate = Vec::new();
+        let mut tet_fab = Vec::new();
         for c in 0..n_cells {
             let cc = g.cell_centres[c];
             for &f in mesh.cells.get(c) {
@@ -112,7 +119,8 @@ impl Dual {
                         face: f,
                         pt,
                     };
-                    let (_, e, _, _) = Self::edges(mesh, &t);
+                    let (_, e, ea, eb) = Self::edges(mesh, &t);
+                    tet_fab.push([f, ea, eb]);
                     match e.try_inverse() {
                         Some(m) => {
                             inv.push(m);
@@ -134,6 +142,7 @@ impl Dual {
             ray,
             inv,
             degenerate,
+            tet_fab,
         }
     }
 
@@ -186,6 +195,11 @@ impl Dual {
             let m = b.iter().copied().fold(f64::INFINITY, f64::min);
             if m > best.1 {
                 best = (pt, m, b);
+                if m >= 0.0 {
+                    // Inside this tet: no other tet of the face holds the point deeper (only a
+                    // point on a shared side is in two, with the same weights).
+                    break;
+                }
             }
         }
         if best.1 > -1e-9 {
@@ -236,9 +250,57 @@ impl Dual {
             }
         };
         let (a, b) = edge(mesh, &t);
+        Self::build(mesh, t.cell, t.face, a, b, id, w)
+    }
+
+    /// [`Dual::stencil`], trying first the tet of `hint` (the stencil at the same index in the
+    /// previous update, whatever parcel it was): when the tracker left only the cell, the hint's
+    /// tet is one of that cell's and the point is inside it by a margin (every weight above
+    /// [`HINT_MARGIN`]), that tet is the one the search finds: the ray test picks its face (the
+    /// point is well inside the face's pyramid) and no other tet of the face holds the point.
+    /// The weights are then computed as the search computes them (the same numbers). The
+    /// packing correction moves a parcel a small fraction of a cell, so the update after it
+    /// mostly hits; a miss costs one matrix-vector product.
+    #[inline]
+    pub fn stencil_hint(&self, mesh: &TrackMesh, x: &Vec3, t: &Tet, hint: &Stencil) -> Stencil {
+        let id = hint.tet as usize;
+        if !t.is_resolved() && id < self.inv.len() && !self.degenerate[id] {
+            let c = t.cell as usize;
+            let o = mesh.cells.offsets[c];
+            let n = mesh.cells.get(c).len();
+            // The cell's tets: from its first face's first tet to the next cell's first.
+            let first = self.tet_base[o] as usize;
+            let end = if o + n < self.tet_base.len() {
+                self.tet_base[o + n] as usize
+            } else {
+                self.inv.len()
+            };
+            if id >= first && id < end {
+                let d = x - mesh.geom.cell_centres[c];
+                let w = self.bary(hint.tet, &d);
+                if w.iter().all(|&x| x > HINT_MARGIN) {
+                    let [f, a, b] = self.tet_fab[id];
+                    return Self::build(mesh, t.cell, f, a, b, hint.tet, w);
+                }
+            }
+        }
+        self.stencil(mesh, x, t)
+    }
+
+    /// The stencil of a parcel with weights `w` in tet `id` (cell, face, edge points a, b).
+    #[inline]
+    fn build(
+        mesh: &TrackMesh,
+        cell: u32,
+        face: u32,
+        a: u32,
+        b: u32,
+        id: u32,
+        w: [f64; 4],
+    ) -> Stencil {
         let mut st = Stencil {
-            cell: t.cell,
-            face: t.face,
+            cell,
+            face,
             a,
             b,
             w,
@@ -247,7 +309,7 @@ impl Dual {
             n_pts: 0,
             tet: id,
         };
-        let fp = mesh.mesh.faces.get(t.face as usize);
+        let fp = mesh.mesh.faces.get(face as usize);
         let n = fp.len();
         if n <= 4 {
             let share = w[1] / n as f64;
@@ -350,6 +412,54 @@ impl Dual {
             r[k] = s.w[0] * c[k] + s.w[1] * fv[k] + s.w[2] * pa[k] + s.w[3] * pb[k];
         }
         r
+    }
+
+    /// The value of every component at the parcel and the gradients of components `k0` and `k1`,
+    /// reading the slots once: the same numbers as [`Dual::gather`] and two [`Dual::grad`] (each
+    /// is computed with the same operations in the same order).
+    #[inline]
+    pub fn gather_grad2<const K: usize>(
+        &self,
+        mesh: &TrackMesh,
+        s: &Stencil,
+        data: &[[f64; K]],
+        k0: usize,
+        k1: usize,
+    ) -> ([f64; K], Vec3, Vec3) {
+        let g = self.gather(mesh, s, data);
+        if self.degenerate[s.tet as usize] {
+            return (g, Vec3::zeros(), Vec3::zeros());
+        }
+        let nc = self.n_cells;
+        // The face value (mean of the face's points): for a face of at most 4 points the stencil
+        // holds them in the face's order.
+        let (mut f0, mut f1) = (0.0, 0.0);
+        let n = if s.n_pts > 0 {
+            for &p in &s.pts[..s.n_pts as usize] {
+                let d = &data[nc + p as usize];
+                f0 += d[k0];
+                f1 += d[k1];
+            }
+            s.n_pts as usize
+        } else {
+            let pts = mesh.mesh.faces.get(s.face as usize);
+            for &p in pts {
+                let d = &data[nc + p as usize];
+                f0 += d[k0];
+                f1 += d[k1];
+            }
+            pts.len()
+        };
+        let inv_n = 1.0 / n as f64;
+        let (f0, f1) = (f0 * inv_n, f1 * inv_n);
+        let inv = &self.inv[s.tet as usize];
+        let c = &data[s.cell as usize];
+        let pa = &data[nc + s.a as usize];
+        let pb = &data[nc + s.b as usize];
+        let d0 = Vec3::new(f0 - c[k0], pa[k0] - c[k0], pb[k0] - c[k0]);
+        let d1 = Vec3::new(f1 - c[k1], pa[k1] - c[k1], pb[k1] - c[k1]);
+        let it = inv.transpose();
+        (g, it * d0, it * d1)
     }
 
     /// Gradient of component `k` of the linear field in the parcel's tet.
