@@ -789,14 +789,18 @@ impl SolidCloud {
         let mesh = self.mesh.clone();
         let dt = ctx.dt;
         let result = (|| -> RunResult<()> {
-            m.update_averages(&mesh, &Self::view(&self.parcels));
+            // Without a damping model nothing reads this update: the parcels do not move before
+            // the next one.
+            if m.damping.is_some() {
+                m.update_averages(&mesh, &Self::view(&self.parcels));
+            }
             self.u_corr.clear();
             self.u_corr.resize(self.parcels.len(), Vec3::zeros());
             if m.damping_correction(&mesh, &Self::view(&self.parcels), dt, &mut self.u_corr) {
                 self.fresh.clear();
                 self.displace(dt, true, ctx.seed, ctx.step, 1)?;
             }
-            m.update_averages(&mesh, &Self::view(&self.parcels));
+            m.update_averages_for_packing(&mesh, &Self::view(&self.parcels));
             self.u_corr.clear();
             self.u_corr.resize(self.parcels.len(), Vec3::zeros());
             if m.packing_correction(&mesh, &Self::view(&self.parcels), dt, &mut self.u_corr) {
