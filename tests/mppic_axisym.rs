@@ -153,25 +153,89 @@ fn a_uniform_axisymmetric_bed_has_a_uniform_volume_fraction() {
     assert!(planar > 1.0, "planar deviation {planar}");
 }
 
-/// `dual` in the axisymmetric mode: parcels stay in the mid-plane of the one-cell-thick mesh, where
-/// the 3-D tet weights do not average to the slot shares; even the planar 2-D mesh reads a uniform
-/// bed 37.5 % off in its slots. The case is refused with the key and the valid choice.
+/// `dual` in the axisymmetric mode (src/solid/mppic/averaging/dual.rs `meridional_measures`):
+/// a parcel's weights are taken in the meridional plane through its cell centre, whatever its z,
+/// and a slot's measure is the integral of its weight over `2 pi r dA`. A bed uniform per volume
+/// of revolution: in each cell N parcels at random (x, r) with density proportional to r, z
+/// uniform in the slab, each for alpha V_rev(c) / N of grain volume. Every slot's expected
+/// deposit is then exactly alpha times its measure. Per slot, z = (deposit - alpha M) / sqrt(S)
+/// with S the deposit's variance estimated from the parcels (per cell, N times the sample
+/// variance of g b; the cells' parcels are independent): |z| < 4.5 for all 77 slots (two-sided 1e-3 / 77 is 4.1 for a normal deviate). The
+/// measures sum to the volume of revolution (Pappus) to round-off. The control: the 3-D dual of
+/// the planar mesh reads the same kind of bed (mid-plane parcels) 37.5 % off, because its
+/// quarter-volume measures assume parcels spread through the slab.
 #[test]
-fn dual_averaging_is_refused_in_the_axisymmetric_mode() {
+fn dual_averaging_of_a_uniform_axisymmetric_bed_is_uniform() {
+    use rand::{Rng, SeedableRng};
     let (dual_planar, _) = deviation(&mesh(false), true);
     assert!(dual_planar > 0.3, "{dual_planar}");
-    let axi = mesh(true);
-    let d = rarefoam::foam::dict::Dict::parse_str(
-        "solution { averagingMethod dual; }",
-        std::path::Path::new("constant/kinematicCloudProperties"),
-    )
-    .unwrap();
-    let e = Averaging::from_dict(d.sub_dict("solution").unwrap(), &axi)
-        .unwrap_err()
-        .to_string();
+    let tm = mesh(true);
+    let avg = Averaging::Dual(Dual::new(&tm));
+    let v_rev = &tm.axi.as_ref().unwrap().cell_volumes;
+    let total: f64 = avg.measure().iter().sum();
+    let v: f64 = v_rev.iter().sum();
+    assert!((total / v - 1.0).abs() < 1e-12, "measures {total} vs {v}");
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
+    let n = 4000;
+    let mut dep = vec![[0.0f64; 2]; avg.n_slots()];
+    for (c, v_c) in v_rev.iter().enumerate() {
+        let cc = tm.geom.cell_centres[c];
+        let (r0, r1) = (cc.y - 0.005, cc.y + 0.005);
+        let g = ALPHA * v_c / n as f64;
+        let mut local = std::collections::HashMap::<usize, (f64, f64)>::new();
+        let mut k = 0;
+        while k < n {
+            let r = r0 + (r1 - r0) * rng.gen::<f64>();
+            if rng.gen::<f64>() * r1 > r {
+                continue;
+            }
+            let x = Vec3::new(
+                cc.x + 0.01 * (rng.gen::<f64>() - 0.5),
+                r,
+                0.01 * (rng.gen::<f64>() - 0.5),
+            );
+            let tet = tm.locate(&x).unwrap();
+            assert_eq!(tet.cell as usize, c);
+            let st = avg.stencil(&tm, &x, &tet);
+            avg.scatter(&tm, &st, [g, 0.0], &mut dep);
+            // This cell's parcels' sums of g b and (g b)^2 per slot (every face here has 4
+            // points: the stencil's `pts`, `wp`).
+            assert_eq!(st.n_pts, 4);
+            let mut add = |slot: usize, gb: f64| {
+                let e = local.entry(slot).or_insert((0.0, 0.0));
+                e.0 += gb;
+                e.1 += gb * gb;
+            };
+            add(c, g * st.w[0]);
+            for j in 0..4 {
+                add(tm.n_cells() + st.pts[j] as usize, g * st.wp[j]);
+            }
+            k += 1;
+        }
+        // The variance of the cell's contribution: N times the sample variance of g b.
+        for (slot, (s1, s2)) in local {
+            dep[slot][1] += s2 - s1 * s1 / n as f64;
+        }
+    }
+    let mut worst = (0.0f64, 0.0f64);
+    for (d, m) in dep.iter().zip(avg.measure()) {
+        if *m > 0.0 {
+            let z = (d[0] - ALPHA * m) / d[1].sqrt();
+            let rel = d[0] / (ALPHA * m) - 1.0;
+            if z.abs() > worst.0.abs() {
+                worst = (z, rel);
+            }
+        }
+    }
+    println!(
+        "dual, axisymmetric: worst slot z {:+.2} (relative {:+.4})",
+        worst.0, worst.1
+    );
     assert!(
-        e.contains("averagingMethod") && e.contains("basic") && e.contains(":1"),
-        "{e}"
+        worst.0.abs() < 4.5,
+        "slot off by z = {} ({})",
+        worst.0,
+        worst.1
     );
 }
 

@@ -652,9 +652,12 @@ fn front(l: &[f64], level: f64) -> f64 {
 
 /// (c) Axisymmetric sedimentation (tutorials/lunarPSI/axisymmetricBed: the sedimentation case's
 /// grains, packing and isotropy as a cylinder of radius 0.07 m and height 0.3 m, alpha0 0.3,
-/// weighting factor 10, basic averaging). What it must show:
+/// weighting factor 10, dual averaging in the meridional plane). What it must show:
 /// * the falling top follows the kinematic solution 0.3 - g t^2/2 within one cell layer at
 ///   t = 0.1 s (above the top front nothing but free fall acts);
+/// * the settled bed's top lies at H alpha0 / alpha_cp = 0.150 m within one cell layer at 0.6 s,
+///   as in the 3-D case (the fact), with no solid more than a layer above it (layer
+///   alpha below 1 % of alpha0);
 /// * the bed is uniform in r: over the bed's layers (x < 0.1 m at 0.6 s) the inner half's
 ///   volume fraction minus the outer half's has a mean within 4.07 of its standard error over
 ///   the 13 layers (t, 12 dof, two-sided 1e-3): the classic weighting failures pile grains on
@@ -663,12 +666,9 @@ fn front(l: &[f64], level: f64) -> f64 {
 ///   changes the count by a zero-mean amount of variance at most (nParticle w_max)^2 / 4;
 /// * the cell volume fraction never exceeds 1.
 ///
-/// The settled top at 0.6 s is printed, not asserted: with `basic` averaging the cell-centred
-/// Gauss gradient of the packing stress (OpenFOAM's `fvc::grad`, central differences) does not
-/// see a cell's own value, so a packed cell between looser ones gets no push and the bed
-/// settles into alternating dense and loose layers with grains left above: the same in a planar
-/// slab without the axisymmetric mode (docs/solid.md "Axisymmetric mode"), which is why the
-/// issue's 0.150 m target needs `dual` averaging, refused here.
+/// With `basic` averaging instead, the cell-centred Gauss gradient of the packing stress
+/// (OpenFOAM's `fvc::grad`, central differences) does not see a cell's own value: the bed
+/// settles into alternating dense and loose layers with its top at 0.170 m (docs/solid.md).
 #[test]
 fn an_axisymmetric_bed_falls_and_packs_uniformly_in_r() {
     let d = tempfile::tempdir().unwrap();
@@ -717,10 +717,14 @@ fn an_axisymmetric_bed_falls_and_packs_uniformly_in_r() {
     let (a, _, _, _) = rarefoam::solid::io::cell_fields(&cloud);
     let (l, inner, outer) = bed_layers(&a, &v);
     println!("t = 0.6 s: layers {:.2?}", l);
-    println!(
-        "t = 0.6 s: bed top {:.4} m (H alpha0/alpha_cp = 0.150)",
-        front(&l, 0.3)
-    );
+    let (top, dz) = (front(&l, 0.3), 0.3 / 40.0);
+    println!("t = 0.6 s: bed top {top:.4} m (H alpha0/alpha_cp = 0.150)");
+    assert!((top - 0.15).abs() < dz, "bed top {top} vs 0.150 +- {dz}");
+    for (k, &x) in l.iter().enumerate() {
+        if k as f64 * dz > 0.15 + dz {
+            assert!(x < 0.01 * 0.3, "solid above the bed: layer {k} alpha {x}");
+        }
+    }
     let diff: Vec<f64> = (0..13).map(|i| inner[i] - outer[i]).collect();
     let (m, se) = mean_se(&diff);
     println!(

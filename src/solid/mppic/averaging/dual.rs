@@ -15,6 +15,9 @@
 //! the face centre). For any tet the shares are 1/4 each on average over the tet (a uniform
 //! distribution of parcels gives a uniform field), and the measures sum to the mesh volume: the
 //! integral of a deposited field equals the sum of the deposits exactly.
+//!
+//! The 2-D axisymmetric mode takes the weights in the meridional plane through the cell centres
+//! and measures them per volume of revolution ([`Dual::meridional_measures`]).
 
 use super::Stencil;
 use crate::foam::mesh_io::Vec3;
@@ -44,6 +47,9 @@ pub struct Dual {
     degenerate: Vec<bool>,
     /// Per tet: its face and edge points (face, a, b).
     tet_fab: Vec<[u32; 3]>,
+    /// The 2-D axisymmetric mode: weights and gradients are those of the meridional plane
+    /// through the cell centres (see [`Dual::meridional_measures`]).
+    axi: bool,
 }
 
 /// Edge points of tet `t`.
@@ -59,40 +65,39 @@ impl Dual {
     pub fn new(mesh: &TrackMesh) -> Dual {
         let n_cells = mesh.n_cells();
         let n_points = mesh.mesh.points.len();
-        let mut measure = vec![0.0; n_cells + n_points];
         let g = &mesh.geom;
-        for c in 0..n_cells {
-            // Axisymmetric mode: every tet of the cell counts for its share of the cell's volume
-            // of revolution (the factor 2 pi r_c A / V_c of its cell).
-            let k = mesh
-                .axi
-                .as_ref()
-                .map_or(1.0, |a| a.cell_volumes[c] / g.cell_volumes[c]);
-            measure[c] = 0.25 * g.cell_volumes[c] * k;
-            let cc = g.cell_centres[c];
-            for &f in mesh.cells.get(c) {
-                let pts = mesh.mesh.faces.get(f as usize);
-                let n = pts.len();
-                let fc = g.face_centres[f as usize];
-                for i in 0..n {
-                    let a = pts[i] as usize;
-                    let b = pts[(i + 1) % n] as usize;
-                    let pa = mesh.mesh.points[a];
-                    let pb = mesh.mesh.points[b];
-                    let v = Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc])
-                        .determinant()
-                        .abs()
-                        / 6.0
-                        * k;
-                    measure[n_cells + a] += 0.25 * v;
-                    measure[n_cells + b] += 0.25 * v;
-                    let share = 0.25 * v / n as f64;
-                    for &p in pts {
-                        measure[n_cells + p as usize] += share;
+        let axi = mesh.axi.is_some();
+        let measure = if axi {
+            Self::meridional_measures(mesh)
+        } else {
+            let mut measure = vec![0.0; n_cells + n_points];
+            for c in 0..n_cells {
+                measure[c] = 0.25 * g.cell_volumes[c];
+                let cc = g.cell_centres[c];
+                for &f in mesh.cells.get(c) {
+                    let pts = mesh.mesh.faces.get(f as usize);
+                    let n = pts.len();
+                    let fc = g.face_centres[f as usize];
+                    for i in 0..n {
+                        let a = pts[i] as usize;
+                        let b = pts[(i + 1) % n] as usize;
+                        let pa = mesh.mesh.points[a];
+                        let pb = mesh.mesh.points[b];
+                        let v = Matrix3::from_columns(&[fc - cc, pa - cc, pb - cc])
+                            .determinant()
+                            .abs()
+                            / 6.0;
+                        measure[n_cells + a] += 0.25 * v;
+                        measure[n_cells + b] += 0.25 * v;
+                        let share = 0.25 * v / n as f64;
+                        for &p in pts {
+                            measure[n_cells + p as usize] += share;
+                        }
                     }
                 }
             }
-        }
+            measure
+        };
         let inv_measure = measure
             .iter()
             .map(|m| if *m > 0.0 { 1.0 / m } else { 0.0 })
@@ -143,7 +148,75 @@ impl Dual {
             inv,
             degenerate,
             tet_fab,
+            axi,
         }
+    }
+
+    /// Slot measures of the 2-D axisymmetric mode. A parcel's z there is not a position (its
+    /// azimuth is folded into the meridional plane by the tracker), so its weights are taken in
+    /// the plane z = z_c through its cell's centre (`stencil` projects it there). That plane cuts
+    /// each tet (cell centre, side-face centre, edge a-b) whose edge straddles it in the triangle
+    /// (cc, fc, m), `m = l_a a + l_b b` the edge's crossing point, and in that triangle the tet's
+    /// weights are the triangle's barycentric coordinates (b_c, b_f, b_m) with `b_a = l_a b_m`,
+    /// `b_b = l_b b_m` (fc lies in the plane: the side faces of a one-cell-thick mesh are
+    /// symmetric about it). Grains uniform per volume of revolution have a density proportional
+    /// to r in that plane, so a slot's measure is the integral of its weight times `2 pi r` over
+    /// the triangles, exactly `2 pi A (2 r_i + r_j + r_k) / 12` for the vertex i of a triangle
+    /// of area A (a linear weight times a linear r). A uniform bed then averages to a uniform
+    /// field in every slot, and the measures of a cell's triangles sum to its volume of
+    /// revolution (Pappus). The planar 3-D quarter volumes would be wrong here: parcels do not
+    /// fill the slab's thickness (tests/mppic_axisym.rs: 37.5 % off).
+    fn meridional_measures(mesh: &TrackMesh) -> Vec<f64> {
+        let g = &mesh.geom;
+        let n_cells = mesh.n_cells();
+        let mut measure = vec![0.0; n_cells + mesh.mesh.points.len()];
+        let two_pi_12 = 2.0 * std::f64::consts::PI / 12.0;
+        for c in 0..n_cells {
+            let cc = g.cell_centres[c];
+            for &f in mesh.cells.get(c) {
+                let s = g.face_areas[f as usize];
+                if s.z.abs() >= 0.5 * s.norm() {
+                    // A front or back face: its tets meet the plane in the cc-fc line at most.
+                    continue;
+                }
+                let pts = mesh.mesh.faces.get(f as usize);
+                let n = pts.len();
+                let fc = g.face_centres[f as usize];
+                for i in 0..n {
+                    let (a, b) = (pts[i] as usize, pts[(i + 1) % n] as usize);
+                    let (pa, pb) = (mesh.mesh.points[a], mesh.mesh.points[b]);
+                    if (pa.z - cc.z) * (pb.z - cc.z) >= 0.0 {
+                        continue;
+                    }
+                    let la = (pb.z - cc.z) / (pb.z - pa.z);
+                    let m = pa * la + pb * (1.0 - la);
+                    let area =
+                        0.5 * ((fc.x - cc.x) * (m.y - cc.y) - (fc.y - cc.y) * (m.x - cc.x)).abs();
+                    let (rc, rf, rm) = (cc.y.max(0.0), fc.y.max(0.0), m.y.max(0.0));
+                    let k = two_pi_12 * area;
+                    measure[c] += k * (2.0 * rc + rf + rm);
+                    let share = k * (rc + 2.0 * rf + rm) / n as f64;
+                    for &p in pts {
+                        measure[n_cells + p as usize] += share;
+                    }
+                    let im = k * (rc + rf + 2.0 * rm);
+                    measure[n_cells + a] += la * im;
+                    measure[n_cells + b] += (1.0 - la) * im;
+                }
+            }
+        }
+        measure
+    }
+
+    /// The parcel's offset from its cell centre, in the meridional plane through the centre in
+    /// the axisymmetric mode (see [`Dual::meridional_measures`]).
+    #[inline]
+    fn offset(&self, mesh: &TrackMesh, x: &Vec3, cell: u32) -> Vec3 {
+        let mut d = x - mesh.geom.cell_centres[cell as usize];
+        if self.axi {
+            d.z = 0.0;
+        }
+        d
     }
 
     /// The index of tet (cell, face, pt) in `inv`, if the face is one of the cell's.
@@ -231,9 +304,11 @@ impl Dual {
 
     #[inline]
     pub fn stencil(&self, mesh: &TrackMesh, x: &Vec3, t: &Tet) -> Stencil {
-        let d = x - mesh.geom.cell_centres[t.cell as usize];
+        let d = self.offset(mesh, x, t.cell);
         // A degenerate tet holds no volume: `bary` gives the deposit to the cell.
-        let found = if t.is_resolved() {
+        // The axisymmetric mode: the tracker's tet holds the parcel at its own z, not its
+        // projection into the meridional plane (a tet of a front or back edge, say): search.
+        let found = if t.is_resolved() && !self.axi {
             self.tet_index(mesh, t)
                 .map(|id| (*t, id, self.bary(id, &d)))
         } else {
@@ -242,7 +317,7 @@ impl Dual {
         let (t, id, w) = match found {
             Some(r) => r,
             None => {
-                let t = resolve_tet(mesh, x, t.cell);
+                let t = resolve_tet(mesh, &(mesh.geom.cell_centres[t.cell as usize] + d), t.cell);
                 let id = self
                     .tet_index(mesh, &t)
                     .expect("point_in_cell returns a tet of the cell");
@@ -276,7 +351,7 @@ impl Dual {
                 self.inv.len()
             };
             if id >= first && id < end {
-                let d = x - mesh.geom.cell_centres[c];
+                let d = self.offset(mesh, x, t.cell);
                 let w = self.bary(hint.tet, &d);
                 if w.iter().all(|&x| x > HINT_MARGIN) {
                     let [f, a, b] = self.tet_fab[id];
@@ -459,7 +534,18 @@ impl Dual {
         let d0 = Vec3::new(f0 - c[k0], pa[k0] - c[k0], pb[k0] - c[k0]);
         let d1 = Vec3::new(f1 - c[k1], pa[k1] - c[k1], pb[k1] - c[k1]);
         let it = inv.transpose();
-        (g, it * d0, it * d1)
+        (g, self.meridional(it * d0), self.meridional(it * d1))
+    }
+
+    /// A gradient in the axisymmetric mode has no azimuthal (z) component: the fields are
+    /// axisymmetric. (In the tet it is round-off: the front and back points of an edge hold the
+    /// same deposits over the same measures.)
+    #[inline]
+    fn meridional(&self, mut g: Vec3) -> Vec3 {
+        if self.axi {
+            g.z = 0.0;
+        }
+        g
     }
 
     /// Gradient of component `k` of the linear field in the parcel's tet.
@@ -483,7 +569,7 @@ impl Dual {
             data[nc + s.b as usize][k] - phi_c,
         );
         // phi(x) = phi_c + d . (E^-1 (x - cc))  =>  grad phi = E^-T d.
-        inv.transpose() * d
+        self.meridional(inv.transpose() * d)
     }
 }
 

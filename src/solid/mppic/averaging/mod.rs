@@ -57,20 +57,6 @@ impl Averaging {
     pub fn from_dict(solution: &Dict, mesh: &TrackMesh) -> Result<Averaging> {
         Ok(match solution.lookup_choice("averagingMethod", METHODS)? {
             "basic" => Averaging::Basic(basic::Basic::new(mesh)),
-            _ if mesh.axi.is_some() => {
-                // The dual weights are barycentric in 3-D tets that span the mesh's thickness;
-                // the axisymmetric mode keeps every parcel in the meridional mid-plane, where the
-                // weights do not average to the slot shares (a uniform bed reads 1.375 alpha in
-                // the cell slots, tests/mppic_axisym.rs).
-                return Err(crate::foam::FoamError::at_key(
-                    &solution.value("averagingMethod")?.loc,
-                    "averagingMethod",
-                    "averagingMethod dual interpolates in 3-D tets, but in the 2-D axisymmetric \
-                     mode (constant/axisymmetricProperties) the parcels stay in the meridional \
-                     plane and the dual average of a uniform bed is not uniform: use \
-                     averagingMethod basic (valid choices here: basic)",
-                ));
-            }
             _ => Averaging::Dual(dual::Dual::new(mesh)),
         })
     }
