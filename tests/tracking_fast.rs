@@ -174,8 +174,57 @@ fn axis_aligned_boxes_match_the_tet_walk() {
         [9, 7, 6],
         &[("yMin", "symmetryPlane"), ("zMax", "symmetry")],
     );
+    let tm = TrackMesh::new(m.clone()).unwrap();
+    let l = tm.fast.lattice.as_ref().expect("one block: a lattice");
+    assert_eq!(l.n, [9, 7, 6]);
+    assert!(l.cell.is_empty(), "blockMesh order: cell = lattice index");
     let counts = compare("axis-aligned box", m, 3000, 15, 1.5);
     assert_eq!(counts, [0, 0, 9 * 7 * 6]);
+}
+
+/// The structured-lattice path (end cell from the end point's lattice indices, no walk) on a
+/// graded lattice and on one whose cells are not numbered in lattice order (the box turned by
+/// 180 degrees about z), at 0.4 cell sizes per step (most moves end within one cell of the start
+/// along each axis: the lattice path) and at 2.5 (most take the box walk).
+#[test]
+fn graded_and_renumbered_lattices_match_the_tet_walk() {
+    let mut graded = box_mesh([9, 7, 6], &[("xMin", "symmetryPlane")]);
+    for p in graded.points.iter_mut() {
+        p.x *= 0.4 + 0.6 * p.x;
+        p.z *= 0.5 + p.z;
+    }
+    let mut turned = box_mesh([8, 6, 5], &[("yMax", "symmetry")]);
+    for p in turned.points.iter_mut() {
+        (p.x, p.y) = (-p.x, -p.y);
+    }
+    for (name, m, affine) in [
+        ("graded lattice", graded, true),
+        ("turned lattice", turned, false),
+    ] {
+        let tm = TrackMesh::new(m.clone()).unwrap();
+        let l = tm.fast.lattice.as_ref().expect("a lattice");
+        assert_eq!(l.cell.is_empty(), affine, "{name}");
+        for c in 0..tm.n_cells() {
+            let [i, j, k] = l.indices(c);
+            let b = &tm.fast.boxes[c].b;
+            for (a, idx) in [i, j, k].into_iter().enumerate() {
+                assert!((l.lines[a][idx + 1] - b[a]).abs() < 1e-12, "{name}");
+                assert!((l.lines[a][idx + 2] - b[a + 3]).abs() < 1e-12, "{name}");
+            }
+        }
+        for cells_per_step in [0.4, 2.5] {
+            let counts = compare(name, m.clone(), 3000, 12, cells_per_step);
+            assert_eq!(counts[2], tm.n_cells());
+        }
+    }
+    // Boxes that are not one lattice: none.
+    let mut m = box_mesh([10, 7, 6], &[]);
+    for p in m.points.iter_mut() {
+        if p.x > 0.5 - 1e-9 {
+            p.x += 0.3 * p.y;
+        }
+    }
+    assert!(TrackMesh::new(m).unwrap().fast.lattice.is_none());
 }
 
 #[test]

@@ -105,6 +105,155 @@ pub struct FastCells {
     pub box_face: Vec<[u32; 6]>,
     /// Cells of each kind (Tet, Planar, AxisBox).
     pub counts: [usize; 3],
+    /// Set when every cell is an axis-aligned box and together they form one structured lattice
+    /// (see [`Lattice`]).
+    pub lattice: Option<Lattice>,
+}
+
+/// Bits per lattice index in [`Lattice::ijk`].
+const IJK_BITS: u32 = 21;
+
+/// A mesh whose cells are all axis-aligned boxes forming one complete structured lattice (one
+/// blockMesh block of hexahedra, SPARTA's Cartesian grid), graded or not: `n[a]` cells along
+/// axis `a`, the lattice lines `x_0 < x_1 < ... < x_n` per axis, cell `(i, j, k)` the box
+/// `[x_i, x_i+1] x [y_j, y_j+1] x [z_k, z_k+1]`, and every lattice-interior side an internal
+/// face to the lattice neighbour (no baffles). A straight path from a point of the lattice box
+/// to another stays in the (convex) lattice box, so its end cell follows from the end point's
+/// indices alone, and the faces it crosses number `|di| + |dj| + |dk|`: no walk, no division,
+/// no neighbour data ([`super::track::TrackMesh::track`] uses this for moves that end within
+/// one cell of the start along each axis and inside the lattice box; the others take the box
+/// walk).
+#[derive(Clone, Debug, Default)]
+pub struct Lattice {
+    /// Cells per axis.
+    pub n: [usize; 3],
+    /// Per axis, the lattice lines with a sentinel at each end: `[-inf, x_0, ..., x_n, +inf]`,
+    /// so that cell `i`'s bounds are `lines[a][i + 1]` and `lines[a][i + 2]`.
+    pub lines: [Vec<f64>; 3],
+    /// Per cell, its indices packed `i | j << 21 | k << 42`.
+    pub ijk: Vec<u64>,
+    /// Per lattice index `i + n0 (j + n1 k)`, the cell (empty when the cells are numbered that
+    /// way, as blockMesh numbers one block: then the cell is the index).
+    pub cell: Vec<u32>,
+}
+
+impl Lattice {
+    /// The indices of cell `c`.
+    #[inline(always)]
+    pub fn indices(&self, c: usize) -> [usize; 3] {
+        let p = self.ijk[c];
+        let m = (1u64 << IJK_BITS) - 1;
+        [
+            (p & m) as usize,
+            ((p >> IJK_BITS) & m) as usize,
+            (p >> (2 * IJK_BITS)) as usize,
+        ]
+    }
+
+    /// The lattice of the box cells `boxes` (cell `c` is `boxes[c]`), if they form one. The bounds
+    /// of the cells on one lattice line may differ by round-off (they are face centres): values
+    /// within `1e-9` of the axis's smallest cell width are one line, and the line is the smallest
+    /// of them; a particle inside the line bounds is then inside its cell's own bounds to that
+    /// round-off, far below the point-in-cell tolerance.
+    fn detect(boxes: &[BoxCell]) -> Option<Lattice> {
+        let n_cells = boxes.len();
+        if n_cells == 0 {
+            return None;
+        }
+        let mut n = [0usize; 3];
+        let mut tols = [0f64; 3];
+        let mut lines: [Vec<f64>; 3] = Default::default();
+        for a in 0..3 {
+            let min_w = boxes
+                .iter()
+                .map(|b| b.b[a + 3] - b.b[a])
+                .fold(f64::INFINITY, f64::min);
+            if !(min_w.is_finite() && min_w > 0.0) {
+                return None;
+            }
+            let tol = 1e-9 * min_w;
+            let mut v: Vec<f64> = boxes.iter().flat_map(|b| [b.b[a], b.b[a + 3]]).collect();
+            v.sort_unstable_by(f64::total_cmp);
+            let mut l = vec![f64::NEG_INFINITY];
+            for &x in &v {
+                if l.len() == 1 || x - l[l.len() - 1] > tol {
+                    l.push(x);
+                }
+            }
+            n[a] = l.len() - 2;
+            if n[a] == 0 || n[a] >= 1 << IJK_BITS {
+                return None;
+            }
+            l.push(f64::INFINITY);
+            lines[a] = l;
+            tols[a] = tol;
+        }
+        if n[0].checked_mul(n[1])?.checked_mul(n[2])? != n_cells {
+            return None;
+        }
+        // The line within the tolerance of `x` (1 ..= n + 1 in `l`, which has the sentinels).
+        let line = |x: f64, l: &[f64], tol: f64| -> Option<usize> {
+            let q = l.partition_point(|&y| y <= x + tol).checked_sub(1)?;
+            (q >= 1 && q < l.len() - 1 && (x - l[q]).abs() <= tol).then_some(q)
+        };
+        let mut ijk = vec![0u64; n_cells];
+        let mut cell = vec![NO_CELL; n_cells];
+        let mut affine = true;
+        for (c, b) in boxes.iter().enumerate() {
+            let mut id = [0usize; 3];
+            for a in 0..3 {
+                // Cell i spans lines i + 1 and i + 2 of `lines[a]`.
+                let lo = line(b.b[a], &lines[a], tols[a])?;
+                let hi = line(b.b[a + 3], &lines[a], tols[a])?;
+                if hi != lo + 1 {
+                    return None;
+                }
+                id[a] = lo - 1;
+            }
+            let li = id[0] + n[0] * (id[1] + n[1] * id[2]);
+            if cell[li] != NO_CELL {
+                return None;
+            }
+            cell[li] = c as u32;
+            affine &= li == c;
+            ijk[c] = id[0] as u64 | (id[1] as u64) << IJK_BITS | (id[2] as u64) << (2 * IJK_BITS);
+        }
+        // Every lattice-interior side leads to the lattice neighbour, every outer side to the
+        // boundary.
+        for (c, b) in boxes.iter().enumerate() {
+            let p = ijk[c];
+            let m = (1u64 << IJK_BITS) - 1;
+            let id = [
+                (p & m) as usize,
+                ((p >> IJK_BITS) & m) as usize,
+                (p >> (2 * IJK_BITS)) as usize,
+            ];
+            for a in 0..3 {
+                for (side, d) in [(a, -1isize), (a + 3, 1)] {
+                    let mut nb = id;
+                    let j = id[a] as isize + d;
+                    let expect = if j < 0 || j >= n[a] as isize {
+                        NO_CELL
+                    } else {
+                        nb[a] = j as usize;
+                        cell[nb[0] + n[0] * (nb[1] + n[1] * nb[2])]
+                    };
+                    if b.next[side] != expect {
+                        return None;
+                    }
+                }
+            }
+        }
+        if affine {
+            cell = Vec::new();
+        }
+        Some(Lattice {
+            n,
+            lines,
+            ijk,
+            cell,
+        })
+    }
 }
 
 enum Class {
@@ -206,6 +355,9 @@ impl FastCells {
                     me.counts[2] += 1;
                 }
             }
+        }
+        if me.counts[2] == n_cells {
+            me.lattice = Lattice::detect(&me.boxes);
         }
         me
     }

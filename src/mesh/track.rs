@@ -28,7 +28,7 @@
 
 use super::axisym::{check_wedges, remap, Axisymmetric, RadialWeighting};
 use super::boundary::{Boundary, BoundaryError, PatchKind};
-use super::fast::{CellKind, FastCells, FastPath, NO_CELL};
+use super::fast::{CellKind, FastCells, FastPath, Lattice, NO_CELL};
 use super::geometry::{cross, dot, mag, MeshGeometry};
 use super::locate::{point_in_cell, Locator, Tet};
 use super::topology::CellFaces;
@@ -436,7 +436,15 @@ impl TrackMesh {
                     let e = *x + *u * tau;
                     match slot.kind {
                         CellKind::AxisBox => {
-                            if box_inside(&self.fast.boxes[slot.start as usize].b, &e) {
+                            if let Some(l) = &self.fast.lattice {
+                                // One structured lattice: the end cell from the end point's
+                                // indices when it is at most one cell away along each axis.
+                                if let Some((next, crossings)) = lattice_end(l, c, &e) {
+                                    *x = e;
+                                    *tet = Tet::in_cell(next);
+                                    return Ok((Outcome::Done, crossings));
+                                }
+                            } else if box_inside(&self.fast.boxes[slot.start as usize].b, &e) {
                                 *x = e;
                                 *tet = Tet::in_cell(c as u32);
                                 return Ok((Outcome::Done, 0));
@@ -1531,6 +1539,42 @@ fn plane_exit(p: &[f64], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
         }
     }
     (tmin, best)
+}
+
+/// The end of a straight move from lattice cell `c` to the end point `e` (see [`Lattice`]), when
+/// `e` is inside the lattice box and at most one cell from `c` along each axis: the end cell and
+/// the number of faces crossed (`|di| + |dj| + |dk|`). `None` otherwise (the box walk takes the
+/// move; also for a NaN end point). Branch-free up to the final test.
+#[inline(always)]
+fn lattice_end(l: &Lattice, c: usize, e: &Vec3) -> Option<(u32, usize)> {
+    let id = l.indices(c);
+    let mut ok = true;
+    let mut crossings = 0usize;
+    let mut to = [0usize; 3];
+    for a in 0..3 {
+        // Cell i spans lines[i + 1] to lines[i + 2]; the sentinels (-inf, +inf) at both ends keep
+        // every index below in range: j is usize::MAX (below the lattice), 0 ..= n.
+        let lines = &l.lines[a];
+        let (i, ea) = (id[a], e[a]);
+        let up = (ea > lines[i + 2]) as usize;
+        let down = (ea < lines[i + 1]) as usize;
+        let j = (i + up).wrapping_sub(down);
+        ok &= (j < l.n[a]) & (ea >= lines[j.wrapping_add(1)]) & (ea <= lines[j.wrapping_add(2)]);
+        crossings += up + down;
+        to[a] = j;
+    }
+    if !ok {
+        return None;
+    }
+    let li = to[0] + l.n[0] * (to[1] + l.n[1] * to[2]);
+    Some((
+        if l.cell.is_empty() {
+            li as u32
+        } else {
+            l.cell[li]
+        },
+        crossings,
+    ))
 }
 
 /// Whether the end point `e` is inside the axis-aligned box `b` (`lo x y z`, `hi x y z`; the
