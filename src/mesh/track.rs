@@ -453,12 +453,13 @@ impl TrackMesh {
                         }
                         CellKind::Planar => {
                             if let Some(p) = self.fast.hex_planes(slot) {
-                                if hex_inside(p, &e) {
+                                let outside = hex_outside(p, &e);
+                                if outside == 0 {
                                     *x = e;
                                     *tet = Tet::in_cell(c as u32);
                                     return Ok((Outcome::Done, 0));
                                 }
-                                return self.track_hexes(x, u, tet, dt, fraction, c, id);
+                                return self.track_hexes(x, u, tet, dt, fraction, c, outside, id);
                             }
                         }
                         CellKind::Tet => {}
@@ -626,10 +627,15 @@ impl TrackMesh {
         self.track_after_walk(x, u, ue, tet, dt, st, c, tau, stop, id)
     }
 
-    /// A move from the planar hexahedron `c` whose end point is outside it (the conditions of
-    /// [`TrackMesh::track_boxes`]): the walk of [`TrackMesh::walk_fast`] through planar
-    /// hexahedra, the same arithmetic, in a loop of its own; anything else goes on in the general
-    /// path from where the walk stopped.
+    /// A move from the planar hexahedron `c` whose end point is outside the planes in the bit
+    /// mask `outside` (not zero; the conditions of [`TrackMesh::track_boxes`]): the walk of
+    /// [`TrackMesh::walk_fast`] through planar hexahedra, in a loop of its own; anything else
+    /// goes on in the general path from where the walk stopped. The path leaves a convex cell
+    /// through a plane its end point is outside of, so when that is one plane (most crossings)
+    /// the exit is that plane, one division ([`hex_plane_crossing`]); otherwise the first plane
+    /// crossed of all six ([`hex_crossing`], as `walk_fast`). The two choices differ only where
+    /// round-off decides (an end point within round-off of a plane, a path within round-off of
+    /// an edge).
     #[inline(never)]
     #[allow(clippy::too_many_arguments)]
     fn track_hexes(
@@ -640,6 +646,7 @@ impl TrackMesh {
         dt: f64,
         fraction: f64,
         c0: usize,
+        outside0: u32,
         id: usize,
     ) -> Result<(Outcome, usize), TrackError> {
         let fast = &self.fast;
@@ -648,7 +655,7 @@ impl TrackMesh {
         let mut c = c0;
         let mut crossings = 0usize;
         let mut stalled = 0usize;
-        let mut first = true;
+        let mut outside = outside0;
         let stop = loop {
             let slot = fast.slots[c];
             let Some(p6) = fast.hex_planes(slot) else {
@@ -666,15 +673,14 @@ impl TrackMesh {
                 }
                 return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
             };
-            // `hex_exit`, with the end-point test skipped in the first cell (where `track` made
-            // it).
+            // The end-point test was made for the first cell by `track`, and for the others at
+            // the end of the loop.
             let e = *x + ue * tau;
-            let (tmin, best) = if !first && hex_inside(p6, &e) {
-                (tau, usize::MAX)
+            let (tmin, best) = if outside & (outside - 1) == 0 {
+                hex_plane_crossing(p6, outside.trailing_zeros() as usize, x, &ue, tau)
             } else {
                 hex_crossing(p6, x, &ue, tau)
             };
-            first = false;
             if best == usize::MAX {
                 *x = e;
                 *tet = Tet::in_cell(c as u32);
@@ -706,6 +712,15 @@ impl TrackMesh {
             c = next as usize;
             if crossings > self.max_crossings || stalled > STALL_CROSSINGS {
                 break Walk::Stalled;
+            }
+            if let Some(p) = fast.hex_planes(fast.slots[c]) {
+                let e = *x + ue * tau;
+                outside = hex_outside(p, &e);
+                if outside == 0 {
+                    *x = e;
+                    *tet = Tet::in_cell(c as u32);
+                    return Ok((Outcome::Done, crossings));
+                }
             }
         };
         let st = MoveState {
@@ -1624,6 +1639,64 @@ fn hex_inside(p: &[f64; 24], e: &Vec3) -> bool {
             out |= p[k] * e.x + p[6 + k] * e.y + p[12 + k] * e.z > p[18 + k];
         }
         !out
+    }
+}
+
+/// The planes of the hexahedron with the component-wise planes `p` (see [`hex_inside`]) that the
+/// end point `e` is outside of, as a bit mask (bit k: plane k): zero exactly when
+/// [`hex_inside`] is true (the same operations, bit for bit).
+#[inline(always)]
+fn hex_outside(p: &[f64; 24], e: &Vec3) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        #[allow(unused_unsafe)]
+        unsafe {
+            let q = p.as_ptr();
+            let ex = _mm_set1_pd(e.x);
+            let ey = _mm_set1_pd(e.y);
+            let ez = _mm_set1_pd(e.z);
+            let mut mask = 0u32;
+            for j in 0..3 {
+                let d = _mm_add_pd(
+                    _mm_add_pd(
+                        _mm_mul_pd(_mm_loadu_pd(q.add(2 * j)), ex),
+                        _mm_mul_pd(_mm_loadu_pd(q.add(6 + 2 * j)), ey),
+                    ),
+                    _mm_mul_pd(_mm_loadu_pd(q.add(12 + 2 * j)), ez),
+                );
+                let out = _mm_cmpgt_pd(d, _mm_loadu_pd(q.add(18 + 2 * j)));
+                mask |= (_mm_movemask_pd(out) as u32) << (2 * j);
+            }
+            mask
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let mut mask = 0u32;
+        for k in 0..6 {
+            mask |= ((p[k] * e.x + p[6 + k] * e.y + p[12 + k] * e.z > p[18 + k]) as u32) << k;
+        }
+        mask
+    }
+}
+
+/// The crossing of the path `x + ue t` with plane `k` of a hexahedron (component-wise planes
+/// `p`), when it is the only plane the end point is outside of: `(t, k)` for `t < tau`, else
+/// `(tau, usize::MAX)` (the end point outside by round-off only). The arithmetic of
+/// [`hex_crossing`] for that plane, so the same time when both pick it.
+#[inline(always)]
+fn hex_plane_crossing(p: &[f64; 24], k: usize, x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
+    let k = k.min(5);
+    let (nx, ny, nz, w) = (p[k], p[6 + k], p[12 + k], p[18 + k]);
+    let nd = nx * ue.x + ny * ue.y + nz * ue.z;
+    let gap = w - (nx * x.x + ny * x.y + nz * x.z);
+    let ndp = if nd > 0.0 { nd } else { 0.0 };
+    let t = gap.max(0.0) / ndp;
+    if t < tau {
+        (t, k)
+    } else {
+        (tau, usize::MAX)
     }
 }
 
