@@ -656,33 +656,21 @@ impl TrackMesh {
         let mut crossings = 0usize;
         let mut stalled = 0usize;
         let mut outside = outside0;
+        let mut slot = fast.slots[c];
+        let Some(mut p6) = fast.hex_planes(slot) else {
+            // Not reached (the caller found a hexahedron): the general path.
+            return self.track_full(x, u, tet, dt, fraction, id);
+        };
         let stop = loop {
-            let slot = fast.slots[c];
-            let Some(p6) = fast.hex_planes(slot) else {
-                // Not a hexahedron: the general walk goes on from here.
-                let mut st = MoveState {
-                    f: fraction,
-                    crossings,
-                    stalled,
-                    relocated: false,
-                };
-                let walk = self.walk_fast(x, &ue, &mut tau, &mut c, &mut st);
-                if let Walk::Done = walk {
-                    *tet = Tet::in_cell(c as u32);
-                    return Ok((Outcome::Done, st.crossings));
-                }
-                return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
-            };
-            // The end-point test was made for the first cell by `track`, and for the others at
-            // the end of the loop.
-            let e = *x + ue * tau;
+            // Here the end point is outside the planes `outside` of the hexahedron `c` (slot
+            // `slot`, planes `p6`): tested for the first cell by `track`, for the others below.
             let (tmin, best) = if outside & (outside - 1) == 0 {
                 hex_plane_crossing(p6, outside.trailing_zeros() as usize, x, &ue, tau)
             } else {
                 hex_crossing(p6, x, &ue, tau)
             };
             if best == usize::MAX {
-                *x = e;
+                *x += ue * tau;
                 *tet = Tet::in_cell(c as u32);
                 return Ok((Outcome::Done, crossings));
             }
@@ -698,7 +686,8 @@ impl TrackMesh {
                     n: Vec3::new(n[0], n[1], n[2]),
                 };
             }
-            if fast.slots[next as usize].kind == CellKind::Tet {
+            let nslot = fast.slots[next as usize];
+            if nslot.kind == CellKind::Tet {
                 c = next as usize;
                 break Walk::EnterTet {
                     face: fast.face[s + best],
@@ -713,15 +702,30 @@ impl TrackMesh {
             if crossings > self.max_crossings || stalled > STALL_CROSSINGS {
                 break Walk::Stalled;
             }
-            if let Some(p) = fast.hex_planes(fast.slots[c]) {
-                let e = *x + ue * tau;
-                outside = hex_outside(p, &e);
-                if outside == 0 {
-                    *x = e;
+            let Some(p) = fast.hex_planes(nslot) else {
+                // Not a hexahedron: the general walk goes on from here.
+                let mut st = MoveState {
+                    f: fraction,
+                    crossings,
+                    stalled,
+                    relocated: false,
+                };
+                let walk = self.walk_fast(x, &ue, &mut tau, &mut c, &mut st);
+                if let Walk::Done = walk {
                     *tet = Tet::in_cell(c as u32);
-                    return Ok((Outcome::Done, crossings));
+                    return Ok((Outcome::Done, st.crossings));
                 }
+                return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
+            };
+            let e = *x + ue * tau;
+            outside = hex_outside(p, &e);
+            if outside == 0 {
+                *x = e;
+                *tet = Tet::in_cell(c as u32);
+                return Ok((Outcome::Done, crossings));
             }
+            slot = nslot;
+            p6 = p;
         };
         let st = MoveState {
             f: fraction,
