@@ -28,7 +28,7 @@
 
 use super::axisym::{check_wedges, remap, Axisymmetric, RadialWeighting};
 use super::boundary::{Boundary, BoundaryError, PatchKind};
-use super::fast::{CellKind, FastCells, FastPath, NO_CELL};
+use super::fast::{CellKind, FastCells, FastPath, Lattice, NO_CELL};
 use super::geometry::{cross, dot, mag, MeshGeometry};
 use super::locate::{point_in_cell, Locator, Tet};
 use super::topology::CellFaces;
@@ -436,7 +436,15 @@ impl TrackMesh {
                     let e = *x + *u * tau;
                     match slot.kind {
                         CellKind::AxisBox => {
-                            if box_inside(&self.fast.boxes[slot.start as usize].b, &e) {
+                            if let Some(l) = &self.fast.lattice {
+                                // One structured lattice: the end cell from the end point's
+                                // indices when it is at most one cell away along each axis.
+                                if let Some((next, crossings)) = lattice_end(l, c, &e) {
+                                    *x = e;
+                                    *tet = Tet::in_cell(next);
+                                    return Ok((Outcome::Done, crossings));
+                                }
+                            } else if box_inside(&self.fast.boxes[slot.start as usize].b, &e) {
                                 *x = e;
                                 *tet = Tet::in_cell(c as u32);
                                 return Ok((Outcome::Done, 0));
@@ -445,12 +453,13 @@ impl TrackMesh {
                         }
                         CellKind::Planar => {
                             if let Some(p) = self.fast.hex_planes(slot) {
-                                if hex_inside(p, &e) {
+                                let outside = hex_outside(p, &e);
+                                if outside == 0 {
                                     *x = e;
                                     *tet = Tet::in_cell(c as u32);
                                     return Ok((Outcome::Done, 0));
                                 }
-                                return self.track_hexes(x, u, tet, dt, fraction, c, id);
+                                return self.track_hexes(x, u, tet, dt, fraction, c, outside, id);
                             }
                         }
                         CellKind::Tet => {}
@@ -618,10 +627,15 @@ impl TrackMesh {
         self.track_after_walk(x, u, ue, tet, dt, st, c, tau, stop, id)
     }
 
-    /// A move from the planar hexahedron `c` whose end point is outside it (the conditions of
-    /// [`TrackMesh::track_boxes`]): the walk of [`TrackMesh::walk_fast`] through planar
-    /// hexahedra, the same arithmetic, in a loop of its own; anything else goes on in the general
-    /// path from where the walk stopped.
+    /// A move from the planar hexahedron `c` whose end point is outside the planes in the bit
+    /// mask `outside` (not zero; the conditions of [`TrackMesh::track_boxes`]): the walk of
+    /// [`TrackMesh::walk_fast`] through planar hexahedra, in a loop of its own; anything else
+    /// goes on in the general path from where the walk stopped. The path leaves a convex cell
+    /// through a plane its end point is outside of, so when that is one plane (most crossings)
+    /// the exit is that plane, one division ([`hex_plane_crossing`]); otherwise the first plane
+    /// crossed of all six ([`hex_crossing`], as `walk_fast`). The two choices differ only where
+    /// round-off decides (an end point within round-off of a plane, a path within round-off of
+    /// an edge).
     #[inline(never)]
     #[allow(clippy::too_many_arguments)]
     fn track_hexes(
@@ -632,6 +646,7 @@ impl TrackMesh {
         dt: f64,
         fraction: f64,
         c0: usize,
+        outside0: u32,
         id: usize,
     ) -> Result<(Outcome, usize), TrackError> {
         let fast = &self.fast;
@@ -640,35 +655,22 @@ impl TrackMesh {
         let mut c = c0;
         let mut crossings = 0usize;
         let mut stalled = 0usize;
-        let mut first = true;
+        let mut outside = outside0;
+        let mut slot = fast.slots[c];
+        let Some(mut p6) = fast.hex_planes(slot) else {
+            // Not reached (the caller found a hexahedron): the general path.
+            return self.track_full(x, u, tet, dt, fraction, id);
+        };
         let stop = loop {
-            let slot = fast.slots[c];
-            let Some(p6) = fast.hex_planes(slot) else {
-                // Not a hexahedron: the general walk goes on from here.
-                let mut st = MoveState {
-                    f: fraction,
-                    crossings,
-                    stalled,
-                    relocated: false,
-                };
-                let walk = self.walk_fast(x, &ue, &mut tau, &mut c, &mut st);
-                if let Walk::Done = walk {
-                    *tet = Tet::in_cell(c as u32);
-                    return Ok((Outcome::Done, st.crossings));
-                }
-                return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
-            };
-            // `hex_exit`, with the end-point test skipped in the first cell (where `track` made
-            // it).
-            let e = *x + ue * tau;
-            let (tmin, best) = if !first && hex_inside(p6, &e) {
-                (tau, usize::MAX)
+            // Here the end point is outside the planes `outside` of the hexahedron `c` (slot
+            // `slot`, planes `p6`): tested for the first cell by `track`, for the others below.
+            let (tmin, best) = if outside & (outside - 1) == 0 {
+                hex_plane_crossing(p6, outside.trailing_zeros() as usize, x, &ue, tau)
             } else {
                 hex_crossing(p6, x, &ue, tau)
             };
-            first = false;
             if best == usize::MAX {
-                *x = e;
+                *x += ue * tau;
                 *tet = Tet::in_cell(c as u32);
                 return Ok((Outcome::Done, crossings));
             }
@@ -684,7 +686,8 @@ impl TrackMesh {
                     n: Vec3::new(n[0], n[1], n[2]),
                 };
             }
-            if fast.slots[next as usize].kind == CellKind::Tet {
+            let nslot = fast.slots[next as usize];
+            if nslot.kind == CellKind::Tet {
                 c = next as usize;
                 break Walk::EnterTet {
                     face: fast.face[s + best],
@@ -699,6 +702,30 @@ impl TrackMesh {
             if crossings > self.max_crossings || stalled > STALL_CROSSINGS {
                 break Walk::Stalled;
             }
+            let Some(p) = fast.hex_planes(nslot) else {
+                // Not a hexahedron: the general walk goes on from here.
+                let mut st = MoveState {
+                    f: fraction,
+                    crossings,
+                    stalled,
+                    relocated: false,
+                };
+                let walk = self.walk_fast(x, &ue, &mut tau, &mut c, &mut st);
+                if let Walk::Done = walk {
+                    *tet = Tet::in_cell(c as u32);
+                    return Ok((Outcome::Done, st.crossings));
+                }
+                return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
+            };
+            let e = *x + ue * tau;
+            outside = hex_outside(p, &e);
+            if outside == 0 {
+                *x = e;
+                *tet = Tet::in_cell(c as u32);
+                return Ok((Outcome::Done, crossings));
+            }
+            slot = nslot;
+            p6 = p;
         };
         let st = MoveState {
             f: fraction,
@@ -1533,6 +1560,42 @@ fn plane_exit(p: &[f64], x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
     (tmin, best)
 }
 
+/// The end of a straight move from lattice cell `c` to the end point `e` (see [`Lattice`]), when
+/// `e` is inside the lattice box and at most one cell from `c` along each axis: the end cell and
+/// the number of faces crossed (`|di| + |dj| + |dk|`). `None` otherwise (the box walk takes the
+/// move; also for a NaN end point). Branch-free up to the final test.
+#[inline(always)]
+fn lattice_end(l: &Lattice, c: usize, e: &Vec3) -> Option<(u32, usize)> {
+    let id = l.indices(c);
+    let mut ok = true;
+    let mut crossings = 0usize;
+    let mut to = [0usize; 3];
+    for a in 0..3 {
+        // Cell i spans lines[i + 1] to lines[i + 2]; the sentinels (-inf, +inf) at both ends keep
+        // every index below in range: j is usize::MAX (below the lattice), 0 ..= n.
+        let lines = &l.lines[a];
+        let (i, ea) = (id[a], e[a]);
+        let up = (ea > lines[i + 2]) as usize;
+        let down = (ea < lines[i + 1]) as usize;
+        let j = (i + up).wrapping_sub(down);
+        ok &= (j < l.n[a]) & (ea >= lines[j.wrapping_add(1)]) & (ea <= lines[j.wrapping_add(2)]);
+        crossings += up + down;
+        to[a] = j;
+    }
+    if !ok {
+        return None;
+    }
+    let li = to[0] + l.n[0] * (to[1] + l.n[1] * to[2]);
+    Some((
+        if l.cell.is_empty() {
+            li as u32
+        } else {
+            l.cell[li]
+        },
+        crossings,
+    ))
+}
+
 /// Whether the end point `e` is inside the axis-aligned box `b` (`lo x y z`, `hi x y z`; the
 /// sides included), without branches.
 #[inline(always)]
@@ -1580,6 +1643,64 @@ fn hex_inside(p: &[f64; 24], e: &Vec3) -> bool {
             out |= p[k] * e.x + p[6 + k] * e.y + p[12 + k] * e.z > p[18 + k];
         }
         !out
+    }
+}
+
+/// The planes of the hexahedron with the component-wise planes `p` (see [`hex_inside`]) that the
+/// end point `e` is outside of, as a bit mask (bit k: plane k): zero exactly when
+/// [`hex_inside`] is true (the same operations, bit for bit).
+#[inline(always)]
+fn hex_outside(p: &[f64; 24], e: &Vec3) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        #[allow(unused_unsafe)]
+        unsafe {
+            let q = p.as_ptr();
+            let ex = _mm_set1_pd(e.x);
+            let ey = _mm_set1_pd(e.y);
+            let ez = _mm_set1_pd(e.z);
+            let mut mask = 0u32;
+            for j in 0..3 {
+                let d = _mm_add_pd(
+                    _mm_add_pd(
+                        _mm_mul_pd(_mm_loadu_pd(q.add(2 * j)), ex),
+                        _mm_mul_pd(_mm_loadu_pd(q.add(6 + 2 * j)), ey),
+                    ),
+                    _mm_mul_pd(_mm_loadu_pd(q.add(12 + 2 * j)), ez),
+                );
+                let out = _mm_cmpgt_pd(d, _mm_loadu_pd(q.add(18 + 2 * j)));
+                mask |= (_mm_movemask_pd(out) as u32) << (2 * j);
+            }
+            mask
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let mut mask = 0u32;
+        for k in 0..6 {
+            mask |= ((p[k] * e.x + p[6 + k] * e.y + p[12 + k] * e.z > p[18 + k]) as u32) << k;
+        }
+        mask
+    }
+}
+
+/// The crossing of the path `x + ue t` with plane `k` of a hexahedron (component-wise planes
+/// `p`), when it is the only plane the end point is outside of: `(t, k)` for `t < tau`, else
+/// `(tau, usize::MAX)` (the end point outside by round-off only). The arithmetic of
+/// [`hex_crossing`] for that plane, so the same time when both pick it.
+#[inline(always)]
+fn hex_plane_crossing(p: &[f64; 24], k: usize, x: &Vec3, ue: &Vec3, tau: f64) -> (f64, usize) {
+    let k = k.min(5);
+    let (nx, ny, nz, w) = (p[k], p[6 + k], p[12 + k], p[18 + k]);
+    let nd = nx * ue.x + ny * ue.y + nz * ue.z;
+    let gap = w - (nx * x.x + ny * x.y + nz * x.z);
+    let ndp = if nd > 0.0 { nd } else { 0.0 };
+    let t = gap.max(0.0) / ndp;
+    if t < tau {
+        (t, k)
+    } else {
+        (tau, usize::MAX)
     }
 }
 
