@@ -4,7 +4,10 @@
 //! everywhere; clone/delete on a weight change.
 #[path = "common/solid.rs"]
 mod common;
+#[path = "common/mppic.rs"]
+mod mppic_common;
 use common::*;
+use mppic_common::run_bin as bin;
 use rand::{Rng, SeedableRng};
 use rand_distr::StandardNormal;
 use rarefoam::foam::mesh_io::Vec3;
@@ -543,22 +546,6 @@ fn copy_dir(a: &std::path::Path, b: &std::path::Path) {
             std::fs::copy(&p, b.join(e.file_name())).unwrap();
         }
     }
-}
-
-fn bin(dir: &std::path::Path, args: &[&str]) -> String {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rarefoam"))
-        .args(args)
-        .arg("-case")
-        .arg(dir)
-        .output()
-        .unwrap();
-    let log = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "{args:?}: {log}");
-    log
 }
 
 /// (e) The axisymmetric bed (tutorials/lunarPSI/axisymmetricBed: radial weighting, clone/delete,

@@ -466,6 +466,31 @@ impl TrackMesh {
                     }
                 }
             }
+        } else if self.axi.is_none() {
+            // 2-D (empty directions): the same first test on the constrained displacement, as
+            // the first cell of `walk_fast` makes it; every other move goes the general way.
+            let c = tet.cell as usize;
+            if let Some(&slot) = self.fast.slots.get(c) {
+                let tau = dt * fraction;
+                if fraction > 0.0 && tau > 0.0 {
+                    let mut ue = *u;
+                    self.boundary.constrain(&mut ue);
+                    let e = *x + ue * tau;
+                    let inside = match slot.kind {
+                        CellKind::AxisBox => box_inside(&self.fast.boxes[slot.start as usize].b, &e),
+                        CellKind::Planar => self
+                            .fast
+                            .hex_planes(slot)
+                            .is_some_and(|p| hex_outside(p, &e) == 0),
+                        CellKind::Tet => false,
+                    };
+                    if inside {
+                        *x = e;
+                        *tet = Tet::in_cell(c as u32);
+                        return Ok((Outcome::Done, 0));
+                    }
+                }
+            }
         }
         self.track_full(x, u, tet, dt, fraction, id)
     }
@@ -597,18 +622,8 @@ impl TrackMesh {
             }
             if nslot.kind != CellKind::AxisBox {
                 // A planar cell: the general walk goes on from here.
-                let mut st = MoveState {
-                    f: fraction,
-                    crossings,
-                    stalled,
-                    relocated: false,
-                };
-                let walk = self.walk_fast(x, &ue, &mut tau, &mut c, &mut st);
-                if let Walk::Done = walk {
-                    *tet = Tet::in_cell(c as u32);
-                    return Ok((Outcome::Done, st.crossings));
-                }
-                return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
+                let st = (fraction, crossings, stalled);
+                return self.track_general_from(x, u, ue, tet, dt, st, c, tau, id);
             }
             e = *x + ue * tau;
             start = nslot.start as usize;
@@ -704,18 +719,8 @@ impl TrackMesh {
             }
             let Some(p) = fast.hex_planes(nslot) else {
                 // Not a hexahedron: the general walk goes on from here.
-                let mut st = MoveState {
-                    f: fraction,
-                    crossings,
-                    stalled,
-                    relocated: false,
-                };
-                let walk = self.walk_fast(x, &ue, &mut tau, &mut c, &mut st);
-                if let Walk::Done = walk {
-                    *tet = Tet::in_cell(c as u32);
-                    return Ok((Outcome::Done, st.crossings));
-                }
-                return self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id);
+                let st = (fraction, crossings, stalled);
+                return self.track_general_from(x, u, ue, tet, dt, st, c, tau, id);
             };
             let e = *x + ue * tau;
             outside = hex_outside(p, &e);
@@ -822,6 +827,36 @@ impl TrackMesh {
                 }
             }
         }
+    }
+
+    /// A box or hexahedron walk that reached a cell of another kind: the general fast walk goes on
+    /// from cell `c` with `tau` left, the move's `(fraction, crossings, stalled)` so far.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn track_general_from(
+        &self,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        ue: Vec3,
+        tet: &mut Tet,
+        dt: f64,
+        (fraction, crossings, stalled): (f64, usize, usize),
+        mut c: usize,
+        mut tau: f64,
+        id: usize,
+    ) -> Result<(Outcome, usize), TrackError> {
+        let mut st = MoveState {
+            f: fraction,
+            crossings,
+            stalled,
+            relocated: false,
+        };
+        let walk = self.walk_fast(x, &ue, &mut tau, &mut c, &mut st);
+        if let Walk::Done = walk {
+            *tet = Tet::in_cell(c as u32);
+            return Ok((Outcome::Done, st.crossings));
+        }
+        self.track_after_walk(x, u, ue, tet, dt, st, c, tau, walk, id)
     }
 
     /// A move whose first fast walk stopped short of the end (boundary, tet cell, stall).
