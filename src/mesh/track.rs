@@ -477,7 +477,9 @@ impl TrackMesh {
                     self.boundary.constrain(&mut ue);
                     let e = *x + ue * tau;
                     let inside = match slot.kind {
-                        CellKind::AxisBox => box_inside(&self.fast.boxes[slot.start as usize].b, &e),
+                        CellKind::AxisBox => {
+                            box_inside(&self.fast.boxes[slot.start as usize].b, &e)
+                        }
                         CellKind::Planar => self
                             .fast
                             .hex_planes(slot)
