@@ -492,15 +492,38 @@ pub fn push_scalar(out: &mut String, x: f64, precision: usize) {
         }
         let _ = write!(out, "{a}");
     } else {
-        out.truncate(start);
-        let decimals = (p as i32 - 1 - exp).max(0) as usize;
-        let _ = write!(out, "{:.*}", decimals, x);
-        if out[start..].contains('.') {
-            let t = out.trim_end_matches('0').len();
-            out.truncate(t);
-            if out.ends_with('.') {
-                out.pop();
+        // Fixed: the same p significant digits (`{:.*e}` and `{:.*}` with p - 1 - exp decimals
+        // round the value at the same decimal place), with the point moved, instead of
+        // formatting the number a second time (half of the writes' float formatting).
+        let mut digits = [0u8; 40];
+        let mut n = 0;
+        for &b in &out.as_bytes()[start..epos] {
+            if b.is_ascii_digit() && n < digits.len() {
+                digits[n] = b;
+                n += 1;
             }
+        }
+        out.truncate(start);
+        if x < 0.0 {
+            out.push('-');
+        }
+        let digits = std::str::from_utf8(&digits[..n]).expect("ascii digits");
+        if exp >= 0 {
+            let int = (exp as usize + 1).min(n);
+            out.push_str(&digits[..int]);
+            out.push('.');
+            out.push_str(&digits[int..]);
+        } else {
+            out.push_str("0.");
+            for _ in 0..(-exp - 1) {
+                out.push('0');
+            }
+            out.push_str(digits);
+        }
+        let t = out.trim_end_matches('0').len();
+        out.truncate(t);
+        if out.ends_with('.') {
+            out.pop();
         }
     }
 }
@@ -1062,6 +1085,13 @@ mod tests {
             }
             vals.push((x % 1_000_000) as f64 / 1000.0 - 500.0);
             vals.push(((x % 2000) as f64 - 1000.0) * 1e-7);
+            // Every decade of the fixed notation, with full mantissas, and values just below a
+            // power of ten (the rounding carries into the next decade).
+            let k = (x % 17) as i32 - 5;
+            let m = 1.0 + (x >> 20) as f64 / (1u64 << 44) as f64 * 9.0;
+            let sign = if x & 1 == 0 { 1.0 } else { -1.0 };
+            vals.push(sign * m * 10f64.powi(k));
+            vals.push(sign * 10f64.powi(k) * (1.0 - 1e-12 * (x % 7) as f64));
         }
         for v in vals {
             for p in [1, 3, 6, 10, 17] {
