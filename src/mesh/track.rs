@@ -318,6 +318,25 @@ impl TrackMesh {
 
     /// Whether `x` is inside `cell` by the independent point-in-cell test of `locate.rs`.
     pub fn is_in_cell(&self, cell: usize, x: &Vec3) -> bool {
+        // Quick accept for a convex cell with planar faces (a property of its geometry, checked
+        // once: `fast::CellKind`): strictly inside every face plane (face centre and area vector
+        // of the geometry, outward for this cell) means inside. Points on or near a face, and
+        // every other cell, take the tet test.
+        if self.fast.kind(cell) != CellKind::Tet {
+            let inside = self.cells.get(cell).iter().all(|&f| {
+                let f = f as usize;
+                let s = self.geom.face_areas[f];
+                let side = dot(&s, &(x - self.geom.face_centres[f]));
+                if self.mesh.owner[f] as usize == cell {
+                    side < 0.0
+                } else {
+                    side > 0.0
+                }
+            });
+            if inside {
+                return true;
+            }
+        }
         point_in_cell(&self.mesh, &self.cells, &self.geom, cell, x).is_some()
     }
 
