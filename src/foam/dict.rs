@@ -641,15 +641,29 @@ impl Dict {
 /// Full match of `text` by the POSIX extended regular expression `pattern` (the subset OpenFOAM
 /// dictionaries use: literals, `.`, `[...]` classes, `*`, `+`, `?`, `{m,n}`, `|`, groups, `\`
 /// escapes). An invalid pattern matches only itself literally.
+///
+/// The matcher backtracks; a nested quantifier (`(.*)+`, `.*+`) against a long keyword makes that
+/// exponential, so it runs on a budget of [`REGEX_STEPS`] node visits. Past it, the answer comes from
+/// the `regex` crate's linear-time automaton on `^(?:pattern)$` (a full match is the same yes/no
+/// under POSIX's leftmost-longest and the crate's leftmost-first rules); a pattern the crate does
+/// not take then matches nothing. (A 290-byte fuzz input with `".*+ "` hung the parser for minutes.)
 pub fn regex_match(pattern: &str, text: &str) -> bool {
     match regex::parse(pattern) {
         Some(re) => {
             let t: Vec<char> = text.chars().collect();
-            regex::match_alt(&re, &t, 0, &mut |p| p == t.len())
+            let budget = std::cell::Cell::new(REGEX_STEPS);
+            let m = regex::match_alt(&re, &t, 0, &budget, &mut |p| p == t.len());
+            if budget.get() > 0 {
+                return m;
+            }
+            ::regex::Regex::new(&format!("^(?:{pattern})$")).is_ok_and(|r| r.is_match(text))
         }
         None => pattern == text,
     }
 }
+
+/// Node visits the backtracking matcher of [`regex_match`] may make for one keyword.
+pub const REGEX_STEPS: u64 = 200_000;
 
 mod regex {
     pub enum Node {
@@ -771,36 +785,57 @@ mod regex {
         }
     }
 
+    /// Node visits left; at 0 every match attempt fails at once.
+    pub type Budget = std::cell::Cell<u64>;
+
     pub fn match_alt(
         alts: &[Vec<Node>],
         t: &[char],
         p: usize,
+        b: &Budget,
         k: &mut dyn FnMut(usize) -> bool,
     ) -> bool {
-        alts.iter().any(|seq| match_seq(seq, t, p, k))
+        alts.iter().any(|seq| match_seq(seq, t, p, b, k))
     }
 
-    fn match_seq(seq: &[Node], t: &[char], p: usize, k: &mut dyn FnMut(usize) -> bool) -> bool {
+    fn match_seq(
+        seq: &[Node],
+        t: &[char],
+        p: usize,
+        b: &Budget,
+        k: &mut dyn FnMut(usize) -> bool,
+    ) -> bool {
         match seq.split_first() {
             None => k(p),
-            Some((n, rest)) => match_node(n, t, p, &mut |q| match_seq(rest, t, q, k)),
+            Some((n, rest)) => match_node(n, t, p, b, &mut |q| match_seq(rest, t, q, b, k)),
         }
     }
 
-    fn match_node(n: &Node, t: &[char], p: usize, k: &mut dyn FnMut(usize) -> bool) -> bool {
+    fn match_node(
+        n: &Node,
+        t: &[char],
+        p: usize,
+        b: &Budget,
+        k: &mut dyn FnMut(usize) -> bool,
+    ) -> bool {
+        if b.get() == 0 {
+            return false;
+        }
+        b.set(b.get() - 1);
         match n {
             Node::Char(c) => p < t.len() && t[p] == *c && k(p + 1),
             Node::Any => p < t.len() && k(p + 1),
             Node::Class(r, neg) => {
                 p < t.len() && (r.iter().any(|&(a, b)| a <= t[p] && t[p] <= b) != *neg) && k(p + 1)
             }
-            Node::Group(g) => match_alt(g, t, p, k),
+            Node::Group(g) => match_alt(g, t, p, b, k),
             Node::Start => p == 0 && k(p),
             Node::End => p == t.len() && k(p),
-            Node::Repeat(a, lo, hi) => rep(a, *lo, *hi, t, p, 0, k),
+            Node::Repeat(a, lo, hi) => rep(a, *lo, *hi, t, p, 0, b, k),
         }
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn rep(
         a: &Node,
         lo: usize,
@@ -808,10 +843,15 @@ mod regex {
         t: &[char],
         p: usize,
         n: usize,
+        b: &Budget,
         k: &mut dyn FnMut(usize) -> bool,
     ) -> bool {
         // Greedy: try one more repetition first (guarding against empty loops).
-        if n < hi && match_node(a, t, p, &mut |q| q > p && rep(a, lo, hi, t, q, n + 1, k)) {
+        if n < hi
+            && match_node(a, t, p, b, &mut |q| {
+                q > p && rep(a, lo, hi, t, q, n + 1, b, k)
+            })
+        {
             return true;
         }
         n >= lo && k(p)
@@ -857,6 +897,37 @@ mod tests {
 
     fn parse(text: &str) -> Dict {
         Dict::parse_str(text, Path::new("test/dict")).expect("parses")
+    }
+
+    /// Nested quantifiers against a long keyword: the backtracking matcher would take 2^40 paths;
+    /// on its budget the automaton answers, the same yes/no as the matcher where it finishes.
+    #[test]
+    fn nested_quantifiers_match_in_bounded_time() {
+        let long = "geomtimePrecisarticleCountgeomtimePrecis";
+        let t = std::time::Instant::now();
+        assert!(!regex_match("(.*)+x", long));
+        assert!(!regex_match(".*+ ", long));
+        assert!(regex_match("(.*)+s", long));
+        assert!(regex_match("(g|e|o|m|t|i|P|r|c|s|a|l|C|u|n)+", long));
+        assert!(t.elapsed().as_secs_f64() < 2.0, "{:?}", t.elapsed());
+        // Small cases agree between the two engines (the matcher finishes within its budget).
+        for (p, x, m) in [
+            ("(a*)+b", "aaab", true),
+            ("(a|ab)(c|bcd)", "abcd", true),
+            ("a{2,3}", "aaaa", false),
+        ] {
+            assert_eq!(regex_match(p, x), m, "{p} on {x}");
+            let re = ::regex::Regex::new(&format!("^(?:{p})$")).unwrap();
+            assert_eq!(re.is_match(x), m, "{p} on {x} (regex crate)");
+        }
+        // The fuzz input that hung the parser (CI, session 4; not UTF-8, so read as a file): it must
+        // end, with an error or not.
+        let bytes = include_bytes!("../../tests/fixtures/fuzz_dict_regex_hang.bin");
+        let t = std::time::Instant::now();
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("dict"), bytes).unwrap();
+        let _ = Dict::read(&dir.path().join("dict"));
+        assert!(t.elapsed().as_secs_f64() < 2.0, "{:?}", t.elapsed());
     }
 
     #[test]
