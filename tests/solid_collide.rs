@@ -6,7 +6,9 @@ use rand_distr::{Distribution, StandardNormal};
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::rng::{seeded, stream, Purpose};
 use rarefoam::solid::collide::{collide_cell, granular_temperature, CellParcels};
-use rarefoam::solid::verify::{haff_model_departure, haff_run, theta_rel_sigma};
+use rarefoam::solid::verify::{
+    elastic_collisions, haff_model_departure, haff_run, theta_rel_sigma,
+};
 
 #[test]
 fn kinetic_plus_thermal_energy_and_momentum_are_conserved_exactly() {
@@ -83,30 +85,9 @@ fn elastic_collision_rate_matches_kinetic_theory() {
             )
         })
         .collect();
-    let mut t = vec![0.0; n];
-    let (dd, rho, cp) = (vec![d; n], vec![1000.0; n], vec![1.0; n]);
-    let mut smax = std::f64::consts::PI * d * d * 12.0;
     let steps = 400;
-    let mut coll = 0u64;
-    for s in 0..steps {
-        let mut r = stream(2, s, Purpose::SolidCollide, 0);
-        coll += collide_cell(
-            CellParcels {
-                u: &mut u,
-                temperature: &mut t,
-                d: &dd,
-                rho: &rho,
-                cp: &cp,
-            },
-            w,
-            vol,
-            dt,
-            1.0,
-            &mut smax,
-            &mut r,
-        )
-        .collisions;
-    }
+    let smax = std::f64::consts::PI * d * d * 12.0;
+    let coll = elastic_collisions(&mut u, d, w, vol, dt, smax, 2, 0..steps);
     let nf = n as f64;
     let cr = 4.0 * (theta / std::f64::consts::PI).sqrt();
     let expected =

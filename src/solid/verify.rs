@@ -190,6 +190,48 @@ pub fn haff_e05(quick: bool) -> RunResult<Vec<CaseReport>> {
 /// physics.md 8 #8: at e = 0.5 the isotropic-restitution model runs 2 to 4 % below Haff's law.
 pub const HAFF_E05_DEPARTURE: f64 = 0.04;
 
+/// The NTC collisions of one cell of `u.len()` parcels of diameter `d` (m), `w` grains each, in a
+/// volume `vol` (m3), elastic (e = 1), over the steps `steps` (the stream of step s is
+/// `stream(seed, s, SolidCollide, 0)`), starting from `(sigma c_r)max = smax`. Returns the
+/// number of collisions. Shared by `elastic-collision-rate` and tests/solid_collide.rs.
+#[allow(clippy::too_many_arguments)]
+pub fn elastic_collisions(
+    u: &mut [Vec3],
+    d: f64,
+    w: f64,
+    vol: f64,
+    dt: f64,
+    smax: f64,
+    seed: u64,
+    steps: std::ops::Range<u64>,
+) -> u64 {
+    let n = u.len();
+    let mut t = vec![0.0; n];
+    let (dd, rho, cp) = (vec![d; n], vec![1000.0; n], vec![1.0; n]);
+    let mut smax = smax;
+    let mut coll = 0u64;
+    for s in steps {
+        let mut r = stream(seed, s, Purpose::SolidCollide, 0);
+        coll += collide_cell(
+            CellParcels {
+                u,
+                temperature: &mut t,
+                d: &dd,
+                rho: &rho,
+                cp: &cp,
+            },
+            w,
+            vol,
+            dt,
+            1.0,
+            &mut smax,
+            &mut r,
+        )
+        .collisions;
+    }
+    coll
+}
+
 /// `elastic-collision-rate`: e = 1, Maxwellian parcels (theta = 1) in one cell; accepted
 /// collisions per step against kinetic theory N (N-1)/2 W pi d^2 <c_r> dt / V with
 /// <c_r> = 4 sqrt(theta/pi), theta set exactly (and kept by the elastic collisions).
@@ -225,29 +267,16 @@ pub fn elastic_collision_rate(quick: bool) -> RunResult<Vec<CaseReport>> {
         u.iter_mut().for_each(|v| *v -= mean);
         let sc = (theta / granular_temperature(&u)).sqrt();
         u.iter_mut().for_each(|v| *v *= sc);
-        let mut t = vec![0.0; n];
-        let (dd, rho, cp) = (vec![d; n], vec![1000.0; n], vec![1.0; n]);
-        let mut smax = pi * d * d * 3.0 * cr;
-        let mut coll = 0u64;
-        for s in 0..steps {
-            let mut r = stream(77 + k as u64, s + 1, Purpose::SolidCollide, 0);
-            coll += collide_cell(
-                CellParcels {
-                    u: &mut u,
-                    temperature: &mut t,
-                    d: &dd,
-                    rho: &rho,
-                    cp: &cp,
-                },
-                w,
-                vol,
-                dt,
-                1.0,
-                &mut smax,
-                &mut r,
-            )
-            .collisions;
-        }
+        let coll = elastic_collisions(
+            &mut u,
+            d,
+            w,
+            vol,
+            dt,
+            pi * d * d * 3.0 * cr,
+            77 + k as u64,
+            1..steps + 1,
+        );
         let nf = n as f64;
         let expected = steps as f64 * 0.5 * nf * (nf - 1.0) * w * pi * d * d * cr * dt / vol;
         let value = coll as f64 / expected;
