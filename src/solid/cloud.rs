@@ -140,11 +140,49 @@ impl SolidCloud {
         } else {
             None
         };
-        // The implicit packing model's `applyGravity` needs the cloud's gravity. The carrier
-        // density in its buoyancy factor (1 - rho_c / rho_p) is 0: exact in vacuum, and a gas
-        // rarefied enough for DSMC (well below 1 kg/m3) is under 1e-3 of a grain's density.
-        if let (Some(m), Some(g)) = (mppic.as_mut(), config.gravity.as_ref()) {
-            m.set_gravity(g.g, 0.0);
+        // The implicit packing model's `applyGravity` makes its correction carry gravity, the
+        // cloud's `g` (constant/g, as OpenFOAM's `cloud.g()`), whether or not the particle forces
+        // list gravity: MPPICFoam's `column` tutorial leaves it out of them. With both, gravity
+        // would act twice: refused. The carrier density in the buoyancy factor (1 - rho_c / rho_p)
+        // is 0: exact in vacuum, and a gas rarefied enough for DSMC (well below 1 kg/m3) is under
+        // 1e-3 of a grain's density.
+        if let Some(m) = mppic.as_mut() {
+            if m.packing_applies_gravity() {
+                let sm = config.dict.sub_dict("subModels")?;
+                let key = &sm.sub_dict("implicitCoeffs")?.value("applyGravity")?.loc;
+                if config.gravity.is_some() {
+                    return Err(FoamError::at_key(
+                        key,
+                        "applyGravity",
+                        "the implicit packing model's correction carries gravity (applyGravity \
+                         true) and particleForces has 'gravity' too: gravity would act twice. \
+                         Remove 'gravity' from particleForces (as MPPICFoam's column tutorial \
+                         does), or set applyGravity false",
+                    )
+                    .into());
+                }
+                let constant = config.path.parent().unwrap_or(std::path::Path::new("."));
+                let g = crate::solid::config::read_g_for(
+                    constant,
+                    "the implicit packing model has applyGravity true, which needs the cloud's \
+                     gravity from constant/g (value (gx gy gz);), and there is none: write \
+                     constant/g or set applyGravity false",
+                )?;
+                if mesh.axi.is_some() && (g.y != 0.0 || g.z != 0.0) {
+                    return Err(FoamError::at_key(
+                        key,
+                        "applyGravity",
+                        format!(
+                            "constant/g ({} {} {}) has a radial component, but in the 2-D \
+                             axisymmetric mode only gravity along the axis (x) is axisymmetric: \
+                             give (gx 0 0) in constant/g",
+                            g.x, g.y, g.z
+                        ),
+                    )
+                    .into());
+                }
+                m.set_gravity(g, 0.0);
+            }
         }
         // [mppic hook] with `regimeSwitch` both act, each in its own cells (mppic/regime.rs).
         if mppic.as_ref().is_some_and(|m| m.regime.is_none()) && config.collisions.is_some() {

@@ -195,13 +195,18 @@ fn vec3(d: &Dict, key: &str) -> Result<Vec3> {
 
 /// Read `constant/g` (`value (gx gy gz);`).
 pub fn read_g(constant: &Path) -> Result<Vec3> {
+    read_g_for(
+        constant,
+        "particleForces has 'gravity' without a value and there is no constant/g: give 'gravity \
+         { value (gx gy gz); }' or write constant/g",
+    )
+}
+
+/// Read `constant/g`; `missing` is the error when there is none (what needs it and what to do).
+pub fn read_g_for(constant: &Path, missing: &str) -> Result<Vec3> {
     let p = constant.join("g");
     if !p.is_file() && !p.with_extension("gz").is_file() {
-        return Err(FoamError::file(
-            &p,
-            "particleForces has 'gravity' without a value and there is no constant/g: give \
-             'gravity { value (gx gy gz); }' or write constant/g",
-        ));
+        return Err(FoamError::file(&p, missing));
     }
     let d = Dict::read(&p)?;
     vec3(&d, "value")
