@@ -523,11 +523,24 @@ fn two_way_coupling_balances_momentum_and_energy() {
 }
 
 fn tutorial_copy(dir: &std::path::Path, end: &str, write: &str) {
+    tutorial_copy_with(dir, end, write, |t| t);
+}
+
+/// The tutorial into `dir` with `edit` applied to its kinematicCloudProperties text.
+fn tutorial_copy_with(
+    dir: &std::path::Path,
+    end: &str,
+    write: &str,
+    edit: impl Fn(String) -> String,
+) {
     let src =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tutorials/lunarPSI/axisymmetricBed");
     for sub in ["system", "constant"] {
         copy_dir(&src.join(sub), &dir.join(sub));
     }
+    let cloud = dir.join("constant/kinematicCloudProperties");
+    let text = std::fs::read_to_string(&cloud).unwrap();
+    std::fs::write(&cloud, edit(text)).unwrap();
     let cd = std::fs::read_to_string(dir.join("system/controlDict"))
         .unwrap()
         .replace("endTime         0.6;", &format!("endTime         {end};"))
@@ -661,6 +674,85 @@ fn an_axisymmetric_bed_falls_and_packs_uniformly_in_r() {
     let d = tempfile::tempdir().unwrap();
     let c = d.path().join("bed");
     tutorial_copy(&c, "0.6", "100");
+    settle_axisymmetric_bed(&c, 1e-3);
+}
+
+/// The axisymmetric bed's cloud with `packingModel implicit` as MPPICFoam's `column` tutorial
+/// sets it (physics.md 4.1): `applyLimiting` and `applyGravity` on, so the correction carries
+/// gravity (from constant/g) and gravity leaves the particle forces; Harris-Crighton P_s 10 Pa,
+/// beta 2, alpha_cp 0.6 with the tutorial's eps `eps`; stochastic isotropy kept.
+fn implicit_bed(t: String, eps: &str) -> String {
+    let t = t
+        .replace("        gravity;                // constant/g\n", "")
+        .replace(
+            "packingModel explicit;",
+            &format!(
+                "packingModel implicit;\n    implicitCoeffs\n    {{\n        alphaMin 0.0001; \
+                 rhoMin 1.0; applyLimiting true; applyGravity true;\n        particleStressModel \
+                 {{ type HarrisCrighton; alphaPacked 0.6; pSolid 10.0; beta 2.0; eps {eps}; }}\n    \
+                 }}"
+            ),
+        );
+    assert!(
+        !t.contains("gravity;") && t.contains("packingModel implicit;"),
+        "the edit did not apply"
+    );
+    t
+}
+
+/// (g) The same bed with `packingModel implicit` (OpenFOAM's `Implicit`: the volume-fraction
+/// equation solved on the ring cells), with the settings of MPPICFoam's `column` tutorial: eps
+/// 1e-2 and its time step 2e-4 s. It must show the facts of (c): the falling top at 0.1 s (gravity
+/// reaches the parcels only through the correction), the settled top at 0.150 m within a layer at
+/// 0.6 s with nothing above, uniform in r, grains conserved, alpha <= 1. At the sedimentation
+/// case's 1e-3 s the same bed settles 1.5 layers high (0.162 m at 0.6 s, layers 0.52-0.58): in
+/// vacuum nothing but the stochastic isotropy damps the grains that hit the bed, and the implicit
+/// correction lets them rebound (docs/mppic.md).
+#[test]
+fn an_axisymmetric_bed_settles_with_implicit_packing() {
+    let d = tempfile::tempdir().unwrap();
+    let c = d.path().join("bed");
+    tutorial_copy_with(&c, "0.6", "100", |t| implicit_bed(t, "1.0e-2"));
+    settle_axisymmetric_bed(&c, 2e-4);
+}
+
+/// The stiff case of the implicit model: the sedimentation case's eps 1e-7 at deltaT 1e-3. Past
+/// close packing the stress derivative is 1e15 Pa beside 1e2 in the loose cells and BiCGStab
+/// cannot solve the equation in double precision. The run must stay sane (no NaN, no parcel
+/// lost) and say what to change; such steps get the gravity flux only. Before, the stress flux
+/// of the unsolved alpha (1e15 times unbalanced differences) threw a parcel into 10 000 tet
+/// crossings in one move and the run stopped with a tracking error.
+#[test]
+fn the_stiff_implicit_bed_warns_and_keeps_its_parcels() {
+    let d = tempfile::tempdir().unwrap();
+    let c = d.path().join("bed");
+    tutorial_copy_with(&c, "0.2", "200", |t| implicit_bed(t, "1.0e-7"));
+    bin(&c, &["blockMesh"]);
+    let log = bin(&c, &["run", "-threads", "1"]);
+    assert!(
+        log.contains("did not converge") && log.contains("raise eps"),
+        "no warning:\n{log}"
+    );
+    let (mesh, _) = mppic_common::engine(&c);
+    let cl = rarefoam::foam::cloud_io::Cloud::read(
+        &c.join("0.2"),
+        "kinematicCloud",
+        Some((&mesh.mesh, &mesh.geom.cell_centres)),
+    )
+    .unwrap();
+    assert!(cl.len() > 9000, "{} parcels left", cl.len());
+    assert!(
+        cl.positions.iter().all(|p| p.iter().all(|x| x.is_finite())),
+        "non-finite position"
+    );
+    let a = mppic_common::internal_field(&c.join("0.2/alpha.kinematicCloud"));
+    assert!(a.iter().all(|x| x.is_finite()), "non-finite alpha");
+}
+
+/// Runs the bed case `c` (a copy of tutorials/lunarPSI/axisymmetricBed) to 0.6 s in steps of
+/// `dt` and checks the facts of test (c).
+fn settle_axisymmetric_bed(c: &std::path::Path, dt: f64) {
+    let c = c.to_path_buf();
     bin(&c, &["blockMesh"]);
     let case = rarefoam::foam::case::Case::open(&c).unwrap();
     let mesh = Arc::new(rarefoam::scene::read_mesh(&case).unwrap());
@@ -674,20 +766,20 @@ fn an_axisymmetric_bed_falls_and_packs_uniformly_in_r() {
             .map(|i| c.parcels.n_particle[i] * mesh.radial_weight(c.parcels.tet[i].cell as usize))
             .sum()
     };
-    let dt = 1e-3;
+    let (n, every) = ((0.6 / dt).round() as u64, (0.01 / dt).round() as u64);
     let mut g0 = 0.0;
     let mut max_alpha = 0.0f64;
-    for s in 1..=600u64 {
+    for s in 1..=n {
         let mut cx = ctx(s, dt);
         cx.seed = 1;
         cloud.advance(&cx).unwrap();
         if s == 1 {
             g0 = grains(&cloud);
         }
-        if s % 10 == 0 {
+        if s % every == 0 {
             let (a, _, _, _) = rarefoam::solid::io::cell_fields(&cloud);
             max_alpha = a.iter().fold(max_alpha, |m, &x| m.max(x));
-            if s == 100 {
+            if s == 10 * every {
                 let (l, _, _) = bed_layers(&a, &v);
                 let top = front(&l, 0.15);
                 let exact = 0.3 - 0.5 * 9.8 * 0.1 * 0.1;

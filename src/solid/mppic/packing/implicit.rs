@@ -6,7 +6,8 @@
 //! 3. Solve `(alpha - alpha*)/dt - div((dt tau'/rho)_f grad alpha) + div(phi_G alpha) = 0`
 //!    (finite volumes: linear face interpolation, orthogonal Laplacian `|S_f| / |d . n|`, the
 //!    convective face value linear, zero-gradient boundaries; BiCGStab with a Jacobi
-//!    preconditioner to a relative residual of 1e-10).
+//!    preconditioner to a relative residual of 1e-10; a step where it fails keeps alpha* and
+//!    its correction is the gravity flux only, with a warning).
 //! 4. Correction flux `phi_c = (face flux of the solved operator) / alpha_f`.
 //! 5. With `applyLimiting`: `phi = (u_mean)_f . S_f` (zero on boundary faces); take phi_G out of
 //!    phi_c; per face keep phi_c if `phi phi_c < 0`, else `max(phi_c - phi, 0)` for `phi_c > 0`
@@ -251,14 +252,22 @@ impl Implicit {
         };
         let mut alpha = alpha0.clone();
         self.iterations = bicgstab(&apply, &diag, &b, &mut alpha, 1e-10, 1000);
-        if self.iterations >= 1000 || alpha.iter().any(|a| !a.is_finite()) {
-            // Not converged (a volume fraction at or above 1 makes the stress derivative
-            // meaningless): keep alpha*, so the correction is the gravity flux only.
+        let gravity_only = self.iterations >= 1000 || alpha.iter().any(|a| !a.is_finite());
+        if gravity_only {
+            // Not converged: BiCGStab stalls or diverges when the stress derivative spans many
+            // decades (a cell at or past close packing: Harris-Crighton's eps (1 - alpha) branch
+            // gives 1e15 Pa with eps 1e-7 beside 1e2 in the loose cells, and the residual cannot
+            // reach 1e-10 of |b| in double precision). Keep alpha*, and the correction is the
+            // gravity flux only: the stress flux of an unsolved alpha (huge coefficients times
+            // unbalanced differences) would throw parcels at any speed.
             if !self.warned_solver {
                 eprintln!(
                     "warning: MPPIC implicit packing: the volume-fraction equation did not \
-                     converge ({} iterations); the step keeps alpha unchanged. Reduce deltaT or \
-                     start below close packing",
+                     converge ({} BiCGStab iterations); such steps keep alpha unchanged and \
+                     their correction is the gravity flux only (no packing). The packing stress \
+                     derivative is too stiff for the solver: raise eps of the particle stress \
+                     model (MPPICFoam's tutorials use 1e-2 with implicit packing), reduce \
+                     deltaT, or start below close packing",
                     self.iterations
                 );
                 self.warned_solver = true;
@@ -270,6 +279,10 @@ impl Implicit {
         self.phi_c.clear();
         self.phi_c.resize(nf, 0.0);
         for f in 0..nf {
+            if gravity_only {
+                self.phi_c[f] = phi_g[f];
+                continue;
+            }
             let o = m.owner[f] as usize;
             let (af, flux) = if f < nif {
                 let n = m.neighbour[f] as usize;
@@ -295,14 +308,7 @@ impl Implicit {
                 } else {
                     0.0
                 };
-                let mut c = self.phi_c[f] - phi_g[f];
-                if phi * c < 0.0 {
-                } else if c > 0.0 {
-                    c = (c - phi).max(0.0);
-                } else {
-                    c = (c - phi).min(0.0);
-                }
-                self.phi_c[f] = c + phi_g[f];
+                self.phi_c[f] = limit(self.phi_c[f] - phi_g[f], phi) + phi_g[f];
             }
         }
         self.alpha.clear();
@@ -363,6 +369,22 @@ impl Implicit {
                 };
                 *o = uc + n * ((1.0 - b0) * (phi_c[t.face as usize] / smag_flux - uc.dot(&n)));
             });
+    }
+}
+
+/// OpenFOAM's limiter of the correction flux `c` (gravity taken out) against the face flux of
+/// the mean parcel velocity `phi`: `neg(c phi) c + pos0(c phi) (pos(c) max(c - phi, 0) + neg(c)
+/// min(c - phi, 0))`, with OpenFOAM's `pos(0) = neg(0) = 0`: a correction opposing the mean flow is
+/// kept, one along it loses the mean flux, and a zero correction stays zero.
+fn limit(c: f64, phi: f64) -> f64 {
+    if c * phi < 0.0 {
+        c
+    } else if c > 0.0 {
+        (c - phi).max(0.0)
+    } else if c < 0.0 {
+        (c - phi).min(0.0)
+    } else {
+        0.0
     }
 }
 
@@ -435,4 +457,26 @@ fn bicgstab(
         }
     }
     max_iter
+}
+
+#[cfg(test)]
+mod tests {
+    use super::limit;
+
+    /// The limiter's cases, OpenFOAM's `pos`/`neg` (both 0 at 0). A zero correction stays zero:
+    /// it used to become `min(-phi, 0)`, a flux against a positive mean flow made from nothing
+    /// (every face of a gravity-only step, whose correction without gravity is exactly 0).
+    #[test]
+    fn the_limiter_follows_openfoam() {
+        assert_eq!(limit(0.0, 1.0), 0.0);
+        assert_eq!(limit(0.0, -1.0), 0.0);
+        assert_eq!(limit(2.0, -1.0), 2.0);
+        assert_eq!(limit(-2.0, 1.0), -2.0);
+        assert_eq!(limit(2.0, 0.5), 1.5);
+        assert_eq!(limit(2.0, 3.0), 0.0);
+        assert_eq!(limit(-2.0, -0.5), -1.5);
+        assert_eq!(limit(-2.0, -3.0), 0.0);
+        assert_eq!(limit(2.0, 0.0), 2.0);
+        assert_eq!(limit(-2.0, 0.0), -2.0);
+    }
 }
