@@ -64,6 +64,10 @@ fn implicit_packing_gets_the_gravity_flux_from_constant_g() {
         !log.contains("applyGravity is on but"),
         "the implicit model ran without gravity:\n{log}"
     );
+    assert!(
+        log.contains("the packing correction carries gravity (0 0 -9.8) m/s2"),
+        "the log does not say where gravity acts:\n{log}"
+    );
     let a = internal_field(&c.join("0.02/alpha.kinematicCloud"));
     assert!(a.iter().all(|x| x.is_finite() && *x <= 1.0), "alpha {a:?}");
     let (mesh, _) = engine(&c);

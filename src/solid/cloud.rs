@@ -1482,10 +1482,10 @@ impl Phase for SolidCloud {
                 col.e
             ));
         }
-        out.push(format!(
-            "  MPPIC: {}",
-            if self.mppic.is_some() { "on" } else { "off" }
-        ));
+        match &self.mppic {
+            Some(m) => out.extend(m.report().into_iter().map(|l| format!("  {l}"))),
+            None => out.push("  MPPIC: off".into()),
+        }
         if let Some(d) = &c.drag {
             out.push(format!(
                 "  free-molecular drag and heat (Gallis et al. 2001): specular fraction {}, \

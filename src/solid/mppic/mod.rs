@@ -307,6 +307,13 @@ impl Mppic {
         let mut v = vec![format!("MPPIC: averagingMethod {}", self.averaging.name())];
         if let Some(p) = &self.packing {
             v.push(format!("MPPIC: packingModel {}", p.describe()));
+            if let (true, Some((g, _))) = (self.packing_applies_gravity(), self.gravity) {
+                v.push(format!(
+                    "MPPIC: applyGravity: the packing correction carries gravity ({} {} {}) m/s2 \
+                     (constant/g)",
+                    g.x, g.y, g.z
+                ));
+            }
         }
         if let Some(d) = &self.damping {
             v.push(format!(
