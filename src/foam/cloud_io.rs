@@ -206,7 +206,6 @@ impl Cloud {
             }
         } else {
             use rayon::prelude::*;
-            use std::fmt::Write as _;
             const CHUNK: usize = 8192;
             let parts: Vec<String> = self
                 .positions
@@ -221,7 +220,9 @@ impl Cloud {
                         push_scalar(&mut t, x.y, p);
                         t.push(' ');
                         push_scalar(&mut t, x.z, p);
-                        let _ = writeln!(t, ") {c}");
+                        t.push_str(") ");
+                        super::field_io::push_label(&mut t, *c);
+                        t.push('\n');
                     }
                     t
                 })
@@ -565,8 +566,9 @@ fn write_label_list(out: &mut Vec<u8>, v: &[i64], opts: &WriteOptions) {
         s.push_str(&format!("{len}({})", parts.join(" ")));
     } else {
         s.push_str(&format!("\n{len}\n(\n"));
+        s.reserve(v.len() * 8);
         for x in v {
-            s.push_str(&x.to_string());
+            super::field_io::push_label(&mut s, *x);
             s.push('\n');
         }
         s.push_str(")\n");

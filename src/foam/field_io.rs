@@ -470,6 +470,9 @@ pub fn push_scalar(out: &mut String, x: f64, precision: usize) {
         out.push_str(&fmt_scalar(x, p));
         return;
     }
+    if push_scalar_fast(out, x, p) {
+        return;
+    }
     let start = out.len();
     let _ = write!(out, "{:.*e}", p - 1, x);
     let epos = start + out[start..].find('e').expect("exponent in {:e} output");
@@ -527,6 +530,221 @@ pub fn push_scalar(out: &mut String, x: f64, precision: usize) {
         }
     }
 }
+
+/// `push_scalar` by floating-point scaling: z = |x| 10^k with k = p - 1 - E (E the decimal
+/// exponent of `x`) lies in [10^(p-1), 10^p) and its nearest integer holds the p significant
+/// digits. y = fl(|x| 10^k) is formed with n multiplications or divisions by exact powers of ten
+/// (10^j, j <= 22), each correctly rounded, so |y - z| <= 1.01 n 2^-53 z. Where the fraction of
+/// y is farther than that from one half, round(y) = round(z): the digits are exactly those of the
+/// correctly rounded `{:.*e}`. Near a tie, near a decade boundary, for subnormals and for p > 15
+/// this returns false (nothing appended) and the caller formats exactly.
+fn push_scalar_fast(out: &mut String, x: f64, p: usize) -> bool {
+    if p > 15 || !x.is_normal() {
+        return false;
+    }
+    let a = x.abs();
+    let lo = POW10F[p - 1];
+    let hi = POW10F[p];
+    // Binary exponent times log10(2): E or E - 1.
+    let bexp = ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let mut e = floor_log10_pow2(bexp);
+    let mut tries = 0;
+    let (y, err) = loop {
+        let (y, n) = scale10(a, p as i32 - 1 - e);
+        let err = (f64::from(n) + 0.5) * 1.12e-16 * hi;
+        if y < lo + err && y >= lo - err || y >= hi - err && y < hi + err || err > 0.25 {
+            return false;
+        }
+        tries += 1;
+        if y < lo {
+            e -= 1;
+        } else if y >= hi {
+            e += 1;
+        } else {
+            break (y, err);
+        }
+        if tries > 2 {
+            return false;
+        }
+    };
+    // 0 < y < 10^15: truncation is the floor, and y - floor(y) is exact.
+    let fl = y as u64;
+    let frac = y - fl as f64;
+    if (frac - 0.5).abs() <= err {
+        return false;
+    }
+    let mut q = fl + u64::from(frac > 0.5);
+    if q == POW10[p] {
+        // 99..9 rounded up: one decade higher.
+        q = POW10[p - 1];
+        e += 1;
+    }
+    let mut n = p;
+    while q % 10 == 0 {
+        q /= 10;
+        n -= 1;
+    }
+    // The significant digits, most significant first, then '0's. The copies below are all of
+    // fixed size (16 bytes) with the length advanced by the digits used: variable-length
+    // copies are memcpy calls, as costly as the rest of the formatting.
+    let mut digits = [b'0'; 32];
+    let mut v = q;
+    let mut j = n;
+    while v >= 100 {
+        let r = (v % 100) as usize * 2;
+        v /= 100;
+        j -= 2;
+        digits[j..j + 2].copy_from_slice(&DIGIT_PAIRS[r..r + 2]);
+    }
+    if v >= 10 {
+        let r = v as usize * 2;
+        digits[j - 2..j].copy_from_slice(&DIGIT_PAIRS[r..r + 2]);
+    } else {
+        digits[j - 1] = b'0' + v as u8;
+    }
+    let mut b = [b'0'; 48];
+    let mut len = usize::from(x < 0.0);
+    b[0] = b'-';
+    if e < -4 || e >= p as i32 {
+        b[len] = digits[0];
+        len += 1;
+        if n > 1 {
+            b[len] = b'.';
+            b[len + 1..len + 17].copy_from_slice(&digits[1..17]);
+            len += n;
+        }
+        b[len] = b'e';
+        b[len + 1] = if e < 0 { b'-' } else { b'+' };
+        len += 2;
+        let a = e.unsigned_abs();
+        if a >= 100 {
+            b[len] = b'0' + (a / 100) as u8;
+            len += 1;
+        }
+        b[len] = b'0' + (a / 10 % 10) as u8;
+        b[len + 1] = b'0' + (a % 10) as u8;
+        len += 2;
+    } else if e >= 0 {
+        // int <= p <= 15 digits before the point.
+        let int = e as usize + 1;
+        b[len..len + 16].copy_from_slice(&digits[..16]);
+        if n <= int {
+            // digits[n..] are '0': the integer's trailing zeros.
+            len += int;
+        } else {
+            b[len + int] = b'.';
+            b[len + int + 1..len + int + 17].copy_from_slice(&digits[int..int + 16]);
+            len += n + 1;
+        }
+    } else {
+        // "0." then -e - 1 zeros (b is pre-filled with '0'), then the digits.
+        b[len] = b'0';
+        b[len + 1] = b'.';
+        len += 2 + (-e - 1) as usize;
+        b[len..len + 16].copy_from_slice(&digits[..16]);
+        len += n;
+    }
+    append_ascii(out, &b, len);
+    true
+}
+
+/// Append the first `len` bytes of `b` (ASCII) with one fixed-size copy of all of `b`.
+fn append_ascii<const N: usize>(out: &mut String, b: &[u8; N], len: usize) {
+    assert!(len <= N);
+    debug_assert!(b.is_ascii());
+    // SAFETY: the reserve makes room for all N bytes past the current length; `b` holds only
+    // ASCII (valid UTF-8, so the String stays valid), and `len` <= N of them become part of it.
+    unsafe {
+        let v = out.as_mut_vec();
+        v.reserve(N);
+        let at = v.len();
+        std::ptr::copy_nonoverlapping(b.as_ptr(), v.as_mut_ptr().add(at), N);
+        v.set_len(at + len);
+    }
+}
+
+/// Append the decimal form of a label (the same text as `x.to_string()`, without its
+/// allocation).
+pub(crate) fn push_label(out: &mut String, x: i64) {
+    let mut b = [b'0'; 20];
+    let mut j = b.len();
+    let mut v = x.unsigned_abs();
+    while v >= 100 {
+        let r = (v % 100) as usize * 2;
+        v /= 100;
+        j -= 2;
+        b[j..j + 2].copy_from_slice(&DIGIT_PAIRS[r..r + 2]);
+    }
+    if v >= 10 {
+        let r = v as usize * 2;
+        j -= 2;
+        b[j..j + 2].copy_from_slice(&DIGIT_PAIRS[r..r + 2]);
+    } else {
+        j -= 1;
+        b[j] = b'0' + v as u8;
+    }
+    if x < 0 {
+        j -= 1;
+        b[j] = b'-';
+    }
+    // Right-aligned in `b`: moved to the front for the fixed-size append.
+    b.copy_within(j.., 0);
+    append_ascii(out, &b, 20 - j);
+}
+
+/// floor(b log10(2)) for |b| <= 1650 (the integer form of Ryu's log10Pow2).
+fn floor_log10_pow2(b: i32) -> i32 {
+    (b * 78913) >> 18
+}
+
+/// "00" .. "99".
+const DIGIT_PAIRS: [u8; 200] = {
+    let mut t = [0u8; 200];
+    let mut i = 0;
+    while i < 100 {
+        t[2 * i] = b'0' + (i / 10) as u8;
+        t[2 * i + 1] = b'0' + (i % 10) as u8;
+        i += 1;
+    }
+    t
+};
+
+/// fl(a 10^k) by steps of exact powers of ten, and the number of (correctly rounded) steps.
+fn scale10(mut y: f64, mut k: i32) -> (f64, u32) {
+    let mut n = 1;
+    while k > 22 {
+        y *= 1e22;
+        k -= 22;
+        n += 1;
+    }
+    while k < -22 {
+        y /= 1e22;
+        k += 22;
+        n += 1;
+    }
+    if k >= 0 {
+        y *= POW10F[k as usize];
+    } else {
+        y /= POW10F[(-k) as usize];
+    }
+    (y, n)
+}
+
+/// 10^j, exact in f64 for j <= 22.
+const POW10F: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+const POW10: [u64; 20] = {
+    let mut t = [1u64; 20];
+    let mut i = 1;
+    while i < 20 {
+        t[i] = t[i - 1] * 10;
+        i += 1;
+    }
+    t
+};
 
 /// Append one element (`x` or `(x y z)`) in ascii.
 fn push_element(out: &mut String, e: &[f64], precision: usize) {
@@ -1066,6 +1284,105 @@ mod tests {
         assert!(
             e.contains("no entry for patch 'front'") && e.contains("lowerWall, front"),
             "{e}"
+        );
+    }
+
+    #[test]
+    fn push_label_is_to_string() {
+        let mut vals = vec![0i64, 1, -1, 9, 10, 99, 100, 101, i64::MAX, i64::MIN, -1000];
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..10000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            vals.push(x as i64);
+            vals.push((x % 100_000) as i64 - 50_000);
+        }
+        for v in vals {
+            let mut s = String::from("x");
+            push_label(&mut s, v);
+            assert_eq!(&s[1..], v.to_string());
+        }
+    }
+
+    #[test]
+    fn floor_log10_pow2_is_exact() {
+        for b in -1100..=1100 {
+            let f = (f64::from(b) * std::f64::consts::LOG10_2).floor() as i32;
+            assert_eq!(floor_log10_pow2(b), f, "2^{b}");
+        }
+    }
+
+    #[test]
+    fn push_scalar_fast_path_at_rounding_midpoints() {
+        // Decimal midpoints of every precision (p + 1 digits ending in 5) and their neighbouring
+        // doubles: the shortest-digit fast path must hand these over or round them exactly.
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut fast = 0usize;
+        let mut total = 0usize;
+        for _ in 0..20000 {
+            for p in 1..=16usize {
+                let r = next();
+                let mant = (r % 10u64.pow(p as u32)).max(1) * 10 + 5;
+                let e = (next() % 60) as i32 - 30;
+                let v: f64 = format!("{mant}e{e}").parse().unwrap();
+                let ulp = f64::from_bits(v.to_bits() + 1) - v;
+                for w in [
+                    v,
+                    f64::from_bits(v.to_bits() + 1),
+                    f64::from_bits(v.to_bits() - 1),
+                    -v,
+                    v + 3.0 * ulp,
+                ] {
+                    for q in [p, p.saturating_sub(1).max(1), (p + 1).min(15)] {
+                        let mut s = String::new();
+                        total += 1;
+                        if push_scalar_fast(&mut s, w, q) {
+                            fast += 1;
+                            assert_eq!(s, fmt_scalar(w, q), "{w:e} at precision {q}");
+                        }
+                        let mut t = String::new();
+                        push_scalar(&mut t, w, q);
+                        assert_eq!(t, fmt_scalar(w, q), "{w:e} at precision {q}");
+                    }
+                }
+            }
+        }
+        assert!(fast > total / 4, "fast path taken {fast} of {total}");
+        // Random bit patterns and decimal-looking values: the fast path is taken and exact.
+        let (mut fast10, mut slow10) = (0usize, 0usize);
+        for _ in 0..200000 {
+            let r = next();
+            let v = f64::from_bits(r);
+            let d = (r % 100_000_000) as f64 * 1e-9 - 0.05;
+            for w in [v, d, d * 1e5, 1.0 / (1.0 + (r >> 11) as f64)] {
+                if !w.is_finite() {
+                    continue;
+                }
+                for q in [1, 2, 6, 10, 15] {
+                    let mut s = String::new();
+                    if push_scalar_fast(&mut s, w, q) {
+                        assert_eq!(s, fmt_scalar(w, q), "{w:e} at precision {q}");
+                        if q == 10 && w.is_normal() {
+                            fast10 += 1;
+                        }
+                    } else if q == 10 && w.is_normal() {
+                        slow10 += 1;
+                    }
+                }
+            }
+        }
+        // writePrecision 10 (the tutorials'): nearly every value takes the fast path.
+        assert!(
+            slow10 * 1000 < fast10,
+            "slow path {slow10} of {}",
+            fast10 + slow10
         );
     }
 
