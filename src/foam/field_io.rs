@@ -548,25 +548,18 @@ fn push_scalar_fast(out: &mut String, x: f64, p: usize) -> bool {
     // Binary exponent times log10(2): E or E - 1.
     let bexp = ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023;
     let mut e = floor_log10_pow2(bexp);
-    let mut tries = 0;
-    let (y, err) = loop {
-        let (y, n) = scale10(a, p as i32 - 1 - e);
-        let err = (f64::from(n) + 0.5) * 1.12e-16 * hi;
-        if y < lo + err && y >= lo - err || y >= hi - err && y < hi + err || err > 0.25 {
-            return false;
-        }
-        tries += 1;
-        if y < lo {
-            e -= 1;
-        } else if y >= hi {
-            e += 1;
-        } else {
-            break (y, err);
-        }
-        if tries > 2 {
-            return false;
-        }
-    };
+    // E is e or e + 1: one division by ten more (one more rounding) in the second case.
+    let (mut y, mut n) = scale10(a, p as i32 - 1 - e);
+    if y >= hi {
+        y /= 10.0;
+        n += 1;
+        e += 1;
+    }
+    let err = (f64::from(n) + 0.5) * 1.12e-16 * hi;
+    // Near either decade boundary the decade itself is uncertain.
+    if y < lo + err || y >= hi - err || err > 0.25 {
+        return false;
+    }
     // 0 < y < 10^15: truncation is the floor, and y - floor(y) is exact.
     let fl = y as u64;
     let frac = y - fl as f64;
