@@ -573,7 +573,7 @@ fn push_scalar_fast(out: &mut String, x: f64, p: usize) -> bool {
         e += 1;
     }
     let mut n = p;
-    while q % 10 == 0 {
+    while q.is_multiple_of(10) {
         q /= 10;
         n -= 1;
     }
