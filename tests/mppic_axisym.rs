@@ -199,8 +199,8 @@ fn dual_averaging_of_a_uniform_axisymmetric_bed_is_uniform() {
             let st = avg.stencil(&tm, &x, &tet);
             avg.scatter(&tm, &st, [g, 0.0], &mut dep);
             // This cell's parcels' sums of g b and (g b)^2 per slot (every face here has 4
-            // points: the stencil's `pts`, `wp`).
-            assert_eq!(st.n_pts, 4);
+            // points: the stencil's `pts`, `w[1..]`).
+            assert!(!st.long_face());
             let mut add = |slot: usize, gb: f64| {
                 let e = local.entry(slot).or_insert((0.0, 0.0));
                 e.0 += gb;
@@ -208,7 +208,7 @@ fn dual_averaging_of_a_uniform_axisymmetric_bed_is_uniform() {
             };
             add(c, g * st.w[0]);
             for j in 0..4 {
-                add(tm.n_cells() + st.pts[j] as usize, g * st.wp[j]);
+                add(tm.n_cells() + st.pts[j] as usize, g * st.w[1 + j]);
             }
             k += 1;
         }

@@ -594,12 +594,9 @@ fn cell_only_tracking_states_give_the_same_stencil() {
         let t = mesh.locate(&c.position[i]).unwrap();
         let a = d.stencil(&mesh, &c.position[i], &t);
         let b = d.stencil(&mesh, &c.position[i], &Tet::in_cell(t.cell));
-        assert_eq!(
-            (a.cell, a.face, a.a, a.b),
-            (b.cell, b.face, b.a, b.b),
-            "parcel {i}"
-        );
-        for k in 0..4 {
+        assert_eq!((a.cell, a.tet, a.pts), (b.cell, b.tet, b.pts), "parcel {i}");
+        assert_eq!(d.face_edge(&a), d.face_edge(&b), "parcel {i}");
+        for k in 0..5 {
             assert!((a.w[k] - b.w[k]).abs() < 1e-12);
         }
     }

@@ -1177,6 +1177,8 @@ impl SolidCloud {
             if m.decide_regime(&self.mesh, &Self::view(&self.parcels)) {
                 self.parcels
                     .sort_by_cell(self.mesh.n_cells(), &mut self.scratch);
+                // The stencil hints follow the parcels (else nearly every tet search misses).
+                m.parcels_permuted(&self.scratch.order);
             }
         }
         self.mppic_step(ctx)?;
@@ -1186,6 +1188,9 @@ impl SolidCloud {
             let clock = Instant::now();
             let n_cells = self.mesh.n_cells();
             self.parcels.sort_by_cell(n_cells, &mut self.scratch);
+            if let Some(m) = self.mppic.as_mut() {
+                m.parcels_permuted(&self.scratch.order);
+            }
             let w = self.parcels.n_particle.first().copied().unwrap_or(1.0);
             let p = &mut self.parcels;
             // [mppic hook] with the regime switch, only cells in the stochastic regime collide.

@@ -206,6 +206,7 @@ impl Column {
         };
         if self.sort_by_cell && m.acts() {
             self.sort(mesh);
+            m.parcels_permuted(&self.order);
         }
         let dt = self.dt;
         if m.damping.is_some() {

@@ -134,6 +134,10 @@ pub struct Averages {
     pub parcel_grains: Vec<f64>,
     /// Per slot (alpha, u_x, u_y, u_z, radius): one gather reads the mean velocity and the radius.
     au_r: Vec<[f64; 5]>,
+    /// Per parcel: its tet (`Stencil::tet`) in the last update, the hint of the next one
+    /// (`Dual::stencil_hint`); permuted with the parcels by [`Mppic::parcels_permuted`].
+    hint: Vec<u32>,
+    hint_tmp: Vec<u32>,
     /// Per-parcel scratch.
     scratch: Vec<[f64; 3]>,
     sums7: Vec<[f64; 7]>,
@@ -360,6 +364,21 @@ impl Mppic {
             Some(r) => r.read_state(d),
             None => Ok(()),
         }
+    }
+
+    /// The parcels were reordered (the sort by cell): parcel `k` is the former parcel `order[k]`.
+    /// Only the stencil hints follow them (the averages are recomputed before they are read);
+    /// without this call the hints of a sorted cloud belong to other parcels and nearly all miss
+    /// (the tet search then runs for every parcel).
+    pub fn parcels_permuted(&mut self, order: &[u32]) {
+        let a = &mut self.avg;
+        a.hint_tmp.clear();
+        a.hint_tmp.extend(
+            order
+                .iter()
+                .map(|&k| a.hint.get(k as usize).copied().unwrap_or(u32::MAX)),
+        );
+        std::mem::swap(&mut a.hint, &mut a.hint_tmp);
     }
 
     /// Recompute every average from the parcels (OpenFOAM's `updateAverages`).
@@ -612,6 +631,10 @@ pub fn parcel_volume(d: f64) -> f64 {
 /// (pi/6)^(2/3).
 const PI6_23: f64 = 0.649_629_514_953_459;
 
+/// How many parcels ahead a pass asks the cache for the tables it will read
+/// ([`Averaging::prefetch_hint`]).
+pub(crate) const PREFETCH_AHEAD: usize = 4;
+
 /// Minimum parcels per rayon task.
 pub(crate) const MIN_LEN: usize = 2048;
 
@@ -625,13 +648,15 @@ fn update_averages(
     let n = p.len();
     let ns = method.n_slots();
     a.stencil.resize(n, Stencil::default());
-    a.stencil
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(MIN_LEN)
-        // The stencil at the same index of the previous update is a hint (checked: a tet of the
-        // parcel's cell that holds it well inside; `Dual::stencil_hint`): the same stencil.
-        .for_each(|(i, s)| *s = method.stencil_hint(mesh, &p.position[i], &p.tet[i], s));
+    a.hint.resize(n, u32::MAX);
+    // The parcel's tet of the previous update is a hint (checked: a tet of the parcel's cell
+    // that holds it well inside; `Dual::stencil_hint`): the same stencil.
+    let stencil = |i: usize, hint: &[u32]| {
+        if let Some(&h) = hint.get(i + PREFETCH_AHEAD) {
+            method.prefetch_hint(h);
+        }
+        method.stencil_hint(mesh, &p.position[i], &p.tet[i], hint[i])
+    };
 
     // Volume, mass, density and momentum, and the cell volume fraction.
     reset(&mut a.sums7, ns);
@@ -639,7 +664,7 @@ fn update_averages(
     a.cell_alpha.resize(mesh.n_cells(), 0.0);
     a.parcel_mass.resize(n, 0.0);
     a.parcel_grains.resize(n, 0.0);
-    for i in 0..n {
+    let deposit = |i: usize, s: &Stencil, a: &mut Averages| {
         let v = parcel_volume(p.d[i]);
         let w = p.grains(mesh, i);
         let nv = w * v;
@@ -649,7 +674,7 @@ fn update_averages(
         let u = p.velocity[i];
         method.scatter(
             mesh,
-            &a.stencil[i],
+            s,
             // The last: the radius weight N V^(2/3), V^(2/3) = (pi/6)^(2/3) d^2.
             [
                 nv,
@@ -663,6 +688,29 @@ fn update_averages(
             &mut a.sums7,
         );
         a.cell_alpha[p.tet[i].cell as usize] += nv;
+    };
+    if rayon::current_num_threads() == 1 {
+        // One thread: stencil and deposit in one pass (the stencil is not read back); the same
+        // stencils and the same deposits in the same order as the two passes below.
+        for i in 0..n {
+            let s = stencil(i, &a.hint);
+            a.hint[i] = s.tet;
+            deposit(i, &s, a);
+            a.stencil[i] = s;
+        }
+    } else {
+        let hint = &a.hint;
+        a.stencil
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, s)| *s = stencil(i, hint));
+        let stencils = std::mem::take(&mut a.stencil);
+        for (i, s) in stencils.iter().enumerate() {
+            a.hint[i] = s.tet;
+            deposit(i, s, a);
+        }
+        a.stencil = stencils;
     }
     let mut max_alpha = 0.0f64;
     let vols = mesh

@@ -45,8 +45,11 @@ pub struct Dual {
     /// matrix-vector product (the tet search and the weights were 35 % of a step before).
     inv: Vec<Matrix3<f64>>,
     degenerate: Vec<bool>,
-    /// Per tet: its face and edge points (face, a, b).
-    tet_fab: Vec<[u32; 3]>,
+    /// Per tet: its face, its edge points a and b, and `n | pt << 16` (n the face's number of
+    /// points, pt the place of a in the face, b the next): one load gives what a stencil needs.
+    tet_info: Vec<[u32; 4]>,
+    /// Per mesh face of at most 4 points: its points (a triangle padded with its first point).
+    face_pts: Vec<[u32; 4]>,
     /// The 2-D axisymmetric mode: weights and gradients are those of the meridional plane
     /// through the cell centres (see [`Dual::meridional_measures`]).
     axi: bool,
@@ -107,7 +110,19 @@ impl Dual {
         let mut ray = Vec::with_capacity(n_slots);
         let mut inv = Vec::new();
         let mut degenerate = Vec::new();
-        let mut tet_fab = Vec::new();
+        let mut tet_info = Vec::new();
+        let face_pts = (0..mesh.mesh.faces.len())
+            .map(|f| {
+                let fp = mesh.mesh.faces.get(f);
+                let mut p = [0u32; 4];
+                if fp.len() <= 4 {
+                    for j in 0..4 {
+                        p[j] = fp[if j < fp.len() { j } else { 0 }];
+                    }
+                }
+                p
+            })
+            .collect();
         for c in 0..n_cells {
             let cc = g.cell_centres[c];
             for &f in mesh.cells.get(c) {
@@ -125,7 +140,8 @@ impl Dual {
                         pt,
                     };
                     let (_, e, ea, eb) = Self::edges(mesh, &t);
-                    tet_fab.push([f, ea, eb]);
+                    // (A face of 2^16 points or more: its stencil uses the face list anyway.)
+                    tet_info.push([f, ea, eb, n.min(0xffff) | pt.min(0xffff) << 16]);
                     match e.try_inverse() {
                         Some(m) => {
                             inv.push(m);
@@ -147,7 +163,8 @@ impl Dual {
             ray,
             inv,
             degenerate,
-            tet_fab,
+            tet_info,
+            face_pts,
             axi,
         }
     }
@@ -324,12 +341,11 @@ impl Dual {
                 (t, id, self.bary(id, &d))
             }
         };
-        let (a, b) = edge(mesh, &t);
-        Self::build(mesh, t.cell, t.face, a, b, id, w)
+        self.build(t.cell, id, w)
     }
 
-    /// [`Dual::stencil`], trying first the tet of `hint` (the stencil at the same index in the
-    /// previous update, whatever parcel it was): when the tracker left only the cell, the hint's
+    /// [`Dual::stencil`], trying first tet `hint` (the parcel's tet in the previous update,
+    /// `Averages::hint`; any value is safe): when the tracker left only the cell, the hint's
     /// tet is one of that cell's and the point is inside it by a margin (every weight above
     /// [`HINT_MARGIN`]), that tet is the one the search finds: the ray test picks its face (the
     /// point is well inside the face's pyramid) and no other tet of the face holds the point.
@@ -337,8 +353,8 @@ impl Dual {
     /// packing correction moves a parcel a small fraction of a cell, so the update after it
     /// mostly hits; a miss costs one matrix-vector product.
     #[inline]
-    pub fn stencil_hint(&self, mesh: &TrackMesh, x: &Vec3, t: &Tet, hint: &Stencil) -> Stencil {
-        let id = hint.tet as usize;
+    pub fn stencil_hint(&self, mesh: &TrackMesh, x: &Vec3, t: &Tet, hint: u32) -> Stencil {
+        let id = hint as usize;
         if !t.is_resolved() && id < self.inv.len() && !self.degenerate[id] {
             let c = t.cell as usize;
             let o = mesh.cells.offsets[c];
@@ -352,54 +368,80 @@ impl Dual {
             };
             if id >= first && id < end {
                 let d = self.offset(mesh, x, t.cell);
-                let w = self.bary(hint.tet, &d);
+                let w = self.bary(hint, &d);
                 if w.iter().all(|&x| x > HINT_MARGIN) {
-                    let [f, a, b] = self.tet_fab[id];
-                    return Self::build(mesh, t.cell, f, a, b, hint.tet, w);
+                    return self.build(t.cell, hint, w);
                 }
             }
         }
         self.stencil(mesh, x, t)
     }
 
-    /// The stencil of a parcel with weights `w` in tet `id` (cell, face, edge points a, b).
+    /// The stencil of a parcel with barycentric weights `b` (cell centre, face centre, a, b) in
+    /// tet `id` of `cell`. For a face of at most 4 points, point j's weight is the face-centre
+    /// share `b[1] / n` plus the edge weight `b[2]` if it is the tet's point a (j = pt), `b[3]` if
+    /// it is point b (j = pt + 1 mod n): the sums `share + b[2] + 0` and `share + 0 + b[3]`
+    /// (`share + 0 + 0` for the others), in that order, as a point-by-point comparison with a and
+    /// b computes them (the same numbers, zeros' signs included), from the tables of
+    /// [`Dual::new`] (no face list read).
     #[inline]
-    fn build(
-        mesh: &TrackMesh,
-        cell: u32,
-        face: u32,
-        a: u32,
-        b: u32,
-        id: u32,
-        w: [f64; 4],
-    ) -> Stencil {
-        let mut st = Stencil {
-            cell,
-            face,
-            a,
-            b,
-            w,
-            pts: [0; 4],
-            wp: [0.0; 4],
-            n_pts: 0,
-            tet: id,
-        };
-        let fp = mesh.mesh.faces.get(face as usize);
-        let n = fp.len();
+    fn build(&self, cell: u32, id: u32, b: [f64; 4]) -> Stencil {
+        let [face, ea, eb, npt] = self.tet_info[id as usize];
+        let (n, pt) = (npt & 0xffff, npt >> 16);
         if n <= 4 {
-            let share = w[1] / n as f64;
+            let share = b[1] / n as f64;
+            let base = share + 0.0;
+            let mut w = [b[0], 0.0, 0.0, 0.0, 0.0];
             for j in 0..4 {
-                // Pad a triangle with its first point at zero weight.
-                let p = fp[if j < n { j } else { 0 }];
-                st.pts[j] = p;
-                if j < n {
-                    st.wp[j] =
-                        share + if p == a { w[2] } else { 0.0 } + if p == b { w[3] } else { 0.0 };
+                if (j as u32) < n {
+                    w[1 + j] = base;
                 }
             }
-            st.n_pts = n as u32;
+            let jb = if pt + 1 == n { 0 } else { pt + 1 };
+            w[1 + pt as usize] = (share + b[2]) + 0.0;
+            w[1 + jb as usize] = base + b[3];
+            Stencil {
+                cell,
+                tet: id,
+                pts: self.face_pts[face as usize],
+                w,
+            }
+        } else {
+            Stencil {
+                cell,
+                tet: id,
+                pts: [face, ea, eb, Stencil::LONG_FACE],
+                w: [b[0], b[1], b[2], b[3], 0.0],
+            }
         }
-        st
+    }
+
+    /// Ask the cache for tet `id`'s inverse (a hint, no effect on the results; nothing for an
+    /// id out of range). The passes over the parcels call it a few parcels ahead: the inverses
+    /// (72 bytes a tet) are read in a random order within each cell and missed the cache on
+    /// nearly every parcel (half the time of the stencil pass was that one load).
+    #[inline(always)]
+    pub fn prefetch_tet(&self, id: u32) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(m) = self.inv.get(id as usize) {
+            let p = m as *const Matrix3<f64> as *const i8;
+            // SAFETY: a prefetch never faults; `p` and `p + 64` are inside `self.inv` or one
+            // line past the 72-byte element at most (a prefetch of any address is allowed).
+            unsafe {
+                use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+                _mm_prefetch::<_MM_HINT_T0>(p);
+                _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(64));
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = id;
+    }
+
+    /// The tet's face and edge points (face, a, b) of a dual stencil.
+    #[inline]
+    pub fn face_edge(&self, s: &Stencil) -> (u32, u32, u32) {
+        let [f, a, b, _] = self.tet_info[s.tet as usize];
+        (f, a, b)
     }
 
     #[inline]
@@ -417,19 +459,19 @@ impl Dual {
             }
         };
         add(&mut data[s.cell as usize], s.w[0]);
-        if s.n_pts > 0 {
+        if !s.long_face() {
             for j in 0..4 {
-                add(&mut data[nc + s.pts[j] as usize], s.wp[j]);
+                add(&mut data[nc + s.pts[j] as usize], s.w[1 + j]);
             }
             return;
         }
-        let pts = mesh.mesh.faces.get(s.face as usize);
+        let pts = mesh.mesh.faces.get(s.pts[0] as usize);
         let wf = s.w[1] / pts.len() as f64;
         for &p in pts {
             add(&mut data[nc + p as usize], wf);
         }
-        add(&mut data[nc + s.a as usize], s.w[2]);
-        add(&mut data[nc + s.b as usize], s.w[3]);
+        add(&mut data[nc + s.pts[1] as usize], s.w[2]);
+        add(&mut data[nc + s.pts[2] as usize], s.w[3]);
     }
 
     /// Mean of the face's point values.
@@ -464,7 +506,7 @@ impl Dual {
         data: &[[f64; K]],
     ) -> [f64; K] {
         let nc = self.n_cells;
-        if s.n_pts > 0 {
+        if !s.long_face() {
             let c = &data[s.cell as usize];
             let mut r = [0.0; K];
             for k in 0..K {
@@ -473,15 +515,15 @@ impl Dual {
             for j in 0..4 {
                 let d = &data[nc + s.pts[j] as usize];
                 for k in 0..K {
-                    r[k] += s.wp[j] * d[k];
+                    r[k] += s.w[1 + j] * d[k];
                 }
             }
             return r;
         }
-        let fv = self.face_value(mesh, s.face, data);
+        let fv = self.face_value(mesh, s.pts[0], data);
         let c = &data[s.cell as usize];
-        let pa = &data[nc + s.a as usize];
-        let pb = &data[nc + s.b as usize];
+        let pa = &data[nc + s.pts[1] as usize];
+        let pb = &data[nc + s.pts[2] as usize];
         let mut r = [0.0; K];
         for k in 0..K {
             r[k] = s.w[0] * c[k] + s.w[1] * fv[k] + s.w[2] * pa[k] + s.w[3] * pb[k];
@@ -506,18 +548,20 @@ impl Dual {
             return (g, Vec3::zeros(), Vec3::zeros());
         }
         let nc = self.n_cells;
+        let [face, ea, eb, npt] = self.tet_info[s.tet as usize];
         // The face value (mean of the face's points): for a face of at most 4 points the stencil
         // holds them in the face's order.
         let (mut f0, mut f1) = (0.0, 0.0);
-        let n = if s.n_pts > 0 {
-            for &p in &s.pts[..s.n_pts as usize] {
+        let n = if !s.long_face() {
+            let n = (npt & 0xffff) as usize;
+            for &p in &s.pts[..n] {
                 let d = &data[nc + p as usize];
                 f0 += d[k0];
                 f1 += d[k1];
             }
-            s.n_pts as usize
+            n
         } else {
-            let pts = mesh.mesh.faces.get(s.face as usize);
+            let pts = mesh.mesh.faces.get(face as usize);
             for &p in pts {
                 let d = &data[nc + p as usize];
                 f0 += d[k0];
@@ -529,8 +573,8 @@ impl Dual {
         let (f0, f1) = (f0 * inv_n, f1 * inv_n);
         let inv = &self.inv[s.tet as usize];
         let c = &data[s.cell as usize];
-        let pa = &data[nc + s.a as usize];
-        let pb = &data[nc + s.b as usize];
+        let pa = &data[nc + ea as usize];
+        let pb = &data[nc + eb as usize];
         let d0 = Vec3::new(f0 - c[k0], pa[k0] - c[k0], pb[k0] - c[k0]);
         let d1 = Vec3::new(f1 - c[k1], pa[k1] - c[k1], pb[k1] - c[k1]);
         let it = inv.transpose();
@@ -562,11 +606,12 @@ impl Dual {
             return Vec3::zeros();
         }
         let inv = &self.inv[s.tet as usize];
+        let (face, a, b) = self.face_edge(s);
         let phi_c = data[s.cell as usize][k];
         let d = Vec3::new(
-            self.face_value(mesh, s.face, data)[k] - phi_c,
-            data[nc + s.a as usize][k] - phi_c,
-            data[nc + s.b as usize][k] - phi_c,
+            self.face_value(mesh, face, data)[k] - phi_c,
+            data[nc + a as usize][k] - phi_c,
+            data[nc + b as usize][k] - phi_c,
         );
         // phi(x) = phi_c + d . (E^-1 (x - cc))  =>  grad phi = E^-T d.
         self.meridional(inv.transpose() * d)

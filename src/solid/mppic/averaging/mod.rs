@@ -26,23 +26,35 @@ pub const SMALL: f64 = 1.0e-15;
 /// The keywords of `averagingMethod`.
 pub const METHODS: &[&str] = &["basic", "dual"];
 
-/// Where a parcel's deposit goes and with which weights (barycentric in its tet for `dual`).
+/// Where a parcel's deposit goes and with which weights (barycentric in its tet for `dual`):
+/// 64 bytes, one cache line (the passes over the parcels stream the stencils).
+///
+/// Dual, a face of at most 4 points (every face of a hex mesh): `pts` are the face's points in
+/// its order (a triangle padded with its first point at zero weight) and `w` the weights of the
+/// cell and of those points (the face-centre share plus the edge weight), so a deposit or a read
+/// touches the cell and 4 points only. A face of more points: `pts` = (face, a, b,
+/// [`Stencil::LONG_FACE`]) and `w` = the barycentric weights (cell centre, face centre, a, b, 0),
+/// the face-centre weight shared through the face's point list. The weights sum to 1.
+/// Basic: the cell, weight 1.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(64))]
 pub struct Stencil {
     pub cell: u32,
-    pub face: u32,
-    pub a: u32,
-    pub b: u32,
-    /// Weights of the cell centre, the face centre, point `a`, point `b` (sum 1).
-    pub w: [f64; 4],
-    /// Dual, faces of at most 4 points: the face's points and their combined weights (face-centre
-    /// share plus edge weight), so a deposit or a read touches the cell and 4 points only. `n_pts`
-    /// is 0 for a face with more points (then `w` is used through the face's point list).
-    pub pts: [u32; 4],
-    pub wp: [f64; 4],
-    pub n_pts: u32,
-    /// Dual: the tet's index in the precomputed inverses.
+    /// Dual: the tet's index in the precomputed tables (inverse, face and edge points).
     pub tet: u32,
+    pub pts: [u32; 4],
+    pub w: [f64; 5],
+}
+
+impl Stencil {
+    /// The marker in `pts[3]` of a stencil on a face of more than 4 points (no point index).
+    pub const LONG_FACE: u32 = u32::MAX;
+
+    /// Whether the face has more than 4 points (`pts` = face, a, b, marker).
+    #[inline]
+    pub fn long_face(&self) -> bool {
+        self.pts[3] == Self::LONG_FACE
+    }
 }
 
 /// The averaging method of a cloud (a closed set).
@@ -98,27 +110,30 @@ impl Averaging {
         match self {
             Averaging::Basic(_) => Stencil {
                 cell: tet.cell,
-                face: tet.face,
-                a: 0,
-                b: 0,
-                w: [1.0, 0.0, 0.0, 0.0],
-                pts: [0; 4],
-                wp: [0.0; 4],
-                n_pts: 0,
                 tet: 0,
+                pts: [0; 4],
+                w: [1.0, 0.0, 0.0, 0.0, 0.0],
             },
             Averaging::Dual(d) => d.stencil(mesh, x, tet),
         }
     }
 
-    /// [`Averaging::stencil`] with the stencil at the same index of the previous update as a hint
-    /// (the same stencil, found faster when the parcel is well inside that tet; see
-    /// `Dual::stencil_hint`).
+    /// [`Averaging::stencil`] with the parcel's tet of the previous update as a hint (the same
+    /// stencil, found faster when the parcel is well inside that tet; see `Dual::stencil_hint`).
     #[inline]
-    pub fn stencil_hint(&self, mesh: &TrackMesh, x: &Vec3, tet: &Tet, hint: &Stencil) -> Stencil {
+    pub fn stencil_hint(&self, mesh: &TrackMesh, x: &Vec3, tet: &Tet, hint: u32) -> Stencil {
         match self {
             Averaging::Dual(d) => d.stencil_hint(mesh, x, tet, hint),
             Averaging::Basic(_) => self.stencil(mesh, x, tet),
+        }
+    }
+
+    /// Ask the cache for what [`Averaging::stencil_hint`] reads first with hint `hint`, or a
+    /// gradient at a stencil of tet `hint` (the tet's inverse; a hint; nothing for `basic`).
+    #[inline(always)]
+    pub fn prefetch_hint(&self, hint: u32) {
+        if let Averaging::Dual(d) = self {
+            d.prefetch_tet(hint);
         }
     }
 

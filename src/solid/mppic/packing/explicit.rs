@@ -19,7 +19,7 @@ use crate::foam::mesh_io::Vec3;
 use crate::mesh::track::TrackMesh;
 use crate::solid::mppic::averaging::{Averaging, SMALL};
 use crate::solid::mppic::particle_stress::ParticleStress;
-use crate::solid::mppic::{Averages, ParcelsView, MIN_LEN};
+use crate::solid::mppic::{Averages, ParcelsView, MIN_LEN, PREFETCH_AHEAD};
 use rayon::prelude::*;
 
 /// The keywords of `correctionLimitingMethod { type ...; }`.
@@ -138,6 +138,9 @@ impl Explicit {
             .enumerate()
             .with_min_len(MIN_LEN)
             .for_each(|(i, o)| {
+                if let Some(s) = a.stencil.get(i + PREFETCH_AHEAD) {
+                    method.prefetch_hint(s.tet);
+                }
                 let s = &a.stencil[i];
                 let (g, alpha_grad, tau_grad) = match method {
                     Averaging::Dual(dl) => dl.gather_grad2(mesh, s, au_tau, 0, 4),
