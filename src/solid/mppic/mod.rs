@@ -140,6 +140,7 @@ pub struct Averages {
     hint_tmp: Vec<u32>,
     /// Per-parcel scratch.
     scratch: Vec<[f64; 3]>,
+    scratch1: Vec<[f64; 1]>,
     sums7: Vec<[f64; 7]>,
     sums3: Vec<[f64; 3]>,
 }
@@ -735,12 +736,11 @@ fn update_averages(
         a.radius[k] = [s[0] / s[6].max(SMALL)];
     }
 
-    if needs.u_sqr || needs.frequency {
+    if needs.frequency {
         // One pass for both: the mean velocity and radius read once per parcel (one gather of
         // (alpha, u, r): each component is the same weighted sum as a gather of its own field),
         // one deposit of (mass-weighted squared deviation, N f^2, N f).
         a.scratch.resize(n, [0.0; 3]);
-        let freq = needs.frequency;
         a.au_r.resize(ns, [0.0; 5]);
         for ((x, u), r) in a.au_r.iter_mut().zip(&a.au).zip(&a.radius) {
             *x = [u[0], u[1], u[2], u[3], r[0]];
@@ -752,47 +752,55 @@ fn update_averages(
             let g = method.gather(mesh, st, au_r);
             let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
             let du2 = du.norm_squared();
-            let mut s = [mass[i] * du2, 0.0, 0.0];
-            if freq {
-                let r = g[4];
-                let h = 0.5 * p.d[i] + r;
-                let f = if r > 0.0 {
-                    0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
-                } else {
-                    0.0
-                };
-                let w = grains[i];
-                s[1] = w * f * f;
-                s[2] = w * f;
-            }
-            s
+            let r = g[4];
+            let h = 0.5 * p.d[i] + r;
+            let f = if r > 0.0 {
+                0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
+            } else {
+                0.0
+            };
+            let w = grains[i];
+            [mass[i] * du2, w * f * f, w * f]
         };
-        reset(&mut a.sums3, ns);
-        if rayon::current_num_threads() == 1 {
-            // One thread: gather and deposit in one pass (the stencil read once); the same
-            // values deposited in the same order as the two passes below.
-            for i in 0..n {
-                let v = fluct(i);
-                method.scatter(mesh, &a.stencil[i], v, &mut a.sums3);
-            }
-        } else {
-            a.scratch
-                .par_iter_mut()
-                .enumerate()
-                .with_min_len(MIN_LEN)
-                .for_each(|(i, s)| *s = fluct(i));
-            for i in 0..n {
-                method.scatter(mesh, &a.stencil[i], a.scratch[i], &mut a.sums3);
-            }
-        }
+        gather_deposit(
+            method,
+            mesh,
+            &a.stencil,
+            fluct,
+            &mut a.scratch,
+            &mut a.sums3,
+        );
         method.average(&mut a.sums3);
-    }
-    if needs.u_sqr {
-        a.u_sqr.resize(ns, [0.0]);
-        for (k, s) in a.sums3.iter().enumerate() {
-            a.u_sqr[k] = [s[0] / a.mass[k].max(SMALL)];
+        if needs.u_sqr {
+            a.u_sqr.resize(ns, [0.0]);
+            for (k, s) in a.sums3.iter().enumerate() {
+                a.u_sqr[k] = [s[0] / a.mass[k].max(SMALL)];
+            }
         }
-    } else {
+    } else if needs.u_sqr {
+        // The fluctuation alone: the mean velocity read from `au` (the same weighted sums as
+        // the components of the gather above), one component deposited.
+        a.scratch1.resize(n, [0.0; 1]);
+        let (au, mass) = (&a.au, &a.parcel_mass);
+        let fluct = |i: usize| -> [f64; 1] {
+            let g = method.gather(mesh, &a.stencil[i], au);
+            let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
+            [mass[i] * du.norm_squared()]
+        };
+        gather_deposit(
+            method,
+            mesh,
+            &a.stencil,
+            fluct,
+            &mut a.scratch1,
+            &mut a.u_sqr,
+        );
+        method.average(&mut a.u_sqr);
+        for (x, m) in a.u_sqr.iter_mut().zip(&a.mass) {
+            x[0] /= m.max(SMALL);
+        }
+    }
+    if !needs.u_sqr {
         a.u_sqr.clear();
         a.u_sqr.resize(ns, [0.0]);
     }
@@ -804,6 +812,38 @@ fn update_averages(
     } else if !a.frequency.is_empty() {
         a.frequency.clear();
         a.frequency.resize(ns, [0.0]);
+    }
+}
+
+/// Deposit `value(i)` of every parcel with its stencil into `sums` (zeroed first, resized to
+/// the stencils' slots), in parcel order: on one thread gather and deposit in one pass (the
+/// stencil read once), else the values in parallel into `scratch` then the deposits: the same
+/// values deposited in the same order.
+fn gather_deposit<const K: usize>(
+    method: &Averaging,
+    mesh: &TrackMesh,
+    stencil: &[Stencil],
+    value: impl Fn(usize) -> [f64; K] + Sync,
+    scratch: &mut Vec<[f64; K]>,
+    sums: &mut Vec<[f64; K]>,
+) {
+    reset(sums, method.n_slots());
+    let n = stencil.len();
+    if rayon::current_num_threads() == 1 {
+        for i in 0..n {
+            let v = value(i);
+            method.scatter(mesh, &stencil[i], v, sums);
+        }
+    } else {
+        scratch.resize(n, [0.0; K]);
+        scratch
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, s)| *s = value(i));
+        for i in 0..n {
+            method.scatter(mesh, &stencil[i], scratch[i], sums);
+        }
     }
 }
 

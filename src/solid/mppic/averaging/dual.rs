@@ -29,6 +29,14 @@ use nalgebra::Matrix3;
 /// ([`Dual::stencil_hint`]): far above round-off, so that the search would find the same tet.
 pub const HINT_MARGIN: f64 = 1e-6;
 
+/// See `Dual::tet_info`.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
+struct TetInfo {
+    pts: [u32; 4],
+    face_edge_npt: [u32; 4],
+}
+
 #[derive(Clone, Debug)]
 pub struct Dual {
     pub n_cells: usize,
@@ -45,11 +53,11 @@ pub struct Dual {
     /// matrix-vector product (the tet search and the weights were 35 % of a step before).
     inv: Vec<Matrix3<f64>>,
     degenerate: Vec<bool>,
-    /// Per tet: its face, its edge points a and b, and `n | pt << 16` (n the face's number of
-    /// points, pt the place of a in the face, b the next): one load gives what a stencil needs.
-    tet_info: Vec<[u32; 4]>,
-    /// Per mesh face of at most 4 points: its points (a triangle padded with its first point).
-    face_pts: Vec<[u32; 4]>,
+    /// Per tet, 32 bytes (one cache line): its face's points when it has at most 4 (a triangle
+    /// padded with its first point), its face, its edge points a and b, and `n | pt << 16` (n
+    /// the face's number of points, pt the place of a in the face, b the next): one line gives
+    /// what a stencil needs.
+    tet_info: Vec<TetInfo>,
     /// The 2-D axisymmetric mode: weights and gradients are those of the meridional plane
     /// through the cell centres (see [`Dual::meridional_measures`]).
     axi: bool,
@@ -111,7 +119,7 @@ impl Dual {
         let mut inv = Vec::new();
         let mut degenerate = Vec::new();
         let mut tet_info = Vec::new();
-        let face_pts = (0..mesh.mesh.faces.len())
+        let face_pts: Vec<[u32; 4]> = (0..mesh.mesh.faces.len())
             .map(|f| {
                 let fp = mesh.mesh.faces.get(f);
                 let mut p = [0u32; 4];
@@ -141,7 +149,10 @@ impl Dual {
                     };
                     let (_, e, ea, eb) = Self::edges(mesh, &t);
                     // (A face of 2^16 points or more: its stencil uses the face list anyway.)
-                    tet_info.push([f, ea, eb, n.min(0xffff) | pt.min(0xffff) << 16]);
+                    tet_info.push(TetInfo {
+                        pts: face_pts[f as usize],
+                        face_edge_npt: [f, ea, eb, n.min(0xffff) | pt.min(0xffff) << 16],
+                    });
                     match e.try_inverse() {
                         Some(m) => {
                             inv.push(m);
@@ -164,7 +175,6 @@ impl Dual {
             inv,
             degenerate,
             tet_info,
-            face_pts,
             axi,
         }
     }
@@ -384,9 +394,10 @@ impl Dual {
     /// (`share + 0 + 0` for the others), in that order, as a point-by-point comparison with a and
     /// b computes them (the same numbers, zeros' signs included), from the tables of
     /// [`Dual::new`] (no face list read).
-    #[inline]
+    #[inline(always)]
     fn build(&self, cell: u32, id: u32, b: [f64; 4]) -> Stencil {
-        let [face, ea, eb, npt] = self.tet_info[id as usize];
+        let info = &self.tet_info[id as usize];
+        let [face, ea, eb, npt] = info.face_edge_npt;
         let (n, pt) = (npt & 0xffff, npt >> 16);
         if n <= 4 {
             let share = b[1] / n as f64;
@@ -403,7 +414,7 @@ impl Dual {
             Stencil {
                 cell,
                 tet: id,
-                pts: self.face_pts[face as usize],
+                pts: info.pts,
                 w,
             }
         } else {
@@ -416,21 +427,24 @@ impl Dual {
         }
     }
 
-    /// Ask the cache for tet `id`'s inverse (a hint, no effect on the results; nothing for an
-    /// id out of range). The passes over the parcels call it a few parcels ahead: the inverses
-    /// (72 bytes a tet) are read in a random order within each cell and missed the cache on
-    /// nearly every parcel (half the time of the stencil pass was that one load).
+    /// Ask the cache for tet `id`'s inverse and table line (a hint, no effect on the results;
+    /// nothing for an id out of range). The passes over the parcels call it a few parcels
+    /// ahead: the tets' data (72 + 32 bytes a tet) are read in a random order within each cell
+    /// and missed the cache on nearly every parcel (half the time of the stencil pass was the
+    /// inverse's load).
     #[inline(always)]
     pub fn prefetch_tet(&self, id: u32) {
         #[cfg(target_arch = "x86_64")]
-        if let Some(m) = self.inv.get(id as usize) {
+        if let (Some(m), Some(t)) = (self.inv.get(id as usize), self.tet_info.get(id as usize)) {
             let p = m as *const Matrix3<f64> as *const i8;
             // SAFETY: a prefetch never faults; `p` and `p + 64` are inside `self.inv` or one
-            // line past the 72-byte element at most (a prefetch of any address is allowed).
+            // line past the 72-byte element at most, `t` is an element (a prefetch of any
+            // address is allowed).
             unsafe {
                 use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
                 _mm_prefetch::<_MM_HINT_T0>(p);
                 _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(64));
+                _mm_prefetch::<_MM_HINT_T0>(t as *const TetInfo as *const i8);
             }
         }
         #[cfg(not(target_arch = "x86_64"))]
@@ -440,11 +454,11 @@ impl Dual {
     /// The tet's face and edge points (face, a, b) of a dual stencil.
     #[inline]
     pub fn face_edge(&self, s: &Stencil) -> (u32, u32, u32) {
-        let [f, a, b, _] = self.tet_info[s.tet as usize];
+        let [f, a, b, _] = self.tet_info[s.tet as usize].face_edge_npt;
         (f, a, b)
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn scatter<const K: usize>(
         &self,
         mesh: &TrackMesh,
@@ -498,7 +512,7 @@ impl Dual {
         r
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn gather<const K: usize>(
         &self,
         mesh: &TrackMesh,
@@ -534,7 +548,7 @@ impl Dual {
     /// The value of every component at the parcel and the gradients of components `k0` and `k1`,
     /// reading the slots once: the same numbers as [`Dual::gather`] and two [`Dual::grad`] (each
     /// is computed with the same operations in the same order).
-    #[inline]
+    #[inline(always)]
     pub fn gather_grad2<const K: usize>(
         &self,
         mesh: &TrackMesh,
@@ -548,7 +562,7 @@ impl Dual {
             return (g, Vec3::zeros(), Vec3::zeros());
         }
         let nc = self.n_cells;
-        let [face, ea, eb, npt] = self.tet_info[s.tet as usize];
+        let [face, ea, eb, npt] = self.tet_info[s.tet as usize].face_edge_npt;
         // The face value (mean of the face's points): for a face of at most 4 points the stencil
         // holds them in the face's order.
         let (mut f0, mut f1) = (0.0, 0.0);

@@ -138,7 +138,7 @@ impl Averaging {
     }
 
     /// Add `v` (K components) with the parcel's weights into `data` (raw sums, not yet divided).
-    #[inline]
+    #[inline(always)]
     pub fn scatter<const K: usize>(
         &self,
         mesh: &TrackMesh,
@@ -158,7 +158,7 @@ impl Averaging {
     }
 
     /// The field's value at the parcel.
-    #[inline]
+    #[inline(always)]
     pub fn gather<const K: usize>(
         &self,
         mesh: &TrackMesh,
