@@ -84,6 +84,8 @@ pub struct Needs {
     pub u_sqr: bool,
     pub radius: bool,
     pub frequency: bool,
+    /// The density average (`Averages::rho`).
+    pub rho: bool,
 }
 
 impl Needs {
@@ -92,6 +94,7 @@ impl Needs {
         (self.u_sqr || !other.u_sqr)
             && (self.radius || !other.radius)
             && (self.frequency || !other.frequency)
+            && (self.rho || !other.rho)
     }
 }
 
@@ -142,6 +145,7 @@ pub struct Averages {
     scratch: Vec<[f64; 3]>,
     scratch1: Vec<[f64; 1]>,
     sums7: Vec<[f64; 7]>,
+    sums5: Vec<[f64; 5]>,
     sums3: Vec<[f64; 3]>,
 }
 
@@ -257,7 +261,11 @@ impl Mppic {
         damping: Option<Damping>,
         isotropy: Option<Isotropy>,
     ) -> Mppic {
-        let mut needs = Needs::default();
+        // A full update computes the density average whatever the models read.
+        let mut needs = Needs {
+            rho: true,
+            ..Needs::default()
+        };
         let mut ts = Vec::new();
         if let Some(d) = &damping {
             ts.push(d.time_scale());
@@ -393,14 +401,17 @@ impl Mppic {
     /// [`Mppic::update_averages`] for a [`Mppic::packing_correction`] that follows: the fluctuation
     /// and collision-frequency averages (a second deposit) are computed only when the packing
     /// model reads them (`Lun`); else `u_sqr` and `frequency` are zero until the next full update.
+    /// Likewise the density average (read by the implicit model and `Lun` only) and the radius
+    /// average (read by the time scales only): without them the deposit has 5 components, not 7.
     /// The parcels then move by the correction, so the update before the isotropy or damping
     /// model is a full one anyway.
     pub fn update_averages_for_packing(&mut self, mesh: &TrackMesh, p: &ParcelsView) {
         let u_sqr = self.packing.as_ref().is_some_and(|k| k.needs_usqr());
         let lean = Needs {
             u_sqr,
-            radius: self.needs.radius,
+            radius: false,
             frequency: false,
+            rho: self.packing.as_ref().is_some_and(|k| k.needs_rho()),
         };
         self.update(mesh, p, lean);
     }
@@ -650,33 +661,20 @@ fn update_averages(
     let ns = method.n_slots();
     a.stencil.resize(n, Stencil::default());
     a.hint.resize(n, u32::MAX);
-    // The parcel's tet of the previous update is a hint (checked: a tet of the parcel's cell
-    // that holds it well inside; `Dual::stencil_hint`): the same stencil.
-    let stencil = |i: usize, hint: &[u32]| {
-        if let Some(&h) = hint.get(i + PREFETCH_AHEAD) {
-            method.prefetch_hint(h);
-        }
-        method.stencil_hint(mesh, &p.position[i], &p.tet[i], hint[i])
-    };
-
-    // Volume, mass, density and momentum, and the cell volume fraction.
-    reset(&mut a.sums7, ns);
+    // Volume, mass, density and momentum, and the cell volume fraction. The update before the
+    // packing correction deposits only the volume, mass and momentum when the packing model
+    // reads neither the density nor the radius average (`Needs`): the same sums for those.
     a.cell_alpha.clear();
     a.cell_alpha.resize(mesh.n_cells(), 0.0);
     a.parcel_mass.resize(n, 0.0);
     a.parcel_grains.resize(n, 0.0);
-    let deposit = |i: usize, s: &Stencil, a: &mut Averages| {
-        let v = parcel_volume(p.d[i]);
-        let w = p.grains(mesh, i);
-        let nv = w * v;
-        let m = nv * p.rho[i];
-        a.parcel_mass[i] = m;
-        a.parcel_grains[i] = w;
-        let u = p.velocity[i];
-        method.scatter(
-            mesh,
-            s,
-            // The last: the radius weight N V^(2/3), V^(2/3) = (pi/6)^(2/3) d^2.
+    a.au.resize(ns, [0.0; 4]);
+    a.mass.resize(ns, 0.0);
+    if needs.rho || needs.radius {
+        let mut sums = std::mem::take(&mut a.sums7);
+        // The last: the radius weight N V^(2/3), V^(2/3) = (pi/6)^(2/3) d^2.
+        let value = |i: usize, nv: f64, m: f64, w: f64| {
+            let u = p.velocity[i];
             [
                 nv,
                 m,
@@ -685,33 +683,39 @@ fn update_averages(
                 m * u.y,
                 m * u.z,
                 w * PI6_23 * p.d[i] * p.d[i],
-            ],
-            &mut a.sums7,
-        );
-        a.cell_alpha[p.tet[i].cell as usize] += nv;
-    };
-    if rayon::current_num_threads() == 1 {
-        // One thread: stencil and deposit in one pass (the stencil is not read back); the same
-        // stencils and the same deposits in the same order as the two passes below.
-        for i in 0..n {
-            let s = stencil(i, &a.hint);
-            a.hint[i] = s.tet;
-            deposit(i, &s, a);
-            a.stencil[i] = s;
+            ]
+        };
+        stencil_deposit(method, mesh, p, a, &mut sums, value);
+        method.average(&mut sums);
+        a.rho.resize(ns, [0.0]);
+        a.radius.resize(ns, [0.0]);
+        for (k, s) in sums.iter().enumerate() {
+            let im = 1.0 / s[1].max(SMALL);
+            a.mass[k] = s[1];
+            a.rho[k] = [s[2] * im];
+            a.au[k] = [s[0], s[3] * im, s[4] * im, s[5] * im];
+            a.radius[k] = [s[0] / s[6].max(SMALL)];
         }
+        a.sums7 = sums;
     } else {
-        let hint = &a.hint;
-        a.stencil
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, s)| *s = stencil(i, hint));
-        let stencils = std::mem::take(&mut a.stencil);
-        for (i, s) in stencils.iter().enumerate() {
-            a.hint[i] = s.tet;
-            deposit(i, s, a);
+        let mut sums = std::mem::take(&mut a.sums5);
+        let value = |i: usize, nv: f64, m: f64, _w: f64| {
+            let u = p.velocity[i];
+            [nv, m, m * u.x, m * u.y, m * u.z]
+        };
+        stencil_deposit(method, mesh, p, a, &mut sums, value);
+        method.average(&mut sums);
+        for (k, s) in sums.iter().enumerate() {
+            let im = 1.0 / s[1].max(SMALL);
+            a.mass[k] = s[1];
+            a.au[k] = [s[0], s[2] * im, s[3] * im, s[4] * im];
         }
-        a.stencil = stencils;
+        // Not read until the next full update.
+        for x in [&mut a.rho, &mut a.radius] {
+            x.clear();
+            x.resize(ns, [0.0]);
+        }
+        a.sums5 = sums;
     }
     let mut max_alpha = 0.0f64;
     let vols = mesh
@@ -723,18 +727,6 @@ fn update_averages(
         max_alpha = max_alpha.max(*x);
     }
     a.max_alpha = max_alpha;
-    method.average(&mut a.sums7);
-    a.au.resize(ns, [0.0; 4]);
-    a.mass.resize(ns, 0.0);
-    a.rho.resize(ns, [0.0]);
-    a.radius.resize(ns, [0.0]);
-    for (k, s) in a.sums7.iter().enumerate() {
-        let im = 1.0 / s[1].max(SMALL);
-        a.mass[k] = s[1];
-        a.rho[k] = [s[2] * im];
-        a.au[k] = [s[0], s[3] * im, s[4] * im, s[5] * im];
-        a.radius[k] = [s[0] / s[6].max(SMALL)];
-    }
 
     if needs.frequency {
         // One pass for both: the mean velocity and radius read once per parcel (one gather of
@@ -812,6 +804,64 @@ fn update_averages(
     } else if !a.frequency.is_empty() {
         a.frequency.clear();
         a.frequency.resize(ns, [0.0]);
+    }
+}
+
+/// Every parcel's stencil (into `a.stencil`, the hints updated) and the deposit of
+/// `value(i, N V, mass, N)` with it into `sums` (zeroed and resized first), with the parcel
+/// masses, grains and the cell volume sums (`a.cell_alpha`, zeroed by the caller). Deposits in
+/// parcel order; on one thread stencil and deposit in one pass (the stencil not read back): the
+/// same stencils and the same deposits in the same order as the two passes of more threads.
+fn stencil_deposit<const K: usize>(
+    method: &Averaging,
+    mesh: &TrackMesh,
+    p: &ParcelsView,
+    a: &mut Averages,
+    sums: &mut Vec<[f64; K]>,
+    value: impl Fn(usize, f64, f64, f64) -> [f64; K],
+) {
+    let n = p.len();
+    reset(sums, method.n_slots());
+    a.stencil.resize(n, Stencil::default());
+    a.hint.resize(n, u32::MAX);
+    // The parcel's tet of the previous update is a hint (checked: a tet of the parcel's cell
+    // that holds it well inside; `Dual::stencil_hint`): the same stencil.
+    let stencil = |i: usize, hint: &[u32]| {
+        if let Some(&h) = hint.get(i + PREFETCH_AHEAD) {
+            method.prefetch_hint(h);
+        }
+        method.stencil_hint(mesh, &p.position[i], &p.tet[i], hint[i])
+    };
+    let deposit = |i: usize, s: &Stencil, a: &mut Averages, sums: &mut Vec<[f64; K]>| {
+        let v = parcel_volume(p.d[i]);
+        let w = p.grains(mesh, i);
+        let nv = w * v;
+        let m = nv * p.rho[i];
+        a.parcel_mass[i] = m;
+        a.parcel_grains[i] = w;
+        method.scatter(mesh, s, value(i, nv, m, w), sums);
+        a.cell_alpha[p.tet[i].cell as usize] += nv;
+    };
+    if rayon::current_num_threads() == 1 {
+        for i in 0..n {
+            let s = stencil(i, &a.hint);
+            a.hint[i] = s.tet;
+            deposit(i, &s, a, sums);
+            a.stencil[i] = s;
+        }
+    } else {
+        let hint = &a.hint;
+        a.stencil
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, s)| *s = stencil(i, hint));
+        let stencils = std::mem::take(&mut a.stencil);
+        for (i, s) in stencils.iter().enumerate() {
+            a.hint[i] = s.tet;
+            deposit(i, s, a, sums);
+        }
+        a.stencil = stencils;
     }
 }
 

@@ -52,6 +52,15 @@ impl Packing {
         }
     }
 
+    /// Whether the correction reads the density average (the implicit model always; the
+    /// explicit one through the particle stress).
+    pub fn needs_rho(&self) -> bool {
+        match self {
+            Packing::Explicit(e) => e.stress.needs_rho(),
+            Packing::Implicit(_) => true,
+        }
+    }
+
     #[allow(clippy::too_many_arguments)]
     pub fn correct(
         &mut self,

@@ -54,6 +54,11 @@ impl ParticleStress {
         matches!(self, ParticleStress::Lun(_))
     }
 
+    /// Whether tau depends on the particle density (then `rho` must be averaged).
+    pub fn needs_rho(&self) -> bool {
+        matches!(self, ParticleStress::Lun(_))
+    }
+
     /// tau (Pa) for volume fraction `alpha`, particle density `rho` (kg/m3) and mean-square
     /// velocity fluctuation `u_sqr` (m2/s2).
     #[inline]
