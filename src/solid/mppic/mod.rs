@@ -381,6 +381,10 @@ impl Mppic {
     /// (the tet search then runs for every parcel).
     pub fn parcels_permuted(&mut self, order: &[u32]) {
         let a = &mut self.avg;
+        if a.hint.is_empty() {
+            // No update yet (or the models never acted): nothing to reorder, nothing allocated.
+            return;
+        }
         a.hint_tmp.clear();
         a.hint_tmp.extend(
             order
