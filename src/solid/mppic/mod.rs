@@ -84,6 +84,8 @@ pub struct Needs {
     pub u_sqr: bool,
     pub radius: bool,
     pub frequency: bool,
+    /// The density average (`Averages::rho`).
+    pub rho: bool,
 }
 
 impl Needs {
@@ -92,6 +94,7 @@ impl Needs {
         (self.u_sqr || !other.u_sqr)
             && (self.radius || !other.radius)
             && (self.frequency || !other.frequency)
+            && (self.rho || !other.rho)
     }
 }
 
@@ -134,9 +137,15 @@ pub struct Averages {
     pub parcel_grains: Vec<f64>,
     /// Per slot (alpha, u_x, u_y, u_z, radius): one gather reads the mean velocity and the radius.
     au_r: Vec<[f64; 5]>,
+    /// Per parcel: its tet (`Stencil::tet`) in the last update, the hint of the next one
+    /// (`Dual::stencil_hint`); permuted with the parcels by [`Mppic::parcels_permuted`].
+    hint: Vec<u32>,
+    hint_tmp: Vec<u32>,
     /// Per-parcel scratch.
     scratch: Vec<[f64; 3]>,
+    scratch1: Vec<[f64; 1]>,
     sums7: Vec<[f64; 7]>,
+    sums5: Vec<[f64; 5]>,
     sums3: Vec<[f64; 3]>,
 }
 
@@ -252,7 +261,11 @@ impl Mppic {
         damping: Option<Damping>,
         isotropy: Option<Isotropy>,
     ) -> Mppic {
-        let mut needs = Needs::default();
+        // A full update computes the density average whatever the models read.
+        let mut needs = Needs {
+            rho: true,
+            ..Needs::default()
+        };
         let mut ts = Vec::new();
         if let Some(d) = &damping {
             ts.push(d.time_scale());
@@ -374,6 +387,25 @@ impl Mppic {
         }
     }
 
+    /// The parcels were reordered (the sort by cell): parcel `k` is the former parcel `order[k]`.
+    /// Only the stencil hints follow them (the averages are recomputed before they are read);
+    /// without this call the hints of a sorted cloud belong to other parcels and nearly all miss
+    /// (the tet search then runs for every parcel).
+    pub fn parcels_permuted(&mut self, order: &[u32]) {
+        let a = &mut self.avg;
+        if a.hint.is_empty() {
+            // No update yet (or the models never acted): nothing to reorder, nothing allocated.
+            return;
+        }
+        a.hint_tmp.clear();
+        a.hint_tmp.extend(
+            order
+                .iter()
+                .map(|&k| a.hint.get(k as usize).copied().unwrap_or(u32::MAX)),
+        );
+        std::mem::swap(&mut a.hint, &mut a.hint_tmp);
+    }
+
     /// Recompute every average from the parcels (OpenFOAM's `updateAverages`).
     /// An update with exactly the parcels (positions, cells, velocities, sizes, densities,
     /// counts) of the previous one is skipped: the averages are a function of those alone (the
@@ -385,14 +417,17 @@ impl Mppic {
     /// [`Mppic::update_averages`] for a [`Mppic::packing_correction`] that follows: the fluctuation
     /// and collision-frequency averages (a second deposit) are computed only when the packing
     /// model reads them (`Lun`); else `u_sqr` and `frequency` are zero until the next full update.
+    /// Likewise the density average (read by the implicit model and `Lun` only) and the radius
+    /// average (read by the time scales only): without them the deposit has 5 components, not 7.
     /// The parcels then move by the correction, so the update before the isotropy or damping
     /// model is a full one anyway.
     pub fn update_averages_for_packing(&mut self, mesh: &TrackMesh, p: &ParcelsView) {
         let u_sqr = self.packing.as_ref().is_some_and(|k| k.needs_usqr());
         let lean = Needs {
             u_sqr,
-            radius: self.needs.radius,
+            radius: false,
             frequency: false,
+            rho: self.packing.as_ref().is_some_and(|k| k.needs_rho()),
         };
         self.update(mesh, p, lean);
     }
@@ -624,6 +659,10 @@ pub fn parcel_volume(d: f64) -> f64 {
 /// (pi/6)^(2/3).
 const PI6_23: f64 = 0.649_629_514_953_459;
 
+/// How many parcels ahead a pass asks the cache for the tables it will read
+/// ([`Averaging::prefetch_hint`]).
+pub(crate) const PREFETCH_AHEAD: usize = 4;
+
 /// Minimum parcels per rayon task.
 pub(crate) const MIN_LEN: usize = 2048;
 
@@ -637,32 +676,21 @@ fn update_averages(
     let n = p.len();
     let ns = method.n_slots();
     a.stencil.resize(n, Stencil::default());
-    a.stencil
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(MIN_LEN)
-        // The stencil at the same index of the previous update is a hint (checked: a tet of the
-        // parcel's cell that holds it well inside; `Dual::stencil_hint`): the same stencil.
-        .for_each(|(i, s)| *s = method.stencil_hint(mesh, &p.position[i], &p.tet[i], s));
-
-    // Volume, mass, density and momentum, and the cell volume fraction.
-    reset(&mut a.sums7, ns);
+    a.hint.resize(n, u32::MAX);
+    // Volume, mass, density and momentum, and the cell volume fraction. The update before the
+    // packing correction deposits only the volume, mass and momentum when the packing model
+    // reads neither the density nor the radius average (`Needs`): the same sums for those.
     a.cell_alpha.clear();
     a.cell_alpha.resize(mesh.n_cells(), 0.0);
     a.parcel_mass.resize(n, 0.0);
     a.parcel_grains.resize(n, 0.0);
-    for i in 0..n {
-        let v = parcel_volume(p.d[i]);
-        let w = p.grains(mesh, i);
-        let nv = w * v;
-        let m = nv * p.rho[i];
-        a.parcel_mass[i] = m;
-        a.parcel_grains[i] = w;
-        let u = p.velocity[i];
-        method.scatter(
-            mesh,
-            &a.stencil[i],
-            // The last: the radius weight N V^(2/3), V^(2/3) = (pi/6)^(2/3) d^2.
+    a.au.resize(ns, [0.0; 4]);
+    a.mass.resize(ns, 0.0);
+    if needs.rho || needs.radius {
+        let mut sums = std::mem::take(&mut a.sums7);
+        // The last: the radius weight N V^(2/3), V^(2/3) = (pi/6)^(2/3) d^2.
+        let value = |i: usize, nv: f64, m: f64, w: f64| {
+            let u = p.velocity[i];
             [
                 nv,
                 m,
@@ -671,10 +699,39 @@ fn update_averages(
                 m * u.y,
                 m * u.z,
                 w * PI6_23 * p.d[i] * p.d[i],
-            ],
-            &mut a.sums7,
-        );
-        a.cell_alpha[p.tet[i].cell as usize] += nv;
+            ]
+        };
+        stencil_deposit(method, mesh, p, a, &mut sums, value);
+        method.average(&mut sums);
+        a.rho.resize(ns, [0.0]);
+        a.radius.resize(ns, [0.0]);
+        for (k, s) in sums.iter().enumerate() {
+            let im = 1.0 / s[1].max(SMALL);
+            a.mass[k] = s[1];
+            a.rho[k] = [s[2] * im];
+            a.au[k] = [s[0], s[3] * im, s[4] * im, s[5] * im];
+            a.radius[k] = [s[0] / s[6].max(SMALL)];
+        }
+        a.sums7 = sums;
+    } else {
+        let mut sums = std::mem::take(&mut a.sums5);
+        let value = |i: usize, nv: f64, m: f64, _w: f64| {
+            let u = p.velocity[i];
+            [nv, m, m * u.x, m * u.y, m * u.z]
+        };
+        stencil_deposit(method, mesh, p, a, &mut sums, value);
+        method.average(&mut sums);
+        for (k, s) in sums.iter().enumerate() {
+            let im = 1.0 / s[1].max(SMALL);
+            a.mass[k] = s[1];
+            a.au[k] = [s[0], s[2] * im, s[3] * im, s[4] * im];
+        }
+        // Not read until the next full update.
+        for x in [&mut a.rho, &mut a.radius] {
+            x.clear();
+            x.resize(ns, [0.0]);
+        }
+        a.sums5 = sums;
     }
     let mut max_alpha = 0.0f64;
     let vols = mesh
@@ -686,25 +743,12 @@ fn update_averages(
         max_alpha = max_alpha.max(*x);
     }
     a.max_alpha = max_alpha;
-    method.average(&mut a.sums7);
-    a.au.resize(ns, [0.0; 4]);
-    a.mass.resize(ns, 0.0);
-    a.rho.resize(ns, [0.0]);
-    a.radius.resize(ns, [0.0]);
-    for (k, s) in a.sums7.iter().enumerate() {
-        let im = 1.0 / s[1].max(SMALL);
-        a.mass[k] = s[1];
-        a.rho[k] = [s[2] * im];
-        a.au[k] = [s[0], s[3] * im, s[4] * im, s[5] * im];
-        a.radius[k] = [s[0] / s[6].max(SMALL)];
-    }
 
-    if needs.u_sqr || needs.frequency {
+    if needs.frequency {
         // One pass for both: the mean velocity and radius read once per parcel (one gather of
         // (alpha, u, r): each component is the same weighted sum as a gather of its own field),
         // one deposit of (mass-weighted squared deviation, N f^2, N f).
         a.scratch.resize(n, [0.0; 3]);
-        let freq = needs.frequency;
         a.au_r.resize(ns, [0.0; 5]);
         for ((x, u), r) in a.au_r.iter_mut().zip(&a.au).zip(&a.radius) {
             *x = [u[0], u[1], u[2], u[3], r[0]];
@@ -716,47 +760,55 @@ fn update_averages(
             let g = method.gather(mesh, st, au_r);
             let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
             let du2 = du.norm_squared();
-            let mut s = [mass[i] * du2, 0.0, 0.0];
-            if freq {
-                let r = g[4];
-                let h = 0.5 * p.d[i] + r;
-                let f = if r > 0.0 {
-                    0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
-                } else {
-                    0.0
-                };
-                let w = grains[i];
-                s[1] = w * f * f;
-                s[2] = w * f;
-            }
-            s
+            let r = g[4];
+            let h = 0.5 * p.d[i] + r;
+            let f = if r > 0.0 {
+                0.75 * g[0] / (r * r * r) * h * h * du2.sqrt()
+            } else {
+                0.0
+            };
+            let w = grains[i];
+            [mass[i] * du2, w * f * f, w * f]
         };
-        reset(&mut a.sums3, ns);
-        if rayon::current_num_threads() == 1 {
-            // One thread: gather and deposit in one pass (the stencil read once); the same
-            // values deposited in the same order as the two passes below.
-            for i in 0..n {
-                let v = fluct(i);
-                method.scatter(mesh, &a.stencil[i], v, &mut a.sums3);
-            }
-        } else {
-            a.scratch
-                .par_iter_mut()
-                .enumerate()
-                .with_min_len(MIN_LEN)
-                .for_each(|(i, s)| *s = fluct(i));
-            for i in 0..n {
-                method.scatter(mesh, &a.stencil[i], a.scratch[i], &mut a.sums3);
-            }
-        }
+        gather_deposit(
+            method,
+            mesh,
+            &a.stencil,
+            fluct,
+            &mut a.scratch,
+            &mut a.sums3,
+        );
         method.average(&mut a.sums3);
-    }
-    if needs.u_sqr {
-        a.u_sqr.resize(ns, [0.0]);
-        for (k, s) in a.sums3.iter().enumerate() {
-            a.u_sqr[k] = [s[0] / a.mass[k].max(SMALL)];
+        if needs.u_sqr {
+            a.u_sqr.resize(ns, [0.0]);
+            for (k, s) in a.sums3.iter().enumerate() {
+                a.u_sqr[k] = [s[0] / a.mass[k].max(SMALL)];
+            }
         }
-    } else {
+    } else if needs.u_sqr {
+        // The fluctuation alone: the mean velocity read from `au` (the same weighted sums as
+        // the components of the gather above), one component deposited.
+        a.scratch1.resize(n, [0.0; 1]);
+        let (au, mass) = (&a.au, &a.parcel_mass);
+        let fluct = |i: usize| -> [f64; 1] {
+            let g = method.gather(mesh, &a.stencil[i], au);
+            let du = p.velocity[i] - Vec3::new(g[1], g[2], g[3]);
+            [mass[i] * du.norm_squared()]
+        };
+        gather_deposit(
+            method,
+            mesh,
+            &a.stencil,
+            fluct,
+            &mut a.scratch1,
+            &mut a.u_sqr,
+        );
+        method.average(&mut a.u_sqr);
+        for (x, m) in a.u_sqr.iter_mut().zip(&a.mass) {
+            x[0] /= m.max(SMALL);
+        }
+    }
+    if !needs.u_sqr {
         a.u_sqr.clear();
         a.u_sqr.resize(ns, [0.0]);
     }
@@ -768,6 +820,96 @@ fn update_averages(
     } else if !a.frequency.is_empty() {
         a.frequency.clear();
         a.frequency.resize(ns, [0.0]);
+    }
+}
+
+/// Every parcel's stencil (into `a.stencil`, the hints updated) and the deposit of
+/// `value(i, N V, mass, N)` with it into `sums` (zeroed and resized first), with the parcel
+/// masses, grains and the cell volume sums (`a.cell_alpha`, zeroed by the caller). Deposits in
+/// parcel order; on one thread stencil and deposit in one pass (the stencil not read back): the
+/// same stencils and the same deposits in the same order as the two passes of more threads.
+fn stencil_deposit<const K: usize>(
+    method: &Averaging,
+    mesh: &TrackMesh,
+    p: &ParcelsView,
+    a: &mut Averages,
+    sums: &mut Vec<[f64; K]>,
+    value: impl Fn(usize, f64, f64, f64) -> [f64; K],
+) {
+    let n = p.len();
+    reset(sums, method.n_slots());
+    a.stencil.resize(n, Stencil::default());
+    a.hint.resize(n, u32::MAX);
+    // The parcel's tet of the previous update is a hint (checked: a tet of the parcel's cell
+    // that holds it well inside; `Dual::stencil_hint`): the same stencil.
+    let stencil = |i: usize, hint: &[u32]| {
+        if let Some(&h) = hint.get(i + PREFETCH_AHEAD) {
+            method.prefetch_hint(h);
+        }
+        method.stencil_hint(mesh, &p.position[i], &p.tet[i], hint[i])
+    };
+    let deposit = |i: usize, s: &Stencil, a: &mut Averages, sums: &mut Vec<[f64; K]>| {
+        let v = parcel_volume(p.d[i]);
+        let w = p.grains(mesh, i);
+        let nv = w * v;
+        let m = nv * p.rho[i];
+        a.parcel_mass[i] = m;
+        a.parcel_grains[i] = w;
+        method.scatter(mesh, s, value(i, nv, m, w), sums);
+        a.cell_alpha[p.tet[i].cell as usize] += nv;
+    };
+    if rayon::current_num_threads() == 1 {
+        for i in 0..n {
+            let s = stencil(i, &a.hint);
+            a.hint[i] = s.tet;
+            deposit(i, &s, a, sums);
+            a.stencil[i] = s;
+        }
+    } else {
+        let hint = &a.hint;
+        a.stencil
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, s)| *s = stencil(i, hint));
+        let stencils = std::mem::take(&mut a.stencil);
+        for (i, s) in stencils.iter().enumerate() {
+            a.hint[i] = s.tet;
+            deposit(i, s, a, sums);
+        }
+        a.stencil = stencils;
+    }
+}
+
+/// Deposit `value(i)` of every parcel with its stencil into `sums` (zeroed first, resized to
+/// the stencils' slots), in parcel order: on one thread gather and deposit in one pass (the
+/// stencil read once), else the values in parallel into `scratch` then the deposits: the same
+/// values deposited in the same order.
+fn gather_deposit<const K: usize>(
+    method: &Averaging,
+    mesh: &TrackMesh,
+    stencil: &[Stencil],
+    value: impl Fn(usize) -> [f64; K] + Sync,
+    scratch: &mut Vec<[f64; K]>,
+    sums: &mut Vec<[f64; K]>,
+) {
+    reset(sums, method.n_slots());
+    let n = stencil.len();
+    if rayon::current_num_threads() == 1 {
+        for i in 0..n {
+            let v = value(i);
+            method.scatter(mesh, &stencil[i], v, sums);
+        }
+    } else {
+        scratch.resize(n, [0.0; K]);
+        scratch
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, s)| *s = value(i));
+        for i in 0..n {
+            method.scatter(mesh, &stencil[i], scratch[i], sums);
+        }
     }
 }
 
