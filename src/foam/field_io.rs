@@ -581,20 +581,7 @@ fn push_scalar_fast(out: &mut String, x: f64, p: usize) -> bool {
     // fixed size (16 bytes) with the length advanced by the digits used: variable-length
     // copies are memcpy calls, as costly as the rest of the formatting.
     let mut digits = [b'0'; 32];
-    let mut v = q;
-    let mut j = n;
-    while v >= 100 {
-        let r = (v % 100) as usize * 2;
-        v /= 100;
-        j -= 2;
-        digits[j..j + 2].copy_from_slice(&DIGIT_PAIRS[r..r + 2]);
-    }
-    if v >= 10 {
-        let r = v as usize * 2;
-        digits[j - 2..j].copy_from_slice(&DIGIT_PAIRS[r..r + 2]);
-    } else {
-        digits[j - 1] = b'0' + v as u8;
-    }
+    write_digits_before(&mut digits, n, q);
     let mut b = [b'0'; 48];
     let mut len = usize::from(x < 0.0);
     b[0] = b'-';
@@ -660,8 +647,21 @@ fn append_ascii<const N: usize>(out: &mut String, b: &[u8; N], len: usize) {
 /// allocation).
 pub(crate) fn push_label(out: &mut String, x: i64) {
     let mut b = [b'0'; 20];
-    let mut j = b.len();
-    let mut v = x.unsigned_abs();
+    let mut j = write_digits_before(&mut b, 20, x.unsigned_abs());
+    if x < 0 {
+        j -= 1;
+        b[j] = b'-';
+    }
+    // Right-aligned in `b`: moved to the front for the fixed-size append.
+    b.copy_within(j.., 0);
+    append_ascii(out, &b, 20 - j);
+}
+
+/// Write the decimal digits of `v` into `b` so that they end just before `end`, two at a time;
+/// returns where they start.
+#[inline(always)]
+fn write_digits_before(b: &mut [u8], end: usize, mut v: u64) -> usize {
+    let mut j = end;
     while v >= 100 {
         let r = (v % 100) as usize * 2;
         v /= 100;
@@ -676,13 +676,7 @@ pub(crate) fn push_label(out: &mut String, x: i64) {
         j -= 1;
         b[j] = b'0' + v as u8;
     }
-    if x < 0 {
-        j -= 1;
-        b[j] = b'-';
-    }
-    // Right-aligned in `b`: moved to the front for the fixed-size append.
-    b.copy_within(j.., 0);
-    append_ascii(out, &b, 20 - j);
+    j
 }
 
 /// floor(b log10(2)) for |b| <= 1650 (the integer form of Ryu's log10Pow2).
