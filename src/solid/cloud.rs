@@ -168,19 +168,7 @@ impl SolidCloud {
                      gravity from constant/g (value (gx gy gz);), and there is none: write \
                      constant/g or set applyGravity false",
                 )?;
-                if mesh.axi.is_some() && (g.y != 0.0 || g.z != 0.0) {
-                    return Err(FoamError::at_key(
-                        key,
-                        "applyGravity",
-                        format!(
-                            "constant/g ({} {} {}) has a radial component, but in the 2-D \
-                             axisymmetric mode only gravity along the axis (x) is axisymmetric: \
-                             give (gx 0 0) in constant/g",
-                            g.x, g.y, g.z
-                        ),
-                    )
-                    .into());
-                }
+                crate::solid::config::check_axial_gravity(&mesh, &g, constant, None)?;
                 m.set_gravity(g, 0.0);
             }
         }

@@ -212,6 +212,33 @@ pub fn read_g_for(constant: &Path, missing: &str) -> Result<Vec3> {
     vec3(&d, "value")
 }
 
+/// The 2-D axisymmetric mode (x the axis, y the radius): only a force along the axis is the same
+/// on every meridional plane; a y or z component would be a force towards one side of the axis,
+/// not axisymmetric (the tracker rotates each parcel back to its own meridional plane, where "y"
+/// is the local radius). `d` is the `gravity` dictionary when the value may be written there
+/// (else it is constant/g's): the error points at the value.
+pub fn check_axial_gravity(
+    mesh: &TrackMesh,
+    g: &Vec3,
+    constant: &Path,
+    d: Option<&Dict>,
+) -> Result<()> {
+    if mesh.axi.is_none() || (g.y == 0.0 && g.z == 0.0) {
+        return Ok(());
+    }
+    Err(FoamError::at_key(
+        &g_loc(constant, d)?,
+        "value",
+        format!(
+            "gravity ({} {} {}) has a radial component, but in the 2-D axisymmetric mode \
+             (constant/axisymmetricProperties; x the axis, y the radius) only a body force along \
+             the axis (x) is axisymmetric: a y or z component would pull every meridional plane \
+             towards one side. Give (gx 0 0), or run a 3-D mesh",
+            g.x, g.y, g.z
+        ),
+    ))
+}
+
 /// The location of the gravity value: `value` in `constant/g` (or in the `gravity` dictionary).
 fn g_loc(constant: &Path, d: Option<&Dict>) -> Result<crate::foam::Loc> {
     match d {
@@ -336,30 +363,11 @@ impl CloudConfig {
                                 (g, ex)
                             }
                         };
-                        // The 2-D axisymmetric mode (x the axis, y the radius): only a force
-                        // along the axis is the same on every meridional plane; a y or z
-                        // component would be a force towards one side of the axis, not
-                        // axisymmetric (the tracker rotates each parcel back to its own
-                        // meridional plane, where "y" is the local radius).
-                        if mesh.axi.is_some() && (g.y != 0.0 || g.z != 0.0) {
-                            let d = match &e.kind {
-                                EntryKind::Dict(d) => Some(d),
-                                _ => None,
-                            };
-                            return Err(FoamError::at_key(
-                                &g_loc(constant, d)?,
-                                "value",
-                                format!(
-                                    "gravity ({} {} {}) has a radial component, but in the 2-D \
-                                     axisymmetric mode (constant/axisymmetricProperties; x the \
-                                     axis, y the radius) only a body force along the axis (x) is \
-                                     axisymmetric: a y or z component would pull every \
-                                     meridional plane towards one side. Give (gx 0 0), or run a \
-                                     3-D mesh",
-                                    g.x, g.y, g.z
-                                ),
-                            ));
-                        }
+                        let d = match &e.kind {
+                            EntryKind::Dict(d) => Some(d),
+                            _ => None,
+                        };
+                        check_axial_gravity(mesh, &g, constant, d)?;
                         gravity = Some(Gravity { g, exclude });
                     }
                     "freeMolecularDrag" => {

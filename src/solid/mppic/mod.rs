@@ -304,13 +304,13 @@ impl Mppic {
         }
     }
 
-    /// Gravity and carrier density for the implicit model's `applyGravity` (the solid engine sets
-    /// them from `constant/g` and the gas; 0 carrier density in vacuum).
     /// Whether the packing model's correction carries gravity (`implicit` with `applyGravity`).
     pub fn packing_applies_gravity(&self) -> bool {
         matches!(&self.packing, Some(packing::Packing::Implicit(p)) if p.apply_gravity)
     }
 
+    /// Gravity and carrier density for the implicit model's `applyGravity` (the solid engine sets
+    /// them from `constant/g` and the gas; 0 carrier density in vacuum).
     pub fn set_gravity(&mut self, g: Vec3, rho_carrier: f64) {
         self.gravity = Some((g, rho_carrier));
     }

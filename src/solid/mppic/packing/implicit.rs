@@ -278,11 +278,11 @@ impl Implicit {
         // Face flux of the operator and the correction flux.
         self.phi_c.clear();
         self.phi_c.resize(nf, 0.0);
-        for f in 0..nf {
-            if gravity_only {
-                self.phi_c[f] = phi_g[f];
-                continue;
-            }
+        if gravity_only {
+            self.phi_c.copy_from_slice(&phi_g);
+        }
+        // The flux of the solved operator (none in a gravity-only step).
+        for f in (0..nf).filter(|_| !gravity_only) {
             let o = m.owner[f] as usize;
             let (af, flux) = if f < nif {
                 let n = m.neighbour[f] as usize;
