@@ -26,8 +26,8 @@ set_entry() {
     grep -qE "^$2[[:space:]]+$3;" "$1" || { echo "cannot set $2 in $1" >&2; exit 1; }
 }
 
-# Drop the lines that carry wall times, thread counts or paths.
-scrub() { grep -vE 'ExecutionTime|ClockTime|[0-9.]+ ?s/step|particle-steps/s| time: |threads|/tmp/|Wrote ' || true; }
+# Drop the lines that carry wall times or thread counts, and write the output folder as OUT.
+scrub() { sed "s|$out|OUT|g" | grep -vE 'ExecutionTime|ClockTime|[0-9.]+ ?s/step|particle-steps/s| time: |threads|/tmp/|Wrote ' || true; }
 
 want() {
     [ ${#only[@]} -eq 0 ] && return 0
