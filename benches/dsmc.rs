@@ -9,7 +9,7 @@
 //! (comma-separated, "collide,free" by default), `DSMC_BENCH_FOAM_STEPS` (steps of
 //! freeSpacePeriodic for the dsmcFoam ratio, default 200; 0 skips it).
 //!
-//! Each box run also prints the gas's own per-phase timings of its time loop (`Gas::timings`):
+//! Each box run also prints the per-stage timings of its time loop (the scene's `Timer`):
 //! wall and process CPU seconds of inflow, move, sort, collide and sample, and CPU / wall, the
 //! threads' parallel efficiency in each phase (2 at best with 2 threads on an idle machine).
 //!
@@ -20,25 +20,20 @@
 //! ps_N) / (cpu_2N - cpu_N)`, is that of the time loop alone, which is what SPARTA reports
 //! (`Particle-moves/CPU/sec` of its run loop).
 
-use rarefoam::dsmc::gas::Timings;
-use rarefoam::dsmc::GasPhase;
 use rarefoam::run::{run_case_with_hook, RunOptions};
-use rarefoam::scene::Scene;
+use rarefoam::scene::{Scene, Stage, Timer};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// The gas timings after the last step of the run in progress (set by [`keep_timings`]).
-static TIMINGS: Mutex<Option<Timings>> = Mutex::new(None);
+/// The scene's stage timer after the last step of the run in progress (set by
+/// [`keep_timings`]).
+static TIMINGS: Mutex<Option<Timer>> = Mutex::new(None);
 
 fn keep_timings(scene: &mut Scene, _step: u64) {
-    for p in &scene.phases {
-        if let Some(g) = p.as_any().downcast_ref::<GasPhase>() {
-            *TIMINGS.lock().unwrap() = Some(g.gas.timings);
-        }
-    }
+    *TIMINGS.lock().unwrap() = Some(scene.timer.clone());
 }
 
 fn env<T: std::str::FromStr>(key: &str, default: T) -> T {
@@ -174,21 +169,26 @@ fn run(dir: &Path, threads: usize) -> (f64, f64, f64) {
 
 /// The per-phase line of the last run's gas timings.
 fn phase_line() -> String {
-    let Some(t) = *TIMINGS.lock().unwrap() else {
+    let Some(t) = TIMINGS.lock().unwrap().clone() else {
         return "no gas timings".into();
     };
-    let wall = [t.inflow, t.moving, t.sort, t.collide, t.sample];
-    let names = ["inflow", "move", "sort", "collide", "sample"];
-    let (mut tw, mut tc) = (0.0, 0.0);
+    let stages = [
+        Stage::Inflow,
+        Stage::GasMove,
+        Stage::Sort,
+        Stage::GasCollide,
+        Stage::GasSample,
+    ];
+    let (mut tw, mut tc) = (0.0f64, 0.0f64);
     let mut parts = Vec::new();
-    for k in 0..5 {
-        let (w, c) = (wall[k].as_secs_f64(), t.cpu[k].as_secs_f64());
+    for (k, s) in stages.into_iter().enumerate() {
+        let (w, c) = (t.wall(s).as_secs_f64(), t.cpu(s).as_secs_f64());
         tw += w;
         tc += c;
         if k > 0 || w > 0.0 {
             parts.push(format!(
                 "{} {w:.3}/{c:.3} ({:.2})",
-                names[k],
+                s.name(),
                 c / w.max(1e-12)
             ));
         }

@@ -4,7 +4,7 @@
 //! `cargo bench --bench solid_coupled [-- quick]`.
 
 use rarefoam::foam::mesh_io::Vec3;
-use rarefoam::scene::StepContext;
+use rarefoam::scene::{Stage, StepContext};
 use rarefoam::solid::verify_gas::*;
 use std::time::Instant;
 
@@ -47,19 +47,15 @@ fn main() {
                 time: (step - 1) as f64 * dt,
                 dt,
             };
-            let mut gas = scene.phases.remove(0);
             let c = Instant::now();
-            gas.step(&ctx, &mut scene.phases).expect("gas");
+            scene.step_until(Stage::Inject, &ctx).expect("gas");
             t_gas += c.elapsed().as_secs_f64();
-            let mut others = vec![gas];
-            if let Some(mut solid) = scene.phases.pop() {
+            if scene.cloud.is_some() {
                 let c = Instant::now();
-                solid.step(&ctx, &mut others).expect("solid");
+                scene.step_from(Stage::Inject, &ctx).expect("solid");
                 t_solid += c.elapsed().as_secs_f64();
-                parcels = solid.particle_count();
-                scene.phases.push(solid);
+                parcels = scene.particle_count() - scene.gas.as_ref().map_or(0, |g| g.len());
             }
-            scene.phases.insert(0, others.remove(0));
         }
         let n = steps as f64;
         println!(

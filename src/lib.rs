@@ -1,6 +1,9 @@
 //! rarefoam: rarefied multiphase flow (DSMC gas, Lagrangian regolith parcels, MPPIC) in OpenFOAM
 //! case directories. See `docs/architecture.md`.
 
+pub mod config;
+pub mod context;
+pub mod coupling;
 pub mod dsmc;
 pub mod foam;
 pub mod mesh;

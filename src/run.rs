@@ -11,29 +11,19 @@
 //! the root of every random stream (`crate::rng`), not a physical parameter; the same case and
 //! seed give the same result for any number of threads.
 
+use crate::context::{RunError, RunResult, StepContext, WriteContext};
 use crate::foam::case::{write_time_dict, Case, RunTime, StopAt, TimeWriter};
-use crate::foam::dict::Dict;
 use crate::foam::error::{FoamError, Result};
-use crate::scene::{RunError, RunResult, Scene, StepContext, WriteContext};
+use crate::scene::{GasStart, Scene};
 use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-/// The run seed: `seed` in system/controlDict, 1 when absent.
+/// The run seed: `seed` in system/controlDict, 1 when absent (read with the controlDict).
 pub fn run_seed(case: &Case) -> Result<u64> {
-    let path = case.system_dir().join("controlDict");
-    let d = Dict::read(&path)?;
-    match d.lookup_opt::<i64>("seed")? {
-        None => Ok(1),
-        Some(s) if s >= 0 => Ok(s as u64),
-        Some(s) => Err(FoamError::at_key(
-            &d.entry("seed")?.key_loc,
-            "seed",
-            format!("the run seed must be a non-negative integer, not {s}"),
-        )),
-    }
+    Ok(case.control.seed)
 }
 
 /// Options of a run.
@@ -92,13 +82,11 @@ fn fmt_duration(s: f64) -> String {
 pub fn write_now(case: &Case, rt: &mut RunTime, scene: &mut Scene) -> RunResult<String> {
     let opts = case.control.write_options();
     let w = TimeWriter::begin(case.root(), rt.name())?;
-    for p in scene.phases.iter_mut() {
-        p.write(&WriteContext {
-            writer: &w,
-            options: opts,
-            run_time: rt,
-        })?;
-    }
+    scene.write(&WriteContext {
+        writer: &w,
+        options: opts,
+        run_time: rt,
+    })?;
     write_time_dict(&w, rt, opts.precision)?;
     w.commit()?;
     let name = rt.name().to_string();
@@ -144,13 +132,13 @@ fn run_in_pool(
 ) -> RunResult<RunSummary> {
     let start_wall = Instant::now();
     let mut case = Case::open(dir)?;
-    let seed = run_seed(&case)?;
+    let seed = case.control.seed;
     let mut rt = RunTime::start(&case)?;
     for w in rt.take_warnings() {
         let _ = writeln!(log, "warning: {w}");
     }
     let mut scene = Scene::build(&case, &rt)?;
-    if scene.phases.is_empty() {
+    if scene.is_empty() {
         return Err(RunError::Foam(FoamError::file(
             case.constant_dir(),
             "no engine is switched on: the case needs constant/dsmcProperties (gas) or \
@@ -171,11 +159,11 @@ fn run_in_pool(
     if let Some(g) = geometry_line(&scene.mesh) {
         let _ = writeln!(log, "  {g}");
     }
-    for p in &scene.phases {
-        for l in p.report() {
-            let _ = writeln!(log, "  {l}");
-        }
+    for l in scene.report() {
+        let _ = writeln!(log, "  {l}");
     }
+    let stages: Vec<&str> = scene.stages().iter().map(|s| s.name()).collect();
+    let _ = writeln!(log, "  stages of a step: {}", stages.join(", "));
     let stop = Arc::new(AtomicBool::new(false));
     let mut sig_ids = Vec::new();
     for s in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
@@ -240,9 +228,9 @@ fn run_in_pool(
                 let per_step = recent.as_secs_f64() / recent_steps.max(1) as f64;
                 let left_steps = ((rt.end_time() - rt.value()) / rt.delta_t()).max(0.0);
                 let counts: Vec<String> = scene
-                    .phases
+                    .counts()
                     .iter()
-                    .map(|p| format!("{} {}", p.name(), p.particle_count()))
+                    .map(|(n, c)| format!("{n} {c}"))
                     .collect();
                 let _ = writeln!(
                     log,
@@ -288,44 +276,29 @@ fn run_in_pool(
             ""
         }
     );
-    for p in &scene.phases {
-        let t = p.timings();
-        let tot: f64 = t.iter().map(|(_, d)| d.as_secs_f64()).sum();
-        let parts: Vec<String> = t
+    let _ = writeln!(log, "  time: {}", scene.timer.line());
+    if let Some(m) = scene.cloud.as_ref().and_then(|c| c.mppic.as_ref()) {
+        let parts: Vec<String> = m
+            .timings()
             .iter()
-            .map(|(n, d)| {
-                format!(
-                    "{n} {:.2}s ({:.0}%)",
-                    d.as_secs_f64(),
-                    100.0 * d.as_secs_f64() / tot.max(1e-12)
-                )
-            })
+            .map(|(n, d)| format!("{n} {:.2}s", d.as_secs_f64()))
             .collect();
-        let _ = writeln!(log, "  {} time: {}", p.name(), parts.join(", "));
+        let _ = writeln!(log, "  of which mppic: {}", parts.join(", "));
+    }
+    if let (Some(k), Some(c)) = (&scene.coupling, &scene.cloud) {
+        for l in k.report(&c.config.name) {
+            let _ = writeln!(log, "  {l}");
+        }
     }
     Ok(summary)
 }
 
-/// `rarefoam check`: the engines the case switches on and each one's report.
+/// `rarefoam check`: the engines the case switches on and each one's report (the gas as
+/// dsmcInitialise would make it when the start time is not filled yet).
 pub fn check_case(dir: &Path) -> RunResult<String> {
     let case = Case::open(dir)?;
     let rt = RunTime::start(&case)?;
-    let scene = if crate::dsmc::needs_initialise(&case, &rt) {
-        // The gas is previewed as dsmcInitialise would make it; the other engines as usual.
-        let mesh = std::sync::Arc::new(crate::scene::read_mesh(&case)?);
-        let mut phases = Vec::new();
-        for (name, build) in crate::scene::engines() {
-            let p = if name.starts_with("gas") {
-                crate::dsmc::build_preview(&case, &mesh, &rt)?
-            } else {
-                build(&case, &mesh, &rt)?
-            };
-            phases.extend(p);
-        }
-        Scene { mesh, phases }
-    } else {
-        Scene::build(&case, &rt)?
-    };
+    let scene = Scene::build_with(&case, &rt, GasStart::PreviewIfUninitialised)?;
     let mut s = format!(
         "case {}: start time {}, deltaT {:e}, endTime {:e}, mesh {} cells\n",
         dir.display(),
@@ -338,25 +311,15 @@ pub fn check_case(dir: &Path) -> RunResult<String> {
         s.push_str(&g);
         s.push('\n');
     }
-    if scene.phases.is_empty() {
+    if scene.is_empty() {
         s.push_str(
             "engines: none (no constant/dsmcProperties, no constant/kinematicCloudProperties)\n",
         );
     } else {
-        s.push_str(&format!(
-            "engines: {}\n",
-            scene
-                .phases
-                .iter()
-                .map(|p| p.name())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
+        s.push_str(&format!("engines: {}\n", scene.engine_names().join(", ")));
     }
-    for p in &scene.phases {
-        for l in p.report() {
-            s.push_str(&format!("  {l}\n"));
-        }
+    for l in scene.report() {
+        s.push_str(&format!("  {l}\n"));
     }
     Ok(s)
 }

@@ -203,6 +203,7 @@ fn uniform_time_like_openfoam() {
         adjust_time_step: false,
         max_co: None,
         max_delta_t: None,
+        seed: 1,
         warnings: vec![],
     };
     let mut rt = RunTime::new(&c, 0.0, 0);

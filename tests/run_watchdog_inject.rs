@@ -9,7 +9,7 @@
 #[path = "common/dsmc.rs"]
 mod dsmc_common;
 use dsmc_common::*;
-use rarefoam::dsmc::GasPhase;
+use rarefoam::dsmc::gas::Gas;
 use rarefoam::run::{run_case_with_hook, RunOptions, StepHook};
 use rarefoam::scene::{RunError, Scene};
 use rarefoam::solid::cloud::SolidCloud;
@@ -57,31 +57,23 @@ fn run(dir: &Path, hook: Option<StepHook>) -> Result<(), RunError> {
     run_case_with_hook(dir, &opts, &mut std::io::sink(), hook).map(|_| ())
 }
 
-fn gas(scene: &mut Scene) -> &mut GasPhase {
-    scene
-        .phases
-        .iter_mut()
-        .find_map(|p| p.as_any_mut().downcast_mut::<GasPhase>())
-        .expect("the case has a gas phase")
+fn gas(scene: &mut Scene) -> &mut Gas {
+    scene.gas.as_mut().expect("the case has a gas phase")
 }
 
 fn solid(scene: &mut Scene) -> &mut SolidCloud {
-    scene
-        .phases
-        .iter_mut()
-        .find_map(|p| p.as_any_mut().downcast_mut::<SolidCloud>())
-        .expect("the case has a solid phase")
+    scene.cloud.as_mut().expect("the case has a solid phase")
 }
 
 fn nan_gas_velocity(scene: &mut Scene, step: u64) {
     if step == FAULT_STEP {
-        gas(scene).gas.p.velocity[3].y = f64::NAN;
+        gas(scene).p.velocity[3].y = f64::NAN;
     }
 }
 
 fn inf_gas_rotational_energy(scene: &mut Scene, step: u64) {
     if step == FAULT_STEP {
-        gas(scene).gas.p.erot[5] = f64::INFINITY;
+        gas(scene).p.erot[5] = f64::INFINITY;
     }
 }
 

@@ -386,10 +386,9 @@ struct AxiBalance {
 /// of 1e6 grains (10 um, 3000 kg/m3, 150 K) at rest at every cell centre, `coupling`
 /// twoWayIndirect or twoWayDirect. Per step, the gas simulators' changes across the solid's step
 /// (each simulator of cell c weighs Fn w_c molecules) against the parcels' recorded gain
-/// (`stats.gas_impulse`, `gas_energy`, each parcel nParticle w_c grains).
+/// (the coupling's `stats.gas_impulse`, `gas_energy`, each parcel nParticle w_c grains).
 fn axi_balance(coupling: &str, steps: u64, seed: u64) -> AxiBalance {
     use rarefoam::dsmc::verify_axisym::{prepare, write_case, AxiCase};
-    use rarefoam::dsmc::GasPhase;
     let d = tempfile::tempdir().unwrap();
     let o = AxiCase {
         cells: [5, 8],
@@ -431,7 +430,7 @@ fn axi_balance(coupling: &str, steps: u64, seed: u64) -> AxiBalance {
     let case = rarefoam::foam::case::Case::open(d.path()).unwrap();
     let rt = rarefoam::foam::case::RunTime::start(&case).unwrap();
     let mut scene = rarefoam::scene::Scene::build(&case, &rt).unwrap();
-    assert_eq!(scene.phases.len(), 2);
+    assert!(scene.gas.is_some() && scene.cloud.is_some());
     let mut b = AxiBalance {
         loss_p: 0.0,
         gain_p: 0.0,
@@ -449,25 +448,24 @@ fn axi_balance(coupling: &str, steps: u64, seed: u64) -> AxiBalance {
             time: (step - 1) as f64 * o.dt,
             dt: o.dt,
         };
-        let mut gas = scene.phases.remove(0);
-        gas.step(&cx, &mut scene.phases).unwrap();
-        let mut solid = scene.phases.remove(0);
+        scene
+            .step_until(rarefoam::scene::Stage::Coupling, &cx)
+            .unwrap();
         let (ip, ie) = {
-            let s = solid.as_any_mut().downcast_mut::<SolidCloud>().unwrap();
-            s.inject_due(&cx).unwrap();
-            (s.stats.gas_impulse.x, s.stats.gas_energy)
+            let k = scene.coupling.as_ref().unwrap();
+            (k.stats.gas_impulse.x, k.stats.gas_energy)
         };
         {
-            let g = &gas.as_any().downcast_ref::<GasPhase>().unwrap().gas;
+            let g = scene.gas.as_ref().unwrap();
             v0.clear();
             v0.extend_from_slice(&g.p.velocity);
             r0.clear();
             r0.extend_from_slice(&g.p.erot);
         }
-        let mut others = vec![gas];
-        solid.step(&cx, &mut others).unwrap();
-        let gas = others.remove(0);
-        let g = &gas.as_any().downcast_ref::<GasPhase>().unwrap().gas;
+        scene
+            .step_from(rarefoam::scene::Stage::Coupling, &cx)
+            .unwrap();
+        let g = scene.gas.as_ref().unwrap();
         let sp = &g.species().species;
         for j in 0..g.p.len() {
             let w = g.props.n_equivalent * g.mesh.radial_weight(g.p.tet[j].cell as usize);
@@ -481,12 +479,10 @@ fn axi_balance(coupling: &str, steps: u64, seed: u64) -> AxiBalance {
             b.sigma_p += a * a;
             b.sigma_e += e * e;
         }
-        let s = solid.as_any().downcast_ref::<SolidCloud>().unwrap();
-        b.gain_p += s.stats.gas_impulse.x - ip;
-        b.gain_e += s.stats.gas_energy - ie;
-        b.deflections = s.stats.deflections;
-        scene.phases.push(gas);
-        scene.phases.push(solid);
+        let k = scene.coupling.as_ref().unwrap();
+        b.gain_p += k.stats.gas_impulse.x - ip;
+        b.gain_e += k.stats.gas_energy - ie;
+        b.deflections = k.stats.deflections;
     }
     b.sigma_p = b.sigma_p.sqrt();
     b.sigma_e = b.sigma_e.sqrt();

@@ -6,7 +6,8 @@ mod solid_common;
 use rarefoam::foam::case::{ControlDict, RunTime, TimeWriter};
 use rarefoam::foam::cloud_io::Cloud;
 use rarefoam::foam::Dict;
-use rarefoam::scene::{Phase, WriteContext};
+use rarefoam::scene::WriteContext;
+use rarefoam::solid::io::CouplingCells;
 use rarefoam::solid::SolidCloud;
 use solid_common::*;
 use std::path::Path;
@@ -251,7 +252,7 @@ fn write_then_restart_continues_bit_exactly() {
         options: Default::default(),
         run_time: &rt,
     };
-    a.write(&wc).unwrap();
+    a.write(CouplingCells::default(), &wc).unwrap();
     w.commit().unwrap();
     run(&mut a, 11, 10, dt);
 
@@ -449,11 +450,14 @@ fn debian_foam_to_vtk_reads_the_cloud_and_the_cell_fields() {
     let mut c = cloud(dir.path(), &mesh);
     run(&mut c, 1, 3, 1e-3);
     let w = TimeWriter::begin(dir.path(), "0.003").unwrap();
-    c.write(&WriteContext {
-        writer: &w,
-        options: Default::default(),
-        run_time: &rt,
-    })
+    c.write(
+        CouplingCells::default(),
+        &WriteContext {
+            writer: &w,
+            options: Default::default(),
+            run_time: &rt,
+        },
+    )
     .unwrap();
     w.commit().unwrap();
     let out = std::process::Command::new("foamToVTK")

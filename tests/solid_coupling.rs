@@ -90,7 +90,7 @@ fn parcels_in_a_drifting_gas_get_the_closed_form_force_and_heat() {
 fn two_way_indirect_gas_momentum_loss_equals_the_parcels_gain() {
     use rarefoam::foam::case::{Case, RunTime};
     use rarefoam::foam::mesh_io::Vec3;
-    use rarefoam::scene::{Scene, StepContext};
+    use rarefoam::scene::{Scene, Stage, StepContext};
     let dir = tempfile::tempdir().unwrap();
     let o = BoxCase {
         inflow: false,
@@ -111,34 +111,20 @@ fn two_way_indirect_gas_momentum_loss_equals_the_parcels_gain() {
     let case = Case::open(dir.path()).unwrap();
     let rt = RunTime::start(&case).unwrap();
     let mut scene = Scene::build(&case, &rt).unwrap();
-    assert_eq!(scene.phases.len(), 2);
+    assert!(scene.gas.is_some() && scene.cloud.is_some() && scene.coupling.is_some());
     let ctx = StepContext {
         seed: 5,
         step: 1,
         time: 0.0,
         dt: o.dt,
     };
-    let mut gas = scene.phases.remove(0);
-    gas.step(&ctx, &mut scene.phases).unwrap();
+    scene.step_until(Stage::Coupling, &ctx).unwrap();
     let (m, fnum) = (66.3e-27, o.n_eq);
-    let snapshot = |g: &dyn rarefoam::scene::Phase| -> Vec<Vec3> {
-        g.as_any()
-            .downcast_ref::<rarefoam::dsmc::GasPhase>()
-            .unwrap()
-            .gas
-            .p
-            .velocity
-            .clone()
-    };
-    let v0 = snapshot(&*gas);
-    let mut others = vec![gas];
-    let mut solid = scene.phases.remove(0);
-    solid.step(&ctx, &mut others).unwrap();
-    let v1 = snapshot(&*others[0]);
-    let cloud = solid
-        .as_any()
-        .downcast_ref::<rarefoam::solid::SolidCloud>()
-        .unwrap();
+    let snapshot = |s: &Scene| -> Vec<Vec3> { s.gas.as_ref().unwrap().p.velocity.clone() };
+    let v0 = snapshot(&scene);
+    scene.step_from(Stage::Coupling, &ctx).unwrap();
+    let v1 = snapshot(&scene);
+    let cloud = scene.coupling.as_ref().unwrap();
     assert!(
         cloud.stats.deflections > 2000,
         "{} deflections",

@@ -2,6 +2,8 @@
 //! (1.5) and the stiff integrators.
 
 use rand_distr::{Distribution, Gamma, StandardNormal};
+use rarefoam::coupling::two_way_indirect::{deflect_cell, Sphere};
+use rarefoam::coupling::{CellGasMut, Sampling};
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::rng::seeded;
 use rarefoam::solid::gallis::*;
@@ -358,22 +360,27 @@ fn deflection_count_matches_the_collision_rate() {
     let steps = 200;
     let mut hits = 0;
     for _ in 0..steps {
-        hits += deflect_cell(
-            &Vec3::zeros(),
+        let sphere = Sphere {
+            velocity: Vec3::zeros(),
             d,
-            t,
-            w_s,
-            &mut vel,
-            &mut erot,
-            &species,
-            &[m],
-            &[0.0],
-            vol,
+            temperature: t,
+            grains: w_s,
+        };
+        let gas = CellGasMut {
+            velocity: &mut vel,
+            e_rot: &mut erot,
+            species: &species,
+            species_mass: &[m],
+            species_zeta: &[0.0],
+            volume: vol,
+        };
+        let sampling = Sampling {
             dt,
-            &mut smax,
-            surf,
-            &mut rng,
-        );
+            sigma_cr_max: &mut smax,
+            surface: surf,
+            rng: &mut rng,
+        };
+        hits += deflect_cell(&sphere, gas, sampling);
     }
     let expected = expected_per_step * steps as f64;
     assert!(

@@ -31,11 +31,7 @@ fn one_step(extra: &str, d: f64) -> (Vec<Vec3>, f64, f64) {
         dt,
     };
     scene.step(&ctx).unwrap();
-    let g = &scene.phases[0]
-        .as_any()
-        .downcast_ref::<rarefoam::dsmc::GasPhase>()
-        .unwrap()
-        .gas;
+    let g = scene.gas.as_ref().unwrap();
     let n = g.p.len() as f64;
     let u = g.p.velocity.iter().fold(Vec3::zeros(), |a, v| a + v) / n;
     let t =
@@ -45,10 +41,7 @@ fn one_step(extra: &str, d: f64) -> (Vec<Vec3>, f64, f64) {
             .sum::<f64>()
             * AR_MASS
             / (3.0 * K_B * n);
-    let s = scene.phases[1]
-        .as_any()
-        .downcast_ref::<rarefoam::solid::SolidCloud>()
-        .unwrap();
+    let s = scene.cloud.as_ref().unwrap();
     (s.parcels.velocity.clone(), u.x, t)
 }
 

@@ -45,6 +45,7 @@ fn control() -> rarefoam::foam::case::ControlDict {
         adjust_time_step: false,
         max_co: None,
         max_delta_t: None,
+        seed: 1,
         warnings: vec![],
     }
 }

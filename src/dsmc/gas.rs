@@ -20,7 +20,6 @@ use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
 
 /// Particles per random stream of the move.
 pub const CHUNK: usize = 2048;
@@ -126,30 +125,6 @@ pub struct Averaging {
     pub restart_time: Option<f64>,
 }
 
-/// Wall time by part of the step, and the CPU time of the process (all threads) in the same
-/// parts (`cpu`: inflow, move, sort, collide, sample), so that the work a thread count adds
-/// (CPU at 2 threads against 1) and the parallel efficiency (CPU / wall) can be read per phase.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Timings {
-    pub inflow: Duration,
-    pub moving: Duration,
-    pub sort: Duration,
-    pub collide: Duration,
-    pub sample: Duration,
-    pub write: Duration,
-    pub cpu: [Duration; 5],
-}
-
-/// CPU time of the process, all threads (`CLOCK_PROCESS_CPUTIME_ID`; zero where unavailable).
-pub fn process_cpu_time() -> Duration {
-    // SAFETY: clock_gettime only writes the struct it is given.
-    let mut t: libc::timespec = unsafe { std::mem::zeroed() };
-    if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } != 0 {
-        return Duration::ZERO;
-    }
-    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
-}
-
 /// The gas phase.
 pub struct Gas {
     pub mesh: Arc<TrackMesh>,
@@ -174,7 +149,6 @@ pub struct Gas {
     pub last_collisions: u64,
     pub last_candidates_per_cell_max: u64,
     pub total_collisions: u64,
-    pub timings: Timings,
     /// Time step of the last step, s.
     pub last_dt: f64,
     /// Cell size for the quality fields: the largest extent of the cell's bounding box along
@@ -187,6 +161,8 @@ pub struct Gas {
     /// entry time within the step), and the index of the first inserted particle.
     inserted_fraction: Vec<f64>,
     first_inserted: usize,
+    /// What the collision pass sampled this step, for [`Gas::sample`] (see `collide_cells`).
+    sampled: Option<Option<usize>>,
     step_collisions: Vec<u64>,
     /// The axisymmetric mode's factors (the 3-D ones without it): volumes and areas of
     /// revolution, radial weights, the clone lists of the move (`super::axisym`).
@@ -238,7 +214,7 @@ impl Gas {
             last_collisions: 0,
             last_candidates_per_cell_max: 0,
             total_collisions: 0,
-            timings: Timings::default(),
+            sampled: None,
             last_dt: 0.0,
             cell_size: Vec::new(),
             hits: Vec::new(),
@@ -267,37 +243,14 @@ impl Gas {
     }
 
     /// One step of dsmcFoam's `evolve`.
+    /// One whole step of the gas alone, its stages in the scene's order (`scene::STEP`): for a gas
+    /// stepped without a scene (tests, verification). The scene runs the stages one by one.
     pub fn evolve(&mut self, ctx: &StepContext) -> RunResult<()> {
-        let (t0, c0) = (Instant::now(), process_cpu_time());
-        self.last_dt = ctx.dt;
         self.inflow(ctx)?;
-        let (t1, c1) = (Instant::now(), process_cpu_time());
         self.move_particles(ctx)?;
-        let (t2, c2) = (Instant::now(), process_cpu_time());
-        let n_cells = self.mesh.n_cells();
-        self.p
-            .sort_by_cell(n_cells, &mut self.cell_start, &mut self.sort);
-        let (t3, c3) = (Instant::now(), process_cpu_time());
-        // With a collision model the cells are sampled by the collision pass, each right after
-        // its collisions (its particles are then in cache); `sample` only finishes the step.
-        self.averaging_window(ctx);
-        let sampled = self.collide(ctx)?;
-        let (t4, c4) = (Instant::now(), process_cpu_time());
-        self.sample(ctx, sampled)?;
-        let (t5, c5) = (Instant::now(), process_cpu_time());
-        let t = &mut self.timings;
-        t.inflow += t1 - t0;
-        t.moving += t2 - t1;
-        t.sort += t3 - t2;
-        t.collide += t4 - t3;
-        t.sample += t5 - t4;
-        for (k, (a, b)) in [(c0, c1), (c1, c2), (c2, c3), (c3, c4), (c4, c5)]
-            .into_iter()
-            .enumerate()
-        {
-            t.cpu[k] += b.saturating_sub(a);
-        }
-        Ok(())
+        self.sort();
+        self.collide(ctx)?;
+        self.sample(ctx)
     }
 
     /// Inflow (src/dsmc/inflow.rs: FreeStream, NozzleInflow). The new particles are moved with
@@ -306,7 +259,8 @@ impl Gas {
     /// step, which puts every entering molecule half a step ahead and biases the number in the
     /// domain low by dt / (2 x mean residence time): 1 % in a box crossed in 50 steps, measured
     /// in tests/dsmc_inflow.rs.)
-    fn inflow(&mut self, ctx: &StepContext) -> RunResult<()> {
+    pub fn inflow(&mut self, ctx: &StepContext) -> RunResult<()> {
+        self.last_dt = ctx.dt;
         if self.inflow_faces.is_empty() && self.bdata.inflow.error.is_none() {
             return Ok(());
         }
@@ -328,7 +282,7 @@ impl Gas {
     }
 
     /// Move every particle for one step: walls per the wall model, `patch` faces remove it.
-    fn move_particles(&mut self, ctx: &StepContext) -> RunResult<()> {
+    pub fn move_particles(&mut self, ctx: &StepContext) -> RunResult<()> {
         let n = self.p.len();
         let n_chunks = n.div_ceil(CHUNK);
         if self.hits.len() < n_chunks {
@@ -499,11 +453,28 @@ impl Gas {
         Ok(())
     }
 
+    /// Sort the simulators by cell (each cell's particles become one contiguous slice,
+    /// `cell_start`): the collisions, the sampling and the coupling read that order.
+    pub fn sort(&mut self) {
+        let n_cells = self.mesh.n_cells();
+        self.p
+            .sort_by_cell(n_cells, &mut self.cell_start, &mut self.sort);
+    }
+
+    /// The averaging window's reset for this step, then the NTC collisions in every cell.
+    /// With a collision model the collision pass also samples every cell right after its
+    /// collisions (its particles are then in cache), and [`Gas::sample`] only finishes.
+    pub fn collide(&mut self, ctx: &StepContext) -> RunResult<()> {
+        self.averaging_window(ctx);
+        self.sampled = self.collide_cells(ctx)?;
+        Ok(())
+    }
+
     /// NTC collisions in every cell, in parallel over blocks of cells.
     /// With a collision model, also samples every cell after its collisions (as
     /// [`Gas::sample`]'s pass would) and returns `Some(the lowest cell whose sums are not
     /// finite)`; `None` when there are no collisions (nothing sampled).
-    fn collide(&mut self, ctx: &StepContext) -> RunResult<Option<Option<usize>>> {
+    fn collide_cells(&mut self, ctx: &StepContext) -> RunResult<Option<Option<usize>>> {
         if self.props.collision.is_none() {
             self.last_collisions = 0;
             return Ok(None);
@@ -742,8 +713,8 @@ impl Gas {
     /// and the watchdog's finiteness test), unless the collision pass did it (`sampled`: the
     /// lowest cell whose sums are not finite, if any), the averaging window's reset decided
     /// before.
-    fn sample(&mut self, ctx: &StepContext, sampled: Option<Option<usize>>) -> RunResult<()> {
-        let bad = match sampled {
+    pub fn sample(&mut self, ctx: &StepContext) -> RunResult<()> {
+        let bad = match self.sampled.take() {
             Some(bad) => bad,
             None => self.sample_cells(),
         };

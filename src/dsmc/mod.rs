@@ -16,31 +16,22 @@ pub mod verify_axisym;
 pub mod verify_fm;
 pub mod verify_inflow;
 
+use crate::context::{RunError, RunResult, WriteContext};
 use crate::foam::case::{Case, RunTime};
 use crate::foam::dict::{Dict, EntryKind};
 use crate::foam::error::{FoamError, Result};
 use crate::mesh::track::TrackMesh;
 use crate::rng::{stream, Purpose};
-use crate::scene::{Phase, RunError, RunResult, StepContext, WriteContext};
 use gas::{Averaging, Gas};
 use models::{CellCollisionState, KB};
 use particles::Particles;
 use props::{BoundaryData, DsmcProperties, WallModel};
 use rand::Rng as _;
-use std::any::Any;
 use std::sync::Arc;
-use std::time::Duration;
 
 /// Peak bytes per particle of a run: the stored state (70 B plus 2 B per vibrational mode), the
 /// sort scratch (28 B) and the transient copies made while the cloud is written (about 150 B).
 pub const PEAK_BYTES_PER_PARTICLE: usize = 256;
-
-/// The gas phase as the scene sees it.
-pub struct GasPhase {
-    pub gas: Gas,
-    /// Built by [`build_preview`]: the state dsmcInitialise would make, not written yet.
-    pub preview: bool,
-}
 
 /// The averaging windows of the case: the first `fieldAverage` function object of
 /// system/controlDict with `periodicRestart yes; restartPeriod T;` or `restartTime T;`
@@ -133,26 +124,13 @@ fn particles_in(dir: &std::path::Path) -> Option<f64> {
     sub.lookup_opt::<f64>("particleCount").ok()?
 }
 
-/// Build the gas phase of a case, or `None` when it has no constant/dsmcProperties.
-pub fn build(
-    case: &Case,
-    mesh: &Arc<TrackMesh>,
-    run_time: &RunTime,
-) -> RunResult<Option<Box<dyn Phase>>> {
-    Ok(build_gas(case, mesh, run_time)?.map(|g| {
-        Box::new(GasPhase {
-            gas: g,
-            preview: false,
-        }) as Box<dyn Phase>
-    }))
-}
-
-/// As [`build`], the concrete type.
+/// Build the gas phase of a case from its start time, or `None` when it has no
+/// constant/dsmcProperties.
 pub fn build_gas(case: &Case, mesh: &Arc<TrackMesh>, run_time: &RunTime) -> RunResult<Option<Gas>> {
     let Some(props) = DsmcProperties::read_case(case.root())? else {
         return Ok(None);
     };
-    let seed = crate::run::run_seed(case)?;
+    let seed = case.control.seed;
     let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
     if !dir.is_dir() {
         return Err(RunError::Foam(FoamError::file(
@@ -226,11 +204,11 @@ pub fn build_preview(
     case: &Case,
     mesh: &Arc<TrackMesh>,
     run_time: &RunTime,
-) -> RunResult<Option<Box<dyn Phase>>> {
+) -> RunResult<Option<Gas>> {
     let Some(props) = DsmcProperties::read_case(case.root())? else {
         return Ok(None);
     };
-    let seed = crate::run::run_seed(case)?;
+    let seed = case.control.seed;
     let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
     let bdata = BoundaryData::read(&dir, mesh)?.with_inflow(&props, mesh)?;
     let init = init::InitialiseDict::read(case, &props)?;
@@ -239,11 +217,7 @@ pub fn build_preview(
     let mut g = Gas::new(mesh.clone(), props, bdata, p, coll, read_averaging(case)?);
     g.last_dt = run_time.delta_t();
     g.sample_now();
-    let phase = GasPhase {
-        gas: g,
-        preview: true,
-    };
-    Ok(Some(Box::new(phase)))
+    Ok(Some(g))
 }
 
 /// Estimates for `rarefoam check`: per-cell mean free path, mean collision time and particles
@@ -373,19 +347,11 @@ pub fn estimates(g: &Gas) -> Estimates {
     Estimates { lines, warnings }
 }
 
-impl Phase for GasPhase {
-    fn name(&self) -> &'static str {
-        "gas"
-    }
-    fn particle_count(&self) -> usize {
-        self.gas.len()
-    }
-    fn step(&mut self, ctx: &StepContext, _others: &mut [Box<dyn Phase>]) -> RunResult<()> {
-        self.gas.evolve(ctx)
-    }
-    fn write(&mut self, ctx: &WriteContext) -> RunResult<()> {
-        let t = std::time::Instant::now();
-        let g = &self.gas;
+impl Gas {
+    /// Write the gas's fields, cloud and restart state into the time being written, after the
+    /// independent point-in-cell test of every simulator.
+    pub fn write(&self, ctx: &WriteContext) -> RunResult<()> {
+        let g = self;
         if let Some(i) = g.mesh.first_outside(&g.p.position, &g.p.tet) {
             let (x, c) = (g.p.position[i], g.p.tet[i].cell);
             return Err(RunError::Watchdog {
@@ -402,23 +368,18 @@ impl Phase for GasPhase {
                     .into(),
             });
         }
-        io::write(
-            &self.gas,
-            ctx.writer,
-            &ctx.options,
-            ctx.run_time.index(),
-            true,
-        )?;
-        self.gas.timings.write += t.elapsed();
+        io::write(self, ctx.writer, &ctx.options, ctx.run_time.index(), true)?;
         Ok(())
     }
-    fn report(&self) -> Vec<String> {
-        let g = &self.gas;
+    /// Lines for `rarefoam check` and for the start of the log: species, models, inflow,
+    /// estimates and warnings. `preview`: the particles are those dsmcInitialise would make.
+    pub fn report(&self, preview: bool) -> Vec<String> {
+        let g = self;
         let p = &g.props;
         let mut out = vec![format!(
             "gas (DSMC, dsmcFoam-compatible): {} particles{}, nEquivalentParticles {:e}",
             g.len(),
-            if self.preview {
+            if preview {
                 " (not initialised yet: as dsmcInitialise would make them)"
             } else {
                 ""
@@ -471,22 +432,5 @@ impl Phase for GasPhase {
         out.extend(e.lines);
         out.extend(e.warnings.into_iter().map(|w| format!("warning: {w}")));
         out
-    }
-    fn timings(&self) -> Vec<(&'static str, Duration)> {
-        let t = &self.gas.timings;
-        vec![
-            ("inflow", t.inflow),
-            ("move", t.moving),
-            ("sort", t.sort),
-            ("collide", t.collide),
-            ("sample", t.sample),
-            ("write", t.write),
-        ]
-    }
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }

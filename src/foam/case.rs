@@ -121,6 +121,9 @@ pub struct ControlDict {
     /// `maxCo` and `maxDeltaT`, when given (used by solvers that adapt their time step).
     pub max_co: Option<f64>,
     pub max_delta_t: Option<f64>,
+    /// `seed`: the root of every random stream of the run (`crate::rng`), 1 when absent; not a
+    /// physical parameter: the same case and seed give the same result for any thread count.
+    pub seed: u64,
     /// Notes about settings that were adjusted as OpenFOAM adjusts them (binary + compression).
     pub warnings: Vec<String>,
 }
@@ -253,6 +256,17 @@ impl ControlDict {
                 return Err(value_error(d, k, "must be a positive number"));
             }
         }
+        let seed = match d.lookup_opt::<i64>("seed")? {
+            None => 1,
+            Some(s) if s >= 0 => s as u64,
+            Some(s) => {
+                return Err(FoamError::at_key(
+                    &d.entry("seed")?.key_loc,
+                    "seed",
+                    format!("the run seed must be a non-negative integer, not {s}"),
+                ))
+            }
+        };
         Ok(ControlDict {
             path: path.to_path_buf(),
             application,
@@ -273,6 +287,7 @@ impl ControlDict {
             adjust_time_step,
             max_co,
             max_delta_t,
+            seed,
             warnings,
         })
     }
@@ -306,6 +321,7 @@ impl ControlDict {
             adjust_time_step: false,
             max_co: None,
             max_delta_t: None,
+            seed: 1,
             warnings: Vec::new(),
         }
     }
@@ -1305,6 +1321,7 @@ mod tests {
             adjust_time_step: false,
             max_co: None,
             max_delta_t: None,
+            seed: 1,
             warnings: vec![],
         }
     }

@@ -11,12 +11,16 @@
 //! 3. with MPPIC, as MPPICFoam's `MPPICCloud::motion`: averages, damping correction and its move,
 //!    averages, packing correction and its move, averages, isotropy;
 //! 4. stochastic collisions per cell (physics.md 3.2).
+//!
+//! The scene (`crate::scene`) runs these as separate stages, with the gas-parcel exchange
+//! (`crate::coupling`) between the injection and the move.
 #![allow(clippy::needless_range_loop)]
 
 use super::collide::CollideCounts;
 use super::config::{CloudConfig, FillAmount, InjectionKind, WallAction};
 use super::mppic::{Mppic, ParcelsView};
 use super::parcels::{Parcel, Parcels, Scratch};
+use crate::context::{RunError, RunResult, StepContext, WriteContext};
 use crate::foam::case::{Case, RunTime};
 use crate::foam::mesh_io::Vec3;
 use crate::foam::FoamError;
@@ -24,26 +28,13 @@ use crate::mesh::axisym::copies;
 use crate::mesh::locate::Tet;
 use crate::mesh::track::{Outcome, TrackError, TrackMesh};
 use crate::rng::{stream, Purpose};
-use crate::scene::{Phase, RunError, RunResult, StepContext, WriteContext};
 use rand::Rng as _;
 use rayon::prelude::*;
-use std::any::Any;
 use std::path::Path;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
 
 /// Wall hits allowed in one move of one parcel before it is reported as trapped.
 const MAX_BOUNCES: usize = 10_000;
-
-/// Named parts of the step, for `timings`.
-const PARTS: [&str; 6] = [
-    "inject",
-    "move",
-    "mppic",
-    "collide",
-    "write",
-    "gas coupling",
-];
 
 /// Counters since the start of the run.
 #[derive(Clone, Copy, Debug, Default)]
@@ -53,14 +44,6 @@ pub struct Stats {
     pub stuck: u64,
     pub bounces: u64,
     pub collide: CollideCounts,
-    /// Parcel-steps spent at Kn_p < 10, where the free-molecular model breaks down (the paper's
-    /// section 5.2).
-    pub low_knudsen: u64,
-    /// Momentum and energy given by the gas to the parcels (all grains), N s and J.
-    pub gas_impulse: Vec3,
-    pub gas_energy: f64,
-    /// Gas simulators deflected by the parcels (two-way coupling).
-    pub deflections: u64,
     /// Parcels cloned and deleted on a radial-weight change (axisymmetric mode; this run only,
     /// not part of the restart state).
     pub cloned: u64,
@@ -87,14 +70,8 @@ pub struct SolidCloud {
     u_corr: Vec<Vec3>,
     /// (first, end, fraction of the step left) of the parcels injected this step.
     fresh: Vec<(usize, usize, f64)>,
-    /// Particle Knudsen number per cell (mean free path / mean parcel diameter) from the last
-    /// coupling; empty without gas coupling, 0 in cells without parcels or gas.
-    pub kn_cell: Vec<f64>,
-    /// Per-cell (sigma c_r)max of the gas deflections (two-way coupling), m3/s.
-    pub gas_sigma_cr_max: Vec<f64>,
     /// The step whose injection is done.
     inject_step: Option<u64>,
-    timings: [Duration; 6],
     /// The volume a cell's stochastic collisions divide the pair count by: `V_c / w_c`, with
     /// `V_c` the volume of revolution and `w_c` the radial weight in the axisymmetric mode (the
     /// cell volume in 3-D), see docs/solid.md "Axisymmetric mode".
@@ -108,12 +85,14 @@ pub struct SolidCloud {
     pub clone_delete: bool,
 }
 
-/// Build the solid phase of a case: None without `constant/kinematicCloudProperties`.
+/// Build the solid phase of a case from its start time: None without
+/// `constant/kinematicCloudProperties`. With the cloud come the gas-parcel coupling's majorants
+/// when the start time's state carries them (`io::CouplingCells`).
 pub fn build(
     case: &Case,
     mesh: &Arc<TrackMesh>,
     run_time: &RunTime,
-) -> RunResult<Option<Box<dyn Phase>>> {
+) -> RunResult<Option<(SolidCloud, Option<Vec<f64>>)>> {
     let constant = case.constant_dir();
     let file = constant.join("kinematicCloudProperties");
     if !file.is_file() && !file.with_extension("gz").is_file() {
@@ -122,8 +101,8 @@ pub fn build(
     let config = CloudConfig::read(&constant, "kinematicCloud", mesh)?;
     let mut cloud = SolidCloud::new(config, mesh.clone())?;
     let dir = run_time.start_dir().unwrap_or(run_time.name());
-    cloud.restart(&case.time_dir(dir), run_time.value())?;
-    Ok(Some(Box::new(cloud)))
+    let majorants = cloud.restart(&case.time_dir(dir), run_time.value())?;
+    Ok(Some((cloud, majorants)))
 }
 
 impl SolidCloud {
@@ -220,9 +199,6 @@ impl SolidCloud {
             keep: Vec::new(),
             u_corr: Vec::new(),
             fresh: Vec::new(),
-            timings: [Duration::ZERO; 6],
-            kn_cell: Vec::new(),
-            gas_sigma_cr_max: Vec::new(),
             inject_step: None,
             collide_volume,
             old_cell: Vec::new(),
@@ -231,14 +207,15 @@ impl SolidCloud {
         })
     }
 
-    /// Read the state of the start time directory, if it has one (see `io.rs`).
-    pub fn restart(&mut self, time_dir: &Path, time: f64) -> RunResult<()> {
-        super::io::restart(self, time_dir, time)?;
+    /// Read the state of the start time directory, if it has one (see `io.rs`); returns the
+    /// coupling's majorants when the state carries them.
+    pub fn restart(&mut self, time_dir: &Path, time: f64) -> RunResult<Option<Vec<f64>>> {
+        let majorants = super::io::restart(self, time_dir, time)?;
         // [mppic hook] the regime switch's per-cell state (mppic/regime.rs).
         if let Some(m) = self.mppic.as_mut() {
             super::mppic::restart_state(m, time_dir)?;
         }
-        Ok(())
+        Ok(majorants)
     }
 
     fn t0(&self) -> f64 {
@@ -854,149 +831,6 @@ impl SolidCloud {
         result
     }
 
-    /// One-way gas-to-parcel coupling over the step (physics.md 1.2): for each parcel the force,
-    /// heat and relaxation rate summed over the DSMC simulators of its cell (Gallis et al. 2001),
-    /// then the exact exponential relaxation of velocity and temperature over `dt`
-    /// ([`super::gallis::advance_velocity`], [`super::gallis::advance_temperature`]). The gas is
-    /// sorted by cell at the end of its step (`Gas::cell_start`).
-    pub fn couple(&mut self, gas: &crate::dsmc::gas::Gas, dt: f64) -> RunResult<()> {
-        use super::gallis::{advance_temperature, advance_velocity, cell_sum, GasCell, Surface};
-        let drag = self
-            .config
-            .drag
-            .clone()
-            .expect("couple needs freeMolecularDrag");
-        let mesh = &*self.mesh;
-        let n_cells = mesh.n_cells();
-        gas_sorted(gas, n_cells)?;
-        let sp = &gas.species().species;
-        let (mass, zeta) = species_mass_zeta(sp);
-        let weight = gas.props.n_equivalent;
-        let surf = Surface {
-            specular: drag.specular_fraction,
-            accommodation: drag.accommodation,
-        };
-        let heat = self.config.heat_transfer == "freeMolecular";
-        let loth = drag.transition == "Loth";
-        let cs = &gas.cell_start;
-        let vols = crate::dsmc::axisym::cell_volumes(mesh);
-        let p = &mut self.parcels;
-        type Sum = (Vec3, f64, u64);
-        let (impulse, energy, low): Sum = p
-            .velocity
-            .par_iter_mut()
-            .zip(p.temperature.par_iter_mut())
-            .zip(p.tet.par_iter())
-            .zip(p.d.par_iter())
-            .zip(p.rho.par_iter())
-            .zip(p.cp.par_iter())
-            .zip(p.n_particle.par_iter())
-            .zip(p.active.par_iter())
-            .with_min_len(1024)
-            .map(|(((((((v, t), tet), &d), &rho), &cp), &w), &act)| -> Sum {
-                if !act {
-                    return (Vec3::zeros(), 0.0, 0);
-                }
-                let c = tet.cell as usize;
-                let r = cs[c] as usize..cs[c + 1] as usize;
-                if r.is_empty() {
-                    return (Vec3::zeros(), 0.0, 0);
-                }
-                // A simulator of cell c stands for Fn w_c molecules over the volume of
-                // revolution V_c in the axisymmetric mode (`AxiGas`); w_c = 1, V_c the cell
-                // volume in 3-D. A parcel stands for nParticle w_c grains.
-                let w_c = gas.axi.weight[c];
-                let cell = GasCell {
-                    velocity: &gas.p.velocity[r.clone()],
-                    species: &gas.p.species[r.clone()],
-                    e_rot: &gas.p.erot[r.clone()],
-                    species_mass: &mass,
-                    species_zeta: &zeta,
-                    weight: weight * w_c,
-                    volume: vols[c],
-                };
-                let mut x = cell_sum(&cell, v, d, *t, surf);
-                let mp = rho * std::f64::consts::PI * d * d * d / 6.0;
-                let v0 = *v;
-                // Hard-sphere mean free path of the cell's gas, 1/(sqrt 2 n pi d_ref^2), with the
-                // number-weighted mean cross-section.
-                let n_real = r.len() as f64 * cell.weight / cell.volume;
-                let sigma: f64 = gas.p.species[r.clone()]
-                    .iter()
-                    .map(|&s| sp[s as usize].sigma_t())
-                    .sum::<f64>()
-                    / r.len() as f64;
-                let lambda = 1.0 / (std::f64::consts::SQRT_2 * n_real * sigma);
-                if loth {
-                    let k = loth_ratio(&cell, v, *t, lambda / d);
-                    x.force *= k;
-                    x.beta_m *= k;
-                }
-                *v = advance_velocity(&v0, &x.force, x.beta_m, mp, dt);
-                let e0 = 0.5 * mp * v0.norm_squared() + mp * cp * *t;
-                if heat {
-                    *t = advance_temperature(*t, x.heat_a, x.heat_b, mp, cp, dt);
-                }
-                let e1 = 0.5 * mp * v.norm_squared() + mp * cp * *t;
-                let w = w * w_c;
-                (
-                    (*v - v0) * (mp * w),
-                    (e1 - e0) * w,
-                    (lambda / d < 10.0) as u64,
-                )
-            })
-            .reduce(
-                || (Vec3::zeros(), 0.0, 0),
-                |a, b| (a.0 + b.0, a.1 + b.1, a.2 + b.2),
-            );
-        self.stats.gas_impulse += impulse;
-        self.stats.gas_energy += energy;
-        self.stats.low_knudsen += low;
-        self.knudsen_field(gas);
-        Ok(())
-    }
-
-    /// The particle Knudsen number per cell for the output (`kn_cell`: the cell's hard-sphere
-    /// mean free path over its parcels' mean diameter); returns the parcels at Kn_p < 10.
-    pub fn knudsen_field(&mut self, gas: &crate::dsmc::gas::Gas) -> u64 {
-        let mesh = &*self.mesh;
-        let n_cells = mesh.n_cells();
-        let sp = &gas.species().species;
-        let weight = gas.props.n_equivalent;
-        let vols = crate::dsmc::axisym::cell_volumes(mesh);
-        let cs = &gas.cell_start;
-        self.kn_cell.clear();
-        self.kn_cell.resize(n_cells, 0.0);
-        let mut dsum = vec![0.0; n_cells];
-        let mut cnt = vec![0.0; n_cells];
-        for (t, d) in self.parcels.tet.iter().zip(&self.parcels.d) {
-            dsum[t.cell as usize] += d;
-            cnt[t.cell as usize] += 1.0;
-        }
-        let mut lambda = vec![f64::INFINITY; n_cells];
-        for c in 0..n_cells {
-            let r = cs[c] as usize..cs[c + 1] as usize;
-            if cnt[c] == 0.0 || r.is_empty() {
-                continue;
-            }
-            // Fn w_c / V_c (the gas's `real_per_volume`), in the 3-D order of operations.
-            let n_real = r.len() as f64 * (weight * gas.axi.weight[c]) / vols[c];
-            let sigma: f64 = gas.p.species[r.clone()]
-                .iter()
-                .map(|&s| sp[s as usize].sigma_t())
-                .sum::<f64>()
-                / r.len() as f64;
-            lambda[c] = 1.0 / (std::f64::consts::SQRT_2 * n_real * sigma);
-            self.kn_cell[c] = lambda[c] / (dsum[c] / cnt[c]);
-        }
-        self.parcels
-            .tet
-            .iter()
-            .zip(&self.parcels.d)
-            .filter(|(t, &d)| lambda[t.cell as usize] / d < 10.0)
-            .count() as u64
-    }
-
     /// Inject the parcels of the injectors whose SOI falls before the end of this step (once per
     /// step: the gas coupling, which comes first, sees them).
     pub fn inject_due(&mut self, ctx: &StepContext) -> RunResult<()> {
@@ -1005,7 +839,6 @@ impl SolidCloud {
         }
         self.inject_step = Some(ctx.step);
         let (t, dt) = (ctx.time, ctx.dt);
-        let clock = Instant::now();
         self.fresh.clear();
         for k in 0..self.config.injections.len() {
             let soi = self.config.injections[k].soi;
@@ -1017,75 +850,10 @@ impl SolidCloud {
                 self.fresh.push((start, self.parcels.len(), frac));
             }
         }
-        self.timings[0] += clock.elapsed();
         Ok(())
     }
 
-    /// Two-way coupling (`twoWayIndirect`): every parcel deflects the gas simulators of its cell
-    /// (physics.md 2.1, 2.3; [`super::gallis::deflect_cell`]). Parcels in order, each with its own
-    /// stream (seed, step, Coupling, origId): the result does not depend on threads. The per-cell
-    /// (sigma c_r)max starts, on first use, at the largest sigma c_r over the cell's simulators.
-    pub fn deflect_gas(
-        &mut self,
-        gas: &mut crate::dsmc::gas::Gas,
-        ctx: &StepContext,
-    ) -> RunResult<()> {
-        use super::gallis::{deflect_cell, Surface};
-        let drag = self
-            .config
-            .drag
-            .clone()
-            .expect("two-way needs freeMolecularDrag");
-        let surf = Surface {
-            specular: drag.specular_fraction,
-            accommodation: drag.accommodation,
-        };
-        let n_cells = self.mesh.n_cells();
-        if self.gas_sigma_cr_max.len() != n_cells {
-            self.gas_sigma_cr_max = vec![0.0; n_cells];
-        }
-        let sp = &gas.props.species.species;
-        let (mass, zeta) = species_mass_zeta(sp);
-        let cs = &gas.cell_start;
-        let p = &self.parcels;
-        for i in 0..p.len() {
-            if !p.active[i] {
-                continue;
-            }
-            let c = p.tet[i].cell as usize;
-            let r = cs[c] as usize..cs[c + 1] as usize;
-            if r.is_empty() {
-                continue;
-            }
-            let vp = p.velocity[i];
-            let sigma = std::f64::consts::PI * 0.25 * p.d[i] * p.d[i];
-            let smax = &mut self.gas_sigma_cr_max[c];
-            start_sigma_cr_max(smax, &gas.p.velocity[r.clone()], &vp, sigma);
-            let mut rng = stream(ctx.seed, ctx.step, Purpose::Coupling, p.orig_id[i] as u64);
-            // The parcel's real grains (nParticle w_c) over the cell's volume (of revolution in
-            // the axisymmetric mode) make the grain density each gas molecule sees.
-            let hits = deflect_cell(
-                &vp,
-                p.d[i],
-                p.temperature[i],
-                p.n_particle[i] * self.mesh.radial_weight(c),
-                &mut gas.p.velocity[r.clone()],
-                &mut gas.p.erot[r.clone()],
-                &gas.p.species[r.clone()],
-                &mass,
-                &zeta,
-                crate::dsmc::axisym::cell_volumes(&self.mesh)[c],
-                ctx.dt,
-                smax,
-                surf,
-                &mut rng,
-            );
-            self.stats.deflections += hits;
-        }
-        Ok(())
-    }
-
-    /// The watchdog (issue 7): a parcel with a NaN or infinite velocity or temperature stops the
+    /// The watchdog: a parcel with a NaN or infinite velocity or temperature stops the
     /// run, naming the parcel and its cell.
     pub fn watchdog(&self, ctx: &StepContext) -> RunResult<()> {
         match self.parcels.first_non_finite() {
@@ -1100,90 +868,25 @@ impl SolidCloud {
         }
     }
 
-    /// Two-way coupling `twoWayDirect` (Burt & Boyd 2004; [`super::gallis::deflect_cell_direct`]):
-    /// the parcels' momentum and heat come from the deflections themselves, exactly opposite to
-    /// the gas's change. Parcels in order, each with its own stream (seed, step, Coupling,
-    /// origId); the per-cell (sigma c_r)max as for `twoWayIndirect`.
-    pub fn deflect_gas_direct(
-        &mut self,
-        gas: &mut crate::dsmc::gas::Gas,
-        ctx: &StepContext,
-    ) -> RunResult<()> {
-        use super::gallis::{deflect_cell_direct, DirectParcel, Surface};
-        let Some(drag) = self.config.drag.clone() else {
-            return Ok(());
-        };
-        let surf = Surface {
-            specular: drag.specular_fraction,
-            accommodation: drag.accommodation,
-        };
-        let n_cells = self.mesh.n_cells();
-        if self.gas_sigma_cr_max.len() != n_cells {
-            self.gas_sigma_cr_max = vec![0.0; n_cells];
-        }
-        gas_sorted(gas, n_cells)?;
-        let sp = &gas.props.species.species;
-        let (mass, zeta) = species_mass_zeta(sp);
-        let w_g = gas.props.n_equivalent;
-        let heat = self.config.heat_transfer == "freeMolecular";
-        let cs = &gas.cell_start;
-        let p = &mut self.parcels;
-        for i in 0..p.len() {
-            if !p.active[i] {
-                continue;
-            }
-            let c = p.tet[i].cell as usize;
-            let r = cs[c] as usize..cs[c + 1] as usize;
-            if r.is_empty() {
-                continue;
-            }
-            let grain_mass = p.grain_mass(i);
-            let sigma = std::f64::consts::PI * 0.25 * p.d[i] * p.d[i];
-            let vp = p.velocity[i];
-            let smax = &mut self.gas_sigma_cr_max[c];
-            start_sigma_cr_max(smax, &gas.p.velocity[r.clone()], &vp, sigma);
-            let mut rng = stream(ctx.seed, ctx.step, Purpose::Coupling, p.orig_id[i] as u64);
-            let (hits, dp, de) = deflect_cell_direct(
-                DirectParcel {
-                    velocity: &mut p.velocity[i],
-                    temperature: &mut p.temperature[i],
-                    d: p.d[i],
-                    grain_mass,
-                    cp: if heat { p.cp[i] } else { 0.0 },
-                    // Real grains and real molecules per simulator in this cell (radial weight
-                    // w_c in the axisymmetric mode, 1 in 3-D).
-                    n_particle: p.n_particle[i] * self.mesh.radial_weight(c),
-                },
-                w_g * gas.axi.weight[c],
-                &mut gas.p.velocity[r.clone()],
-                &mut gas.p.erot[r.clone()],
-                &gas.p.species[r.clone()],
-                &mass,
-                &zeta,
-                crate::dsmc::axisym::cell_volumes(&self.mesh)[c],
-                ctx.dt,
-                smax,
-                surf,
-                &mut rng,
-            );
-            self.stats.deflections += hits;
-            self.stats.gas_impulse += dp;
-            self.stats.gas_energy += de;
-        }
-        Ok(())
-    }
-
-    /// One step of the cloud's own motion (the gas coupling comes before it: see `step`).
+    /// The cloud's own stages of one step, in the scene's order (`scene::STEP`) without the gas:
+    /// for a cloud stepped without a scene (tests, benches). The scene runs them one by one,
+    /// with the gas-parcel exchange between the injection and the move.
     pub fn advance(&mut self, ctx: &StepContext) -> RunResult<()> {
         if !self.config.active {
             return Ok(());
         }
-        let dt = ctx.dt;
         self.inject_due(ctx)?;
+        self.move_parcels(ctx)?;
+        self.mppic(ctx)?;
+        self.collide(ctx)?;
+        self.watchdog(ctx)
+    }
+
+    /// Age and move every parcel over the step (forces, tracking, walls, radial weighting).
+    pub fn move_parcels(&mut self, ctx: &StepContext) -> RunResult<()> {
+        let dt = ctx.dt;
         // The gas coupling came before: a non-finite state must not reach the tracker.
         self.watchdog(ctx)?;
-
-        let clock = Instant::now();
         let fresh = self.fresh.clone();
         for (i, a) in self.parcels.age.iter_mut().enumerate() {
             let frac = fresh
@@ -1192,10 +895,11 @@ impl SolidCloud {
                 .map_or(1.0, |r| r.2);
             *a += frac * dt;
         }
-        self.displace(dt, false, ctx.seed, ctx.step, 0)?;
-        self.timings[1] += clock.elapsed();
+        self.displace(dt, false, ctx.seed, ctx.step, 0)
+    }
 
-        let clock = Instant::now();
+    /// The MPPIC corrections of the step (nothing without MPPIC models).
+    pub fn mppic(&mut self, ctx: &StepContext) -> RunResult<()> {
         // [mppic hook] each cell's regime (stochastic or MPPIC) when the switch is on; when MPPIC
         // acts, the parcels sorted by cell first (its passes then walk the mesh data in order:
         // half the time of the random order, docs/mppic.md "Performance").
@@ -1207,139 +911,74 @@ impl SolidCloud {
                 m.parcels_permuted(&self.scratch.order);
             }
         }
-        self.mppic_step(ctx)?;
-        self.timings[2] += clock.elapsed();
+        self.mppic_step(ctx)
+    }
 
-        if let Some(c) = self.config.collisions {
-            let clock = Instant::now();
-            let n_cells = self.mesh.n_cells();
-            self.parcels.sort_by_cell(n_cells, &mut self.scratch);
-            if let Some(m) = self.mppic.as_mut() {
-                m.parcels_permuted(&self.scratch.order);
-            }
-            let w = self.parcels.n_particle.first().copied().unwrap_or(1.0);
-            let p = &mut self.parcels;
-            // [mppic hook] with the regime switch, only cells in the stochastic regime collide.
-            let dense = self.mppic.as_ref().and_then(|m| m.regime.as_ref());
-            let counts = super::mppic::regime::collide_cells(
-                dense.map(|r| r.mppic.as_slice()),
-                &mut p.velocity,
-                &mut p.temperature,
-                &p.d,
-                &p.rho,
-                &p.cp,
-                &self.scratch.cell_start,
-                &self.collide_volume,
-                &mut self.sigma_cr_max,
-                w,
-                dt,
-                c.e,
-                ctx.seed,
-                ctx.step,
-            );
-            self.stats.collide = self.stats.collide + counts;
-            self.timings[3] += clock.elapsed();
-            if let Some(x) = counts.exploded {
-                let i = x.parcel;
-                let u = self.parcels.velocity[i];
-                return Err(RunError::Watchdog {
-                    phase: "solid",
-                    time: ctx.time + dt,
-                    step: ctx.step,
-                    message: format!(
-                        "cell {}: the stochastic collisions ask for {:e} candidate pairs among                          {} parcels in one step (more than {} per parcel; (sigma c_r)max {:e}                          m3/s); its fastest parcel {i} (origId {}) has velocity ({} {} {})",
-                        x.cell,
-                        x.expected,
-                        x.parcels,
-                        super::collide::MAX_CANDIDATES_PER_PARCEL,
-                        x.sigma_cr_max,
-                        self.parcels.orig_id[i],
-                        u.x,
-                        u.y,
-                        u.z
-                    ),
-                    cause: "an initialRelativeSpeed (stochasticHardSphereCoeffs) or a parcel \
-                            speed out of all proportion, a deltaT far longer than the \
-                            solid-solid collision time, or nParticle far larger than intended"
-                        .into(),
-                });
-            }
+    /// Stochastic collisions between the parcels of each cell (nothing without a collision
+    /// model).
+    pub fn collide(&mut self, ctx: &StepContext) -> RunResult<()> {
+        let Some(c) = self.config.collisions else {
+            return Ok(());
+        };
+        let n_cells = self.mesh.n_cells();
+        self.parcels.sort_by_cell(n_cells, &mut self.scratch);
+        if let Some(m) = self.mppic.as_mut() {
+            m.parcels_permuted(&self.scratch.order);
         }
-        // Watchdog: a NaN or inf velocity or temperature stops the run with the parcel named.
-        self.watchdog(ctx)?;
-        Ok(())
+        let w = self.parcels.n_particle.first().copied().unwrap_or(1.0);
+        let p = &mut self.parcels;
+        // [mppic hook] with the regime switch, only cells in the stochastic regime collide.
+        let dense = self.mppic.as_ref().and_then(|m| m.regime.as_ref());
+        let counts = super::mppic::regime::collide_cells(
+            dense.map(|r| r.mppic.as_slice()),
+            &mut p.velocity,
+            &mut p.temperature,
+            &p.d,
+            &p.rho,
+            &p.cp,
+            &self.scratch.cell_start,
+            &self.collide_volume,
+            &mut self.sigma_cr_max,
+            w,
+            ctx.dt,
+            c.e,
+            ctx.seed,
+            ctx.step,
+        );
+        self.stats.collide = self.stats.collide + counts;
+        match counts.exploded {
+            Some(x) => Err(self.exploded(ctx, &x)),
+            None => Ok(()),
+        }
     }
-}
 
-/// The Loth et al. (2021) transition-regime correction of the free-molecular drag (physics.md
-/// 1.5) for a parcel of velocity `vp` and temperature `tp` in a cell's gas at particle Knudsen
-/// number `kn`: `C_Loth(Re, M, gamma, Tp/T) / C_FM(s, Tp/T)`, from the cell's mean velocity,
-/// translational temperature, mean molecular mass and gamma = (5 + zeta)/(3 + zeta) (number-mean
-/// rotational degrees of freedom), `M = |u - v_p| / sqrt(gamma k T/m)`, `s = M sqrt(gamma/2)`,
-/// `Re = sqrt(pi gamma/2) M/Kn_p` (Loth's relation). Both coefficients grow as 1/M at small M
-/// with a finite ratio: M is floored at 1e-3. A cell of fewer than two simulators (no
-/// temperature) gives 1.
-pub fn loth_ratio(cell: &super::gallis::GasCell, vp: &Vec3, tp: f64, kn: f64) -> f64 {
-    use super::gallis::{c_fm, loth_cd, reynolds_from_knudsen, K_B};
-    let n = cell.velocity.len();
-    if n < 2 || kn.is_nan() || kn <= 0.0 {
-        return 1.0;
-    }
-    let (mut m_sum, mut mom, mut zeta) = (0.0, Vec3::zeros(), 0.0);
-    for j in 0..n {
-        let s = cell.species[j] as usize;
-        let m = cell.species_mass[s];
-        m_sum += m;
-        mom += cell.velocity[j] * m;
-        zeta += cell.species_zeta[s];
-    }
-    let u = mom / m_sum;
-    let e: f64 = (0..n)
-        .map(|j| {
-            cell.species_mass[cell.species[j] as usize] * (cell.velocity[j] - u).norm_squared()
-        })
-        .sum();
-    let t = e / (3.0 * (n as f64 - 1.0) * K_B);
-    let m_mean = m_sum / n as f64;
-    let zeta = zeta / n as f64;
-    let gamma = (5.0 + zeta) / (3.0 + zeta);
-    if t.is_nan() || t <= 0.0 {
-        return 1.0;
-    }
-    let mach = ((u - vp).norm() / (gamma * K_B * t / m_mean).sqrt()).max(1e-3);
-    let s = mach * (gamma / 2.0).sqrt();
-    let re = reynolds_from_knudsen(kn, mach, gamma);
-    loth_cd(re, mach, gamma, tp / t) / c_fm(s, tp / t)
-}
-
-/// The gas must have stepped (and sorted its simulators by cell) before the solid couples to it.
-fn gas_sorted(gas: &crate::dsmc::gas::Gas, n_cells: usize) -> RunResult<()> {
-    if gas.cell_start.len() != n_cells + 1 || gas.cell_start[n_cells] as usize != gas.p.len() {
-        return Err(RunError::Other(
-            "the gas simulators are not sorted by cell at the solid step (the gas phase must step \
-             first)"
+    /// The watchdog's error for a cell whose collisions asked for an absurd number of pairs.
+    fn exploded(&self, ctx: &StepContext, x: &super::collide::Exploded) -> RunError {
+        let i = x.parcel;
+        let u = self.parcels.velocity[i];
+        RunError::Watchdog {
+            phase: "solid",
+            time: ctx.time + ctx.dt,
+            step: ctx.step,
+            message: format!(
+                "cell {}: the stochastic collisions ask for {:e} candidate pairs among {} \
+                 parcels in one step (more than {} per parcel; (sigma c_r)max {:e} m3/s); its \
+                 fastest parcel {i} (origId {}) has velocity ({} {} {})",
+                x.cell,
+                x.expected,
+                x.parcels,
+                super::collide::MAX_CANDIDATES_PER_PARCEL,
+                x.sigma_cr_max,
+                self.parcels.orig_id[i],
+                u.x,
+                u.y,
+                u.z
+            ),
+            cause: "an initialRelativeSpeed (stochasticHardSphereCoeffs) or a parcel speed out \
+                    of all proportion, a deltaT far longer than the solid-solid collision time, \
+                    or nParticle far larger than intended"
                 .into(),
-        ));
-    }
-    Ok(())
-}
-
-/// Per-species molecular mass and rotational degrees of freedom for the coupling kernels.
-fn species_mass_zeta(sp: &[crate::dsmc::species::Species]) -> (Vec<f64>, Vec<f64>) {
-    (
-        sp.iter().map(|s| s.mass).collect(),
-        sp.iter().map(|s| s.rot_dof).collect(),
-    )
-}
-
-/// A cell's parcel-gas (sigma c_r)max starts, on first use, at the largest sigma c_r over the
-/// cell's simulators against the parcel velocity `vp`.
-fn start_sigma_cr_max(smax: &mut f64, gas_velocity: &[Vec3], vp: &Vec3, sigma: f64) {
-    if *smax == 0.0 {
-        *smax = gas_velocity
-            .iter()
-            .map(|v| sigma * (v - vp).norm())
-            .fold(f64::MIN_POSITIVE, f64::max);
+        }
     }
 }
 
@@ -1366,45 +1005,15 @@ fn cell_bounds(mesh: &TrackMesh, c: usize) -> (Vec3, Vec3) {
     (lo, hi)
 }
 
-impl Phase for SolidCloud {
-    fn name(&self) -> &'static str {
-        "solid"
-    }
-    fn particle_count(&self) -> usize {
+impl SolidCloud {
+    /// Parcels now in the cloud.
+    pub fn particle_count(&self) -> usize {
         self.parcels.len()
     }
-    fn step(&mut self, ctx: &StepContext, others: &mut [Box<dyn Phase>]) -> RunResult<()> {
-        if self.config.drag.is_some() && self.config.active {
-            let path = self.config.path.display().to_string();
-            let gas = others
-                .iter_mut()
-                .find_map(|p| p.as_any_mut().downcast_mut::<crate::dsmc::GasPhase>())
-                .ok_or_else(|| {
-                    RunError::Other(format!(
-                        "{path}: freeMolecularDrag needs the DSMC gas phase (constant/dsmcProperties); \
-                         this case has none: remove freeMolecularDrag to run the cloud without gas"
-                    ))
-                })?;
-            self.inject_due(ctx)?;
-            let clock = Instant::now();
-            match self.config.drag.as_ref().map(|d| d.coupling) {
-                Some("twoWayDirect") => {
-                    self.deflect_gas_direct(&mut gas.gas, ctx)?;
-                    let low = self.knudsen_field(&gas.gas);
-                    self.stats.low_knudsen += low;
-                }
-                Some("twoWayIndirect") => {
-                    self.couple(&gas.gas, ctx.dt)?;
-                    self.deflect_gas(&mut gas.gas, ctx)?;
-                }
-                _ => self.couple(&gas.gas, ctx.dt)?,
-            }
-            self.timings[5] += clock.elapsed();
-        }
-        self.advance(ctx)
-    }
-    fn write(&mut self, ctx: &WriteContext) -> RunResult<()> {
-        let clock = Instant::now();
+
+    /// Write the cloud, its cell fields and its restart state into the time being written,
+    /// with the coupling's per-cell state when there is a coupling.
+    pub fn write(&self, coupling: super::io::CouplingCells, ctx: &WriteContext) -> RunResult<()> {
         if let Some(i) = self
             .mesh
             .first_outside(&self.parcels.position, &self.parcels.tet)
@@ -1424,15 +1033,15 @@ impl Phase for SolidCloud {
                     .into(),
             });
         }
-        super::io::write(self, ctx)?;
+        super::io::write(self, coupling, ctx)?;
         // [mppic hook] the regime switch's per-cell state (mppic/regime.rs).
         if let Some(m) = &self.mppic {
             super::mppic::write_state(m, ctx)?;
         }
-        self.timings[4] += clock.elapsed();
         Ok(())
     }
-    fn report(&self) -> Vec<String> {
+    /// Lines for `rarefoam check` and for the start of the log: models, injectors, warnings.
+    pub fn report(&self) -> Vec<String> {
         let c = &self.config;
         let mut out = vec![format!(
             "solid cloud '{}': {} parcels, {} injectors, rho0 {} kg/m3, walls {}",
@@ -1485,29 +1094,9 @@ impl Phase for SolidCloud {
                  accommodation {}, {} coupling, heat transfer {}",
                 d.specular_fraction, d.accommodation, d.coupling, c.heat_transfer
             ));
-            if self.stats.low_knudsen > 0 {
-                out.push(format!(
-                    "  warning: {} parcel-steps at Kn_p < 10, where the free-molecular model \
-                     breaks down (paper section 5.2): see the Knp.{} field",
-                    self.stats.low_knudsen, c.name
-                ));
-            }
         }
         out.extend(c.notes.iter().map(|n| format!("  note: {n}")));
         out.extend(self.warnings.iter().map(|n| format!("  warning: {n}")));
         out
-    }
-    fn timings(&self) -> Vec<(&'static str, Duration)> {
-        let mut v: Vec<_> = PARTS.iter().copied().zip(self.timings).collect();
-        if let Some(m) = &self.mppic {
-            v.extend(m.timings());
-        }
-        v
-    }
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }

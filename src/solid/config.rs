@@ -15,6 +15,10 @@
 
 use super::distribution::SizeDistribution;
 use super::region::Region;
+pub use crate::config::cloud::{
+    CouplingScheme, HeatTransfer, PatchInteraction, TransitionCorrection,
+};
+use crate::config::Keyword as _;
 use crate::foam::dict::regex_match;
 use crate::foam::mesh_io::Vec3;
 use crate::foam::{Dict, EntryKind, FoamError, Result, ValueKind};
@@ -65,18 +69,8 @@ const CONTINUUM_FORCES: &[(&str, &str)] = &[
 
 pub const FORCES: &[&str] = &["gravity", "freeMolecularDrag"];
 pub const INJECTION_MODELS: &[&str] = &["manualInjection", "regionFill"];
-pub const PATCH_INTERACTIONS: &[&str] = &["localInteraction", "standardWallInteraction"];
 pub const WALL_TYPES: &[&str] = &["rebound", "stick", "escape"];
-pub const HEAT_TRANSFER: &[&str] = &["none", "freeMolecular"];
 pub const COLLISION_MODELS: &[&str] = &["none", "stochasticHardSphere"];
-/// Gas-parcel coupling schemes: oneWay (the Gallis cell sum on the parcels only),
-/// twoWayIndirect (cell sum on the parcels, sampled deflections of the gas: conserving on
-/// average) and twoWayDirect (Burt & Boyd 2004: the sampled deflections act on both, exactly).
-pub const COUPLINGS: &[&str] = &["oneWay", "twoWayIndirect", "twoWayDirect"];
-/// Transition-regime corrections of the drag: none, or Loth (Loth et al. 2021, physics.md 1.5:
-/// the free-molecular force scaled by C_Loth/C_FM at the cell's Kn_p and Mach number;
-/// `cloud::loth_ratio`).
-pub const TRANSITION: &[&str] = &["none", "Loth"];
 
 /// Gravity on the parcels, optionally switched off inside a region (the paper's dust layer).
 #[derive(Clone, Debug)]
@@ -92,9 +86,10 @@ pub struct FreeMolecularDrag {
     pub specular_fraction: f64,
     /// Thermal accommodation of the diffusely reflected molecules, alpha.
     pub accommodation: f64,
-    pub coupling: &'static str,
-    /// `none` or `Loth` (Loth et al. 2021 transition-regime correction).
-    pub transition: &'static str,
+    pub coupling: CouplingScheme,
+    pub transition: TransitionCorrection,
+    /// Where `freeMolecularDrag` is written (for messages).
+    pub key: crate::foam::error::Loc,
 }
 
 /// How many grains a region fill puts in.
@@ -170,11 +165,11 @@ pub struct CloudConfig {
     pub cp0: Option<f64>,
     pub gravity: Option<Gravity>,
     pub drag: Option<FreeMolecularDrag>,
-    pub heat_transfer: &'static str,
+    pub heat_transfer: HeatTransfer,
     pub injections: Vec<Injection>,
     /// One action per mesh patch (walls and outflow patches; `None` for the others).
     pub walls: Vec<Option<WallAction>>,
-    pub patch_interaction: &'static str,
+    pub patch_interaction: PatchInteraction,
     pub collisions: Option<StochasticCollisions>,
     /// Settings read but not used by a DSMC gas, for the log.
     pub notes: Vec<String>,
@@ -379,13 +374,15 @@ impl CloudConfig {
                                  coupling; }",
                             ));
                         };
-                        let coupling = d.lookup_choice("coupling", COUPLINGS)?;
+                        let coupling = CouplingScheme::lookup(d, "coupling")?;
                         let transition = if d.contains("transitionCorrection") {
-                            d.lookup_choice("transitionCorrection", TRANSITION)?
+                            TransitionCorrection::lookup(d, "transitionCorrection")?
                         } else {
-                            "none"
+                            TransitionCorrection::None
                         };
-                        if transition == "Loth" && coupling != "oneWay" {
+                        if transition == TransitionCorrection::Loth
+                            && coupling != CouplingScheme::OneWay
+                        {
                             // twoWayDirect takes the force from the sampled deflections (Loth
                             // would be ignored) and twoWayIndirect deflects the gas with the
                             // free-molecular kernel (the exchange would not balance).
@@ -414,6 +411,7 @@ impl CloudConfig {
                             )?,
                             coupling,
                             transition,
+                            key: e.key_loc.clone(),
                         });
                     }
                     other => {
@@ -473,11 +471,11 @@ impl CloudConfig {
                      valid choices: none, freeMolecular",
                 ));
             }
-            sm.lookup_choice("heatTransferModel", HEAT_TRANSFER)?
+            HeatTransfer::lookup(sm, "heatTransferModel")?
         } else {
-            "none"
+            HeatTransfer::None
         };
-        if heat_transfer == "freeMolecular" && drag.is_none() {
+        if heat_transfer == HeatTransfer::FreeMolecular && drag.is_none() {
             return Err(FoamError::at_key(
                 &sm.value("heatTransferModel")?.loc,
                 "heatTransferModel",
@@ -504,7 +502,7 @@ impl CloudConfig {
         } else {
             None
         };
-        let need_thermal = heat_transfer != "none" || collisions.is_some();
+        let need_thermal = heat_transfer != HeatTransfer::None || collisions.is_some();
         if need_thermal && (t0.is_none() || cp0.is_none()) {
             let missing = if t0.is_none() { "T0" } else { "Cp0" };
             return Err(FoamError::at_key(
@@ -699,12 +697,12 @@ fn read_rebound(d: &Dict) -> Result<WallAction> {
     })
 }
 
-fn read_walls(sm: &Dict, mesh: &TrackMesh) -> Result<(&'static str, Vec<Option<WallAction>>)> {
-    let model = sm.lookup_choice("patchInteractionModel", PATCH_INTERACTIONS)?;
+fn read_walls(sm: &Dict, mesh: &TrackMesh) -> Result<(PatchInteraction, Vec<Option<WallAction>>)> {
+    let model = PatchInteraction::lookup(sm, "patchInteractionModel")?;
     let b = &mesh.boundary;
     let needs = |k: &PatchKind| matches!(k, PatchKind::Wall | PatchKind::Outflow);
     let mut walls: Vec<Option<WallAction>> = vec![None; b.kinds.len()];
-    if model == "standardWallInteraction" {
+    if model == PatchInteraction::StandardWallInteraction {
         let c = sm.sub_dict("standardWallInteractionCoeffs")?;
         let a = read_rebound(c)?;
         for (i, k) in b.kinds.iter().enumerate() {

@@ -313,150 +313,42 @@ pub fn deflect_indirect(
     }
 }
 
-/// Two-way coupling in one cell for one parcel (physics.md 2.1): each real gas molecule sees
-/// `w_s` real spheres, so `N_cand = floor(w_s N_g (sigma c_r)max dt / V + U)` random simulators
-/// are tried, accepted with probability `sigma c_r/(sigma c_r)max` (`sigma = pi R^2`, the
-/// molecule's size neglected), and deflected by [`deflect_indirect`]. The parcel's own momentum
-/// comes from the one-way sum ([`cell_sum`]): the exchange is momentum-conserving on average
-/// (expected gas momentum change per step = -w_s F dt). Returns the number deflected.
-#[allow(clippy::too_many_arguments)]
-pub fn deflect_cell(
-    vp: &Vec3,
-    d: f64,
-    tp: f64,
-    w_s: f64,
-    gas_velocity: &mut [Vec3],
-    gas_erot: &mut [f64],
-    species: &[u16],
-    species_mass: &[f64],
-    species_zeta: &[f64],
-    volume: f64,
-    dt: f64,
-    sigma_cr_max: &mut f64,
-    s: Surface,
-    rng: &mut crate::rng::Rng,
-) -> u64 {
-    use rand::Rng as _;
-    let ng = gas_velocity.len();
-    if ng == 0 {
-        return 0;
+/// The Loth et al. (2021) transition-regime correction of the free-molecular drag (physics.md
+/// 1.5) for a parcel of velocity `vp` and temperature `tp` in a cell's gas at particle Knudsen
+/// number `kn`: `C_Loth(Re, M, gamma, Tp/T) / C_FM(s, Tp/T)`, from the cell's mean velocity,
+/// translational temperature, mean molecular mass and gamma = (5 + zeta)/(3 + zeta) (number-mean
+/// rotational degrees of freedom), `M = |u - v_p| / sqrt(gamma k T/m)`, `s = M sqrt(gamma/2)`,
+/// `Re = sqrt(pi gamma/2) M/Kn_p` (Loth's relation). Both coefficients grow as 1/M at small M
+/// with a finite ratio: M is floored at 1e-3. A cell of fewer than two simulators (no
+/// temperature) gives 1.
+pub fn loth_ratio(cell: &GasCell, vp: &Vec3, tp: f64, kn: f64) -> f64 {
+    let n = cell.velocity.len();
+    if n < 2 || kn.is_nan() || kn <= 0.0 {
+        return 1.0;
     }
-    let sigma = PI * 0.25 * d * d;
-    let expected = w_s * ng as f64 * *sigma_cr_max * dt / volume;
-    let n_cand = (expected + rng.gen::<f64>()).floor() as u64;
-    let mut hits = 0;
-    for _ in 0..n_cand {
-        let j = rng.gen_range(0..ng);
-        let c = gas_velocity[j] - vp;
-        let scr = sigma * c.norm();
-        if scr > *sigma_cr_max {
-            *sigma_cr_max = scr;
-        }
-        if scr < *sigma_cr_max * rng.gen::<f64>() {
-            continue;
-        }
-        let sp = species[j] as usize;
-        let c2 = deflect_indirect(
-            &c,
-            species_mass[sp],
-            tp,
-            species_zeta[sp],
-            &mut gas_erot[j],
-            s,
-            rng,
-        );
-        gas_velocity[j] = vp + c2;
-        hits += 1;
+    let (mut m_sum, mut mom, mut zeta) = (0.0, Vec3::zeros(), 0.0);
+    for j in 0..n {
+        let s = cell.species[j] as usize;
+        let m = cell.species_mass[s];
+        m_sum += m;
+        mom += cell.velocity[j] * m;
+        zeta += cell.species_zeta[s];
     }
-    hits
-}
-
-/// The parcel side of the direct two-way scheme ([`deflect_cell_direct`]).
-pub struct DirectParcel<'a> {
-    pub velocity: &'a mut Vec3,
-    pub temperature: &'a mut f64,
-    pub d: f64,
-    /// Mass of one grain, kg.
-    pub grain_mass: f64,
-    pub cp: f64,
-    /// Real grains in the parcel.
-    pub n_particle: f64,
-}
-
-/// The direct two-way scheme (Burt & Boyd 2004, physics.md 2.1-2.2) in one cell for one parcel:
-/// candidates and acceptance as in [`deflect_cell`]; each deflected simulator (of `w_g` real
-/// molecules) is re-emitted from the parcel's surface by the exact geometry of
-/// [`deflect_indirect`] (the polynomial angle of Burt & Boyd fits it, physics.md 2.2), and the
-/// parcel receives exactly the opposite change: `-w_g m (c' - c)` of momentum, shared by its
-/// `n_particle` grains, and the energy the simulator lost (kinetic and rotational) minus the
-/// parcel's kinetic gain as heat (`m_p c_p dT`; with `cp = 0`, no heat transfer, the parcel
-/// temperature stays). Momentum is conserved exactly and, with heat, energy too (to round-off).
-/// Returns (deflections, momentum and energy given to the parcel's grains).
-#[allow(clippy::too_many_arguments)]
-pub fn deflect_cell_direct(
-    parcel: DirectParcel,
-    w_g: f64,
-    gas_velocity: &mut [Vec3],
-    gas_erot: &mut [f64],
-    species: &[u16],
-    species_mass: &[f64],
-    species_zeta: &[f64],
-    volume: f64,
-    dt: f64,
-    sigma_cr_max: &mut f64,
-    s: Surface,
-    rng: &mut crate::rng::Rng,
-) -> (u64, Vec3, f64) {
-    use rand::Rng as _;
-    let ng = gas_velocity.len();
-    let (mut dp, mut de) = (Vec3::zeros(), 0.0);
-    if ng == 0 {
-        return (0, dp, de);
+    let u = mom / m_sum;
+    let e: f64 = (0..n)
+        .map(|j| {
+            cell.species_mass[cell.species[j] as usize] * (cell.velocity[j] - u).norm_squared()
+        })
+        .sum();
+    let t = e / (3.0 * (n as f64 - 1.0) * K_B);
+    let m_mean = m_sum / n as f64;
+    let zeta = zeta / n as f64;
+    let gamma = (5.0 + zeta) / (3.0 + zeta);
+    if t.is_nan() || t <= 0.0 {
+        return 1.0;
     }
-    let w_s = parcel.n_particle;
-    let sigma = PI * 0.25 * parcel.d * parcel.d;
-    let expected = w_s * ng as f64 * *sigma_cr_max * dt / volume;
-    let n_cand = (expected + rng.gen::<f64>()).floor() as u64;
-    let m_all = parcel.grain_mass * w_s;
-    let mut hits = 0;
-    for _ in 0..n_cand {
-        let j = rng.gen_range(0..ng);
-        let vp = *parcel.velocity;
-        let c = gas_velocity[j] - vp;
-        let scr = sigma * c.norm();
-        if scr > *sigma_cr_max {
-            *sigma_cr_max = scr;
-        }
-        if scr < *sigma_cr_max * rng.gen::<f64>() {
-            continue;
-        }
-        let sp = species[j] as usize;
-        let m = species_mass[sp];
-        let (v_old, r_old) = (gas_velocity[j], gas_erot[j]);
-        let c2 = deflect_indirect(
-            &c,
-            m,
-            *parcel.temperature,
-            species_zeta[sp],
-            &mut gas_erot[j],
-            s,
-            rng,
-        );
-        gas_velocity[j] = vp + c2;
-        // What the gas lost, the parcel gains.
-        let gp = (v_old - gas_velocity[j]) * (w_g * m);
-        let ge = w_g
-            * (0.5 * m * (v_old.norm_squared() - gas_velocity[j].norm_squared()) + r_old
-                - gas_erot[j]);
-        let v_new = vp + gp / m_all;
-        let dke = 0.5 * m_all * (v_new.norm_squared() - vp.norm_squared());
-        *parcel.velocity = v_new;
-        if parcel.cp > 0.0 {
-            *parcel.temperature += (ge - dke) / (m_all * parcel.cp);
-        }
-        dp += gp;
-        de += if parcel.cp > 0.0 { ge } else { dke };
-        hits += 1;
-    }
-    (hits, dp, de)
+    let mach = ((u - vp).norm() / (gamma * K_B * t / m_mean).sqrt()).max(1e-3);
+    let s = mach * (gamma / 2.0).sqrt();
+    let re = reynolds_from_knudsen(kn, mach, gamma);
+    loth_cd(re, mach, gamma, tp / t) / c_fm(s, tp / t)
 }

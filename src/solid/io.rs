@@ -19,6 +19,7 @@
 
 use super::cloud::SolidCloud;
 use super::parcels::Parcel;
+use crate::context::{RunResult, WriteContext};
 use crate::foam::cloud_io::{Cloud, CloudFieldData};
 use crate::foam::field_io::{FieldData, PatchField, VolField};
 use crate::foam::format::{foam_header, FOOTER};
@@ -26,7 +27,6 @@ use crate::foam::mesh_io::Vec3;
 use crate::foam::{Dict, FoamError};
 use crate::mesh::boundary::PatchKind;
 use crate::mesh::locate::Tet;
-use crate::scene::{RunResult, WriteContext};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -107,8 +107,19 @@ fn push_list<T>(s: &mut String, key: &str, v: &[T], f: impl Fn(&mut String, &T))
     s.push_str(");\n");
 }
 
+/// The per-cell state of the gas-parcel coupling (`crate::coupling`) that the cloud's files
+/// carry: the `Knp.<cloud>` field and, in `uniform/solidState`, the deflections' majorants (a
+/// restart finds the cloud and its coupling in one file). Empty slices are not written.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CouplingCells<'a> {
+    /// Particle Knudsen number per cell.
+    pub kn: &'a [f64],
+    /// Per-cell (sigma c_r)max of the gas deflections, m3/s.
+    pub gas_sigma_cr_max: &'a [f64],
+}
+
 /// Write the cloud, the cell fields and the restart state into the time being written.
-pub fn write(cloud: &SolidCloud, ctx: &WriteContext) -> RunResult<()> {
+pub fn write(cloud: &SolidCloud, coupling: CouplingCells, ctx: &WriteContext) -> RunResult<()> {
     let w = ctx.writer;
     let opts = ctx.options;
     let p = &cloud.parcels;
@@ -161,8 +172,8 @@ pub fn write(cloud: &SolidCloud, ctx: &WriteContext) -> RunResult<()> {
         f.write(w, &opts)?;
     }
 
-    if !cloud.kn_cell.is_empty() {
-        let mut f = VolField::scalar(&format!("Knp.{name}"), dimless, cloud.kn_cell.clone());
+    if !coupling.kn.is_empty() {
+        let mut f = VolField::scalar(&format!("Knp.{name}"), dimless, coupling.kn.to_vec());
         f.boundary = boundary_for(cloud, false);
         f.write(w, &opts)?;
     }
@@ -194,10 +205,15 @@ pub fn write(cloud: &SolidCloud, ctx: &WriteContext) -> RunResult<()> {
     push_list(&mut s, "sigmaCrMax", &cloud.sigma_cr_max, |s, x| {
         let _ = write!(s, "{x:e}");
     });
-    if !cloud.gas_sigma_cr_max.is_empty() {
-        push_list(&mut s, "gasSigmaCrMax", &cloud.gas_sigma_cr_max, |s, x| {
-            let _ = write!(s, "{x:e}");
-        });
+    if !coupling.gas_sigma_cr_max.is_empty() {
+        push_list(
+            &mut s,
+            "gasSigmaCrMax",
+            coupling.gas_sigma_cr_max,
+            |s, x| {
+                let _ = write!(s, "{x:e}");
+            },
+        );
     }
     let vec_item = |s: &mut String, x: &Vec3| {
         let _ = write!(s, "({:e} {:e} {:e})", x.x, x.y, x.z);
@@ -256,8 +272,9 @@ fn check_len(d: &Dict, key: &str, got: usize, n: usize) -> crate::foam::Result<(
     Ok(())
 }
 
-/// Restart from the time directory `dir` (nothing there: a fresh start).
-pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
+/// Restart from the time directory `dir` (nothing there: a fresh start). Returns the coupling's
+/// deflection majorants when the state carries them ([`CouplingCells`]).
+pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<Option<Vec<f64>>> {
     let state = dir.join(STATE);
     if state.is_file() || state.with_extension("gz").is_file() {
         let d = Dict::read(&state)?;
@@ -286,9 +303,11 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
         cloud.stats.collide.candidates = c[4] as u64;
         cloud.stats.collide.collisions = c[5] as u64;
         cloud.sigma_cr_max = scalars(&d, "sigmaCrMax", cloud.mesh.n_cells())?;
-        if d.contains("gasSigmaCrMax") {
-            cloud.gas_sigma_cr_max = scalars(&d, "gasSigmaCrMax", cloud.mesh.n_cells())?;
-        }
+        let gas_sigma_cr_max = if d.contains("gasSigmaCrMax") {
+            Some(scalars(&d, "gasSigmaCrMax", cloud.mesh.n_cells())?)
+        } else {
+            None
+        };
         let position = vectors(&d, "position", n)?;
         let u = vectors(&d, "U", n)?;
         let tets = d.value("tet")?.as_list()?;
@@ -332,7 +351,7 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
                 type_id: type_id[i],
             });
         }
-        return Ok(());
+        return Ok(gas_sigma_cr_max);
     }
     // A cloud without our state (e.g. from MPPICFoam): read and locate.
     let name = cloud.config.name.clone();
@@ -342,7 +361,7 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
         .join("cloudProperties");
     let pos = dir.join("lagrangian").join(&name).join("positions");
     if !props.is_file() && !pos.is_file() && !pos.with_extension("gz").is_file() {
-        return Ok(());
+        return Ok(None);
     }
     let mesh = cloud.mesh.clone();
     let c = Cloud::read(dir, &name, Some((&mesh.mesh, &mesh.geom.cell_centres)))?;
@@ -431,5 +450,5 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
             cloud.injected[k] = true;
         }
     }
-    Ok(())
+    Ok(None)
 }

@@ -15,10 +15,9 @@
 use super::gallis::{
     cell_sum, drag_coefficient, heat_hat, speed_moments, Exchange, GasCell, Surface, K_B,
 };
-use crate::dsmc::GasPhase;
 use crate::foam::case::{Case, RunTime};
 use crate::foam::mesh_io::Vec3;
-use crate::scene::{Phase, RunError, RunResult, Scene, StepContext};
+use crate::scene::{RunError, RunResult, Scene, Stage, StepContext};
 use crate::verify::{CaseReport, Rung};
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -192,11 +191,8 @@ impl Drop for TempCase {
     }
 }
 
-fn gas_of(p: &dyn Phase) -> &crate::dsmc::gas::Gas {
-    &p.as_any()
-        .downcast_ref::<GasPhase>()
-        .expect("the first phase is the gas")
-        .gas
+fn gas_of(s: &Scene) -> &crate::dsmc::gas::Gas {
+    s.gas.as_ref().expect("the case has a gas")
 }
 
 /// Mean and standard error by batch means of a per-step series.
@@ -305,7 +301,7 @@ pub fn fm_sphere_run(s: f64, simulators: f64, steps: usize, seed: u64) -> RunRes
             dt,
         };
         scene.step(&ctx)?;
-        let gas = gas_of(&*scene.phases[0]);
+        let gas = gas_of(&scene);
         let n_cells = gas.mesh.n_cells();
         work += gas.p.len() as f64;
         if step <= WARM_UP as u64 {
@@ -561,10 +557,14 @@ pub struct Balance {
     pub wall_s: f64,
 }
 
-fn solid_of(p: &dyn Phase) -> &super::SolidCloud {
-    p.as_any()
-        .downcast_ref::<super::SolidCloud>()
-        .expect("the second phase is the solid")
+fn solid_of(s: &Scene) -> &super::SolidCloud {
+    s.cloud.as_ref().expect("the case has a cloud")
+}
+
+fn coupling_of(s: &Scene) -> &crate::coupling::Coupling {
+    s.coupling
+        .as_ref()
+        .expect("the case has a gas-parcel coupling")
 }
 
 fn totals(gas: &crate::dsmc::gas::Gas, s: &super::SolidCloud) -> (f64, f64, f64, f64) {
@@ -612,7 +612,7 @@ pub fn balance_run(
     };
     let clock = Instant::now();
     let (_case, mut scene) = periodic_scene(&tmp.0, &o)?;
-    if scene.phases.len() != 2 {
+    if scene.gas.is_none() || scene.cloud.is_none() {
         return Err(RunError::Other(
             "two-way-balance: expected a gas and a solid phase".into(),
         ));
@@ -629,31 +629,24 @@ pub fn balance_run(
             time: (step - 1) as f64 * dt,
             dt,
         };
-        let mut gas = scene.phases.remove(0);
-        gas.step(&ctx, &mut scene.phases)?;
-        let mut solid = scene.phases.remove(0);
-        if let Some(c) = solid.as_any_mut().downcast_mut::<super::SolidCloud>() {
-            // The parcels come with the first step's injection (idempotent within a step).
-            c.inject_due(&ctx)?;
-        }
+        // The gas stages and the first step's injection, then the exchange and the rest.
+        scene.step_until(Stage::Coupling, &ctx)?;
         if first.is_none() {
-            first = Some(totals(gas_of(&*gas), solid_of(&*solid)));
+            first = Some(totals(gas_of(&scene), solid_of(&scene)));
         }
         {
-            let g = gas_of(&*gas);
+            let g = gas_of(&scene);
             v0.clear();
             v0.extend_from_slice(&g.p.velocity);
             r0.clear();
             r0.extend_from_slice(&g.p.erot);
         }
         let (ip, ie) = {
-            let s = solid_of(&*solid);
-            (s.stats.gas_impulse.x, s.stats.gas_energy)
+            let k = coupling_of(&scene);
+            (k.stats.gas_impulse.x, k.stats.gas_energy)
         };
-        let mut others = vec![gas];
-        solid.step(&ctx, &mut others)?;
-        let gas = others.remove(0);
-        let g = gas_of(&*gas);
+        scene.step_from(Stage::Coupling, &ctx)?;
+        let g = gas_of(&scene);
         let w = g.props.n_equivalent;
         let sp = &g.species().species;
         let (mut dp, mut de) = (0.0, 0.0);
@@ -669,20 +662,18 @@ pub fn balance_run(
             var_e += e * e;
         }
         b.work += g.p.len() as f64;
-        let s = solid_of(&*solid);
-        let (gp, ge) = (s.stats.gas_impulse.x - ip, s.stats.gas_energy - ie);
+        let k = coupling_of(&scene);
+        let (gp, ge) = (k.stats.gas_impulse.x - ip, k.stats.gas_energy - ie);
         b.gas_loss_p -= dp;
         b.gas_loss_e -= de;
         b.gain_p += gp;
         b.gain_e += ge;
         b.worst_step_p = b.worst_step_p.max((dp + gp).abs());
         b.worst_step_e = b.worst_step_e.max((de + ge).abs());
-        b.deflections = s.stats.deflections;
-        scene.phases.push(gas);
-        scene.phases.push(solid);
+        b.deflections = k.stats.deflections;
     }
     let (pg0, eg0, ps0, es0) = first.unwrap_or_default();
-    let (pg1, eg1, ps1, es1) = totals(gas_of(&*scene.phases[0]), solid_of(&*scene.phases[1]));
+    let (pg1, eg1, ps1, es1) = totals(gas_of(&scene), solid_of(&scene));
     b.total_dp = (pg1 + ps1) - (pg0 + ps0);
     b.total_de = (eg1 + es1) - (eg0 + es0);
     b.gas_p = pg0.abs();
@@ -834,10 +825,10 @@ pub fn stiff_drag(quick: bool) -> RunResult<Vec<CaseReport>> {
                 dt,
             };
             scene.step(&ctx)?;
-            let g = gas_of(&*scene.phases[0]);
+            let g = gas_of(&scene);
             u_gas = g.p.velocity.iter().map(|v| v.x).sum::<f64>() / g.p.len() as f64;
             work += g.p.len() as f64;
-            let s = solid_of(&*scene.phases[1]);
+            let s = solid_of(&scene);
             let v: Vec<f64> = s.parcels.velocity.iter().map(|v| v.x).collect();
             finite &= s.parcels.first_non_finite().is_none();
             let m = v.iter().sum::<f64>() / v.len() as f64;
