@@ -4,9 +4,9 @@
 //! dt = 7e-9 s; also 20 per cell (F_N halved), and the LB-VHS water model with three quantised
 //! modes for comparison. Rates are per CPU-second of the thread. Only the collision phase is timed (one stream per cell, the octant sort,
 //! the NTC loop), as the engine calls it. `cargo bench --bench collide [-- quick]`.
-use rarefoam::dsmc::collision::verify::*;
 use rarefoam::dsmc::collision::*;
 use rarefoam::rng::{stream, Purpose};
+use rarefoam::verification::dsmc::collision_box::*;
 use std::time::Instant;
 
 /// CPU time of this thread, s (`/proc/thread-self/schedstat`, first field in ns): the machine is
@@ -26,7 +26,13 @@ fn cpu_time() -> f64 {
 #[allow(clippy::too_many_arguments)]
 fn run(label: &str, text: &str, ppc: usize, cells: usize, steps: u64, t: f64, dt: f64, n: f64) {
     let (table, model) = build(text).unwrap();
-    let mut b = Box0D::new(table, model, &[1.0], cells, ppc, n, t, t, t, 1);
+    let pop = Population {
+        fractions: &[1.0],
+        cells,
+        ppc,
+        n,
+    };
+    let mut b = Box0D::new(table, model, &pop, Temperatures::equal(t), 1);
     b.shuffle = false;
     // Cell volume 1e-15 m^3: F_N/V = n/ppc either way.
     let stride = b.table.vib_stride;

@@ -17,7 +17,7 @@
 //!   its CPU time per parcel-step, the median difference of successive `ExecutionTime` (CPU)
 //!   values of steps 2..N (step 1 holds the start-up), and the ratio to rarefoam: both measured in
 //!   the same run, under the same load.
-use rarefoam::solid::mppic::verify;
+use rarefoam::verification::mppic::{column_run, sedimentation};
 use std::process::Command;
 
 fn arg_after(args: &[String], key: &str) -> Option<String> {
@@ -30,7 +30,7 @@ fn arg_after(args: &[String], key: &str) -> Option<String> {
 /// over steps 2..N.
 fn mppicfoam_step_cpu(steps: usize) -> Result<f64, String> {
     let dir = std::env::temp_dir().join(format!("rarefoam-mppic-bench-{}", std::process::id()));
-    let end = steps as f64 * verify::DT;
+    let end = steps as f64 * sedimentation::DT;
     let build = format!(
         "import sys; sys.path.insert(0, 'tools'); import sedimentation_mppicfoam as s; \
          s.build_case({:?}, dict(limiter='absolute', e_limiter=0.85, isotropy='stochastic'), {end})",
@@ -96,11 +96,11 @@ fn main() {
         .unwrap_or(200);
     let threads = rayon::current_num_threads();
     let sorted = !args.iter().any(|a| a == "--unsorted");
-    let end = steps as f64 * verify::DT;
+    let end = steps as f64 * sedimentation::DT;
     let r = if sorted {
-        verify::run_sorted(15, end, 1)
+        column_run::run_sorted(15, end, 1)
     } else {
-        verify::run(15, end, None, 1)
+        column_run::run(15, end, None, 1)
     }
     .expect("run");
     let ps = (r.parcels * r.steps) as f64;

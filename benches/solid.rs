@@ -110,6 +110,6 @@ fn main() {
         }
     }
     let quick = env("SOLID_BENCH_HAFF", 0u32) == 0;
-    let r = rarefoam::solid::verify::haff_e09(quick).unwrap();
+    let r = rarefoam::verification::solid::haff::haff_e09(quick).unwrap();
     println!("{}", serde_json::to_string_pretty(&r).unwrap());
 }

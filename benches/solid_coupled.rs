@@ -1,11 +1,12 @@
-//! The coupled step: a closed periodic argon box (the verify cases' `verify_gas::periodic_scene`)
+//! The coupled step: a closed periodic argon box (the verify cases' `periodic_box::periodic_scene`)
 //! with a parcel in every cell, stepped with gas alone, gas + oneWay, gas + twoWayIndirect and
 //! gas + twoWayDirect. Reports the gas step, the solid step's cost and parcel-steps per second.
 //! `cargo bench --bench solid_coupled [-- quick]`.
 
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::scene::StepContext;
-use rarefoam::solid::verify_gas::*;
+use rarefoam::verification::case_files::TempCase;
+use rarefoam::verification::solid::periodic_box::*;
 use std::time::Instant;
 
 fn main() {

@@ -8,4 +8,4 @@ pub mod rng;
 pub mod run;
 pub mod scene;
 pub mod solid;
-pub mod verify;
+pub mod verification;

@@ -139,46 +139,13 @@ fn run_report(r: rarefoam::scene::RunResult<String>) -> ExitCode {
 
 /// `rarefoam verify [NAME...]`: run the registered cases, one JSON report per line.
 fn verify(names: &[String], quick: bool, list: bool) -> ExitCode {
-    let reg = rarefoam::verify::registry();
-    if list {
-        for (n, d, _) in &reg {
-            println!("{n}: {d}");
-        }
-        return ExitCode::SUCCESS;
-    }
-    for n in names {
-        if !reg.iter().any(|(r, _, _)| r == n) {
-            eprintln!(
-                "rarefoam verify: unknown case '{n}'; valid cases: {}",
-                reg.iter().map(|r| r.0).collect::<Vec<_>>().join(", ")
-            );
-            return ExitCode::FAILURE;
-        }
-    }
-    let mut ok = true;
-    for (n, _, f) in &reg {
-        if !names.is_empty() && !names.iter().any(|x| x == n) {
-            continue;
-        }
-        match f(quick) {
-            Ok(reports) => {
-                for r in reports {
-                    ok &= r.pass;
-                    match serde_json::to_string(&r) {
-                        Ok(s) => println!("{s}"),
-                        Err(e) => {
-                            eprintln!("rarefoam verify: {n}: {e}");
-                            ok = false;
-                        }
-                    }
-                }
-            }
-            Err(e) => {
-                eprintln!("rarefoam verify: {n}: error: {e}");
-                ok = false;
-            }
-        }
-    }
+    let ok = rarefoam::verification::command(
+        names,
+        quick,
+        list,
+        &mut std::io::stdout(),
+        &mut std::io::stderr(),
+    );
     if ok {
         ExitCode::SUCCESS
     } else {

@@ -2,10 +2,10 @@
 //! distribution of the rotational energy, NTC bookkeeping and the input errors.
 use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
-use rarefoam::dsmc::collision::verify::*;
 use rarefoam::dsmc::collision::*;
 use rarefoam::dsmc::species::BOLTZMANN;
 use rarefoam::rng::seeded;
+use rarefoam::verification::dsmc::collision_box::*;
 
 const H2O_VSS: &str = "H2O { mass 29.9e-27; diameter 5.78e-10; internalDegreesOfFreedom 3; omega 1.0; alpha 1.0; \
      vibrationalTemperatures (2294 5262 5404); dissociationTemperature 60000; Zref (50 50 50); TrefZv (2294 5262 5404); }";
@@ -216,7 +216,18 @@ fn rotational_energy_equilibrium_is_gamma() {
             "LarsenBorgnakkeVariableHardSphere",
             "Tref 273; relaxationCollisionNumber 1.2;",
         );
-        let mut b = Box0D::new(table, m, &[1.0], 1000, 20, 1e21, 600.0, 100.0, 0.0, 21);
+        let pop = Population {
+            fractions: &[1.0],
+            cells: 1000,
+            ppc: 20,
+            n: 1e21,
+        };
+        let temps = Temperatures {
+            tr: 600.0,
+            rot: 100.0,
+            vib: 0.0,
+        };
+        let mut b = Box0D::new(table, m, &pop, temps, 21);
         let nu = 1e21 * b.model.pair(0, 0).mean_sigma_tc_r(400.0, 273.0);
         let dt = 0.25 / nu;
         let mut coll = 0;

@@ -1,6 +1,7 @@
 //! physics.md 8 row 1: the equilibrium collision rate of the NTC scheme against kinetic theory,
 //! and the Monte Carlo <sigma c_r> check of the cross-section (physics.md 6.1).
-use rarefoam::dsmc::collision::verify::*;
+use rarefoam::verification::dsmc::collision_box::*;
+use rarefoam::verification::dsmc::collision_rate::*;
 
 /// H2O with Bird's set at 300 K and 1e21 m^-3: nu = 8.41e5 s^-1 (physics.md 6.2; three figures,
 /// so the closed form must agree to half a unit of the last one, 0.06 %).
@@ -36,7 +37,13 @@ fn monte_carlo_mean_sigma_cr() {
 }
 
 fn check_rate(text: &str, frac: &[f64], cells: usize, steps: u64) {
-    let r = collision_rate_run(text, frac, cells, 20, 1e21, 300.0, steps, 3).unwrap();
+    let pop = Population {
+        fractions: frac,
+        cells,
+        ppc: 20,
+        n: 1e21,
+    };
+    let r = collision_rate_run(text, &pop, 300.0, steps, 3).unwrap();
     eprintln!(
         "collisions {} expected {:.1}: ratio {:.5} +- {:.5} ({:.2} s)",
         r.collisions,

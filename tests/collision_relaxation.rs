@@ -1,5 +1,6 @@
 //! physics.md 8 row 2: Larsen-Borgnakke rotational relaxation at constant Z.
-use rarefoam::dsmc::collision::verify::*;
+use rarefoam::verification::dsmc::rotational_relaxation::*;
+use rarefoam::verification::report::mean_se;
 
 /// zeta = 3, omega = 1, Z = 5. The independent-relaxation rate is -0.200 (physics.md); dsmcFoam's
 /// serial procedure (the second molecule relaxes against what the first left) has the exact rate
@@ -14,7 +15,7 @@ fn rotational_relaxation_rate_zeta3() {
                 .slope
         })
         .collect();
-    let (m, sem) = mean_sem(&slopes);
+    let (m, sem) = mean_se(&slopes);
     let serial = lb_rate_serial(3.0, 1.0, 5.0);
     let indep = lb_rate_independent(3.0, 1.0, 5.0);
     eprintln!("slope {m:.5} +- {sem:.5}; serial {serial:.5}, independent {indep:.5}; {slopes:?}");
@@ -37,7 +38,7 @@ fn rotational_relaxation_rate_zeta2() {
                 .slope
         })
         .collect();
-    let (m, sem) = mean_sem(&slopes);
+    let (m, sem) = mean_se(&slopes);
     let serial = lb_rate_serial(2.0, 0.75, 3.0);
     eprintln!(
         "slope {m:.5} +- {sem:.5}; serial {serial:.5}, independent {:.5}",

@@ -1,5 +1,6 @@
 //! physics.md 8 row 3: the equilibrium end state of H2O with three quantised harmonic modes.
-use rarefoam::dsmc::collision::verify::*;
+use rarefoam::verification::dsmc::collision_box::*;
+use rarefoam::verification::dsmc::vibrational_equilibrium::*;
 
 /// From T_tr 3000 K, T_rot = T_vib = 300 K, the box must end at the T_eq of its energy
 /// (1390.2 K for theta = 2294, 5262, 5404 K; physics.md quotes 1395.5 K, which its own run
@@ -94,7 +95,18 @@ fn excitation_rate(extra: &str, coeffs: &str, t: f64, cells: usize, steps: u64) 
     ))
     .unwrap();
     let sigma = model.sigma_tc_r(0, 1, 1.0); // constant for omega = 1
-    let mut bx = Box0D::new(table, model, &[0.5, 0.5], cells, 2, 1e21, t, 0.0, 0.0, 3);
+    let pop = Population {
+        fractions: &[0.5, 0.5],
+        cells,
+        ppc: 2,
+        n: 1e21,
+    };
+    let temps = Temperatures {
+        tr: t,
+        rot: 0.0,
+        vib: 0.0,
+    };
+    let mut bx = Box0D::new(table, model, &pop, temps, 3);
     bx.shuffle = false;
     let dt = 0.5 / (bx.weight_over_volume * sigma);
     let (mut s1, mut s2, mut events) = (0.0, 0.0, 0u64);

@@ -9,10 +9,11 @@
 mod fields;
 
 use fields::{copy_dir, openfoam_tool, run_tool, DSMC_TUTORIAL};
-use rarefoam::dsmc::collision::verify::collision_rate_run;
 use rarefoam::dsmc::collision::CollisionModel;
 use rarefoam::dsmc::species::SpeciesTable;
 use rarefoam::foam::dict::Dict;
+use rarefoam::verification::dsmc::collision_box::Population;
+use rarefoam::verification::dsmc::collision_rate::collision_rate_run;
 use std::fs;
 use std::path::Path;
 
@@ -111,7 +112,13 @@ fn dsmcfoam_and_rarefoam_collision_rates_agree() {
     let text = fs::read_to_string(case.join("constant/dsmcProperties")).unwrap();
     let ntot: f64 = n.iter().sum();
     let frac: Vec<f64> = n.iter().map(|x| x / ntot).collect();
-    let ours = collision_rate_run(&text, &frac, 4000, 20, ntot, t, 60, 17).unwrap();
+    let pop = Population {
+        fractions: &frac,
+        cells: 4000,
+        ppc: 20,
+        n: ntot,
+    };
+    let ours = collision_rate_run(&text, &pop, t, 60, 17).unwrap();
     eprintln!("rarefoam: ratio {:.4} +- {:.4}", ours.ratio(), ours.sigma());
     assert!((ours.ratio() - 1.0).abs() < 4.0 * ours.sigma());
     let s = (s_dsmc * s_dsmc + ours.sigma().powi(2)).sqrt();

@@ -1,12 +1,15 @@
 //! The gas engine in the 2-D axisymmetric mode with radial weighting (docs/dsmc.md, "Axisymmetric
-//! gas"). Cases from `rarefoam::dsmc::verify_axisym`: argon at 300 K and 1e20 m^-3 in the
-//! meridional rectangle x in [0, 0.1], r in [0, 0.1] m (10 x 16 cells), weighting factor 10.
+//! gas"). Cases from `rarefoam::verification::dsmc::axisym_case`: argon at 300 K and 1e20 m^-3 in
+//! the meridional rectangle x in [0, 0.1], r in [0, 0.1] m (10 x 16 cells), weighting factor 10.
 
 #[path = "common/dsmc.rs"]
 mod dsmc_common;
 use dsmc_common::cell_values;
 use rarefoam::dsmc::gas::erf;
-use rarefoam::dsmc::verify_axisym::*;
+use rarefoam::verification::dsmc::axisym_case::*;
+use rarefoam::verification::dsmc::axisym_collision_rate::collision_rate;
+use rarefoam::verification::dsmc::axisym_uniform::{uniform, UniformRun};
+use rarefoam::verification::report::mean_se;
 use std::fs;
 use std::path::Path;
 use std::process::Command;
@@ -57,17 +60,16 @@ fn stationary_gas_stays_uniform_with_radial_weighting() {
     let mut dens = Vec::new();
     let mut temps = Vec::new();
     for k in 0..replicas {
-        let r = uniform(
-            &d.path().join(format!("r{k}")),
-            8000.0,
-            150,
-            30,
-            10.0,
+        let run = UniformRun {
+            simulators: 8000.0,
+            steps: 150,
+            skip: 30,
+            factor: 10.0,
             bins,
-            100 + k as u64,
-            true,
-        )
-        .unwrap();
+            seed: 100 + k as u64,
+            clone_delete: true,
+        };
+        let r = uniform(&d.path().join(format!("r{k}")), &run).unwrap();
         for (s, x) in shapes.iter_mut().zip(&r.shape) {
             s.push(*x);
         }
@@ -98,17 +100,16 @@ fn stationary_gas_stays_uniform_with_radial_weighting() {
     // Negative control: no clone/delete (weights kept).
     let mut tbad = 0.0f64;
     for k in 0..2 {
-        let r = uniform(
-            &d.path().join(format!("bad{k}")),
-            8000.0,
-            150,
-            30,
-            10.0,
+        let run = UniformRun {
+            simulators: 8000.0,
+            steps: 150,
+            skip: 30,
+            factor: 10.0,
             bins,
-            200 + k as u64,
-            false,
-        )
-        .unwrap();
+            seed: 200 + k as u64,
+            clone_delete: false,
+        };
+        let r = uniform(&d.path().join(format!("bad{k}")), &run).unwrap();
         for (x, se) in r.shape.iter().zip(&ses) {
             tbad = tbad.max(((x - 1.0) / se).abs());
         }

@@ -1,10 +1,13 @@
 //! Free-molecular Couette shear stress and Fourier heat flux between diffuse plates (physics.md 8
-//! rows 5 and 6; src/dsmc/verify_fm.rs), and the wall velocities the wall model accepts.
+//! rows 5 and 6; src/verification/dsmc/free_molecular_plates.rs), and the wall velocities the
+//! wall model accepts.
 //!
 //! Tolerance: 4 standard errors of the mean wall flux, estimated from 20 batch means of the
 //! per-step flux (each batch 40 steps, about four times the crossing time L / c_bar); see
-//! src/dsmc/verify_fm.rs.
-use rarefoam::dsmc::verify_fm::{run_plates, wall_velocities, write_plates, Plates};
+//! src/verification/dsmc/free_molecular_plates.rs.
+use rarefoam::verification::dsmc::free_molecular_plates::{
+    run_plates, wall_velocities, write_plates, Plates,
+};
 use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_rarefoam");

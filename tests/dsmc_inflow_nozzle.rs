@@ -2,14 +2,17 @@
 //! profiles (radius tables, time-varying tables, field files), outflow-only FreeStream patches
 //! and the input errors.
 //!
-//! Tolerances: see src/dsmc/verify_inflow.rs. The count of entering molecules is kept within 2 of
-//! its expectation by the remainder carried from step to step (so 2/E), the sample means of the
-//! velocity components and of the rotational energy have standard errors sd/sqrt(N) from the
-//! sample itself, and the tolerance is 4 of those (24 such comparisons: a false alarm about once
-//! in 700 runs; the seed is fixed, so a run either passes or fails reproducibly).
+//! Tolerances: see src/verification/dsmc/nozzle_inflow.rs. The count of entering molecules is
+//! kept within 2 of its expectation by the remainder carried from step to step (so 2/E), the
+//! sample means of the velocity components and of the rotational energy have standard errors
+//! sd/sqrt(N) from the sample itself, and the tolerance is 4 of those (24 such comparisons: a
+//! false alarm about once in 700 runs; the seed is fixed, so a run either passes or fails
+//! reproducibly).
 use rarefoam::dsmc::inflow::{self, InflowFaces};
 use rarefoam::dsmc::models::KB;
-use rarefoam::dsmc::verify_inflow::{half_moments, nozzle_flux_run, FACES, M_AR, M_N2};
+use rarefoam::verification::dsmc::nozzle_inflow::{
+    half_moments, nozzle_flux_run, FACES, M_AR, M_N2,
+};
 use std::fs;
 use std::path::Path;
 use std::process::Command;

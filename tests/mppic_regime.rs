@@ -14,9 +14,9 @@ use rarefoam::foam::dict::Dict;
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::scene::StepContext;
 use rarefoam::solid::mppic::column::wall_box;
-use rarefoam::solid::mppic::verify::TUTORIAL_CLOUD;
 use rarefoam::solid::mppic::Mppic;
 use rarefoam::solid::SolidCloud;
+use rarefoam::verification::mppic::sedimentation::TUTORIAL_CLOUD;
 use std::path::Path;
 
 fn ctx(step: u64) -> StepContext {

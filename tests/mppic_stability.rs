@@ -3,8 +3,9 @@
 use rarefoam::foam::dict::Dict;
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::solid::mppic::column::{front_from_top, uniform_positions, wall_box, Column};
-use rarefoam::solid::mppic::verify::{self, cloud_dict, TUTORIAL_CLOUD};
 use rarefoam::solid::mppic::{parcel_volume, Mppic};
+use rarefoam::verification::mppic::column_run;
+use rarefoam::verification::mppic::sedimentation::{self, cloud_dict, TUTORIAL_CLOUD};
 use std::path::Path;
 
 const NZ: usize = 40;
@@ -30,7 +31,7 @@ fn column(
     nxy: usize,
     dt: f64,
 ) -> (rarefoam::mesh::track::TrackMesh, Column) {
-    let l = verify::DX * nxy as f64;
+    let l = sedimentation::DX * nxy as f64;
     let mesh = wall_box(
         [nxy, nxy, NZ],
         Vec3::new(-0.5 * l, -0.5 * l, 0.0),
@@ -41,10 +42,10 @@ fn column(
     let c = Column::new(
         &mesh,
         positions,
-        verify::D,
-        verify::RHO,
-        verify::N_PARTICLE,
-        Vec3::new(0.0, 0.0, -verify::G),
+        sedimentation::D,
+        sedimentation::RHO,
+        sedimentation::N_PARTICLE,
+        Vec3::new(0.0, 0.0, -sedimentation::G),
         e_wall,
         dt,
         m,
@@ -57,11 +58,11 @@ fn column(
 fn bed_started_above_close_packing_warns_or_expands() {
     // 3 x 3 cells, the bottom 0.1 m filled at alpha 0.7 > alpha_cp = 0.6.
     let nxy = 3;
-    let l = verify::DX * nxy as f64;
+    let l = sedimentation::DX * nxy as f64;
     let h0 = 0.1;
     let alpha0 = 0.7;
-    let n =
-        (alpha0 * l * l * h0 / (verify::N_PARTICLE * parcel_volume(verify::D))).round() as usize;
+    let n = (alpha0 * l * l * h0 / (sedimentation::N_PARTICLE * parcel_volume(sedimentation::D)))
+        .round() as usize;
     let pos = uniform_positions(
         n,
         Vec3::new(-0.5 * l, -0.5 * l, 0.0),
@@ -109,7 +110,7 @@ fn bed_started_above_close_packing_warns_or_expands() {
 fn a_hundred_times_the_solid_pressure_stays_bounded() {
     let text = TUTORIAL_CLOUD.replace("pSolid      10.0;", "pSolid      1000.0;");
     assert_ne!(text, TUTORIAL_CLOUD);
-    let r = verify::run_text(&text, 3, 0.4, None, 1).unwrap();
+    let r = column_run::run_text(&text, 3, 0.4, None, 1).unwrap();
     assert_eq!(r.lost, 0);
     assert!(r.max_alpha <= 1.0, "max alpha {}", r.max_alpha);
     // A stiffer bed packs less: its top is higher than the 0.150 m of alpha_cp, never lower by
@@ -121,7 +122,7 @@ fn a_hundred_times_the_solid_pressure_stays_bounded() {
 #[test]
 fn ten_times_the_time_step_stays_bounded_and_warns() {
     let nxy = 3;
-    let l = verify::DX * nxy as f64;
+    let l = sedimentation::DX * nxy as f64;
     let n = 6489;
     let pos = uniform_positions(
         n,
@@ -189,7 +190,7 @@ fn an_empty_domain_does_nothing() {
 fn the_column_is_the_same_for_any_thread_count() {
     // Deposits run in parcel order, isotropy draws one stream per cell: bit-identical results.
     let nxy = 3;
-    let l = verify::DX * nxy as f64;
+    let l = sedimentation::DX * nxy as f64;
     let pos = uniform_positions(
         3000,
         Vec3::new(-0.5 * l, -0.5 * l, 0.0),

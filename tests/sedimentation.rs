@@ -4,12 +4,12 @@
 
 #[test]
 fn sedimentation_quick_ladder_passes() {
-    let reports = rarefoam::solid::mppic::verify::verify(true).unwrap();
+    let reports = rarefoam::verification::mppic::sedimentation::sedimentation(true).unwrap();
     let json = serde_json::to_string_pretty(&reports).unwrap();
     for r in &reports {
         assert!(r.pass, "{}: failed\n{json}", r.quantity);
     }
     assert_eq!(reports.len(), 5);
-    let reg = rarefoam::verify::registry();
+    let reg = rarefoam::verification::registry();
     assert!(reg.iter().any(|(n, _, _)| *n == "sedimentation"));
 }

@@ -388,8 +388,8 @@ struct AxiBalance {
 /// (each simulator of cell c weighs Fn w_c molecules) against the parcels' recorded gain
 /// (`stats.gas_impulse`, `gas_energy`, each parcel nParticle w_c grains).
 fn axi_balance(coupling: &str, steps: u64, seed: u64) -> AxiBalance {
-    use rarefoam::dsmc::verify_axisym::{prepare, write_case, AxiCase};
     use rarefoam::dsmc::GasPhase;
+    use rarefoam::verification::dsmc::axisym_case::{prepare, write_case, AxiCase};
     let d = tempfile::tempdir().unwrap();
     let o = AxiCase {
         cells: [5, 8],
@@ -424,7 +424,9 @@ fn axi_balance(coupling: &str, steps: u64, seed: u64) -> AxiBalance {
         d.path().join("constant/kinematicCloudProperties"),
         format!(
             "{HEADER}{}",
-            rarefoam::solid::verify_gas::coupled_cloud(coupling, 1e6, 1e-5, 3000.0, "")
+            rarefoam::verification::solid::periodic_box::coupled_cloud(
+                coupling, 1e6, 1e-5, 3000.0, ""
+            )
         ),
     )
     .unwrap();
@@ -496,7 +498,7 @@ fn axi_balance(coupling: &str, steps: u64, seed: u64) -> AxiBalance {
 /// (d) Two-way coupling in the axisymmetric mode closes the balance: the gas's momentum and
 /// energy loss equals the parcels' gain. twoWayIndirect conserves on average: the tolerance is
 /// 4.5 sigma of the summed per-simulator changes (each deflection an independent draw; as
-/// src/solid/verify_gas.rs `two-way-balance` in 3-D). twoWayDirect conserves exactly per
+/// src/verification/solid/two_way_balance.rs in 3-D). twoWayDirect conserves exactly per
 /// deflection: 1e-9 relative (round-off of the sums). Both need the gas simulator's weight
 /// Fn w_c and the parcel's nParticle w_c in the same cell: with either left unweighted the
 /// ratio would be off by the cell weights (1.3 to 4.7 here).

@@ -6,9 +6,8 @@ use rand_distr::{Distribution, StandardNormal};
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::rng::{seeded, stream, Purpose};
 use rarefoam::solid::collide::{collide_cell, granular_temperature, CellParcels};
-use rarefoam::solid::verify::{
-    elastic_collisions, haff_model_departure, haff_run, theta_rel_sigma,
-};
+use rarefoam::verification::solid::elastic_collision_rate::{elastic_collisions, ElasticCell};
+use rarefoam::verification::solid::haff::{haff_model_departure, haff_run, theta_rel_sigma};
 
 #[test]
 fn kinetic_plus_thermal_energy_and_momentum_are_conserved_exactly() {
@@ -87,7 +86,18 @@ fn elastic_collision_rate_matches_kinetic_theory() {
         .collect();
     let steps = 400;
     let smax = std::f64::consts::PI * d * d * 12.0;
-    let coll = elastic_collisions(&mut u, d, w, vol, dt, smax, 2, 0..steps);
+    let coll = elastic_collisions(
+        &mut u,
+        &ElasticCell {
+            d,
+            w,
+            vol,
+            dt,
+            smax,
+        },
+        2,
+        0..steps,
+    );
     let nf = n as f64;
     let cr = 4.0 * (theta / std::f64::consts::PI).sqrt();
     let expected =
@@ -126,7 +136,8 @@ fn haff_cooling_e09() {
 
 #[test]
 fn haff_and_collision_rate_verify_cases_quick_ladders_pass() {
-    use rarefoam::solid::verify::{elastic_collision_rate, haff_e05, haff_e09};
+    use rarefoam::verification::solid::elastic_collision_rate::elastic_collision_rate;
+    use rarefoam::verification::solid::haff::{haff_e05, haff_e09};
     for (name, r) in [
         ("haff-e09", haff_e09(true).unwrap()),
         ("haff-e05", haff_e05(true).unwrap()),
@@ -141,7 +152,7 @@ fn haff_and_collision_rate_verify_cases_quick_ladders_pass() {
             assert!(rung.error <= rung.tolerance, "{name}: {rung:?}");
         }
         assert!(r[0].pass);
-        assert!(rarefoam::verify::registry()
+        assert!(rarefoam::verification::registry()
             .iter()
             .any(|(n, _, _)| *n == name));
     }

@@ -4,7 +4,8 @@
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::scene::StepContext;
 use rarefoam::solid::gallis::{c_fm, loth_cd, reynolds_from_knudsen, K_B};
-use rarefoam::solid::verify_gas::*;
+use rarefoam::verification::case_files::TempCase;
+use rarefoam::verification::solid::periodic_box::*;
 
 /// Velocities of the parcels after one step, and the gas's mean velocity and temperature.
 fn one_step(extra: &str, d: f64) -> (Vec<Vec3>, f64, f64) {

@@ -1,7 +1,8 @@
 //! The `rarefoam verify` cases of the solid phase, quick ladders: each must pass with its
 //! statistical tolerance and be registered under the name.
 
-use rarefoam::verify::{registry, CaseReport};
+use rarefoam::verification::registry;
+use rarefoam::verification::report::CaseReport;
 
 fn check(name: &str, reports: &[CaseReport]) {
     assert!(
@@ -27,7 +28,7 @@ fn check(name: &str, reports: &[CaseReport]) {
 fn fm_drag_sphere_quick() {
     check(
         "fm-drag-sphere",
-        &rarefoam::solid::verify_gas::fm_drag_sphere(true).unwrap(),
+        &rarefoam::verification::solid::free_molecular_sphere::fm_drag_sphere(true).unwrap(),
     );
 }
 
@@ -35,7 +36,7 @@ fn fm_drag_sphere_quick() {
 fn fm_heat_sphere_quick() {
     check(
         "fm-heat-sphere",
-        &rarefoam::solid::verify_gas::fm_heat_sphere(true).unwrap(),
+        &rarefoam::verification::solid::free_molecular_sphere::fm_heat_sphere(true).unwrap(),
     );
 }
 
@@ -43,7 +44,7 @@ fn fm_heat_sphere_quick() {
 fn two_way_balance_quick() {
     check(
         "two-way-balance",
-        &rarefoam::solid::verify_gas::two_way_balance(true).unwrap(),
+        &rarefoam::verification::solid::two_way_balance::two_way_balance(true).unwrap(),
     );
 }
 
@@ -52,7 +53,7 @@ fn two_way_balance_quick() {
 /// expectation), within the direct scheme's sampling error.
 #[test]
 fn two_way_direct_is_exact_per_step_and_matches_the_gallis_force() {
-    use rarefoam::solid::verify_gas::balance_run;
+    use rarefoam::verification::solid::two_way_balance::balance_run;
     let d = balance_run("twoWayDirect", 16000.0, 60, 1e5, 7).unwrap();
     let i = balance_run("twoWayIndirect", 16000.0, 60, 1e5, 7).unwrap();
     // Exact per step: a few ulps of the gas's total momentum and energy.
@@ -93,6 +94,6 @@ fn two_way_direct_is_exact_per_step_and_matches_the_gallis_force() {
 fn stiff_drag_quick() {
     check(
         "stiff-drag",
-        &rarefoam::solid::verify_gas::stiff_drag(true).unwrap(),
+        &rarefoam::verification::solid::stiff_drag::stiff_drag(true).unwrap(),
     );
 }

@@ -11,10 +11,6 @@ pub mod models;
 pub mod particles;
 pub mod props;
 pub mod species;
-pub mod verify;
-pub mod verify_axisym;
-pub mod verify_fm;
-pub mod verify_inflow;
 
 use crate::foam::case::{Case, RunTime};
 use crate::foam::dict::{Dict, EntryKind};

@@ -8,8 +8,7 @@
 //! * `collide`: stochastic NTC collisions (Morris et al. 2015 hard-sphere model);
 //! * `gallis`: free-molecular force and heat (Gallis et al. 2001), Loth et al. 2021 drag, the
 //!   stiff integrators;
-//! * `mppic`: the MPPIC models (owned by the mppic helper);
-//! * `verify`: the `rarefoam verify` cases of the solid phase.
+//! * `mppic`: the MPPIC models (owned by the mppic helper).
 
 pub mod cloud;
 pub mod collide;
@@ -20,7 +19,5 @@ pub mod io;
 pub mod mppic;
 pub mod parcels;
 pub mod region;
-pub mod verify;
-pub mod verify_gas;
 
 pub use cloud::{build, SolidCloud};

@@ -16,7 +16,6 @@
 
 pub mod larsen_borgnakke;
 pub mod ntc;
-pub mod verify;
 pub mod vhs;
 pub mod vibration;
 pub mod vss;

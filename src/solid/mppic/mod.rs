@@ -33,7 +33,6 @@ pub mod packing;
 pub mod particle_stress;
 pub mod regime;
 pub mod time_scale;
-pub mod verify;
 
 use crate::foam::dict::{Dict, EntryKind};
 use crate::foam::error::{FoamError, Result};

@@ -24,34 +24,17 @@
 //! over sqrt(N); the tolerance is 4 of those (for 8 face-species pairs, a false alarm rate of
 //! about 5e-4).
 
-use super::inflow;
-use super::models::KB;
-use super::particles::Particles;
+use crate::dsmc::inflow;
+use crate::dsmc::models::KB;
+use crate::dsmc::particles::Particles;
 use crate::foam::case::{Case, RunTime};
 use crate::scene::{RunError, RunResult, StepContext};
-use crate::verify::{CaseReport, Rung};
+use crate::verification::case_files::{header, write_files};
+use crate::verification::report::{CaseReport, Rung};
 use std::fs;
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
-
-pub fn header(class: &str, location: &str, object: &str) -> String {
-    format!(
-        "FoamFile\n{{\n    version 2.0;\n    format ascii;\n    class {class};\n    location \"{location}\";\n    object {object};\n}}\n"
-    )
-}
-
-/// Write `(relative path, text)` files under `dir`.
-pub fn write_files(dir: &Path, files: &[(&str, String)]) -> RunResult<()> {
-    for (f, text) in files {
-        let p = dir.join(f);
-        if let Some(d) = p.parent() {
-            fs::create_dir_all(d).map_err(|e| RunError::Other(format!("{}: {e}", d.display())))?;
-        }
-        fs::write(&p, text).map_err(|e| RunError::Other(format!("{}: {e}", p.display())))?;
-    }
-    Ok(())
-}
 
 /// The four faces of the case: (n_Ar, n_N2, T_tr, T_rot, U).
 pub const FACES: [(f64, f64, f64, f64, [f64; 3]); 4] = [
@@ -174,11 +157,11 @@ pub fn nozzle_flux_run(dir: &Path, n_eq: f64, dt: f64, steps: u64) -> RunResult<
     let _ = fs::remove_dir_all(dir);
     write_nozzle_box(dir, n_eq, dt)?;
     crate::foam::block_mesh::command(dir, None)?;
-    super::init::command(dir)?;
+    crate::dsmc::init::command(dir)?;
     let case = Case::open(dir)?;
     let mesh = Arc::new(crate::scene::read_mesh(&case)?);
     let rt = RunTime::start(&case)?;
-    let Some(mut g) = super::build_gas(&case, &mesh, &rt)? else {
+    let Some(mut g) = crate::dsmc::build_gas(&case, &mesh, &rt)? else {
         return Err(RunError::Other("nozzle-flux: no gas".into()));
     };
     let faces = g.bdata.inflow.faces.clone();

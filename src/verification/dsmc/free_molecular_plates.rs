@@ -30,13 +30,13 @@
 //! deviation of the batch means over sqrt(20). The tolerance of each rung is 4 of those. The
 //! ladder raises the number of simulators; the error falls as work^-1/2.
 
-use super::models::KB;
-use super::verify_inflow::{header, write_files};
+use crate::dsmc::models::KB;
 use crate::foam::case::{Case, RunTime};
 use crate::foam::mesh_io::Vec3;
 use crate::rng::{stream, Purpose};
 use crate::scene::{RunError, RunResult, StepContext};
-use crate::verify::{CaseReport, Rung};
+use crate::verification::case_files::{header, write_files};
+use crate::verification::report::{all_within, CaseReport, Rung};
 use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
 use std::f64::consts::PI;
@@ -180,23 +180,10 @@ pub fn wall_velocities(p: Plates) -> [[f64; 3]; 2] {
     }
 }
 
-/// Run the plates with about `n_particles` simulators for `steps` steps in `dir` (removed first).
-pub fn run_plates(dir: &Path, p: Plates, n_particles: f64, steps: u64) -> RunResult<PlatesResult> {
-    let _ = fs::remove_dir_all(dir);
-    let n_eq = N_GAP * GAP.powi(3) / n_particles;
-    write_plates(dir, p, n_eq, steps, wall_velocities(p))?;
-    crate::foam::block_mesh::command(dir, None)?;
-    super::init::command(dir)?;
-    let t0 = Instant::now();
-    let case = Case::open(dir)?;
-    let mesh = Arc::new(crate::scene::read_mesh(&case)?);
-    let rt = RunTime::start(&case)?;
-    let Some(mut g) = super::build_gas(&case, &mesh, &rt)? else {
-        return Err(RunError::Other("plates: no gas".into()));
-    };
-    // The free-molecular steady state (module documentation).
-    let seed = 5;
-    for (i, u) in g.p.velocity.iter_mut().enumerate() {
+/// Put the gas in the free-molecular steady state (module documentation): each molecule belongs
+/// to the wall its v_y points away from (stream `(seed, 0, Other, molecule)`).
+fn start_in_steady_state(velocity: &mut [Vec3], p: Plates, seed: u64) {
+    for (i, u) in velocity.iter_mut().enumerate() {
         let mut rng = stream(seed, 0, Purpose::Other, i as u64);
         match p {
             Plates::Couette { u: du, .. } => {
@@ -219,6 +206,24 @@ pub fn run_plates(dir: &Path, p: Plates, n_particles: f64, steps: u64) -> RunRes
             }
         }
     }
+}
+
+/// Run the plates with about `n_particles` simulators for `steps` steps in `dir` (removed first).
+pub fn run_plates(dir: &Path, p: Plates, n_particles: f64, steps: u64) -> RunResult<PlatesResult> {
+    let _ = fs::remove_dir_all(dir);
+    let n_eq = N_GAP * GAP.powi(3) / n_particles;
+    write_plates(dir, p, n_eq, steps, wall_velocities(p))?;
+    crate::foam::block_mesh::command(dir, None)?;
+    crate::dsmc::init::command(dir)?;
+    let t0 = Instant::now();
+    let case = Case::open(dir)?;
+    let mesh = Arc::new(crate::scene::read_mesh(&case)?);
+    let rt = RunTime::start(&case)?;
+    let Some(mut g) = crate::dsmc::build_gas(&case, &mesh, &rt)? else {
+        return Err(RunError::Other("plates: no gas".into()));
+    };
+    let seed = 5;
+    start_in_steady_state(&mut g.p.velocity, p, seed);
     let n_int = mesh.mesh.n_internal_faces();
     let faces_of = |name: &str| -> Vec<usize> {
         let pt = mesh.mesh.patches.iter().find(|q| q.name == name);
@@ -310,7 +315,7 @@ fn ladder(
             tolerance: 4.0 * r.sigma / r.expected.abs(),
         });
     }
-    let pass = rungs.iter().all(|r| r.error <= r.tolerance);
+    let pass = all_within(&rungs);
     Ok(vec![CaseReport {
         case: name.into(),
         quantity: format!("{quantity} / closed form (expected {expected:.6e} {unit})"),

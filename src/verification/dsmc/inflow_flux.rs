@@ -10,27 +10,15 @@
 
 use crate::foam::field_io::VolField;
 use crate::scene::{RunError, RunResult};
-use crate::verify::{CaseReport, Rung};
+use crate::verification::case_files::{header, write_files};
+use crate::verification::report::{all_within, CaseReport, Rung};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 const N_INF: f64 = 1e20;
 
-fn header(class: &str, location: &str, object: &str) -> String {
-    format!(
-        "FoamFile\n{{\n    version 2.0;\n    format ascii;\n    class {class};\n    location \"{location}\";\n    object {object};\n}}\n"
-    )
-}
-
-fn io<T>(r: std::io::Result<T>, p: &Path) -> RunResult<T> {
-    r.map_err(|e| RunError::Other(format!("{}: {e}", p.display())))
-}
-
 fn write_case(dir: &Path, n_eq: f64, steps: usize) -> RunResult<()> {
-    for d in ["system", "constant", "0"] {
-        io(fs::create_dir_all(dir.join(d)), dir)?;
-    }
     let dt = 2e-6;
     let files = [
         (
@@ -87,11 +75,7 @@ fn write_case(dir: &Path, n_eq: f64, steps: usize) -> RunResult<()> {
             ),
         ),
     ];
-    for (f, text) in files {
-        let p = dir.join(f);
-        io(fs::write(&p, text), &p)?;
-    }
-    Ok(())
+    write_files(dir, &files)
 }
 
 fn rung(n_particles: f64, steps: usize) -> RunResult<Rung> {
@@ -106,7 +90,7 @@ fn rung(n_particles: f64, steps: usize) -> RunResult<Rung> {
     let t0 = Instant::now();
     let result = (|| -> RunResult<Rung> {
         crate::foam::block_mesh::command(&dir, None)?;
-        super::init::command(&dir)?;
+        crate::dsmc::init::command(&dir)?;
         let opts = crate::run::RunOptions {
             threads: None,
             quiet: true,
@@ -145,7 +129,7 @@ pub fn inflow_flux(quick: bool) -> RunResult<Vec<CaseReport>> {
     for &n in ladder {
         rungs.push(rung(n, 300)?);
     }
-    let pass = rungs.iter().all(|r| r.error <= r.tolerance);
+    let pass = all_within(&rungs);
     Ok(vec![CaseReport {
         case: "inflowFlux".into(),
         quantity: "mean number density / free-stream number density in an open box".into(),
