@@ -3,7 +3,6 @@
 //! equal what the parcels gain: on average for twoWayIndirect (the parcels get the Gallis cell
 //! sum, the gas the sampled deflections), exactly for twoWayDirect (each deflected simulator's
 //! change goes to its parcel).
-#![allow(clippy::needless_range_loop)]
 
 use super::periodic_box::{cell_centres, coupled_cloud, gas_of, periodic_scene, solid_of};
 use super::periodic_box::{PeriodicBox, K_SIGMA};
