@@ -10,6 +10,7 @@
 //! reproducibly).
 use rarefoam::dsmc::inflow::{self, InflowFaces};
 use rarefoam::dsmc::models::KB;
+use rarefoam::verification::case_files::header_unlocated as header;
 use rarefoam::verification::dsmc::nozzle_inflow::{
     half_moments, nozzle_flux_run, FACES, M_AR, M_N2,
 };
@@ -80,10 +81,6 @@ fn nozzle_faces_inject_the_maxwellian_flux_of_their_own_state() {
         }
     }
     eprintln!("worst deviation {worst:.2} sigma");
-}
-
-fn header(class: &str, object: &str) -> String {
-    format!("FoamFile\n{{\n    version 2.0;\n    format ascii;\n    class {class};\n    object {object};\n}}\n")
 }
 
 /// A box 0.1 m with patches `nozzle` (x-min, 4 x 4 faces), `side` (x-max, patch), `walls`.
