@@ -2,14 +2,18 @@
 //! profiles (radius tables, time-varying tables, field files), outflow-only FreeStream patches
 //! and the input errors.
 //!
-//! Tolerances: see src/dsmc/verify_inflow.rs. The count of entering molecules is kept within 2 of
-//! its expectation by the remainder carried from step to step (so 2/E), the sample means of the
-//! velocity components and of the rotational energy have standard errors sd/sqrt(N) from the
-//! sample itself, and the tolerance is 4 of those (24 such comparisons: a false alarm about once
-//! in 700 runs; the seed is fixed, so a run either passes or fails reproducibly).
+//! Tolerances: see src/verification/dsmc/nozzle_inflow.rs. The count of entering molecules is
+//! kept within 2 of its expectation by the remainder carried from step to step (so 2/E), the
+//! sample means of the velocity components and of the rotational energy have standard errors
+//! sd/sqrt(N) from the sample itself, and the tolerance is 4 of those (24 such comparisons: a
+//! false alarm about once in 700 runs; the seed is fixed, so a run either passes or fails
+//! reproducibly).
 use rarefoam::dsmc::inflow::{self, InflowFaces};
 use rarefoam::dsmc::models::KB;
-use rarefoam::dsmc::verify_inflow::{half_moments, nozzle_flux_run, FACES, M_AR, M_N2};
+use rarefoam::verification::case_files::header_unlocated as header;
+use rarefoam::verification::dsmc::nozzle_inflow::{
+    half_moments, nozzle_flux_run, FACES, M_AR, M_N2,
+};
 use std::fs;
 use std::path::Path;
 use std::process::Command;
@@ -77,10 +81,6 @@ fn nozzle_faces_inject_the_maxwellian_flux_of_their_own_state() {
         }
     }
     eprintln!("worst deviation {worst:.2} sigma");
-}
-
-fn header(class: &str, object: &str) -> String {
-    format!("FoamFile\n{{\n    version 2.0;\n    format ascii;\n    class {class};\n    object {object};\n}}\n")
 }
 
 /// A box 0.1 m with patches `nozzle` (x-min, 4 x 4 faces), `side` (x-max, patch), `walls`.
