@@ -89,6 +89,8 @@ enum Command {
         #[arg(long)]
         list: bool,
     },
+    /// Print the keyword reference of every case file (docs/keywords.md).
+    Keywords,
     /// Fill the start time with gas from system/dsmcInitialiseDict (as dsmcFoam's dsmcInitialise).
     #[command(name = "dsmcInitialise")]
     DsmcInitialise {
@@ -191,6 +193,10 @@ fn main() -> ExitCode {
             print_report(rarefoam::foam::foam_dictionary::command(&file, &opts))
         }
         Command::Check { case } => run_report(rarefoam::run::check_case(&case.case)),
+        Command::Keywords => {
+            print!("{}", rarefoam::config::keywords_markdown());
+            ExitCode::SUCCESS
+        }
         Command::Run { case, threads } => {
             let opts = rarefoam::run::RunOptions {
                 threads,

@@ -5,10 +5,42 @@
 //! keyword once, the reader ([`Keyword::lookup`]) lists the valid choices when a case gives
 //! another, and `Display` writes the keyword back (for the log and `rarefoam check`).
 
+pub mod axisym;
 pub mod cloud;
+pub mod key;
+
+pub use key::{Key, Kind, Rule, Section};
 
 use crate::foam::dict::Dict;
 use crate::foam::error::Result;
+
+/// Every section of every case file the configuration reads, in the reference's order.
+pub fn sections() -> Vec<&'static Section> {
+    [axisym::SECTIONS].iter().flat_map(|s| s.iter()).collect()
+}
+
+/// The keyword reference, `docs/keywords.md` (`rarefoam keywords` prints it; a test fails when
+/// the file differs).
+pub fn keywords_markdown() -> String {
+    let mut s = String::from(
+        "# Keyword reference\n\n\
+         Generated from the configuration types (`src/config/`) by `rarefoam keywords`; \
+         `cargo test --test keywords_doc` fails when this file is stale (run it with \
+         `RAREFOAM_WRITE_KEYWORDS=1` to rewrite it). Every keyword below is read once, into typed \
+         values with SI units; a value outside its rule, or a word outside its choices, is an \
+         error that names the file, the line and the keyword.\n",
+    );
+    let mut file = "";
+    for sec in sections() {
+        if sec.file != file {
+            file = sec.file;
+            s.push_str(&format!("\n## `{file}`\n"));
+        }
+        s.push('\n');
+        s.push_str(&sec.markdown());
+    }
+    s
+}
 
 /// An enum whose variants are the keywords of one dictionary entry.
 pub trait Keyword: Copy + PartialEq + 'static {

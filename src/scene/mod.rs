@@ -58,11 +58,11 @@ pub struct Scene {
 
 /// Read constant/polyMesh of a case and prepare it for tracking; with
 /// `constant/axisymmetricProperties` the mesh is switched to the 2-D axisymmetric mode with radial
-/// weighting ([`read_axisymmetric`]), shared by every phase.
+/// weighting (`crate::config::axisym`), shared by every phase.
 pub fn read_mesh(case: &Case) -> RunResult<TrackMesh> {
     let pm = crate::foam::mesh_io::PolyMesh::read(&case.poly_mesh_dir())?;
     let mut mesh = TrackMesh::new(pm)?;
-    if let Some((rw, loc)) = read_axisymmetric(case)? {
+    if let Some((rw, loc)) = crate::config::axisym::read(case)? {
         let at = |e: crate::mesh::track::TrackError| {
             RunError::Foam(FoamError::at(
                 &loc,
@@ -73,41 +73,6 @@ pub fn read_mesh(case: &Case) -> RunResult<TrackMesh> {
         mesh.set_radial_weighting(rw).map_err(at)?;
     }
     Ok(mesh)
-}
-
-/// The case's axisymmetric settings, `constant/axisymmetricProperties` (the dsmcFoam+ keywords):
-///
-/// ```text
-/// radialExtent             0.065;  // m: the radius r_max at which the weight is 1 + factor
-/// maxRadialWeightingFactor 100;    // cell weight 1 + factor r_cell / radialExtent (0: none)
-/// ```
-///
-/// Its presence switches the 2-D axisymmetric mode on for every phase (x axis, y radius, one cell
-/// thick in z with empty front and back). `None` without the file. Wedge meshes need no file:
-/// they are axisymmetric by their geometry.
-pub fn read_axisymmetric(
-    case: &Case,
-) -> RunResult<
-    Option<(
-        crate::mesh::axisym::RadialWeighting,
-        crate::foam::error::Loc,
-    )>,
-> {
-    let path = case.constant_dir().join("axisymmetricProperties");
-    if !path.exists() && !path.with_extension("gz").exists() {
-        return Ok(None);
-    }
-    let d = crate::foam::dict::Dict::read(&path)?;
-    let r_max = d.lookup_positive(
-        "radialExtent",
-        "radialExtent (the radius of weight 1 + factor)",
-    )?;
-    let max_factor =
-        d.lookup_non_negative("maxRadialWeightingFactor", "maxRadialWeightingFactor")?;
-    Ok(Some((
-        crate::mesh::axisym::RadialWeighting { max_factor, r_max },
-        d.value("radialExtent")?.loc.clone(),
-    )))
 }
 
 /// How the gas of a scene is made.
