@@ -132,7 +132,6 @@ fn run_in_pool(
 ) -> RunResult<RunSummary> {
     let start_wall = Instant::now();
     let mut case = Case::open(dir)?;
-    let seed = case.control.seed;
     let mut rt = RunTime::start(&case)?;
     for w in rt.take_warnings() {
         let _ = writeln!(log, "warning: {w}");
@@ -145,15 +144,50 @@ fn run_in_pool(
              constant/kinematicCloudProperties (solid)",
         )));
     }
+    log_start(log, dir, &case, &rt, &scene);
+    let stop = Arc::new(AtomicBool::new(false));
+    let sig_ids: Vec<_> = [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM]
+        .into_iter()
+        .filter_map(|s| signal_hook::flag::register(s, stop.clone()).ok())
+        .collect();
+    let mut summary = RunSummary::default();
+    let mut progress = Progress::new(opts.quiet);
+    let mut run = Run {
+        case: &mut case,
+        rt: &mut rt,
+        scene: &mut scene,
+        summary: &mut summary,
+        log,
+    };
+    let result = run.time_loop(&stop, hook, &mut progress);
+    for id in sig_ids {
+        signal_hook::low_level::unregister(id);
+    }
+    result?;
+    summary.wall = start_wall.elapsed();
+    summary.end_time = rt.value();
+    log_end(
+        log,
+        &summary,
+        progress.loop_start.elapsed().as_secs_f64(),
+        &scene,
+    );
+    Ok(summary)
+}
+
+/// The run's first lines: the case, the time control, the geometry, the engines' reports and
+/// the stages a step runs.
+fn log_start(log: &mut (dyn Write + Send), dir: &Path, case: &Case, rt: &RunTime, scene: &Scene) {
     let _ = writeln!(
         log,
-        "rarefoam run: case {}, start time {} (index {}), deltaT {:e}, endTime {:e}, seed {seed}, \
+        "rarefoam run: case {}, start time {} (index {}), deltaT {:e}, endTime {:e}, seed {}, \
          {} threads",
         dir.display(),
         rt.name(),
         rt.index(),
         rt.delta_t(),
         rt.end_time(),
+        case.control.seed,
         rayon::current_num_threads()
     );
     if let Some(g) = geometry_line(&scene.mesh) {
@@ -164,103 +198,11 @@ fn run_in_pool(
     }
     let stages: Vec<&str> = scene.stages().iter().map(|s| s.name()).collect();
     let _ = writeln!(log, "  stages of a step: {}", stages.join(", "));
-    let stop = Arc::new(AtomicBool::new(false));
-    let mut sig_ids = Vec::new();
-    for s in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        if let Ok(id) = signal_hook::flag::register(s, stop.clone()) {
-            sig_ids.push(id);
-        }
-    }
-    let mut summary = RunSummary::default();
-    let loop_start = Instant::now();
-    let mut last_print = Instant::now() - Duration::from_secs(10);
-    let mut recent = Duration::ZERO;
-    let mut recent_steps = 0u64;
-    let result = (|| -> RunResult<()> {
-        while rt.running() {
-            match case.reread_control_if_modified() {
-                Ok(true) => {
-                    rt.apply_control(&case.control);
-                    let _ = writeln!(log, "re-read system/controlDict");
-                }
-                Ok(false) => {}
-                Err(e) => {
-                    let _ = writeln!(
-                        log,
-                        "warning: system/controlDict changed but cannot be read; the old \
-                         settings stay: {e}"
-                    );
-                }
-            }
-            let t_step = Instant::now();
-            let ctx = StepContext {
-                seed,
-                step: (rt.index() + 1) as u64,
-                time: rt.value(),
-                dt: rt.delta_t(),
-            };
-            let n_before = scene.particle_count();
-            scene.step(&ctx)?;
-            if let Some(h) = hook {
-                h(&mut scene, ctx.step);
-            }
-            summary.particle_steps += n_before as f64;
-            summary.steps += 1;
-            if stop.load(Ordering::Relaxed) {
-                summary.stopped_by_signal = true;
-                rt.set_stop_at(StopAt::WriteNow);
-            }
-            rt.advance();
-            for w in rt.take_warnings() {
-                let _ = writeln!(log, "warning: {w}");
-            }
-            if rt.is_write_time() {
-                let name = write_now(&case, &mut rt, &mut scene)?;
-                summary.written.push(name);
-            }
-            let dt_wall = t_step.elapsed();
-            recent += dt_wall;
-            recent_steps += 1;
-            let last = !rt.running();
-            if !opts.quiet
-                && (last_print.elapsed() >= Duration::from_secs(2) || last || rt.is_write_time())
-            {
-                let per_step = recent.as_secs_f64() / recent_steps.max(1) as f64;
-                let left_steps = ((rt.end_time() - rt.value()) / rt.delta_t()).max(0.0);
-                let counts: Vec<String> = scene
-                    .counts()
-                    .iter()
-                    .map(|(n, c)| format!("{n} {c}"))
-                    .collect();
-                let _ = writeln!(
-                    log,
-                    "Time = {} step {}  particles: {}  {:.3e} s/step  {}  left {}{}",
-                    rt.name(),
-                    rt.index(),
-                    counts.join(", "),
-                    per_step,
-                    fmt_duration(loop_start.elapsed().as_secs_f64()),
-                    fmt_duration(per_step * left_steps),
-                    if rt.is_write_time() {
-                        "  (written)"
-                    } else {
-                        ""
-                    }
-                );
-                last_print = Instant::now();
-                recent = Duration::ZERO;
-                recent_steps = 0;
-            }
-        }
-        Ok(())
-    })();
-    for id in sig_ids {
-        signal_hook::low_level::unregister(id);
-    }
-    result?;
-    summary.wall = start_wall.elapsed();
-    summary.end_time = rt.value();
-    let loop_wall = loop_start.elapsed().as_secs_f64();
+}
+
+/// The run's last lines: the rate, the time per stage, the coupling's totals.
+fn log_end(log: &mut (dyn Write + Send), summary: &RunSummary, loop_wall: f64, scene: &Scene) {
+    let rate = summary.particle_steps / loop_wall.max(1e-12);
     let _ = writeln!(
         log,
         "End: {} steps, {:.4e} particle-steps in {:.2} s: {:.3e} particle-steps/s ({:.3e} per \
@@ -268,8 +210,8 @@ fn run_in_pool(
         summary.steps,
         summary.particle_steps,
         loop_wall,
-        summary.particle_steps / loop_wall.max(1e-12),
-        summary.particle_steps / loop_wall.max(1e-12) / rayon::current_num_threads() as f64,
+        rate,
+        rate / rayon::current_num_threads() as f64,
         if summary.stopped_by_signal {
             " (stopped by a signal; the current time was written)"
         } else {
@@ -290,7 +232,141 @@ fn run_in_pool(
             let _ = writeln!(log, "  {l}");
         }
     }
-    Ok(summary)
+}
+
+/// What the time loop works on.
+struct Run<'a> {
+    case: &'a mut Case,
+    rt: &'a mut RunTime,
+    scene: &'a mut Scene,
+    summary: &'a mut RunSummary,
+    log: &'a mut (dyn Write + Send),
+}
+
+impl Run<'_> {
+    /// Step until the run time says stop: re-read the controlDict when it changed, step the
+    /// scene, advance the time, write at write times (and at once after a signal).
+    fn time_loop(
+        &mut self,
+        stop: &AtomicBool,
+        hook: Option<StepHook>,
+        progress: &mut Progress,
+    ) -> RunResult<()> {
+        let seed = self.case.control.seed;
+        while self.rt.running() {
+            self.reread_control();
+            let t_step = Instant::now();
+            let ctx = StepContext {
+                seed,
+                step: (self.rt.index() + 1) as u64,
+                time: self.rt.value(),
+                dt: self.rt.delta_t(),
+            };
+            let n_before = self.scene.particle_count();
+            self.scene.step(&ctx)?;
+            if let Some(h) = hook {
+                h(self.scene, ctx.step);
+            }
+            self.summary.particle_steps += n_before as f64;
+            self.summary.steps += 1;
+            if stop.load(Ordering::Relaxed) {
+                self.summary.stopped_by_signal = true;
+                self.rt.set_stop_at(StopAt::WriteNow);
+            }
+            self.rt.advance();
+            for w in self.rt.take_warnings() {
+                let _ = writeln!(self.log, "warning: {w}");
+            }
+            if self.rt.is_write_time() {
+                let name = write_now(self.case, self.rt, self.scene)?;
+                self.summary.written.push(name);
+            }
+            progress.after_step(t_step.elapsed(), self.rt, self.scene, self.log);
+        }
+        Ok(())
+    }
+
+    /// `runTimeModifiable`: the new controlDict's time control when it changed and reads; the
+    /// old one, with a warning, when it does not read.
+    fn reread_control(&mut self) {
+        match self.case.reread_control_if_modified() {
+            Ok(true) => {
+                self.rt.apply_control(&self.case.control);
+                let _ = writeln!(self.log, "re-read system/controlDict");
+            }
+            Ok(false) => {}
+            Err(e) => {
+                let _ = writeln!(
+                    self.log,
+                    "warning: system/controlDict changed but cannot be read; the old settings \
+                     stay: {e}"
+                );
+            }
+        }
+    }
+}
+
+/// The progress line: every 2 s of wall time, at write times and at the end.
+struct Progress {
+    quiet: bool,
+    loop_start: Instant,
+    last_print: Instant,
+    recent: Duration,
+    recent_steps: u64,
+}
+
+impl Progress {
+    fn new(quiet: bool) -> Progress {
+        Progress {
+            quiet,
+            loop_start: Instant::now(),
+            last_print: Instant::now() - Duration::from_secs(10),
+            recent: Duration::ZERO,
+            recent_steps: 0,
+        }
+    }
+
+    fn after_step(
+        &mut self,
+        step_wall: Duration,
+        rt: &RunTime,
+        scene: &Scene,
+        log: &mut (dyn Write + Send),
+    ) {
+        self.recent += step_wall;
+        self.recent_steps += 1;
+        let due = self.last_print.elapsed() >= Duration::from_secs(2)
+            || !rt.running()
+            || rt.is_write_time();
+        if self.quiet || !due {
+            return;
+        }
+        let per_step = self.recent.as_secs_f64() / self.recent_steps.max(1) as f64;
+        let left_steps = ((rt.end_time() - rt.value()) / rt.delta_t()).max(0.0);
+        let counts: Vec<String> = scene
+            .counts()
+            .iter()
+            .map(|(n, c)| format!("{n} {c}"))
+            .collect();
+        let _ = writeln!(
+            log,
+            "Time = {} step {}  particles: {}  {:.3e} s/step  {}  left {}{}",
+            rt.name(),
+            rt.index(),
+            counts.join(", "),
+            per_step,
+            fmt_duration(self.loop_start.elapsed().as_secs_f64()),
+            fmt_duration(per_step * left_steps),
+            if rt.is_write_time() {
+                "  (written)"
+            } else {
+                ""
+            }
+        );
+        self.last_print = Instant::now();
+        self.recent = Duration::ZERO;
+        self.recent_steps = 0;
+    }
 }
 
 /// `rarefoam check`: the engines the case switches on and each one's report (the gas as
