@@ -90,7 +90,7 @@ fn main() {
     case(&c, n, "ascii");
     let d = rarefoam::foam::dict::Dict::read(&c.join("system/blockMeshDict")).unwrap();
     let t = Instant::now();
-    let m = rarefoam::foam::block_mesh::generate(&d).unwrap();
+    let m = rarefoam::apps::block_mesh::generate(&d).unwrap();
     println!(
         "  rarefoam generate (in memory):  {:7.2} s  ({} points, {} faces)",
         t.elapsed().as_secs_f64(),

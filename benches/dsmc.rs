@@ -153,8 +153,8 @@ fn prepare(src: &Path, dir: &Path, steps: usize, collisions: Option<&str>) {
             c,
         );
     }
-    rarefoam::foam::block_mesh::command(dir, None).unwrap();
-    rarefoam::dsmc::init::command(dir).unwrap();
+    rarefoam::apps::block_mesh::command(dir, None).unwrap();
+    rarefoam::apps::dsmc_initialise::command(dir).unwrap();
 }
 
 /// Run the prepared case; (particle-steps, wall s, cpu s).

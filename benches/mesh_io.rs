@@ -125,7 +125,7 @@ fn main() {
     )
     .unwrap();
     let report = phase("checkMesh (ours, read + check)", || {
-        rarefoam::mesh::check::command(&case)
+        rarefoam::apps::check_mesh::command(&case)
     });
     match report {
         Ok(r) => {
@@ -135,7 +135,7 @@ fn main() {
         Err(e) => println!("  ours failed: {e}"),
     }
     let ours_only = phase("checkMesh (ours, check only)", || {
-        rarefoam::mesh::check::report(&mesh, 6)
+        rarefoam::apps::check_mesh::report(&mesh, 6)
     });
     assert!(ours_only.contains("Mesh OK."));
     if Path::new("/usr/bin/checkMesh").exists() {

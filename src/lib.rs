@@ -1,6 +1,7 @@
 //! rarefoam: rarefied multiphase flow (DSMC gas, Lagrangian regolith parcels, MPPIC) in OpenFOAM
 //! case directories. See `docs/architecture.md`.
 
+pub mod apps;
 pub mod dsmc;
 pub mod foam;
 pub mod mesh;

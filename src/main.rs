@@ -204,11 +204,13 @@ fn print_report(r: Result<String, rarefoam::foam::FoamError>) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse_from(openfoam_style_args(std::env::args()));
     match cli.command {
-        Command::BlockMesh { case, dict } => report(rarefoam::foam::block_mesh::command(
+        Command::BlockMesh { case, dict } => report(rarefoam::apps::block_mesh::command(
             &case.case,
             dict.as_deref(),
         )),
-        Command::CheckMesh { case } => print_report(rarefoam::mesh::check::command(&case.case)),
+        Command::CheckMesh { case } => {
+            print_report(rarefoam::apps::check_mesh::command(&case.case))
+        }
         Command::FoamDictionary {
             file,
             entry,
@@ -216,12 +218,12 @@ fn main() -> ExitCode {
             keywords,
             expand: _,
         } => {
-            let opts = rarefoam::foam::foam_dictionary::Options {
+            let opts = rarefoam::apps::foam_dictionary::Options {
                 entry,
                 value,
                 keywords,
             };
-            print_report(rarefoam::foam::foam_dictionary::command(&file, &opts))
+            print_report(rarefoam::apps::foam_dictionary::command(&file, &opts))
         }
         Command::Check { case } => run_report(rarefoam::run::check_case(&case.case)),
         Command::Run { case, threads } => {
@@ -233,11 +235,11 @@ fn main() -> ExitCode {
             run_report(rarefoam::run::run_case(&case.case, &opts, &mut out).map(|_| String::new()))
         }
         Command::DsmcInitialise { case, from_fields } => run_report(if from_fields {
-            rarefoam::dsmc::init::command_from_fields(&case.case)
+            rarefoam::apps::dsmc_initialise::command_from_fields(&case.case)
         } else {
-            rarefoam::dsmc::init::command(&case.case)
+            rarefoam::apps::dsmc_initialise::command(&case.case)
         }),
-        Command::ToVtk { case } => print_report(rarefoam::foam::vtk::command(&case.case)),
+        Command::ToVtk { case } => print_report(rarefoam::apps::to_vtk::command(&case.case)),
         Command::Verify { names, quick, list } => verify(&names, quick, list),
     }
 }

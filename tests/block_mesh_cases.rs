@@ -3,7 +3,7 @@
 #[path = "common/blockmesh.rs"]
 mod blockmesh;
 use blockmesh::*;
-use rarefoam::foam::block_mesh::{generate_with, GenerateOptions};
+use rarefoam::apps::block_mesh::{generate_with, GenerateOptions};
 use rarefoam::foam::dict::Dict;
 use std::path::Path;
 
@@ -159,7 +159,7 @@ fn check_files(rel: &str, control: &str) {
     std::fs::write(a.join("system/controlDict"), &cd).unwrap();
     std::fs::write(b.join("system/controlDict"), &cd).unwrap();
     run_debian(&a, &dict_rel).unwrap();
-    rarefoam::foam::block_mesh::command(&b, Some(&dict_rel)).unwrap();
+    rarefoam::apps::block_mesh::command(&b, Some(&dict_rel)).unwrap();
     let mut names: Vec<String> = std::fs::read_dir(a.join("constant/polyMesh"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

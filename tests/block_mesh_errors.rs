@@ -1,6 +1,6 @@
 //! Bad blockMeshDicts: a clear error naming file, line and keyword; no panic; nothing written.
 
-use rarefoam::foam::block_mesh::command;
+use rarefoam::apps::block_mesh::command;
 use std::path::Path;
 
 const GOOD_VERTICES: &str =

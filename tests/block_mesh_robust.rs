@@ -1,7 +1,7 @@
 //! Damaged blockMeshDicts never panic: every line of two multi-block dictionaries removed in
 //! turn, and every number replaced by odd values, gives a mesh or an error, never a panic.
 
-use rarefoam::foam::block_mesh::generate;
+use rarefoam::apps::block_mesh::generate;
 use rarefoam::foam::dict::Dict;
 use std::path::Path;
 

@@ -8,7 +8,7 @@
 #[path = "common/blockmesh.rs"]
 mod blockmesh;
 use blockmesh::*;
-use rarefoam::foam::block_mesh::{generate_with, GenerateOptions};
+use rarefoam::apps::block_mesh::{generate_with, GenerateOptions};
 use rarefoam::foam::dict::Dict;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -42,12 +42,12 @@ fn geometry_is_bit_identical_for_any_thread_count() {
         .num_threads(1)
         .build()
         .unwrap()
-        .install(|| rarefoam::mesh::check::report(&m, 17));
+        .install(|| rarefoam::apps::check_mesh::report(&m, 17));
     let report4 = rayon::ThreadPoolBuilder::new()
         .num_threads(4)
         .build()
         .unwrap()
-        .install(|| rarefoam::mesh::check::report(&m, 17));
+        .install(|| rarefoam::apps::check_mesh::report(&m, 17));
     assert_eq!(report1, report4);
 }
 
@@ -119,7 +119,7 @@ fn a_tetrahedron_and_its_triangle_faces() {
     assert!((g.cell_volumes[0] - 1.0 / 6.0).abs() < 1e-15);
     assert!((g.cell_centres[0] - Vec3::new(0.25, 0.25, 0.25)).norm() < 1e-15);
     assert!((g.face_areas[3] - Vec3::new(0.5, 0.5, 0.5)).norm() < 1e-15);
-    let r = rarefoam::mesh::check::report(&m, 6);
+    let r = rarefoam::apps::check_mesh::report(&m, 6);
     assert!(r.contains("tetrahedra:    1"), "{r}");
     assert!(r.contains("Mesh OK."), "{r}");
 }
@@ -128,7 +128,7 @@ fn a_tetrahedron_and_its_triangle_faces() {
 fn an_inconsistent_mesh_is_reported_not_a_panic() {
     let mut m = hex_box([2, 2, 2], Vec3::zeros(), Vec3::new(1.0, 1.0, 1.0));
     m.faces.labels[3] = 1000;
-    let r = rarefoam::mesh::check::report(&m, 6);
+    let r = rarefoam::apps::check_mesh::report(&m, 6);
     assert!(r.contains("face 0 uses point 1000"), "{r}");
     assert!(r.contains("Failed 1 mesh checks."), "{r}");
 }

@@ -10,8 +10,8 @@
 #[path = "common/meshio.rs"]
 mod meshio;
 use meshio::*;
+use rarefoam::apps::check_mesh as check;
 use rarefoam::foam::mesh_io::PolyMesh;
-use rarefoam::mesh::check;
 use rarefoam::mesh::geometry::MeshGeometry;
 use std::path::Path;
 
@@ -537,7 +537,7 @@ fn the_lunar_plume_tutorial_mesh() {
 /// Given the same doubles (the tutorial mesh written in binary by our writer) and 17 printed
 /// digits, our report is Debian's, line for line: the figures are computed bit for bit alike.
 /// (`<<Writing ... to set` lines are Debian's only; on cyclic meshes the coupled-point mismatch
-/// and skewness noise are left out, see the module notes of `rarefoam::mesh::check`.)
+/// and skewness noise are left out, see the module notes of `rarefoam::apps::check_mesh`.)
 #[test]
 fn reports_are_identical_to_17_digits_on_binary_meshes() {
     if !openfoam_available("checkMesh") || !openfoam_available("blockMesh") {

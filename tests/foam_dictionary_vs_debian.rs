@@ -16,7 +16,7 @@
 mod parser_common;
 
 use parser_common::{canon_dict, cmp_dicts};
-use rarefoam::foam::foam_dictionary::{render, Options};
+use rarefoam::apps::foam_dictionary::{render, Options};
 use rarefoam::foam::{Dict, EntryKind};
 use std::collections::BTreeMap;
 use std::io::Read;

@@ -106,7 +106,7 @@ fn our_vtk_matches_foam_to_vtk_on_hexes_and_prisms() {
     let log = run_tool(&case, "foamToVTK", &["-ascii", "-legacy", "-time", "1"]);
     assert!(!log.to_lowercase().contains("warning"), "{log}");
     fs::rename(case.join("VTK"), case.join("VTK.debian")).unwrap();
-    let report = rarefoam::foam::vtk::command(&case).unwrap_or_else(|e| panic!("{e}"));
+    let report = rarefoam::apps::to_vtk::command(&case).unwrap_or_else(|e| panic!("{e}"));
     assert!(report.contains("cloud jetCloud"), "{report}");
 
     let find = |dir: &Path| {

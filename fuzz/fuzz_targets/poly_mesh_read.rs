@@ -2,7 +2,7 @@
 //! four from a valid 2-cell mesh. The first byte picks the file (low 3 bits mod 5) and whether it
 //! is written gzipped-named (`<name>.gz`, bit 3); the rest is the file's contents. An `Err` is
 //! fine; a panic, an abort or a hang is a bug. The mesh, once read, must pass its own validation
-//! without a panic as well, and `checkMesh` (`mesh::check::command`) must report on it.
+//! without a panic as well, and `checkMesh` (`apps::check_mesh::command`) must report on it.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -30,6 +30,6 @@ fuzz_target!(|data: &[u8]| {
         let _ = mesh.validate();
         let _ = mesh.find_problem();
         // checkMesh: geometry and quality of whatever mesh the reader accepted.
-        let _ = rarefoam::mesh::check::command(&case);
+        let _ = rarefoam::apps::check_mesh::command(&case);
     }
 });

@@ -105,8 +105,8 @@ fn rung(n_particles: f64, steps: usize) -> RunResult<Rung> {
     write_case(&dir, n_eq, steps)?;
     let t0 = Instant::now();
     let result = (|| -> RunResult<Rung> {
-        crate::foam::block_mesh::command(&dir, None)?;
-        super::init::command(&dir)?;
+        crate::apps::block_mesh::command(&dir, None)?;
+        crate::apps::dsmc_initialise::command(&dir)?;
         let opts = crate::run::RunOptions {
             threads: None,
             quiet: true,

@@ -245,8 +245,8 @@ pub fn write_case(dir: &Path, o: &AxiCase) -> RunResult<()> {
 
 /// Mesh (built-in blockMesh) and initialise (dsmcInitialise) a written case.
 pub fn prepare(dir: &Path) -> RunResult<()> {
-    crate::foam::block_mesh::command(dir, None)?;
-    super::init::command(dir)?;
+    crate::apps::block_mesh::command(dir, None)?;
+    crate::apps::dsmc_initialise::command(dir)?;
     Ok(())
 }
 

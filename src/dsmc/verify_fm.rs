@@ -185,8 +185,8 @@ pub fn run_plates(dir: &Path, p: Plates, n_particles: f64, steps: u64) -> RunRes
     let _ = fs::remove_dir_all(dir);
     let n_eq = N_GAP * GAP.powi(3) / n_particles;
     write_plates(dir, p, n_eq, steps, wall_velocities(p))?;
-    crate::foam::block_mesh::command(dir, None)?;
-    super::init::command(dir)?;
+    crate::apps::block_mesh::command(dir, None)?;
+    crate::apps::dsmc_initialise::command(dir)?;
     let t0 = Instant::now();
     let case = Case::open(dir)?;
     let mesh = Arc::new(crate::scene::read_mesh(&case)?);

@@ -173,8 +173,8 @@ pub fn half_moments(u: f64, sigma: f64) -> (f64, f64) {
 pub fn nozzle_flux_run(dir: &Path, n_eq: f64, dt: f64, steps: u64) -> RunResult<FluxTally> {
     let _ = fs::remove_dir_all(dir);
     write_nozzle_box(dir, n_eq, dt)?;
-    crate::foam::block_mesh::command(dir, None)?;
-    super::init::command(dir)?;
+    crate::apps::block_mesh::command(dir, None)?;
+    crate::apps::dsmc_initialise::command(dir)?;
     let case = Case::open(dir)?;
     let mesh = Arc::new(crate::scene::read_mesh(&case)?);
     let rt = RunTime::start(&case)?;

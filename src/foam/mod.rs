@@ -1,6 +1,5 @@
 //! OpenFOAM formats only; this module knows nothing about physics.
 
-pub mod block_mesh;
 pub mod case;
 pub mod cloud_io;
 pub mod dict;
@@ -8,10 +7,8 @@ pub(crate) mod dict_parse;
 pub mod dict_write;
 pub mod error;
 pub mod field_io;
-pub mod foam_dictionary;
 pub mod format;
 pub mod mesh_io;
-pub mod vtk;
 
 pub use dict::{Dict, Entry, EntryKind, FromValue, Value, ValueKind};
 pub use error::{FoamError, Loc, Result};

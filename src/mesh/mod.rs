@@ -3,7 +3,6 @@
 
 pub mod axisym;
 pub mod boundary;
-pub mod check;
 pub mod fast;
 pub mod generate;
 pub mod geometry;

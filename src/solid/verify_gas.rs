@@ -165,8 +165,8 @@ pub fn periodic_scene(dir: &Path, o: &PeriodicBox) -> RunResult<(Case, Scene)> {
         let p = dir.join(f);
         io(fs::write(&p, text), &p)?;
     }
-    crate::foam::block_mesh::command(dir, None)?;
-    crate::dsmc::init::command(dir)?;
+    crate::apps::block_mesh::command(dir, None)?;
+    crate::apps::dsmc_initialise::command(dir)?;
     let case = Case::open(dir)?;
     let rt = RunTime::start(&case)?;
     let scene = Scene::build(&case, &rt)?;

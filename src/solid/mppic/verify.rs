@@ -297,7 +297,7 @@ fn run_engine_in(dir: &Path, nxy: usize, e: Option<f64>, seed: u64) -> RunResult
     }
     t.push_str(")\n");
     write("constant/kinematicCloudPositions", &t)?;
-    crate::foam::block_mesh::command(dir, None)?;
+    crate::apps::block_mesh::command(dir, None)?;
     let control = |end: f64, every: usize, start: &str| {
         TUTORIAL_CONTROL
             .replace("endTime         0.6;", &format!("endTime         {end};"))

@@ -10,12 +10,12 @@
 //! treated as plain boundaries (a note in the report says so). Rounding-noise figures on coupled
 //! meshes (skewness ~1e-14, coupled point mismatch ~1e-17) can differ from Debian's in their digits.
 
-use super::geometry::{cross, dot, mag, MeshGeometry, ROOTVSMALL, VSMALL};
-use super::topology::CellFaces;
 use crate::foam::dict::Dict;
 use crate::foam::error::{FoamError, Result};
 use crate::foam::format::fmt_scalar;
 use crate::foam::mesh_io::{Patch, PolyMesh, Vec3};
+use crate::mesh::geometry::{cross, dot, mag, MeshGeometry, ROOTVSMALL, VSMALL};
+use crate::mesh::topology::CellFaces;
 use rayon::prelude::*;
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;

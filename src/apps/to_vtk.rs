@@ -7,12 +7,12 @@
 //! tetrahedron, found from the faces as OpenFOAM's cell models would match them), and as
 //! `VTK_POLYHEDRON` (face stream) otherwise.
 
-use super::case::{list_times, write_file_maybe_gz, Case};
-use super::cloud_io::{Cloud, CloudFieldData};
-use super::dict::Dict;
-use super::error::{FoamError, Result};
-use super::field_io::{FieldKind, VolField};
-use super::mesh_io::PolyMesh;
+use crate::foam::case::{list_times, write_file_maybe_gz, Case};
+use crate::foam::cloud_io::{Cloud, CloudFieldData};
+use crate::foam::dict::Dict;
+use crate::foam::error::{FoamError, Result};
+use crate::foam::field_io::{FieldKind, VolField};
+use crate::foam::mesh_io::PolyMesh;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::fs;

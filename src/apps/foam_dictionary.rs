@@ -8,10 +8,10 @@
 //! - `-value`: only the value (a sub-dictionary as `\n{\n...\n}`);
 //! - `-keywords`: the keywords of the dictionary or of the entry's sub-dictionary, one per line.
 
-use super::dict::{Dict, EntryKind};
-use super::dict_write::{write_dict_block, write_entries, write_entry, write_values};
-use super::error::{FoamError, Result};
-use super::format::{BANNER, SEPARATOR};
+use crate::foam::dict::{Dict, EntryKind};
+use crate::foam::dict_write::{write_dict_block, write_entries, write_entry, write_values};
+use crate::foam::error::{FoamError, Result};
+use crate::foam::format::{BANNER, SEPARATOR};
 use std::path::Path;
 
 /// Options of the command, as OpenFOAM's foamDictionary takes them.
