@@ -40,7 +40,7 @@ fn check(format: &str, tol: f64) {
 
     // Locating each parcel again finds OpenFOAM's tet and barycentric coordinates.
     let theirs = raw_coordinates(&t.join("lagrangian/dsmc/coordinates"), format == "binary");
-    let cells = rarefoam::mesh::topology::CellFaces::new(&mesh);
+    let cells = rarefoam::foam::mesh_io::CellFaces::new(&mesh);
     let (mut same_tet, mut worst_l) = (0usize, 0.0f64);
     for (x, r) in from_coords.positions.iter().zip(&theirs) {
         let c = r.1 as usize;

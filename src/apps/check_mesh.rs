@@ -13,9 +13,8 @@
 use crate::foam::dict::Dict;
 use crate::foam::error::{FoamError, Result};
 use crate::foam::format::fmt_scalar;
-use crate::foam::mesh_io::{Patch, PolyMesh, Vec3};
+use crate::foam::mesh_io::{CellFaces, Patch, PolyMesh, Vec3};
 use crate::mesh::geometry::{cross, dot, mag, MeshGeometry, ROOTVSMALL, VSMALL};
-use crate::mesh::topology::CellFaces;
 use rayon::prelude::*;
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;

@@ -394,7 +394,7 @@ fn convert_all(case: &Case, case_dir: &Path, out_dir: &Path) -> Result<String> {
                 let (geom, cells) = shapes.get_or_insert_with(|| {
                     (
                         crate::mesh::geometry::MeshGeometry::new(&mesh),
-                        crate::mesh::topology::CellFaces::new(&mesh),
+                        crate::foam::mesh_io::CellFaces::new(&mesh),
                     )
                 });
                 let cloud = Cloud::read(&tdir, &name, Some((&mesh, &geom.cell_centres)))?;
@@ -421,7 +421,7 @@ fn check_parcels_in_cells(
     cloud: &Cloud,
     tdir: &Path,
     mesh: &PolyMesh,
-    cells: &crate::mesh::topology::CellFaces,
+    cells: &crate::foam::mesh_io::CellFaces,
     geom: &crate::mesh::geometry::MeshGeometry,
 ) -> Result<()> {
     use crate::mesh::locate::{is_in_cell, Locator};

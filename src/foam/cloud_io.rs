@@ -25,7 +25,7 @@ use super::error::{FoamError, Loc, Result, SourceFile};
 use super::field_io::{push_scalar, write_list};
 use super::format::foam_header;
 use super::format::FOOTER;
-use super::mesh_io::{PolyMesh, Vec3};
+use super::mesh_io::{CellFaces, PolyMesh, Vec3};
 use std::fs;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -247,7 +247,7 @@ impl Cloud {
     ) -> Result<Vec<u8>> {
         let here = PathBuf::from(format!("{}/coordinates", self.lagrangian_dir()));
         let tets = TetDecomposition::new(mesh, centres);
-        let cells = crate::mesh::topology::CellFaces::new(mesh);
+        let cells = CellFaces::new(mesh);
         let loc = format!("{time_name}/{}", self.lagrangian_dir());
         let mut out =
             foam_header(&self.class, Some(&loc), "coordinates", opts.binary(), None).into_bytes();

@@ -110,9 +110,11 @@ impl PolyMesh {
     }
 }
 
+mod cell_faces;
 mod read;
 mod write;
 
+pub use cell_faces::CellFaces;
 pub use write::{Format, WriteOptions, ZoneFiles};
 
 /// An inconsistency between the files of a mesh (found on read, or before a write).

@@ -1,5 +1,5 @@
-//! Geometry and topology of a polyMesh: face and cell centres, volumes, quality, point location and
-//! particle tracking.
+//! Geometry and topology of a polyMesh: face and cell centres, volumes, point location and particle
+//! tracking.
 
 pub mod axisym;
 pub mod boundary;
