@@ -42,7 +42,7 @@ mod topology;
 pub use spec::BlockMeshSpec;
 
 use crate::foam::dict::Dict;
-use crate::foam::error::{FoamError, Result};
+use crate::foam::error::{FoamError, Loc, Result};
 use crate::foam::mesh_io::{Faces, Format, Patch, PolyMesh, Vec3, WriteOptions, Zone};
 use block::Block;
 use poly::{from_shapes, ShapeMeshError};
@@ -93,43 +93,13 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
         n_total += b.n_points();
     }
     let (merge, n_points) = topology::merge_points(spec, &topo, &blocks, &offsets)?;
-
-    // points: later blocks overwrite merged points, as in OpenFOAM
-    let mut points = vec![Vec3::zeros(); n_points];
-    for (bi, b) in blocks.iter().enumerate() {
-        let off = offsets[bi];
-        for (i, p) in b.points.iter().enumerate() {
-            points[merge[off + i] as usize] = spec.scale * p;
-        }
-    }
-
-    // cells, collapsed to the shape they degenerate to
-    let mut cells: Vec<CellShape> = Vec::with_capacity(blocks.iter().map(|b| b.n_cells()).sum());
-    for (bi, b) in blocks.iter().enumerate() {
-        let off = offsets[bi];
-        let block_cells: Result<Vec<CellShape>> = (0..b.nk)
-            .into_par_iter()
-            .flat_map_iter(|k| {
-                let merge = &merge;
-                (0..b.nj).flat_map(move |j| {
-                    (0..b.ni).map(move |i| {
-                        let c = b.cell(i, j, k).map(|l| merge[off + l]);
-                        CellShape::collapse_hex(c).ok_or_else(|| {
-                            FoamError::at_key(
-                                &spec.blocks[bi].loc,
-                                "blocks",
-                                format!(
-                                    "block {bi}: cell ({i} {j} {k}) collapses to a shape that is neither hex, prism, wedge, pyramid nor tet (points {c:?})"
-                                ),
-                            )
-                        })
-                    })
-                })
-            })
-            .collect();
-        cells.extend(block_cells?);
-    }
-
+    let merged = Merged {
+        blocks: &blocks,
+        offsets: &offsets,
+        merge: &merge,
+    };
+    let points = merged.points(spec, n_points);
+    let cells = merged.cells(spec)?;
     let patch_faces = topology::patch_faces(spec, &topo, &blocks, &offsets, &merge);
     drop(blocks);
     let sm = from_shapes(n_points, &cells, &patch_faces).map_err(|e| {
@@ -143,9 +113,95 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
             ),
         )
     })?;
+    let (patches, locs) = mesh_patches(spec, &topo, &sm, opts)?;
 
-    // the patches: the topology's, plus a default patch if faces remain
-    let mut patches: Vec<Patch> = Vec::new();
+    let n_internal = sm.neighbour.len();
+    let mut mesh = PolyMesh {
+        points,
+        faces: sm.faces,
+        owner: sm.owner,
+        neighbour: sm.neighbour,
+        patches,
+        cell_zones: Vec::new(),
+        face_zones: Vec::new(),
+        point_zones: Vec::new(),
+    };
+    debug_assert_eq!(mesh.neighbour.len(), n_internal);
+
+    checks::check_patches(&mesh, &locs)?;
+    if mesh
+        .patches
+        .iter()
+        .any(|p| patches::is_cyclic(&p.patch_type))
+    {
+        cyclic::order_cyclic_faces(&mut mesh, spec)?;
+    }
+    mesh.cell_zones = cell_zones(spec);
+    Ok(mesh)
+}
+
+/// The blocks' points and how they merge: `merge[offsets[b] + i]` is the final label of point
+/// `i` of block `b`.
+struct Merged<'a> {
+    blocks: &'a [Block],
+    offsets: &'a [usize],
+    merge: &'a [u32],
+}
+
+impl Merged<'_> {
+    /// The final points, scaled: later blocks overwrite merged points, as in OpenFOAM.
+    fn points(&self, spec: &BlockMeshSpec, n_points: usize) -> Vec<Vec3> {
+        let mut points = vec![Vec3::zeros(); n_points];
+        for (bi, b) in self.blocks.iter().enumerate() {
+            let off = self.offsets[bi];
+            for (i, p) in b.points.iter().enumerate() {
+                points[self.merge[off + i] as usize] = spec.scale * p;
+            }
+        }
+        points
+    }
+
+    /// The cells of all blocks, collapsed to the shape they degenerate to.
+    fn cells(&self, spec: &BlockMeshSpec) -> Result<Vec<CellShape>> {
+        let blocks = self.blocks;
+        let mut cells: Vec<CellShape> =
+            Vec::with_capacity(blocks.iter().map(|b| b.n_cells()).sum());
+        for (bi, b) in blocks.iter().enumerate() {
+            let off = self.offsets[bi];
+            let block_cells: Result<Vec<CellShape>> = (0..b.nk)
+                .into_par_iter()
+                .flat_map_iter(|k| {
+                    let merge = self.merge;
+                    (0..b.nj).flat_map(move |j| {
+                        (0..b.ni).map(move |i| {
+                            let c = b.cell(i, j, k).map(|l| merge[off + l]);
+                            CellShape::collapse_hex(c).ok_or_else(|| {
+                                FoamError::at_key(
+                                    &spec.blocks[bi].loc,
+                                    "blocks",
+                                    format!(
+                                        "block {bi}: cell ({i} {j} {k}) collapses to a shape that is neither hex, prism, wedge, pyramid nor tet (points {c:?})"
+                                    ),
+                                )
+                            })
+                        })
+                    })
+                })
+                .collect();
+            cells.extend(block_cells?);
+        }
+        Ok(cells)
+    }
+}
+
+/// The patches of the mesh (the topology's, plus a default patch if faces remain) and where
+/// each is defined (for errors).
+fn mesh_patches(
+    spec: &BlockMeshSpec,
+    topo: &topology::Topology,
+    sm: &poly::ShapeMesh,
+    opts: &GenerateOptions,
+) -> Result<(Vec<Patch>, Vec<Loc>)> {
     let mut starts = sm.patch_starts.clone();
     let mut sizes = sm.patch_sizes.clone();
     let mut names: Vec<(String, String, Option<usize>)> = topo
@@ -179,6 +235,7 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
             sizes.push(n_default);
         }
     }
+    let mut patches: Vec<Patch> = Vec::new();
     let mut locs = Vec::with_capacity(names.len());
     for (pi, (name, ty, si)) in names.iter().enumerate() {
         let (dict, nbr, loc) = match si {
@@ -207,30 +264,11 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
             opts.precision,
         )?);
     }
+    Ok((patches, locs))
+}
 
-    let n_internal = sm.neighbour.len();
-    let mut mesh = PolyMesh {
-        points,
-        faces: sm.faces,
-        owner: sm.owner,
-        neighbour: sm.neighbour,
-        patches,
-        cell_zones: Vec::new(),
-        face_zones: Vec::new(),
-        point_zones: Vec::new(),
-    };
-    debug_assert_eq!(mesh.neighbour.len(), n_internal);
-
-    checks::check_patches(&mesh, &locs)?;
-    if mesh
-        .patches
-        .iter()
-        .any(|p| patches::is_cyclic(&p.patch_type))
-    {
-        cyclic::order_cyclic_faces(&mut mesh, spec)?;
-    }
-
-    // cellZones from the zone names of the blocks, in order of first appearance
+/// cellZones from the zone names of the blocks, in order of first appearance.
+fn cell_zones(spec: &BlockMeshSpec) -> Vec<Zone> {
     let mut zones: Vec<Zone> = Vec::new();
     let mut celli = 0u32;
     for b in &spec.blocks {
@@ -251,8 +289,7 @@ pub fn generate_spec(spec: &BlockMeshSpec, opts: &GenerateOptions) -> Result<Pol
         }
         celli += n;
     }
-    mesh.cell_zones = zones;
-    Ok(mesh)
+    zones
 }
 
 /// Compact faces helper for tests and callers that need owned face lists.

@@ -140,33 +140,8 @@ pub fn make_patch(
     start_face: usize,
     precision: usize,
 ) -> Result<Patch> {
-    let PatchIn {
-        name,
-        ty,
-        dict,
-        old_neighbour,
-        loc,
-    } = *pin;
-    let mut in_groups: Vec<String> = Vec::new();
-    let mut physical_type = None;
-    if let Some(d) = dict {
-        if d.contains("inGroups") {
-            let v = d.value("inGroups").map_err(|e| e.with_key("inGroups"))?;
-            for w in v.as_list().map_err(|e| e.with_key("inGroups"))?.iter() {
-                let w = w.as_text().map_err(|e| e.with_key("inGroups"))?.to_string();
-                if !in_groups.contains(&w) {
-                    in_groups.push(w);
-                }
-            }
-        }
-        physical_type = d.lookup_opt::<String>("physicalType")?;
-    }
-    if ty == "wall" || SELF_GROUP.contains(&ty) {
-        let g = ty.to_string();
-        if !in_groups.contains(&g) {
-            in_groups.push(g);
-        }
-    }
+    let PatchIn { name, ty, loc, .. } = *pin;
+    let (in_groups, physical_type) = groups(pin)?;
     let mut p = Patch {
         name: name.to_string(),
         patch_type: ty.to_string(),
@@ -192,119 +167,171 @@ pub fn make_patch(
         ));
     }
     let empty = Dict::new(loc.clone());
-    let d = dict.unwrap_or(&empty);
+    let d = pin.dict.unwrap_or(&empty);
     if COUPLED.contains(&ty) {
-        let tol = d.lookup_opt::<f64>("matchTolerance")?.unwrap_or(1e-4);
-        p.extra
-            .push(("matchTolerance".into(), scalar_text(tol, precision)));
-        let transform = if d.contains("transform") {
-            d.lookup_choice("transform", TRANSFORMS)?.to_string()
-        } else {
-            "unknown".to_string()
-        };
-        p.extra.push(("transform".into(), transform.clone()));
-        let nbr = match d.lookup_opt::<String>("neighbourPatch")? {
-            Some(n) => Some(n),
-            None => old_neighbour.map(str::to_string),
-        };
-        if nbr.is_none() {
+        coupled_entries(&mut p, d, pin, precision)?;
+    } else if ty == "mappedPatch" {
+        mapped_entries(&mut p, d, pin, precision)?;
+    } else {
+        generic_entries(&mut p, d, pin, precision)?;
+    }
+    Ok(p)
+}
+
+/// `inGroups` (the dictionary's, then the type for wall and constraint types) and
+/// `physicalType`.
+fn groups(pin: &PatchIn) -> Result<(Vec<String>, Option<String>)> {
+    let mut in_groups: Vec<String> = Vec::new();
+    let mut physical_type = None;
+    if let Some(d) = pin.dict {
+        if d.contains("inGroups") {
+            let v = d.value("inGroups").map_err(|e| e.with_key("inGroups"))?;
+            for w in v.as_list().map_err(|e| e.with_key("inGroups"))?.iter() {
+                let w = w.as_text().map_err(|e| e.with_key("inGroups"))?.to_string();
+                if !in_groups.contains(&w) {
+                    in_groups.push(w);
+                }
+            }
+        }
+        physical_type = d.lookup_opt::<String>("physicalType")?;
+    }
+    let ty = pin.ty;
+    if ty == "wall" || SELF_GROUP.contains(&ty) {
+        let g = ty.to_string();
+        if !in_groups.contains(&g) {
+            in_groups.push(g);
+        }
+    }
+    Ok((in_groups, physical_type))
+}
+
+/// The entries of a coupled patch (`cyclic`, `cyclicAMI` ...): match tolerance, transform and
+/// its settings, neighbour patch, couple group.
+fn coupled_entries(p: &mut Patch, d: &Dict, pin: &PatchIn, precision: usize) -> Result<()> {
+    let PatchIn {
+        name,
+        ty,
+        old_neighbour,
+        loc,
+        ..
+    } = *pin;
+    let tol = d.lookup_opt::<f64>("matchTolerance")?.unwrap_or(1e-4);
+    p.extra
+        .push(("matchTolerance".into(), scalar_text(tol, precision)));
+    let transform = if d.contains("transform") {
+        d.lookup_choice("transform", TRANSFORMS)?.to_string()
+    } else {
+        "unknown".to_string()
+    };
+    p.extra.push(("transform".into(), transform.clone()));
+    let nbr = match d.lookup_opt::<String>("neighbourPatch")? {
+        Some(n) => Some(n),
+        None => old_neighbour.map(str::to_string),
+    };
+    if nbr.is_none() {
+        return Err(FoamError::at_key(
+            loc,
+            "neighbourPatch",
+            format!("patch '{name}' of type {ty}: neighbourPatch is required"),
+        ));
+    }
+    p.neighbour_patch = nbr;
+    if let Some(g) = d.lookup_opt::<String>("coupleGroup")? {
+        p.extra.push(("coupleGroup".into(), g));
+    }
+    match transform.as_str() {
+        "rotational" => {
+            let axis = d.lookup::<[f64; 3]>("rotationAxis")?;
+            let centre = d.lookup::<[f64; 3]>("rotationCentre")?;
+            p.extra
+                .push(("rotationAxis".into(), vector_text(axis, precision)));
+            p.extra
+                .push(("rotationCentre".into(), vector_text(centre, precision)));
+            if let Some(a) = d.lookup_opt::<f64>("rotationAngle")? {
+                p.extra
+                    .push(("rotationAngle".into(), scalar_text(a, precision)));
+            }
+        }
+        "translational" => {
+            let s = d.lookup::<[f64; 3]>("separationVector")?;
+            p.extra
+                .push(("separationVector".into(), vector_text(s, precision)));
+        }
+        _ => {}
+    }
+    if ty == "cyclicPeriodicAMI" {
+        let pp = d.lookup::<String>("periodicPatch")?;
+        p.extra.push(("periodicPatch".into(), pp));
+    }
+    Ok(())
+}
+
+/// The entries of a `mappedPatch`: sample mode, region and patch, couple group, offset.
+fn mapped_entries(p: &mut Patch, d: &Dict, pin: &PatchIn, precision: usize) -> Result<()> {
+    let PatchIn { name, loc, .. } = *pin;
+    let mode = d
+        .lookup_choice(
+            "sampleMode",
+            &[
+                "nearestCell",
+                "nearestPatchFace",
+                "nearestPatchFaceAMI",
+                "nearestPatchPoint",
+                "nearestFace",
+                "nearestOnlyCell",
+            ],
+        )?
+        .to_string();
+    p.extra.push(("sampleMode".into(), mode.clone()));
+    if let Some(r) = d.lookup_opt::<String>("sampleRegion")? {
+        p.extra.push(("sampleRegion".into(), r));
+    }
+    if let Some(s) = d.lookup_opt::<String>("samplePatch")? {
+        p.extra.push(("samplePatch".into(), s));
+    }
+    if let Some(g) = d.lookup_opt::<String>("coupleGroup")? {
+        p.extra.push(("coupleGroup".into(), g));
+    }
+    let offset_mode = if d.contains("offsetMode") {
+        d.lookup_choice("offsetMode", &["uniform", "nonuniform", "normal"])?
+            .to_string()
+    } else if d.contains("distance") {
+        "normal".to_string()
+    } else {
+        "uniform".to_string()
+    };
+    match offset_mode.as_str() {
+        "uniform" => {
+            let off = d.lookup_opt::<[f64; 3]>("offset")?.unwrap_or([0.0; 3]);
+            let collocated =
+                off == [0.0; 3] && (mode == "nearestPatchFace" || mode == "nearestPatchFaceAMI");
+            if !collocated {
+                p.extra.push(("offsetMode".into(), "uniform".into()));
+                p.extra.push(("offset".into(), vector_text(off, precision)));
+            }
+        }
+        "normal" => {
+            let dist = d.lookup::<f64>("distance")?;
+            p.extra.push(("offsetMode".into(), "normal".into()));
+            p.extra
+                .push(("distance".into(), scalar_text(dist, precision)));
+        }
+        _ => {
             return Err(FoamError::at_key(
                 loc,
-                "neighbourPatch",
-                format!("patch '{name}' of type {ty}: neighbourPatch is required"),
-            ));
-        }
-        p.neighbour_patch = nbr;
-        if let Some(g) = d.lookup_opt::<String>("coupleGroup")? {
-            p.extra.push(("coupleGroup".into(), g));
-        }
-        match transform.as_str() {
-            "rotational" => {
-                let axis = d.lookup::<[f64; 3]>("rotationAxis")?;
-                let centre = d.lookup::<[f64; 3]>("rotationCentre")?;
-                p.extra
-                    .push(("rotationAxis".into(), vector_text(axis, precision)));
-                p.extra
-                    .push(("rotationCentre".into(), vector_text(centre, precision)));
-                if let Some(a) = d.lookup_opt::<f64>("rotationAngle")? {
-                    p.extra
-                        .push(("rotationAngle".into(), scalar_text(a, precision)));
-                }
-            }
-            "translational" => {
-                let s = d.lookup::<[f64; 3]>("separationVector")?;
-                p.extra
-                    .push(("separationVector".into(), vector_text(s, precision)));
-            }
-            _ => {}
-        }
-        if ty == "cyclicPeriodicAMI" {
-            let pp = d.lookup::<String>("periodicPatch")?;
-            p.extra.push(("periodicPatch".into(), pp));
-        }
-        return Ok(p);
-    }
-    if ty == "mappedPatch" {
-        let mode = d
-            .lookup_choice(
-                "sampleMode",
-                &[
-                    "nearestCell",
-                    "nearestPatchFace",
-                    "nearestPatchFaceAMI",
-                    "nearestPatchPoint",
-                    "nearestFace",
-                    "nearestOnlyCell",
-                ],
-            )?
-            .to_string();
-        p.extra.push(("sampleMode".into(), mode.clone()));
-        if let Some(r) = d.lookup_opt::<String>("sampleRegion")? {
-            p.extra.push(("sampleRegion".into(), r));
-        }
-        if let Some(s) = d.lookup_opt::<String>("samplePatch")? {
-            p.extra.push(("samplePatch".into(), s));
-        }
-        if let Some(g) = d.lookup_opt::<String>("coupleGroup")? {
-            p.extra.push(("coupleGroup".into(), g));
-        }
-        let offset_mode = if d.contains("offsetMode") {
-            d.lookup_choice("offsetMode", &["uniform", "nonuniform", "normal"])?
-                .to_string()
-        } else if d.contains("distance") {
-            "normal".to_string()
-        } else {
-            "uniform".to_string()
-        };
-        match offset_mode.as_str() {
-            "uniform" => {
-                let off = d.lookup_opt::<[f64; 3]>("offset")?.unwrap_or([0.0; 3]);
-                let collocated = off == [0.0; 3]
-                    && (mode == "nearestPatchFace" || mode == "nearestPatchFaceAMI");
-                if !collocated {
-                    p.extra.push(("offsetMode".into(), "uniform".into()));
-                    p.extra.push(("offset".into(), vector_text(off, precision)));
-                }
-            }
-            "normal" => {
-                let dist = d.lookup::<f64>("distance")?;
-                p.extra.push(("offsetMode".into(), "normal".into()));
-                p.extra
-                    .push(("distance".into(), scalar_text(dist, precision)));
-            }
-            _ => {
-                return Err(FoamError::at_key(
-                    loc,
-                    "offsetMode",
-                    format!(
+                "offsetMode",
+                format!(
                     "patch '{name}': offsetMode nonuniform is not supported by rarefoam blockMesh"
                 ),
-                ))
-            }
+            ))
         }
-        return Ok(p);
     }
-    // a type Debian's blockMesh does not know: genericPolyPatch writes every other entry back.
+    Ok(())
+}
+
+/// A type Debian's blockMesh does not know: genericPolyPatch writes every other entry back.
+fn generic_entries(p: &mut Patch, d: &Dict, pin: &PatchIn, precision: usize) -> Result<()> {
+    let PatchIn { name, ty, loc, .. } = *pin;
     // Debian accepts it silently; a typo (`patchy`) would then surface only in the solver, so say so.
     eprintln!(
         "rarefoam blockMesh: warning: {}: patch '{name}' has type '{ty}', which is not one of {}; \
@@ -330,5 +357,5 @@ pub fn make_patch(
             }
         }
     }
-    Ok(p)
+    Ok(())
 }

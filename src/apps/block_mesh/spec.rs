@@ -543,19 +543,20 @@ fn read_block_grading(list: &[Value], i: &mut usize, loc: &Loc) -> Result<Vec<Gr
     }
     let gl = gv.as_list().map_err(|e| e.with_key(key))?;
     let per: Vec<Grading> = gl.iter().map(|g| grading(g, key)).collect::<Result<_>>()?;
-    let grading =
-        match per.len() {
-            1 => vec![per[0].clone(); 12],
-            3 => (0..12).map(|k| per[k / 4].clone()).collect(),
-            12 => per,
-            n => return Err(err(
+    let grading = match per.len() {
+        1 => vec![per[0].clone(); 12],
+        3 => (0..12).map(|k| per[k / 4].clone()).collect(),
+        12 => per,
+        n => {
+            return Err(err(
                 &gv.loc,
                 key,
                 format!(
                     "expected 1, 3 (simpleGrading) or 12 (edgeGrading) expansion ratios, found {n}"
                 ),
-            )),
-        };
+            ))
+        }
+    };
     *i += 1;
     Ok(grading)
 }
@@ -659,14 +660,16 @@ fn boundary_patches(dict: &Dict, names: &Names, nv: usize) -> Result<Vec<PatchSp
         })?;
         let pd = match &dv.kind {
             ValueKind::Dict(d) => d,
-            _ => return Err(err(
-                &dv.loc,
-                key,
-                format!(
+            _ => {
+                return Err(err(
+                    &dv.loc,
+                    key,
+                    format!(
                     "patch '{name}': expected a dictionary {{ type ...; faces (...); }}, found {}",
                     dv.describe()
                 ),
-            )),
+                ))
+            }
         };
         i += 2;
         let ty = pd.lookup::<String>("type")?;

@@ -133,31 +133,89 @@ pub fn merge_points(
     offsets: &[usize],
 ) -> Result<(Vec<u32>, usize)> {
     let n_total: usize = blocks.iter().map(|b| b.n_points()).sum();
-    let mut ml: Vec<i64> = vec![-1; n_total];
-    let tm = &topo.mesh;
-    let cells: Vec<CellShape> = spec
-        .blocks
-        .iter()
-        .map(|b| CellShape::hex(b.verts.map(|v| v as u32)))
-        .collect();
-    let n_internal = tm.neighbour.len();
-    let n_faces = tm.n_faces();
-    let cell_face =
-        |b: usize, k: usize| tm.cell_faces[tm.cell_face_offsets[b] as usize + k] as usize;
+    let m = Merger {
+        spec,
+        tm: &topo.mesh,
+        blocks,
+        offsets,
+        cells: spec
+            .blocks
+            .iter()
+            .map(|b| CellShape::hex(b.verts.map(|v| v as u32)))
+            .collect(),
+    };
+    let n_internal = m.tm.neighbour.len();
+    let n_faces = m.tm.n_faces();
+    let mut ml = MergeList(vec![-1; n_total]);
     let mut glue: Vec<Vec<[i64; 4]>> = vec![Vec::new(); n_internal];
     let mut p_face_of = vec![0usize; n_faces];
     let mut n_face_of = vec![0usize; n_internal];
-
     for bf in 0..n_faces {
-        let bp = tm.owner[bf] as usize;
-        let kp = (0..6).find(|&k| cell_face(bp, k) == bf).ok_or_else(|| {
-            FoamError::at(
-                &spec.blocks[bp].loc,
-                format!("cannot find merge face for block {bp}"),
-            )
-        })?;
+        let (kp, pfaces, sqr_merge_tol) = m.collapse_face(bf, &mut ml)?;
         p_face_of[bf] = kp;
-        let blk = &blocks[bp];
+        if bf < n_internal {
+            let (kn, cur) = m.glue_face(bf, &pfaces, sqr_merge_tol, &mut ml)?;
+            n_face_of[bf] = kn;
+            glue[bf] = cur;
+        }
+    }
+    m.propagate(&glue, &p_face_of, &mut ml)?;
+    m.check_merged(&p_face_of, &n_face_of, &ml)?;
+    number_points(spec, &ml.0)
+}
+
+/// `mergeList`: per global block point, the lowest point it is merged with (-1: none yet).
+struct MergeList(Vec<i64>);
+
+impl MergeList {
+    /// Merge points `p1` and `p2` (and what each is merged with already).
+    fn join(&mut self, p1: usize, p2: usize) {
+        let ml = &mut self.0;
+        let mut m = p1.min(p2) as i64;
+        if ml[p1] != -1 {
+            m = m.min(ml[p1]);
+        }
+        if ml[p2] != -1 {
+            m = m.min(ml[p2]);
+        }
+        ml[p1] = m;
+        ml[p2] = m;
+    }
+}
+
+/// What the merge reads: the blocks, their point offsets, the block topology and its hexes.
+struct Merger<'a> {
+    spec: &'a BlockMeshSpec,
+    tm: &'a ShapeMesh,
+    blocks: &'a [Block],
+    offsets: &'a [usize],
+    cells: Vec<CellShape>,
+}
+
+impl Merger<'_> {
+    fn cell_face(&self, b: usize, k: usize) -> usize {
+        self.tm.cell_faces[self.tm.cell_face_offsets[b] as usize + k] as usize
+    }
+
+    /// Topology face `bf` on its owner block: merge the coincident points of the block faces on
+    /// it; returns the block's local face, those block faces, and the squared merge tolerance
+    /// (a tenth of the smallest squared distance between points not merged).
+    fn collapse_face(
+        &self,
+        bf: usize,
+        ml: &mut MergeList,
+    ) -> Result<(usize, Vec<[usize; 4]>, f64)> {
+        let spec = self.spec;
+        let bp = self.tm.owner[bf] as usize;
+        let kp = (0..6)
+            .find(|&k| self.cell_face(bp, k) == bf)
+            .ok_or_else(|| {
+                FoamError::at(
+                    &spec.blocks[bp].loc,
+                    format!("cannot find merge face for block {bp}"),
+                )
+            })?;
+        let blk = &self.blocks[bp];
         let pts = &blk.points;
         let pfaces = blk.boundary_faces(kp);
 
@@ -171,24 +229,14 @@ pub fn merge_points(
         }
         let merge_sqr_dist = (10.0 * SMALL * (hi - lo)).norm_squared();
         let mut sqr_merge_tol = f64::MAX;
-        let op = offsets[bp];
+        let op = self.offsets[bp];
         for f in &pfaces {
             for a in 0..4 {
                 for b in 0..4 {
                     if a != b {
                         let d = (pts[f[a]] - pts[f[b]]).norm_squared();
                         if d < merge_sqr_dist {
-                            let p1 = f[a] + op;
-                            let p2 = f[b] + op;
-                            let mut m = p1.min(p2) as i64;
-                            if ml[p1] != -1 {
-                                m = m.min(ml[p1]);
-                            }
-                            if ml[p2] != -1 {
-                                m = m.min(ml[p2]);
-                            }
-                            ml[p1] = m;
-                            ml[p2] = m;
+                            ml.join(f[a] + op, f[b] + op);
                         } else {
                             sqr_merge_tol = sqr_merge_tol.min(d);
                         }
@@ -196,158 +244,202 @@ pub fn merge_points(
                 }
             }
         }
-        sqr_merge_tol /= 10.0;
+        Ok((kp, pfaces, sqr_merge_tol / 10.0))
+    }
 
-        if bf < n_internal {
-            let bn = tm.neighbour[bf] as usize;
-            let kn = local_face(tm, &cells, bn, bf).ok_or_else(|| {
-                FoamError::at(
-                    &spec.blocks[bn].loc,
-                    format!("cannot find merge face for block {bn}"),
-                )
-            })?;
-            n_face_of[bf] = kn;
-            let nblk = &blocks[bn];
-            let npts = &nblk.points;
-            let nfaces = nblk.boundary_faces(kn);
-            if spec.check_face_correspondence && pfaces.len() != nfaces.len() {
-                return Err(FoamError::at(
-                    &spec.blocks[bn].loc,
-                    format!(
-                        "inconsistent number of faces between block pair {bp} and {bn} ({} and {}): the numbers of cells along their common face differ",
-                        pfaces.len(),
-                        nfaces.len()
-                    ),
-                ));
-            }
-            let on = offsets[bn];
-            // spatial hash of the neighbour face's point occurrences
-            let h = sqr_merge_tol.sqrt();
-            let use_grid = h.is_finite() && h > 0.0;
-            let key = |x: &Vec3| -> (i64, i64, i64) {
-                (
-                    (x.x / h).floor() as i64,
-                    (x.y / h).floor() as i64,
-                    (x.z / h).floor() as i64,
-                )
-            };
-            let mut grid: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
-            if use_grid {
-                for (fi, f) in nfaces.iter().enumerate() {
-                    for (pi, &l) in f.iter().enumerate() {
-                        grid.entry(key(&npts[l]))
-                            .or_default()
-                            .push((fi * 4 + pi) as u32);
+    /// Internal topology face `bf`: merge each point of the owner block's faces `pfaces` with
+    /// the neighbour block's points within the tolerance; returns the neighbour's local face and,
+    /// per owner face, the neighbour point each of its points is glued to.
+    fn glue_face(
+        &self,
+        bf: usize,
+        pfaces: &[[usize; 4]],
+        sqr_merge_tol: f64,
+        ml: &mut MergeList,
+    ) -> Result<(usize, Vec<[i64; 4]>)> {
+        let spec = self.spec;
+        let bp = self.tm.owner[bf] as usize;
+        let bn = self.tm.neighbour[bf] as usize;
+        let kn = local_face(self.tm, &self.cells, bn, bf).ok_or_else(|| {
+            FoamError::at(
+                &spec.blocks[bn].loc,
+                format!("cannot find merge face for block {bn}"),
+            )
+        })?;
+        let pts = &self.blocks[bp].points;
+        let nblk = &self.blocks[bn];
+        let npts = &nblk.points;
+        let nfaces = nblk.boundary_faces(kn);
+        if spec.check_face_correspondence && pfaces.len() != nfaces.len() {
+            return Err(FoamError::at(
+                &spec.blocks[bn].loc,
+                format!(
+                    "inconsistent number of faces between block pair {bp} and {bn} ({} and {}): the numbers of cells along their common face differ",
+                    pfaces.len(),
+                    nfaces.len()
+                ),
+            ));
+        }
+        let (op, on) = (self.offsets[bp], self.offsets[bn]);
+        let grid = PointGrid::new(&nfaces, npts, sqr_merge_tol);
+        let mut cur: Vec<[i64; 4]> = Vec::with_capacity(pfaces.len());
+        let mut cand: Vec<u32> = Vec::new();
+        for f in pfaces {
+            let mut cp = [-1i64; 4];
+            for (a, &pl) in f.iter().enumerate() {
+                let x = pts[pl];
+                grid.candidates(&x, nfaces.len(), &mut cand);
+                for &o in &cand {
+                    let nl = nfaces[o as usize / 4][o as usize % 4];
+                    if (x - npts[nl]).norm_squared() < sqr_merge_tol {
+                        cp[a] = nl as i64;
+                        ml.join(pl + op, nl + on);
                     }
                 }
             }
-            let mut cur: Vec<[i64; 4]> = Vec::with_capacity(pfaces.len());
-            let mut cand: Vec<u32> = Vec::new();
-            for f in &pfaces {
-                let mut cp = [-1i64; 4];
-                for (a, &pl) in f.iter().enumerate() {
-                    let x = pts[pl];
-                    cand.clear();
-                    if use_grid {
-                        let (kx, ky, kz) = key(&x);
-                        for dx in -1..=1 {
-                            for dy in -1..=1 {
-                                for dz in -1..=1 {
-                                    if let Some(v) = grid.get(&(kx + dx, ky + dy, kz + dz)) {
-                                        cand.extend_from_slice(v);
-                                    }
-                                }
-                            }
-                        }
-                        cand.sort_unstable();
-                    } else {
-                        cand.extend(0..(nfaces.len() * 4) as u32);
-                    }
-                    for &o in &cand {
-                        let nl = nfaces[o as usize / 4][o as usize % 4];
-                        if (x - npts[nl]).norm_squared() < sqr_merge_tol {
-                            cp[a] = nl as i64;
-                            let p1 = pl + op;
-                            let p2 = nl + on;
-                            let mut m = p1.min(p2) as i64;
-                            if ml[p1] != -1 {
-                                m = m.min(ml[p1]);
-                            }
-                            if ml[p2] != -1 {
-                                m = m.min(ml[p2]);
-                            }
+            if cp.contains(&-1) {
+                return Err(FoamError::at(
+                    &spec.blocks[bn].loc,
+                    format!(
+                        "inconsistent point locations between block pair {bp} and {bn}, probably due to inconsistent grading or curved edges on their common face"
+                    ),
+                ));
+            }
+            cur.push(cp);
+        }
+        Ok((kn, cur))
+    }
+
+    /// Propagate the merges across the glued faces until stable.
+    fn propagate(
+        &self,
+        glue: &[Vec<[i64; 4]>],
+        p_face_of: &[usize],
+        ml: &mut MergeList,
+    ) -> Result<()> {
+        let (tm, offsets) = (self.tm, self.offsets);
+        let ml = &mut ml.0;
+        let mut passes = 0;
+        loop {
+            let mut changed = false;
+            passes += 1;
+            for bf in 0..tm.neighbour.len() {
+                let bp = tm.owner[bf] as usize;
+                let bn = tm.neighbour[bf] as usize;
+                let kp = local_face(tm, &self.cells, bp, bf).unwrap_or(p_face_of[bf]);
+                let pfaces = self.blocks[bp].boundary_faces(kp);
+                for (fi, f) in pfaces.iter().enumerate() {
+                    let cp = glue[bf][fi];
+                    for a in 0..4 {
+                        let p1 = f[a] + offsets[bp];
+                        let p2 = cp[a] as usize + offsets[bn];
+                        if ml[p1] != ml[p2] {
+                            changed = true;
+                            let m = ml[p1].min(ml[p2]);
                             ml[p1] = m;
                             ml[p2] = m;
                         }
                     }
                 }
-                if cp.contains(&-1) {
-                    return Err(FoamError::at(
-                        &spec.blocks[bn].loc,
-                        format!(
-                            "inconsistent point locations between block pair {bp} and {bn}, probably due to inconsistent grading or curved edges on their common face"
-                        ),
-                    ));
-                }
-                cur.push(cp);
             }
-            glue[bf] = cur;
+            if !changed {
+                return Ok(());
+            }
+            if passes > 100 {
+                return Err(FoamError::at(
+                    &self.spec.loc,
+                    "point merging failed after 100 passes",
+                ));
+            }
         }
     }
 
-    // propagate merges until stable
-    let mut passes = 0;
-    loop {
-        let mut changed = false;
-        passes += 1;
-        for bf in 0..n_internal {
-            let bp = tm.owner[bf] as usize;
-            let bn = tm.neighbour[bf] as usize;
-            let kp = local_face(tm, &cells, bp, bf).unwrap_or(p_face_of[bf]);
-            let pfaces = blocks[bp].boundary_faces(kp);
-            for (fi, f) in pfaces.iter().enumerate() {
-                let cp = glue[bf][fi];
-                for a in 0..4 {
-                    let p1 = f[a] + offsets[bp];
-                    let p2 = cp[a] as usize + offsets[bn];
-                    if ml[p1] != ml[p2] {
-                        changed = true;
-                        let m = ml[p1].min(ml[p2]);
-                        ml[p1] = m;
-                        ml[p2] = m;
+    /// Every point on an internal topology face must have been merged.
+    fn check_merged(&self, p_face_of: &[usize], n_face_of: &[usize], ml: &MergeList) -> Result<()> {
+        let tm = self.tm;
+        for bf in 0..tm.neighbour.len() {
+            for (b, k) in [
+                (tm.owner[bf] as usize, p_face_of[bf]),
+                (tm.neighbour[bf] as usize, n_face_of[bf]),
+            ] {
+                for f in self.blocks[b].boundary_faces(k) {
+                    for &l in &f {
+                        if ml.0[l + self.offsets[b]] == -1 {
+                            return Err(FoamError::at(
+                                &self.spec.blocks[b].loc,
+                                format!("unable to merge point {l} of face {k} of block {b}"),
+                            ));
+                        }
                     }
                 }
             }
         }
-        if !changed {
-            break;
+        Ok(())
+    }
+}
+
+/// A spatial hash of the point occurrences of a block's faces (cells of the merge distance), to
+/// find the candidates for merging with a point; every occurrence when the distance is zero or
+/// not finite.
+struct PointGrid {
+    h: f64,
+    use_grid: bool,
+    grid: HashMap<(i64, i64, i64), Vec<u32>>,
+}
+
+impl PointGrid {
+    fn new(faces: &[[usize; 4]], pts: &[Vec3], sqr_merge_tol: f64) -> PointGrid {
+        let h = sqr_merge_tol.sqrt();
+        let mut g = PointGrid {
+            h,
+            use_grid: h.is_finite() && h > 0.0,
+            grid: HashMap::new(),
+        };
+        if g.use_grid {
+            for (fi, f) in faces.iter().enumerate() {
+                for (pi, &l) in f.iter().enumerate() {
+                    let k = g.key(&pts[l]);
+                    g.grid.entry(k).or_default().push((fi * 4 + pi) as u32);
+                }
+            }
         }
-        if passes > 100 {
-            return Err(FoamError::at(
-                &spec.loc,
-                "point merging failed after 100 passes",
-            ));
-        }
+        g
     }
 
-    for bf in 0..n_internal {
-        for (b, k) in [
-            (tm.owner[bf] as usize, p_face_of[bf]),
-            (tm.neighbour[bf] as usize, n_face_of[bf]),
-        ] {
-            for f in blocks[b].boundary_faces(k) {
-                for &l in &f {
-                    if ml[l + offsets[b]] == -1 {
-                        return Err(FoamError::at(
-                            &spec.blocks[b].loc,
-                            format!("unable to merge point {l} of face {k} of block {b}"),
-                        ));
+    fn key(&self, x: &Vec3) -> (i64, i64, i64) {
+        let h = self.h;
+        (
+            (x.x / h).floor() as i64,
+            (x.y / h).floor() as i64,
+            (x.z / h).floor() as i64,
+        )
+    }
+
+    /// The occurrences (`face * 4 + corner`) near `x`, ascending, into `cand`.
+    fn candidates(&self, x: &Vec3, n_faces: usize, cand: &mut Vec<u32>) {
+        cand.clear();
+        if !self.use_grid {
+            cand.extend(0..(n_faces * 4) as u32);
+            return;
+        }
+        let (kx, ky, kz) = self.key(x);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    if let Some(v) = self.grid.get(&(kx + dx, ky + dy, kz + dz)) {
+                        cand.extend_from_slice(v);
                     }
                 }
             }
         }
+        cand.sort_unstable();
     }
+}
 
+/// The final labels: merged points take the label of the lowest point of their group, the
+/// others new labels in order.
+fn number_points(spec: &BlockMeshSpec, ml: &[i64]) -> Result<(Vec<u32>, usize)> {
+    let n_total = ml.len();
     let mut out = vec![0u32; n_total];
     let mut new_label = 0u32;
     for p in 0..n_total {
