@@ -831,15 +831,27 @@ mod regex {
             Node::Group(g) => match_alt(g, t, p, b, k),
             Node::Start => p == 0 && k(p),
             Node::End => p == t.len() && k(p),
-            Node::Repeat(a, lo, hi) => rep(a, *lo, *hi, t, p, 0, b, k),
+            Node::Repeat(a, lo, hi) => {
+                let r = Rep {
+                    node: a,
+                    lo: *lo,
+                    hi: *hi,
+                };
+                rep(&r, t, p, 0, b, k)
+            }
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn rep(
-        a: &Node,
+    /// A repetition being matched: the node repeated, at least `lo` and at most `hi` times.
+    struct Rep<'a> {
+        node: &'a Node,
         lo: usize,
         hi: usize,
+    }
+
+    /// Match `r` at `p` after `n` repetitions so far.
+    fn rep(
+        r: &Rep,
         t: &[char],
         p: usize,
         n: usize,
@@ -847,14 +859,10 @@ mod regex {
         k: &mut dyn FnMut(usize) -> bool,
     ) -> bool {
         // Greedy: try one more repetition first (guarding against empty loops).
-        if n < hi
-            && match_node(a, t, p, b, &mut |q| {
-                q > p && rep(a, lo, hi, t, q, n + 1, b, k)
-            })
-        {
+        if n < r.hi && match_node(r.node, t, p, b, &mut |q| q > p && rep(r, t, q, n + 1, b, k)) {
             return true;
         }
-        n >= lo && k(p)
+        n >= r.lo && k(p)
     }
 }
 
