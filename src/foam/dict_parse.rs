@@ -1699,54 +1699,8 @@ impl<'a> Parser<'a> {
             | "sinclude"
             | "includeEtc"
             | "includeEtcIfPresent"
-            | "sincludeEtc" => {
-                self.skip_ws()?;
-                let fl = self.loc();
-                let fname = match self.peek() {
-                    Some(b'"') => self.scan_string()?,
-                    Some(_) => self.scan_word().to_string(),
-                    None => String::new(),
-                };
-                if fname.is_empty() {
-                    return Err(self.err_at(start, format!("#{name}: expected a file name")));
-                }
-                let optional = matches!(
-                    name.as_str(),
-                    "includeIfPresent" | "sinclude" | "includeEtcIfPresent" | "sincludeEtc"
-                );
-                let path = if name.contains("Etc") {
-                    match etc_dir() {
-                        Some(etc) => etc.join(&fname),
-                        None => {
-                            return Err(FoamError::at(
-                                &fl,
-                                format!(
-                                    "#{name} \"{fname}\": the OpenFOAM etc directory is not \
-                                     known; set WM_PROJECT_DIR (e.g. \
-                                     WM_PROJECT_DIR=/usr/share/openfoam)"
-                                ),
-                            ))
-                        }
-                    }
-                } else {
-                    self.include_path(ctx, &fname, &fl)?
-                };
-                self.include_file(ctx, &path, optional, &fl, &name)?;
-            }
-            "includeFunc" => {
-                self.skip_ws()?;
-                let fl = self.loc();
-                let call = match self.peek() {
-                    Some(b'"') => self.scan_string()?,
-                    Some(_) => self.scan_word().to_string(),
-                    None => String::new(),
-                };
-                if call.is_empty() {
-                    return Err(self.err_at(start, "#includeFunc: expected a function name"));
-                }
-                let e = include_func(ctx, &call, &fl)?;
-                ctx.add(e)?;
-            }
+            | "sincludeEtc" => self.include_directive(ctx, start, &name)?,
+            "includeFunc" => self.include_func_directive(ctx, start)?,
             "ifeq" | "if" => {
                 let taken = if name == "ifeq" {
                     self.cond_ifeq(ctx)?
@@ -1755,19 +1709,7 @@ impl<'a> Parser<'a> {
                 };
                 return self.enter_conditional(ctx, start, taken);
             }
-            "elif" | "else" => {
-                // The end of a branch that was taken: skip the others up to #endif.
-                match self.conds.last() {
-                    Some(&(_, depth)) if depth == ctx.stack.len() => {}
-                    _ => return Err(self.err_at(start, format!("#{name} without an #if or #ifeq"))),
-                }
-                let (open, _) = self.conds.pop().expect("checked");
-                if name == "elif" {
-                    self.rest_of_line();
-                }
-                self.skip_branch(open, false)?;
-                return Ok(());
-            }
+            "elif" | "else" => return self.end_taken_branch(ctx, start, &name),
             "endif" => {
                 match self.conds.last() {
                     Some(&(_, depth)) if depth == ctx.stack.len() => {
@@ -1777,84 +1719,139 @@ impl<'a> Parser<'a> {
                 }
                 return Ok(());
             }
-            "inputMode" => {
-                self.skip_ws()?;
-                let ml = self.pos;
-                let w = self.scan_word();
-                ctx.mode = match w {
-                    "merge" | "default" => InputMode::Merge,
-                    "overwrite" => InputMode::Overwrite,
-                    "protect" => InputMode::Protect,
-                    "warn" => InputMode::Warn,
-                    "error" => InputMode::Error,
-                    _ => {
-                        return Err(self.err_at(
-                            ml,
-                            format!(
-                                "#inputMode: unknown mode '{w}'; valid modes: merge, overwrite, \
-                                 protect, warn, error, default"
-                            ),
-                        ))
-                    }
-                };
-            }
-            "remove" => {
-                self.skip_ws()?;
-                let mut vals = Vec::new();
-                let mut h = Hint::None;
-                if self.peek().is_none() {
-                    return Err(
-                        self.err_at(start, "#remove: expected a keyword or a list of keywords")
-                    );
-                }
-                self.parse_value(ctx, &mut h, &mut vals)?;
-                let mut keys = Vec::new();
-                for v in &vals {
-                    match &v.kind {
-                        ValueKind::Word(w) => keys.push((w.clone(), false)),
-                        ValueKind::Str(w) => keys.push((w.clone(), true)),
-                        ValueKind::List(l) => {
-                            for x in l {
-                                match &x.kind {
-                                    ValueKind::Word(w) => keys.push((w.clone(), false)),
-                                    ValueKind::Str(w) => keys.push((w.clone(), true)),
-                                    _ => {
-                                        return Err(FoamError::at(
-                                            &x.loc,
-                                            format!(
-                                                "#remove: expected a keyword, found {}",
-                                                x.describe()
-                                            ),
-                                        ))
-                                    }
-                                }
-                            }
-                        }
-                        _ => {
-                            return Err(FoamError::at(
-                                &v.loc,
-                                format!("#remove: expected a keyword, found {}", v.describe()),
-                            ))
-                        }
-                    }
-                }
-                let d = ctx.cur();
-                d.entries.retain(|e| {
-                    !keys.iter().any(|(k, pat)| {
-                        if *pat {
-                            super::dict::regex_match(k, &e.key)
-                        } else {
-                            e.key == *k
-                        }
-                    })
-                });
-            }
+            "inputMode" => self.input_mode_directive(ctx)?,
+            "remove" => self.remove_directive(ctx, start)?,
             _ => return Err(self.refuse_directive(start, &name, false)),
         }
         self.skip_ws()?;
         if self.peek() == Some(b';') {
             self.pos += 1;
         }
+        Ok(())
+    }
+
+    /// The file name after an include directive (quoted or a word; empty when none).
+    fn directive_argument(&mut self) -> Result<String> {
+        Ok(match self.peek() {
+            Some(b'"') => self.scan_string()?,
+            Some(_) => self.scan_word().to_string(),
+            None => String::new(),
+        })
+    }
+
+    /// `#include` and its variants (`IfPresent`/`sinclude`: optional; `Etc`: in OpenFOAM's etc
+    /// directory).
+    fn include_directive(&mut self, ctx: &mut Ctx, start: usize, name: &str) -> Result<()> {
+        self.skip_ws()?;
+        let fl = self.loc();
+        let fname = self.directive_argument()?;
+        if fname.is_empty() {
+            return Err(self.err_at(start, format!("#{name}: expected a file name")));
+        }
+        let optional = matches!(
+            name,
+            "includeIfPresent" | "sinclude" | "includeEtcIfPresent" | "sincludeEtc"
+        );
+        let path = if name.contains("Etc") {
+            match etc_dir() {
+                Some(etc) => etc.join(&fname),
+                None => {
+                    return Err(FoamError::at(
+                        &fl,
+                        format!(
+                            "#{name} \"{fname}\": the OpenFOAM etc directory is not known; set \
+                             WM_PROJECT_DIR (e.g. WM_PROJECT_DIR=/usr/share/openfoam)"
+                        ),
+                    ))
+                }
+            }
+        } else {
+            self.include_path(ctx, &fname, &fl)?
+        };
+        self.include_file(ctx, &path, optional, &fl, name)
+    }
+
+    /// `#includeFunc NAME(args)`.
+    fn include_func_directive(&mut self, ctx: &mut Ctx, start: usize) -> Result<()> {
+        self.skip_ws()?;
+        let fl = self.loc();
+        let call = self.directive_argument()?;
+        if call.is_empty() {
+            return Err(self.err_at(start, "#includeFunc: expected a function name"));
+        }
+        let e = include_func(ctx, &call, &fl)?;
+        ctx.add(e)
+    }
+
+    /// `#elif`/`#else` ending a branch that was taken: skip the others up to `#endif`.
+    fn end_taken_branch(&mut self, ctx: &mut Ctx, start: usize, name: &str) -> Result<()> {
+        match self.conds.last() {
+            Some(&(_, depth)) if depth == ctx.stack.len() => {}
+            _ => return Err(self.err_at(start, format!("#{name} without an #if or #ifeq"))),
+        }
+        let (open, _) = self.conds.pop().expect("checked");
+        if name == "elif" {
+            self.rest_of_line();
+        }
+        self.skip_branch(open, false)?;
+        Ok(())
+    }
+
+    /// `#inputMode merge|overwrite|protect|warn|error|default`.
+    fn input_mode_directive(&mut self, ctx: &mut Ctx) -> Result<()> {
+        self.skip_ws()?;
+        let ml = self.pos;
+        let w = self.scan_word();
+        ctx.mode = match w {
+            "merge" | "default" => InputMode::Merge,
+            "overwrite" => InputMode::Overwrite,
+            "protect" => InputMode::Protect,
+            "warn" => InputMode::Warn,
+            "error" => InputMode::Error,
+            _ => {
+                return Err(self.err_at(
+                    ml,
+                    format!(
+                        "#inputMode: unknown mode '{w}'; valid modes: merge, overwrite, protect, \
+                         warn, error, default"
+                    ),
+                ))
+            }
+        };
+        Ok(())
+    }
+
+    /// `#remove key` or `#remove (key "pattern" ...)`: drop the matching entries of the current
+    /// dictionary.
+    fn remove_directive(&mut self, ctx: &mut Ctx, start: usize) -> Result<()> {
+        self.skip_ws()?;
+        let mut vals = Vec::new();
+        let mut h = Hint::None;
+        if self.peek().is_none() {
+            return Err(self.err_at(start, "#remove: expected a keyword or a list of keywords"));
+        }
+        self.parse_value(ctx, &mut h, &mut vals)?;
+        let mut keys = Vec::new();
+        for v in &vals {
+            match &v.kind {
+                ValueKind::List(l) => {
+                    for x in l {
+                        keys.push(remove_key(x)?);
+                    }
+                }
+                _ => keys.push(remove_key(v)?),
+            }
+        }
+        let d = ctx.cur();
+        d.entries.retain(|e| {
+            !keys.iter().any(|(k, pat)| {
+                if *pat {
+                    super::dict::regex_match(k, &e.key)
+                } else {
+                    e.key == *k
+                }
+            })
+        });
         Ok(())
     }
 
@@ -2120,6 +2117,18 @@ fn list_len(k: &ValueKind) -> Option<usize> {
         ValueKind::LabelLists(l) => l.len(),
         _ => return None,
     })
+}
+
+/// A key of `#remove`: a word, or a quoted pattern (`true`).
+fn remove_key(v: &Value) -> Result<(String, bool)> {
+    match &v.kind {
+        ValueKind::Word(w) => Ok((w.clone(), false)),
+        ValueKind::Str(w) => Ok((w.clone(), true)),
+        _ => Err(FoamError::at(
+            &v.loc,
+            format!("#remove: expected a keyword, found {}", v.describe()),
+        )),
+    }
 }
 
 /// The OpenFOAM etc directory for `#includeEtc`.
