@@ -1,9 +1,8 @@
-//! Geometry and topology of a polyMesh: face and cell centres, volumes, quality, point location and
-//! particle tracking.
+//! Geometry and topology of a polyMesh: face and cell centres, volumes, point location and particle
+//! tracking.
 
 pub mod axisym;
 pub mod boundary;
-pub mod check;
 pub mod fast;
 pub mod generate;
 pub mod geometry;

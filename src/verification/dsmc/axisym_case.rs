@@ -218,8 +218,8 @@ fn boundary_field(o: &AxiCase, temperature: bool) -> String {
 
 /// Mesh (built-in blockMesh) and initialise (dsmcInitialise) a written case.
 pub fn prepare(dir: &Path) -> RunResult<()> {
-    crate::foam::block_mesh::command(dir, None)?;
-    crate::dsmc::init::command(dir)?;
+    crate::apps::block_mesh::command(dir, None)?;
+    crate::apps::dsmc_initialise::command(dir)?;
     Ok(())
 }
 

@@ -291,7 +291,7 @@ fn write_case(dir: &Path, nxy: usize, e: Option<f64>, parcels: usize, seed: u64)
     }
     t.push_str(")\n");
     write(dir, "constant/kinematicCloudPositions", &t)?;
-    crate::foam::block_mesh::command(dir, None)?;
+    crate::apps::block_mesh::command(dir, None)?;
     Ok(())
 }
 

@@ -53,8 +53,8 @@ pub fn periodic_scene(dir: &Path, o: &PeriodicBox) -> RunResult<(Case, Scene)> {
         files.extend(cloud_files(cloud, points));
     }
     write_files(dir, &files)?;
-    crate::foam::block_mesh::command(dir, None)?;
-    crate::dsmc::init::command(dir)?;
+    crate::apps::block_mesh::command(dir, None)?;
+    crate::apps::dsmc_initialise::command(dir)?;
     let case = Case::open(dir)?;
     let rt = RunTime::start(&case)?;
     let scene = Scene::build(&case, &rt)?;
