@@ -13,18 +13,13 @@
 
 use crate::context::{RunError, RunResult, StepContext, WriteContext};
 use crate::foam::case::{write_time_dict, Case, RunTime, StopAt, TimeWriter};
-use crate::foam::error::{FoamError, Result};
+use crate::foam::error::FoamError;
 use crate::scene::{GasStart, Scene};
 use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-
-/// The run seed: `seed` in system/controlDict, 1 when absent (read with the controlDict).
-pub fn run_seed(case: &Case) -> Result<u64> {
-    Ok(case.control.seed)
-}
 
 /// Options of a run.
 #[derive(Clone, Debug, Default)]

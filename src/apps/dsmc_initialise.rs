@@ -25,7 +25,7 @@ pub fn command(case_dir: &Path) -> RunResult<String> {
             "dsmcInitialise needs constant/dsmcProperties",
         )));
     };
-    let seed = crate::run::run_seed(&case)?;
+    let seed = case.control.seed;
     let mesh = Arc::new(crate::scene::read_mesh(&case)?);
     let init = InitialiseDict::read(&case, &props)?;
     let rt = RunTime::start(&case)?;
@@ -123,7 +123,7 @@ pub fn command_from_fields(case_dir: &Path) -> RunResult<String> {
             "dsmcInitialise --fromFields needs constant/dsmcProperties",
         )));
     };
-    let seed = crate::run::run_seed(&case)?;
+    let seed = case.control.seed;
     let mesh = Arc::new(crate::scene::read_mesh(&case)?);
     let rt = RunTime::start(&case)?;
     let dir = case.time_dir(rt.start_dir().unwrap_or(rt.name()));

@@ -11,11 +11,11 @@
 use super::models::{CellCollisionState, CellParticles, SpeciesTable, KB};
 use super::particles::{Particles, SortScratch, GONE};
 use super::props::{BoundaryData, DsmcProperties, WallModel};
+use crate::context::{RunError, RunResult, StepContext};
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::geometry::{cross, dot};
 use crate::mesh::track::{Outcome, TrackMesh};
 use crate::rng::{stream, Purpose, Rng};
-use crate::scene::{RunError, RunResult, StepContext};
 use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;

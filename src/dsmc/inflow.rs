@@ -34,6 +34,7 @@
 // The double-precision error function (the gas engine's `gas::erf` is good to 1.2e-7 only).
 use super::models::{SpeciesTable, KB};
 use super::particles::Particles;
+use crate::context::{RunError, RunResult, StepContext};
 use crate::foam::dict::{Dict, Value, ValueKind};
 use crate::foam::error::{FoamError, Loc, Result, SourceFile};
 use crate::foam::field_io::VolField;
@@ -44,7 +45,6 @@ use crate::mesh::geometry::{cross, dot};
 use crate::mesh::locate::Tet;
 use crate::mesh::track::TrackMesh;
 use crate::rng::{stream, Purpose};
-use crate::scene::{RunError, RunResult, StepContext};
 use crate::solid::distribution::libm_erf as erf;
 use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};

@@ -954,7 +954,7 @@ pub const STATE_FILE: &str = "uniform/mppicState";
 
 /// Write `uniform/mppicState` (the regime switch's per-cell state) into the time being written;
 /// nothing without a regime switch.
-pub fn write_state(m: &Mppic, ctx: &crate::scene::WriteContext) -> crate::scene::RunResult<()> {
+pub fn write_state(m: &Mppic, ctx: &crate::context::WriteContext) -> crate::context::RunResult<()> {
     let Some(body) = m.state_text() else {
         return Ok(());
     };
@@ -974,7 +974,7 @@ pub fn write_state(m: &Mppic, ctx: &crate::scene::WriteContext) -> crate::scene:
 
 /// Read `uniform/mppicState` of the start time directory when it exists (a start without it, or a
 /// restart of a run without the switch, begins with every cell stochastic).
-pub fn restart_state(m: &mut Mppic, time_dir: &std::path::Path) -> crate::scene::RunResult<()> {
+pub fn restart_state(m: &mut Mppic, time_dir: &std::path::Path) -> crate::context::RunResult<()> {
     if m.regime.is_none() {
         return Ok(());
     }

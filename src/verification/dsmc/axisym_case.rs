@@ -237,7 +237,7 @@ impl Opened {
         let case = Case::open(dir)?;
         let rt = RunTime::start(&case)?;
         let mesh: Arc<TrackMesh> = Arc::new(crate::scene::read_mesh(&case)?);
-        let seed = crate::run::run_seed(&case)?;
+        let seed = case.control.seed;
         let gas = crate::dsmc::build_gas(&case, &mesh, &rt)?
             .ok_or_else(|| RunError::Other("the case has no gas".into()))?;
         Ok(Opened {
