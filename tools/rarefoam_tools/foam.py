@@ -1,12 +1,18 @@
 """Reading OpenFOAM case directories (rarefoam's, dsmcFoam's, MPPICFoam's) for the tools.
 
 Fields and meshes are read with fluidfoam (the reader OpenFOAM users already have), the legacy
-VTK that `rarefoam toVTK` writes with meshio; this module only adds the case bookkeeping around
-them: the time directories, a uniform field expanded to the cells, the clouds of a time.
+VTK of the cells that `rarefoam toVTK` writes with meshio; this module adds the case bookkeeping
+around them (the time directories, a uniform field expanded to the cells) and one reader of the
+clouds' files (<time>/lagrangian/<cloud>/<field>, `positions` included), because none of the
+clients reads them: fluidfoam's readfield wants an internalField, meshio reads neither legacy
+POLYDATA (toVTK's clouds) nor .vtp (foamToVTK's), and foamlib parses the per-parcel fields but
+takes minutes on a `positions` file of a few hundred parcels (dsmcFoam's as ours).
 """
 import contextlib
+import gzip
 import io
 import os
+import re
 
 import numpy as np
 
@@ -97,14 +103,63 @@ def cloud_names(case, time):
 
 
 def cloud_field(case, time, cloud, name):
-    """A per-parcel field of a cloud (<time>/lagrangian/<cloud>/<name>) through fluidfoam."""
-    import fluidfoam
+    """A per-parcel field of a cloud (<time>/lagrangian/<cloud>/<name>): an array (n,) of a
+    scalar or label field, (n, 3) of a vector field, or, for `positions` (OpenFOAM's
+    "(x y z) celli" form, as dsmcFoam and rarefoam write it), the points (n, 3)."""
+    path = os.path.join(case, time, "lagrangian", cloud, name)
+    if not os.path.exists(path) and os.path.exists(path + ".gz"):
+        path += ".gz"
+    with (gzip.open if path.endswith(".gz") else open)(path, "rb") as f:
+        raw = f.read()
+    head, body = _split_header(raw, path)
+    fmt = _entry(head, "format") or b"ascii"
+    cls = _entry(head, "class") or b""
+    arch = (_entry(head, "arch") or b"label=32;scalar=64").decode()
+    label = 8 if "label=64" in arch else 4
+    scal = 4 if "scalar=32" in arch else 8
+    m = re.match(rb"\s*(\d+)\s*\(", body)
+    if m is None:  # uniform list: N{value}
+        m2 = re.match(rb"\s*(\d+)\s*\{([^}]*)\}", body)
+        if m2 is None:
+            raise ValueError(f"{path}: no list")
+        vals = [float(x) for x in m2.group(2).strip(b"() ").split()]
+        return np.tile(np.array(vals), (int(m2.group(1)), 1)).squeeze()
+    n, data = int(m.group(1)), body[m.end():]
+    positions = name == "positions" or b"Cloud" in cls
+    if fmt.strip() == b"binary":
+        return _binary_list(data, n, cls, positions, label, scal, path)
+    if positions:
+        pts = re.findall(rb"\(([^()]*)\)", data[:data.rfind(b")")])
+        return np.array([p.split() for p in pts[:n]], dtype=float).reshape(n, 3)
+    text = data[:data.rfind(b")")].replace(b"(", b" ").replace(b")", b" ")
+    v = np.array(text.split(), dtype=float)
+    return v.reshape(n, -1).squeeze(axis=1) if v.size == n else v.reshape(n, -1)
 
-    with contextlib.redirect_stdout(io.StringIO()):
-        v = fluidfoam.readfield(case, time, os.path.join("lagrangian", cloud, name),
-                                verbose=False)
-    v = np.asarray(v, dtype=float)
-    return v.T if v.ndim == 2 else v
+
+def _split_header(raw, path):
+    m = re.search(rb"FoamFile\s*\{(.*?)\}", raw, re.S)
+    if m is None:
+        raise ValueError(f"{path}: no FoamFile header")
+    rest = raw[m.end():]
+    rest = re.sub(rb"^(\s*//[^\n]*\n)*", b"", rest)  # the comment line after the header
+    return m.group(1), rest
+
+
+def _entry(head, key):
+    m = re.search(rb"\b" + key.encode() + rb"\s+([^;]*);", head)
+    return m.group(1).strip(b'" ') if m else None
+
+
+def _binary_list(data, n, cls, positions, label, scal, path):
+    if positions:  # n x "(" point label ")" + newline, as OpenFOAM's binary Cloud writes it
+        dt = np.dtype([("o", "S1"), ("p", f"<f{scal}", 3), ("c", f"<i{label}"), ("e", "S2")])
+        a = np.frombuffer(data[1:1 + n * dt.itemsize], dtype=dt, count=n)
+        return a["p"].astype(float)
+    if b"vector" in cls.lower():
+        return np.frombuffer(data, dtype=f"<f{scal}", count=3 * n).reshape(n, 3).astype(float)
+    if b"label" in cls.lower():
+        return np.frombuffer(data, dtype=f"<i{label}", count=n).astype(float)
+    return np.frombuffer(data, dtype=f"<f{scal}", count=n).astype(float)
 
 
 def read_vtk_cells(path, name):

@@ -154,6 +154,7 @@ def clouds_at(case, tdir):
 
 def scalar_expr(array, component):
     """Python Calculator expression of the drawn scalar of `array` (an expression itself)."""
+    array = f"({array})"
     if component == "mag":
         return f"mag({array}) if len({array}.shape) > 1 else {array}"
     k = "xyz".index(component)
@@ -431,7 +432,7 @@ def camera(view, scene, view_aspect):
     pos = list(c)
     pos[k] += 10.0 * max(w, h, 1e-12)
     # the drawn plane left of centre: the colour bar stands at the right
-    shift = 0.5 * max(h / view_aspect, w) * 1.25 * 0.2
+    shift = 0.5 * max(h / view_aspect, w) * 1.25 * 0.1
     c[axes[0]] += shift
     pos[axes[0]] += shift
     view.CameraFocalPoint = c
@@ -439,7 +440,7 @@ def camera(view, scene, view_aspect):
     view.CameraViewUp = [0.0, 1.0, 0.0] if k == 2 else [0.0, 0.0, 1.0]
     view.CameraParallelProjection = 1
     # half the visible height; room for the title above and the colour bar beside
-    view.CameraParallelScale = 0.5 * max(h, w * view_aspect) * 1.25
+    view.CameraParallelScale = 0.5 * max(h, w * view_aspect) * 1.3
 
 
 def script(argv):
