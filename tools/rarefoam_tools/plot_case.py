@@ -81,7 +81,7 @@ def _area(c, inplane):
 
 
 def triangulation(p, size):
-    """Delaunay triangles of the centres p (n, 2), without those longer than twice the larger
+    """Delaunay triangles of the centres p (n, 2), without those longer than 3.5 times the larger
     cell at their corners (holes and concave boundaries stay open)."""
     import matplotlib.tri as mtri
 
@@ -89,7 +89,7 @@ def triangulation(p, size):
     t = tri.triangles
     edge = np.max([np.linalg.norm(p[t[:, i]] - p[t[:, (i + 1) % 3]], axis=1) for i in range(3)],
                   axis=0)
-    tri.set_mask(edge > 2.0 * size[t].max(axis=1))
+    tri.set_mask(edge > 3.5 * size[t].max(axis=1))
     return tri
 
 
@@ -127,8 +127,8 @@ def plot(a):
     tc = ax.tripcolor(triangulation(p, size[keep]), vv, shading="gouraud", cmap="viridis",
                       norm=norm)
     fig.colorbar(tc, ax=ax, label=what, shrink=0.85)
-    layer = "" if k is None or keep.all() else f" (middle layer across {AXES[k]})"
-    ax.set_title(f"{what} at t = {float(time):g} s{layer}", fontsize=10)
+    layer = "" if keep.all() else f"\nmiddle layer of cells across {AXES[k]}"
+    ax.set_title(f"{what} at t = {float(time):g} s{layer}", fontsize=9)
     report = dict(field=what, time=float(time), cells=int(len(v)), min=float(v.min()),
                   max=float(v.max()))
     if cloud is not None:
@@ -137,17 +137,19 @@ def plot(a):
         col = None
         if os.path.exists(os.path.join(case, time, "lagrangian", cloud, a.cloud_field)):
             col = scalar(foam.cloud_field(case, time, cloud, a.cloud_field), "mag")
-        sc = ax2.scatter(pts[:, 0], pts[:, 1], s=0.3, c=col, cmap="inferno", lw=0,
-                         rasterized=True)
+        sc = ax2.scatter(pts[:, 0], pts[:, 1], s=0.3 if len(pts) < 50000 else 0.08, c=col,
+                         cmap="inferno", lw=0, rasterized=True)
         if col is not None:
             fig.colorbar(sc, ax=ax2, label=f"|{a.cloud_field}| of the parcels", shrink=0.85)
-        proj = "" if keep.all() else f", projected along {AXES[k]}"
-        ax2.set_title(f"cloud {clouds[0]}: {len(pts)} parcels{proj}", fontsize=10)
+        proj = "" if keep.all() else f"\nall parcels, projected along {AXES[k]}"
+        ax2.set_title(f"cloud {clouds[0]}: {len(pts)} parcels{proj}", fontsize=9)
         ax2.set_xlim(ax.get_xlim())
         ax2.set_ylim(ax.get_ylim())
         report["parcels"] = int(len(pts))
     for x in axs[0]:
         x.set_aspect("equal")
+        x.locator_params(nbins=5)
+        x.tick_params(labelsize=8)
         x.set_xlabel(f"{AXES[inplane[0]]} (m)")
         x.set_ylabel(f"{AXES[inplane[1]]} (m)")
     if a.title:
