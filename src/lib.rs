@@ -3,6 +3,7 @@
 
 pub mod dsmc;
 pub mod foam;
+pub mod math;
 pub mod mesh;
 pub mod rng;
 pub mod run;

@@ -5,8 +5,8 @@
 #[path = "common/dsmc.rs"]
 mod dsmc_common;
 use dsmc_common::cell_values;
-use rarefoam::dsmc::gas::erf;
 use rarefoam::dsmc::verify_axisym::*;
+use rarefoam::math::erf;
 use std::fs;
 use std::path::Path;
 use std::process::Command;

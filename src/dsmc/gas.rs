@@ -12,7 +12,7 @@ use super::models::{CellCollisionState, CellParticles, SpeciesTable, KB};
 use super::particles::{Particles, SortScratch, GONE};
 use super::props::{BoundaryData, DsmcProperties, WallModel};
 use crate::foam::mesh_io::Vec3;
-use crate::mesh::geometry::{cross, dot};
+use crate::mesh::geometry::{dot, tangents};
 use crate::mesh::track::{Outcome, TrackMesh};
 use crate::rng::{stream, Purpose, Rng};
 use crate::scene::{RunError, RunResult, StepContext};
@@ -932,43 +932,4 @@ pub fn cell_sizes(mesh: &TrackMesh) -> Vec<f64> {
             }
         })
         .collect()
-}
-
-/// Two unit tangents of the plane normal to the unit vector `n`.
-#[inline]
-pub fn tangents(n: &Vec3) -> (Vec3, Vec3) {
-    let a = if n.x.abs() < 0.6 {
-        Vec3::new(1.0, 0.0, 0.0)
-    } else if n.y.abs() < 0.6 {
-        Vec3::new(0.0, 1.0, 0.0)
-    } else {
-        Vec3::new(0.0, 0.0, 1.0)
-    };
-    let t1 = cross(n, &a);
-    let t1 = t1 / t1.norm();
-    let t2 = cross(n, &t1);
-    (t1, t2)
-}
-
-/// The error function (W. J. Cody's rational approximations as in Numerical Recipes `erfc`
-/// Chebyshev fit, fractional error < 1.2e-7 everywhere).
-pub fn erf(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let r = t
-        * (-z * z - 1.265_512_23
-            + t * (1.000_023_68
-                + t * (0.374_091_96
-                    + t * (0.096_784_18
-                        + t * (-0.186_288_06
-                            + t * (0.278_868_07
-                                + t * (-1.135_203_98
-                                    + t * (1.488_515_87
-                                        + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
-            .exp();
-    if x >= 0.0 {
-        1.0 - r
-    } else {
-        r - 1.0
-    }
 }

@@ -31,13 +31,13 @@
 //! Random numbers: face `f` draws from `stream(seed, step, GasInflow, f)`, so the inflow is the
 //! same for any number of threads and needs no state on restart beyond the remainders.
 
-// The double-precision error function (the gas engine's `gas::erf` is good to 1.2e-7 only).
 use super::models::{SpeciesTable, KB};
 use super::particles::Particles;
 use crate::foam::dict::{Dict, Value, ValueKind};
 use crate::foam::error::{FoamError, Loc, Result, SourceFile};
 use crate::foam::field_io::VolField;
 use crate::foam::mesh_io::Vec3;
+use crate::math::erf;
 use crate::mesh::axisym::revolution_area;
 use crate::mesh::boundary::PatchKind;
 use crate::mesh::geometry::{cross, dot};
@@ -45,7 +45,6 @@ use crate::mesh::locate::Tet;
 use crate::mesh::track::TrackMesh;
 use crate::rng::{stream, Purpose};
 use crate::scene::{RunError, RunResult, StepContext};
-use crate::solid::distribution::libm_erf as erf;
 use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
 use std::path::{Path, PathBuf};
@@ -907,7 +906,7 @@ fn radial_frame(mesh: &TrackMesh, fc: &Vec3, origin: &Vec3, axis: &Vec3) -> (f64
     let er = if r > 1e-300 {
         rv / r
     } else {
-        super::gas::tangents(axis).0
+        crate::mesh::geometry::tangents(axis).0
     };
     (r, er, cross(axis, &er))
 }

@@ -46,6 +46,25 @@ pub fn mag(v: &Vec3) -> f64 {
     (v.x * v.x + v.y * v.y + v.z * v.z).sqrt()
 }
 
+/// Two unit tangents of the plane normal to the unit vector `n`: (`t1`, `n x t1`).
+///
+/// Here rather than in `math.rs`: it is vector geometry on the mesh's `Vec3`, built from [`cross`],
+/// used for wall frames and inflow axes, not a special function of a real variable.
+#[inline]
+pub fn tangents(n: &Vec3) -> (Vec3, Vec3) {
+    let a = if n.x.abs() < 0.6 {
+        Vec3::new(1.0, 0.0, 0.0)
+    } else if n.y.abs() < 0.6 {
+        Vec3::new(0.0, 1.0, 0.0)
+    } else {
+        Vec3::new(0.0, 0.0, 1.0)
+    };
+    let t1 = cross(n, &a);
+    let t1 = t1 / t1.norm();
+    let t2 = cross(n, &t1);
+    (t1, t2)
+}
+
 #[inline]
 fn scale(s: f64, v: &Vec3) -> Vec3 {
     Vec3::new(s * v.x, s * v.y, s * v.z)

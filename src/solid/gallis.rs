@@ -9,8 +9,8 @@
 //! DSMC phase only has to hand over its per-cell arrays.
 #![allow(clippy::needless_range_loop)]
 
-use super::distribution::libm_erf as erf;
 use crate::foam::mesh_io::Vec3;
+use crate::math::erf;
 use std::f64::consts::PI;
 
 /// Boltzmann constant, J/K (CODATA 2018, exact).

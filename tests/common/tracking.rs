@@ -5,6 +5,8 @@
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use rarefoam::foam::mesh_io::{PolyMesh, Vec3};
+/// ln Gamma for the chi-square quantile (the library's).
+pub use rarefoam::math::ln_gamma;
 use rarefoam::mesh::boundary::PatchKind;
 use rarefoam::mesh::generate::hex_box;
 use rarefoam::mesh::track::{Outcome, Particles, TrackMesh};
@@ -377,28 +379,6 @@ pub fn gamma_q(a: f64, x: f64) -> f64 {
         }
         (-x + a * x.ln() - gln).exp() * h
     }
-}
-
-/// ln Γ(x) (Lanczos, g = 7, n = 9).
-pub fn ln_gamma(x: f64) -> f64 {
-    const G: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    let x = x - 1.0;
-    let mut a = G[0];
-    let t = x + 7.5;
-    for (i, g) in G.iter().enumerate().skip(1) {
-        a += g / (x + i as f64);
-    }
-    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
 }
 
 /// The chi-square value with `dof` degrees of freedom exceeded with probability `p`.

@@ -7,6 +7,7 @@
 
 use super::Vec3;
 use crate::dsmc::species::{Species, BOLTZMANN};
+use crate::math::ln_gamma;
 use crate::rng::Rng;
 use rand::Rng as _;
 
@@ -87,48 +88,4 @@ pub fn isotropic(rng: &mut Rng) -> Vec3 {
     let phi = std::f64::consts::TAU * rng.gen::<f64>();
     let (s, c) = phi.sin_cos();
     Vec3::new(cos_t, sin_t * c, sin_t * s)
-}
-
-/// ln Gamma(x) for x > 0 (Lanczos 1964 approximation, g = 7 with the 9 coefficients of P. Godfrey's
-/// table as commonly published; relative error below 1e-14 on [0.5, 10], checked in the tests).
-pub fn ln_gamma(x: f64) -> f64 {
-    const G: f64 = 7.0;
-    const C: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        // Reflection: Gamma(x) Gamma(1-x) = pi / sin(pi x).
-        let pi = std::f64::consts::PI;
-        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
-    }
-    let x = x - 1.0;
-    let mut a = C[0];
-    let t = x + G + 0.5;
-    for (i, c) in C.iter().enumerate().skip(1) {
-        a += c / (x + i as f64);
-    }
-    0.5 * (std::f64::consts::TAU).ln() + (x + 0.5) * t.ln() - t + a.ln()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ln_gamma_known_values() {
-        let pi = std::f64::consts::PI;
-        assert!((ln_gamma(1.0)).abs() < 1e-14);
-        assert!((ln_gamma(2.0)).abs() < 1e-14);
-        assert!((ln_gamma(0.5) - pi.sqrt().ln()).abs() < 1e-13);
-        assert!((ln_gamma(1.5) - (0.5 * pi.sqrt()).ln()).abs() < 1e-13);
-        assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-12);
-    }
 }
