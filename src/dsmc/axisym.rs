@@ -3,7 +3,7 @@
 //! The mesh side is in [`crate::mesh::axisym`]: with `constant/axisymmetricProperties` the
 //! [`TrackMesh`] is in the 2-D axisymmetric mode (x the axis, y the radius, one cell thick in z
 //! with empty front and back), `TrackMesh::track` follows the curved meridional path and rotates
-//! position and velocity back, `mesh.axi.cell_volumes` are the volumes of revolution `2 pi r_c A`
+//! position and velocity back, `mesh.density_volumes()` are the volumes of revolution `2 pi r_c A`
 //! and `mesh.radial_weight(c)` is the cell weight `1 + f r_c / r_max`.
 //!
 //! What the gas does with it (all in one place, [`AxiGas`], so that the move, the collisions, the
@@ -44,19 +44,15 @@ pub struct AxiGas {
     pub clones: Vec<Vec<(u32, u32)>>,
 }
 
-/// The volume each cell's densities divide by: the volume of revolution in the 2-D axisymmetric
-/// mode, the cell volume otherwise.
+/// The volume each cell's densities divide by: [`TrackMesh::density_volumes`].
 pub fn cell_volumes(mesh: &TrackMesh) -> &[f64] {
-    match &mesh.axi {
-        Some(a) => &a.cell_volumes,
-        None => &mesh.geom.cell_volumes,
-    }
+    mesh.density_volumes()
 }
 
 /// Sum over the cells of `density(c) V_c / w_c`: the simulators a fill of these densities makes
 /// per unit of `nEquivalentParticles` (memory checks).
 pub fn simulator_volume(mesh: &TrackMesh, density: impl Fn(usize) -> f64) -> f64 {
-    let v = cell_volumes(mesh);
+    let v = mesh.density_volumes();
     (0..mesh.n_cells())
         .map(|c| density(c) * v[c] / mesh.radial_weight(c))
         .sum()
@@ -68,7 +64,7 @@ impl AxiGas {
         let n_cells = mesh.n_cells();
         let n_int = mesh.mesh.n_internal_faces();
         let nb = mesh.mesh.n_faces() - n_int;
-        let vols = cell_volumes(mesh);
+        let vols = mesh.density_volumes();
         let weight: Vec<f64> = (0..n_cells).map(|c| mesh.radial_weight(c)).collect();
         // `fnum * 1.0 / v` is `fnum / v` exactly: 3-D runs keep their bits.
         let real_per_volume = (0..n_cells)

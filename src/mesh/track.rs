@@ -277,6 +277,16 @@ impl TrackMesh {
         Some(self.geom.cell_volumes.iter().map(|v| v * k).collect())
     }
 
+    /// The volume each cell's densities divide by: the volume of revolution (`2 pi r_c A`) in the
+    /// 2-D axisymmetric mode, the cell volume otherwise (a wedge mesh's densities are per unit
+    /// wedge volume).
+    pub fn density_volumes(&self) -> &[f64] {
+        match &self.axi {
+            Some(a) => &a.cell_volumes,
+            None => &self.geom.cell_volumes,
+        }
+    }
+
     /// The distance of each cell centre from the axis (the x axis) in the 2-D axisymmetric mode
     /// and on wedge meshes; `None` otherwise.
     pub fn cell_radii(&self) -> Option<Vec<f64>> {

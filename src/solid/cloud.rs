@@ -202,7 +202,7 @@ impl SolidCloud {
         let n_cells = mesh.n_cells();
         let n_inj = config.injections.len();
         // `v / 1.0` is `v`: 3-D runs keep their bits.
-        let vols = crate::dsmc::axisym::cell_volumes(&mesh);
+        let vols = mesh.density_volumes();
         let collide_volume = (0..n_cells)
             .map(|c| vols[c] / mesh.radial_weight(c))
             .collect();
@@ -325,7 +325,7 @@ impl SolidCloud {
                             }
                             // Axisymmetric mode: the volume of revolution, and parcels of
                             // nParticle w_c grains (`wc * 1.0`, `vol`: 3-D bits kept).
-                            let vol = crate::dsmc::axisym::cell_volumes(&mesh)[c];
+                            let vol = mesh.density_volumes()[c];
                             let wc = w * mesh.radial_weight(c);
                             let (lo, hi) = cell_bounds(&mesh, c);
                             let mut done = 0.0;
@@ -879,7 +879,7 @@ impl SolidCloud {
         let heat = self.config.heat_transfer == "freeMolecular";
         let loth = drag.transition == "Loth";
         let cs = &gas.cell_start;
-        let vols = crate::dsmc::axisym::cell_volumes(mesh);
+        let vols = mesh.density_volumes();
         let p = &mut self.parcels;
         type Sum = (Vec3, f64, u64);
         let (impulse, energy, low): Sum = p
@@ -963,7 +963,7 @@ impl SolidCloud {
         let n_cells = mesh.n_cells();
         let sp = &gas.species().species;
         let weight = gas.props.n_equivalent;
-        let vols = crate::dsmc::axisym::cell_volumes(mesh);
+        let vols = mesh.density_volumes();
         let cs = &gas.cell_start;
         self.kn_cell.clear();
         self.kn_cell.resize(n_cells, 0.0);
@@ -1074,7 +1074,7 @@ impl SolidCloud {
                 &gas.p.species[r.clone()],
                 &mass,
                 &zeta,
-                crate::dsmc::axisym::cell_volumes(&self.mesh)[c],
+                self.mesh.density_volumes()[c],
                 ctx.dt,
                 smax,
                 surf,
@@ -1160,7 +1160,7 @@ impl SolidCloud {
                 &gas.p.species[r.clone()],
                 &mass,
                 &zeta,
-                crate::dsmc::axisym::cell_volumes(&self.mesh)[c],
+                self.mesh.density_volumes()[c],
                 ctx.dt,
                 smax,
                 surf,

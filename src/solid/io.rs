@@ -78,7 +78,7 @@ pub fn cell_fields(cloud: &SolidCloud) -> (Vec<f64>, Vec<f64>, Vec<[f64; 3]>, Ve
         heat[c] += p.temperature[i] * m;
     }
     // Volumes of revolution in the axisymmetric mode.
-    let vol = crate::dsmc::axisym::cell_volumes(&cloud.mesh);
+    let vol = cloud.mesh.density_volumes();
     let mut u = vec![[0.0; 3]; n];
     let mut t = vec![0.0; n];
     for c in 0..n {

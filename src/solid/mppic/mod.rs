@@ -592,12 +592,7 @@ impl Mppic {
             // The volume-weighted mean cell volume fraction of the solid (a bed at close packing
             // gives alpha_packed (1 + 1/n), n the parcels per cell, from the counting noise).
             let (mut s1, mut s2) = (0.0, 0.0);
-            for (a, v) in self
-                .avg
-                .cell_alpha
-                .iter()
-                .zip(crate::dsmc::axisym::cell_volumes(mesh))
-            {
+            for (a, v) in self.avg.cell_alpha.iter().zip(mesh.density_volumes()) {
                 s1 += a * v;
                 s2 += a * a * v;
             }

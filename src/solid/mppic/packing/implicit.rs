@@ -132,7 +132,7 @@ impl Implicit {
         for f in 0..nif {
             delta[f] *= area_factor[f];
         }
-        let volume = crate::dsmc::axisym::cell_volumes(mesh).to_vec();
+        let volume = mesh.density_volumes().to_vec();
         let mut sums = vec![Matrix3::<f64>::zeros(); mesh.n_cells()];
         for f in 0..m.n_faces() {
             let s = g.face_areas[f];
