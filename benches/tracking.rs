@@ -20,7 +20,7 @@
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use rarefoam::foam::mesh_io::{PolyMesh, Vec3};
-use rarefoam::mesh::fast::FastPath;
+use rarefoam::mesh::track::fast::FastPath;
 use rarefoam::mesh::generate::hex_box;
 use rarefoam::mesh::track::{Outcome, Particles, TrackMesh};
 use rayon::prelude::*;

@@ -10,9 +10,9 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use rarefoam::foam::mesh_io::{PolyMesh, Vec3};
 use rarefoam::mesh::boundary::PatchKind;
-use rarefoam::mesh::fast::{CellKind, FastPath};
 use rarefoam::mesh::generate::hex_box;
 use rarefoam::mesh::locate::Tet;
+use rarefoam::mesh::track::fast::{CellKind, FastPath};
 use rarefoam::mesh::track::{Outcome, Particles, TrackMesh};
 use tracking_common::*;
 

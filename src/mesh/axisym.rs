@@ -52,8 +52,8 @@
 //! momentum and energy are conserved on average (clones are exact copies).
 
 use super::boundary::PatchKind;
-use super::fast::{CellKind, FastCells, FastPath};
 use super::geometry::{dot, mag};
+use super::track::fast::{CellKind, FastCells, FastPath};
 use super::track::TrackError;
 use crate::foam::mesh_io::{PolyMesh, Vec3};
 
@@ -65,7 +65,7 @@ pub struct Axisymmetric {
     /// Centroid radius of each cell.
     pub cell_radius: Vec<f64>,
     /// Side faces of cell `c`: `offsets[c]..offsets[c+1]` into `planes` (`n_x, n_y, w`, outward),
-    /// `next` (neighbour or [`super::fast::NO_CELL`]) and `face`.
+    /// `next` (neighbour or [`super::track::fast::NO_CELL`]) and `face`.
     pub offsets: Vec<u32>,
     pub planes: Vec<[f64; 3]>,
     pub next: Vec<u32>,
@@ -82,74 +82,10 @@ impl Axisymmetric {
         names: &[String],
         empty_directions: &[Vec3],
     ) -> Result<Axisymmetric, TrackError> {
+        check_mode(kinds, names, empty_directions)?;
+        check_one_cell_thick(mesh, cells, geom)?;
+        check_radii(mesh, cells)?;
         let err = |m: String| Err(TrackError::Axisymmetric(m));
-        if let Some(p) = kinds.iter().position(|k| *k == PatchKind::Wedge) {
-            return err(format!(
-                "patch '{}' is a wedge: wedge meshes are axisymmetric by their geometry (tracked \
-                 in 3-D); the 2-D axisymmetric mode is for meshes one cell thick in z with empty \
-                 front and back",
-                names[p]
-            ));
-        }
-        if empty_directions.len() != 1 || empty_directions[0].z.abs() < 1.0 - 1e-9 {
-            return err(format!(
-                "the 2-D axisymmetric mode needs a mesh in the x (axis) - y (radius) plane, one \
-                 cell thick in z with empty front and back patches; the mesh's empty directions \
-                 are {:?}",
-                empty_directions
-                    .iter()
-                    .map(|d| [d.x, d.y, d.z])
-                    .collect::<Vec<_>>()
-            ));
-        }
-        // One cell thick in z: every cell spans the mesh's whole z range (a mesh two cells thick
-        // has the same single empty direction but is not the 2-D mode).
-        let (mut z_lo, mut z_hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for p in &mesh.points {
-            z_lo = z_lo.min(p.z);
-            z_hi = z_hi.max(p.z);
-        }
-        let z_tol = 1e-9 * (z_hi - z_lo).abs().max(f64::MIN_POSITIVE);
-        for c in 0..cells.len() {
-            let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
-            for &f in cells.get(c) {
-                for &l in mesh.faces.get(f as usize) {
-                    let z = mesh.points[l as usize].z;
-                    a = a.min(z);
-                    b = b.max(z);
-                }
-            }
-            if (a - z_lo).abs() > z_tol || (b - z_hi).abs() > z_tol {
-                let cc = geom.cell_centres[c];
-                return err(format!(
-                    "the 2-D axisymmetric mode needs a mesh one cell thick in z (x the axis, y the \
-                     radius, empty front and back), but cell {c} (centre {} {} {}) spans z {a} to \
-                     {b} of the mesh's {z_lo} to {z_hi}",
-                    cc.x, cc.y, cc.z
-                ));
-            }
-        }
-        // Points at y >= 0 (round-off allowed: 1e-12 of the mesh extent).
-        let (mut lo, mut hi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
-        for p in &mesh.points {
-            lo = lo.inf(p);
-            hi = hi.sup(p);
-        }
-        let tol = 1e-12 * (hi - lo).max();
-        for c in 0..cells.len() {
-            for &f in cells.get(c) {
-                for &l in mesh.faces.get(f as usize) {
-                    let p = mesh.points[l as usize];
-                    if p.y < -tol {
-                        return err(format!(
-                            "point {l} ({} {} {}) of cell {c} has y < 0: in the axisymmetric \
-                             mode y is the radius (the axis is y = 0)",
-                            p.x, p.y, p.z
-                        ));
-                    }
-                }
-            }
-        }
         let planar = FastCells::new(mesh, cells, geom, FastPath::Planar);
         let mut me = Axisymmetric {
             offsets: vec![0],
@@ -217,6 +153,99 @@ impl Axisymmetric {
         }
         (tmin, best)
     }
+}
+
+/// The 2-D axisymmetric mode needs no wedge patch and exactly one empty direction, along z.
+fn check_mode(
+    kinds: &[PatchKind],
+    names: &[String],
+    empty_directions: &[Vec3],
+) -> Result<(), TrackError> {
+    let err = |m: String| Err(TrackError::Axisymmetric(m));
+    if let Some(p) = kinds.iter().position(|k| *k == PatchKind::Wedge) {
+        return err(format!(
+            "patch '{}' is a wedge: wedge meshes are axisymmetric by their geometry (tracked \
+             in 3-D); the 2-D axisymmetric mode is for meshes one cell thick in z with empty \
+             front and back",
+            names[p]
+        ));
+    }
+    if empty_directions.len() != 1 || empty_directions[0].z.abs() < 1.0 - 1e-9 {
+        return err(format!(
+            "the 2-D axisymmetric mode needs a mesh in the x (axis) - y (radius) plane, one \
+             cell thick in z with empty front and back patches; the mesh's empty directions \
+             are {:?}",
+            empty_directions
+                .iter()
+                .map(|d| [d.x, d.y, d.z])
+                .collect::<Vec<_>>()
+        ));
+    }
+    Ok(())
+}
+
+/// Every cell spans the mesh's whole z range.
+fn check_one_cell_thick(
+    mesh: &PolyMesh,
+    cells: &super::topology::CellFaces,
+    geom: &super::geometry::MeshGeometry,
+) -> Result<(), TrackError> {
+    let err = |m: String| Err(TrackError::Axisymmetric(m));
+    // One cell thick in z: every cell spans the mesh's whole z range (a mesh two cells thick
+    // has the same single empty direction but is not the 2-D mode).
+    let (mut z_lo, mut z_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for p in &mesh.points {
+        z_lo = z_lo.min(p.z);
+        z_hi = z_hi.max(p.z);
+    }
+    let z_tol = 1e-9 * (z_hi - z_lo).abs().max(f64::MIN_POSITIVE);
+    for c in 0..cells.len() {
+        let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &f in cells.get(c) {
+            for &l in mesh.faces.get(f as usize) {
+                let z = mesh.points[l as usize].z;
+                a = a.min(z);
+                b = b.max(z);
+            }
+        }
+        if (a - z_lo).abs() > z_tol || (b - z_hi).abs() > z_tol {
+            let cc = geom.cell_centres[c];
+            return err(format!(
+                "the 2-D axisymmetric mode needs a mesh one cell thick in z (x the axis, y the \
+                 radius, empty front and back), but cell {c} (centre {} {} {}) spans z {a} to \
+                 {b} of the mesh's {z_lo} to {z_hi}",
+                cc.x, cc.y, cc.z
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Every point of every cell at y >= 0 (the radius).
+fn check_radii(mesh: &PolyMesh, cells: &super::topology::CellFaces) -> Result<(), TrackError> {
+    let err = |m: String| Err(TrackError::Axisymmetric(m));
+    // Points at y >= 0 (round-off allowed: 1e-12 of the mesh extent).
+    let (mut lo, mut hi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
+    for p in &mesh.points {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let tol = 1e-12 * (hi - lo).max();
+    for c in 0..cells.len() {
+        for &f in cells.get(c) {
+            for &l in mesh.faces.get(f as usize) {
+                let p = mesh.points[l as usize];
+                if p.y < -tol {
+                    return err(format!(
+                        "point {l} ({} {} {}) of cell {c} has y < 0: in the axisymmetric \
+                         mode y is the radius (the axis is y = 0)",
+                        p.x, p.y, p.z
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The meridional position and rotated velocity after moving for `t` (SPARTA `axi_remap`).

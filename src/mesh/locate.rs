@@ -30,7 +30,7 @@ pub const LOCATE_TOL: f64 = 1e-8;
 /// A tet of the decomposition: cell, face of the cell, and the index `pt` of the face edge
 /// `(f[pt], f[(pt+1) % n])`.
 ///
-/// The tracker's fast paths (cells tracked by their face planes, see [`super::fast`]) only keep
+/// The tracker's fast paths (cells tracked by their face planes, see [`super::track::fast`]) only keep
 /// the cell: they set `face` to [`Tet::UNRESOLVED`] (and `pt` to 0), meaning "somewhere in `cell`";
 /// the tet path resolves such a state with the point-in-cell test when the particle next moves in a
 /// tet-tracked cell. Both states are valid tracking states for [`super::track::TrackMesh::track`].

@@ -4,7 +4,6 @@
 pub mod axisym;
 pub mod boundary;
 pub mod check;
-pub mod fast;
 pub mod generate;
 pub mod geometry;
 pub mod locate;

@@ -1,8 +1,8 @@
-//! Fast tracking data: per-cell face planes for convex cells with planar faces, and per-cell
-//! bounds for axis-aligned box cells.
+//! The tracking kind of every cell, and the per-cell data of the fast paths: face planes for
+//! convex cells with planar faces, bounds for axis-aligned box cells.
 //!
-//! Built once by [`FastCells::new`] (called from [`super::track::TrackMesh::new`]). Every cell gets
-//! one kind:
+//! Built once by [`FastCells::new`] (called from [`super::TrackMesh::new`]). Every cell gets one
+//! kind:
 //!
 //! * [`CellKind::AxisBox`]: six planar faces, each normal to a coordinate axis, one per side (the
 //!   cells of an axis-aligned blockMesh block, of SPARTA-style Cartesian boxes). Stored as the six
@@ -16,22 +16,23 @@
 //! * [`CellKind::Tet`]: everything else (warped faces, non-convex cells, degenerate faces, two faces
 //!   on one plane, as a split face or a polyhedron's boundary face cut in pieces, where the plane
 //!   test cannot tell which face the path crosses): tracked through the tet decomposition
-//!   ([`super::track`]).
+//!   ([`super`]).
 //!
 //! Planarity and convexity are decided with the tolerance `PLANE_TOL * L`, `L` the cell's length
 //! scale (largest extent of its bounding box): every point of a face lies within it of the face's
 //! plane, and every point of the cell lies on the inner side of every face plane within it. With
 //! `PLANE_TOL = 1e-10` this admits the round-off of meshes written with 12 or more significant
 //! digits (blockMesh's ascii output), and it is two orders below the point-in-cell tolerance
-//! ([`super::locate::LOCATE_TOL`]), so a particle tracked by the face planes is inside its cell by
+//! ([`crate::mesh::locate::LOCATE_TOL`]), so a particle tracked by the face planes is inside its cell by
 //! the independent tet test. A face's plane is computed once per face (unit area vector, and its
 //! dot product with the face centre) and negated exactly for the neighbour, so the two cells of a
 //! face agree on it bit for bit.
 
-use super::geometry::{dot, mag, MeshGeometry};
-use super::locate::cell_length;
-use super::topology::CellFaces;
+use super::lattice::Lattice;
 use crate::foam::mesh_io::{PolyMesh, Vec3};
+use crate::mesh::geometry::{dot, mag, MeshGeometry};
+use crate::mesh::locate::cell_length;
+use crate::mesh::topology::CellFaces;
 use rayon::prelude::*;
 
 /// Relative tolerance for planar faces and convex cells (see the module documentation).
@@ -110,152 +111,6 @@ pub struct FastCells {
     pub lattice: Option<Lattice>,
 }
 
-/// Bits per lattice index in [`Lattice::ijk`].
-const IJK_BITS: u32 = 21;
-
-/// A mesh whose cells are all axis-aligned boxes forming one complete structured lattice (one
-/// blockMesh block of hexahedra, SPARTA's Cartesian grid), graded or not: `n[a]` cells along
-/// axis `a`, the lattice lines `x_0 < x_1 < ... < x_n` per axis, cell `(i, j, k)` the box
-/// `[x_i, x_i+1] x [y_j, y_j+1] x [z_k, z_k+1]`, and every lattice-interior side an internal
-/// face to the lattice neighbour (no baffles). A straight path from a point of the lattice box
-/// to another stays in the (convex) lattice box, so its end cell follows from the end point's
-/// indices alone, and the faces it crosses number `|di| + |dj| + |dk|`: no walk, no division,
-/// no neighbour data ([`super::track::TrackMesh::track`] uses this for moves that end within
-/// one cell of the start along each axis and inside the lattice box; the others take the box
-/// walk).
-#[derive(Clone, Debug, Default)]
-pub struct Lattice {
-    /// Cells per axis.
-    pub n: [usize; 3],
-    /// Per axis, the lattice lines with a sentinel at each end: `[-inf, x_0, ..., x_n, +inf]`,
-    /// so that cell `i`'s bounds are `lines[a][i + 1]` and `lines[a][i + 2]`.
-    pub lines: [Vec<f64>; 3],
-    /// Per cell, its indices packed `i | j << 21 | k << 42`.
-    pub ijk: Vec<u64>,
-    /// Per lattice index `i + n0 (j + n1 k)`, the cell (empty when the cells are numbered that
-    /// way, as blockMesh numbers one block: then the cell is the index).
-    pub cell: Vec<u32>,
-}
-
-impl Lattice {
-    /// The indices of cell `c`.
-    #[inline(always)]
-    pub fn indices(&self, c: usize) -> [usize; 3] {
-        let p = self.ijk[c];
-        let m = (1u64 << IJK_BITS) - 1;
-        [
-            (p & m) as usize,
-            ((p >> IJK_BITS) & m) as usize,
-            (p >> (2 * IJK_BITS)) as usize,
-        ]
-    }
-
-    /// The lattice of the box cells `boxes` (cell `c` is `boxes[c]`), if they form one. The bounds
-    /// of the cells on one lattice line may differ by round-off (they are face centres): values
-    /// within `1e-9` of the axis's smallest cell width are one line, and the line is the smallest
-    /// of them; a particle inside the line bounds is then inside its cell's own bounds to that
-    /// round-off, far below the point-in-cell tolerance.
-    fn detect(boxes: &[BoxCell]) -> Option<Lattice> {
-        let n_cells = boxes.len();
-        if n_cells == 0 {
-            return None;
-        }
-        let mut n = [0usize; 3];
-        let mut tols = [0f64; 3];
-        let mut lines: [Vec<f64>; 3] = Default::default();
-        for a in 0..3 {
-            let min_w = boxes
-                .iter()
-                .map(|b| b.b[a + 3] - b.b[a])
-                .fold(f64::INFINITY, f64::min);
-            if !(min_w.is_finite() && min_w > 0.0) {
-                return None;
-            }
-            let tol = 1e-9 * min_w;
-            let mut v: Vec<f64> = boxes.iter().flat_map(|b| [b.b[a], b.b[a + 3]]).collect();
-            v.sort_unstable_by(f64::total_cmp);
-            let mut l = vec![f64::NEG_INFINITY];
-            for &x in &v {
-                if l.len() == 1 || x - l[l.len() - 1] > tol {
-                    l.push(x);
-                }
-            }
-            n[a] = l.len() - 2;
-            if n[a] == 0 || n[a] >= 1 << IJK_BITS {
-                return None;
-            }
-            l.push(f64::INFINITY);
-            lines[a] = l;
-            tols[a] = tol;
-        }
-        if n[0].checked_mul(n[1])?.checked_mul(n[2])? != n_cells {
-            return None;
-        }
-        // The line within the tolerance of `x` (1 ..= n + 1 in `l`, which has the sentinels).
-        let line = |x: f64, l: &[f64], tol: f64| -> Option<usize> {
-            let q = l.partition_point(|&y| y <= x + tol).checked_sub(1)?;
-            (q >= 1 && q < l.len() - 1 && (x - l[q]).abs() <= tol).then_some(q)
-        };
-        let mut ijk = vec![0u64; n_cells];
-        let mut cell = vec![NO_CELL; n_cells];
-        let mut affine = true;
-        for (c, b) in boxes.iter().enumerate() {
-            let mut id = [0usize; 3];
-            for a in 0..3 {
-                // Cell i spans lines i + 1 and i + 2 of `lines[a]`.
-                let lo = line(b.b[a], &lines[a], tols[a])?;
-                let hi = line(b.b[a + 3], &lines[a], tols[a])?;
-                if hi != lo + 1 {
-                    return None;
-                }
-                id[a] = lo - 1;
-            }
-            let li = id[0] + n[0] * (id[1] + n[1] * id[2]);
-            if cell[li] != NO_CELL {
-                return None;
-            }
-            cell[li] = c as u32;
-            affine &= li == c;
-            ijk[c] = id[0] as u64 | (id[1] as u64) << IJK_BITS | (id[2] as u64) << (2 * IJK_BITS);
-        }
-        // Every lattice-interior side leads to the lattice neighbour, every outer side to the
-        // boundary.
-        for (c, b) in boxes.iter().enumerate() {
-            let p = ijk[c];
-            let m = (1u64 << IJK_BITS) - 1;
-            let id = [
-                (p & m) as usize,
-                ((p >> IJK_BITS) & m) as usize,
-                (p >> (2 * IJK_BITS)) as usize,
-            ];
-            for a in 0..3 {
-                for (side, d) in [(a, -1isize), (a + 3, 1)] {
-                    let mut nb = id;
-                    let j = id[a] as isize + d;
-                    let expect = if j < 0 || j >= n[a] as isize {
-                        NO_CELL
-                    } else {
-                        nb[a] = j as usize;
-                        cell[nb[0] + n[0] * (nb[1] + n[1] * nb[2])]
-                    };
-                    if b.next[side] != expect {
-                        return None;
-                    }
-                }
-            }
-        }
-        if affine {
-            cell = Vec::new();
-        }
-        Some(Lattice {
-            n,
-            lines,
-            ijk,
-            cell,
-        })
-    }
-}
-
 enum Class {
     Tet,
     Planar,
@@ -263,6 +118,7 @@ enum Class {
 }
 
 impl FastCells {
+    /// Classify every cell (in parallel) and store the data of the fast ones.
     pub fn new(mesh: &PolyMesh, cells: &CellFaces, geom: &MeshGeometry, mode: FastPath) -> Self {
         let n_cells = cells.len();
         let mut me = FastCells {
@@ -278,88 +134,87 @@ impl FastCells {
             me.counts[0] = n_cells;
             return me;
         }
-        let face_planes: Vec<Option<Plane>> = (0..mesh.n_faces())
-            .into_par_iter()
-            .map(|f| {
-                let a = geom.face_areas[f];
-                let m = mag(&a);
-                if !(m.is_finite() && m > 0.0) {
-                    return None;
-                }
-                let n = a / m;
-                Some(Plane {
-                    n: [n.x, n.y, n.z],
-                    w: dot(&n, &geom.face_centres[f]),
-                })
-            })
-            .collect();
+        let face_planes = face_planes(geom, mesh.n_faces());
         let classes: Vec<Class> = (0..n_cells)
             .into_par_iter()
             .map(|c| classify(mesh, cells, geom, &face_planes, c, mode))
             .collect();
-        let n_int = mesh.n_internal_faces();
         for (c, class) in classes.into_iter().enumerate() {
             match class {
                 Class::Tet => me.counts[0] += 1,
-                Class::Planar => {
-                    let fs = cells.get(c);
-                    me.slots[c] = CellSlot {
-                        start: me.next.len() as u32,
-                        n: fs.len() as u16,
-                        kind: CellKind::Planar,
-                    };
-                    let n = fs.len();
-                    let base = me.soa.len();
-                    me.soa.resize(base + 4 * n, 0.0);
-                    for (k, &f) in fs.iter().enumerate() {
-                        let fi = f as usize;
-                        let p = face_planes[fi].expect("planar cells have non-degenerate faces");
-                        let own = mesh.owner[fi] as usize == c;
-                        let s = if own { 1.0 } else { -1.0 };
-                        me.soa[base + k] = s * p.n[0];
-                        me.soa[base + n + k] = s * p.n[1];
-                        me.soa[base + 2 * n + k] = s * p.n[2];
-                        me.soa[base + 3 * n + k] = s * p.w;
-                        me.next.push(if fi < n_int {
-                            if own {
-                                mesh.neighbour[fi]
-                            } else {
-                                mesh.owner[fi]
-                            }
-                        } else {
-                            NO_CELL
-                        });
-                        me.face.push(f);
-                    }
-                    me.counts[1] += 1;
-                }
-                Class::AxisBox(b, sides) => {
-                    me.slots[c] = CellSlot {
-                        start: me.boxes.len() as u32,
-                        n: 6,
-                        kind: CellKind::AxisBox,
-                    };
-                    let mut next = [NO_CELL; 6];
-                    for (k, &f) in sides.iter().enumerate() {
-                        let fi = f as usize;
-                        if fi < n_int {
-                            next[k] = if mesh.owner[fi] as usize == c {
-                                mesh.neighbour[fi]
-                            } else {
-                                mesh.owner[fi]
-                            };
-                        }
-                    }
-                    me.boxes.push(BoxCell { b, next });
-                    me.box_face.push(sides);
-                    me.counts[2] += 1;
-                }
+                Class::Planar => me.push_planar(mesh, cells, &face_planes, c),
+                Class::AxisBox(b, sides) => me.push_box(mesh, c, b, sides),
             }
         }
         if me.counts[2] == n_cells {
             me.lattice = Lattice::detect(&me.boxes);
         }
         me
+    }
+
+    /// Store the planar cell `c`: its face planes (outward), neighbours and faces.
+    fn push_planar(
+        &mut self,
+        mesh: &PolyMesh,
+        cells: &CellFaces,
+        face_planes: &[Option<Plane>],
+        c: usize,
+    ) {
+        let n_int = mesh.n_internal_faces();
+        let fs = cells.get(c);
+        self.slots[c] = CellSlot {
+            start: self.next.len() as u32,
+            n: fs.len() as u16,
+            kind: CellKind::Planar,
+        };
+        let n = fs.len();
+        let base = self.soa.len();
+        self.soa.resize(base + 4 * n, 0.0);
+        for (k, &f) in fs.iter().enumerate() {
+            let fi = f as usize;
+            let p = face_planes[fi].expect("planar cells have non-degenerate faces");
+            let own = mesh.owner[fi] as usize == c;
+            let s = if own { 1.0 } else { -1.0 };
+            self.soa[base + k] = s * p.n[0];
+            self.soa[base + n + k] = s * p.n[1];
+            self.soa[base + 2 * n + k] = s * p.n[2];
+            self.soa[base + 3 * n + k] = s * p.w;
+            self.next.push(if fi < n_int {
+                if own {
+                    mesh.neighbour[fi]
+                } else {
+                    mesh.owner[fi]
+                }
+            } else {
+                NO_CELL
+            });
+            self.face.push(f);
+        }
+        self.counts[1] += 1;
+    }
+
+    /// Store the box cell `c`: bounds `b` and the faces `sides` in the same order.
+    fn push_box(&mut self, mesh: &PolyMesh, c: usize, b: [f64; 6], sides: [u32; 6]) {
+        let n_int = mesh.n_internal_faces();
+        self.slots[c] = CellSlot {
+            start: self.boxes.len() as u32,
+            n: 6,
+            kind: CellKind::AxisBox,
+        };
+        let mut next = [NO_CELL; 6];
+        for (k, &f) in sides.iter().enumerate() {
+            let fi = f as usize;
+            if fi < n_int {
+                next[k] = if mesh.owner[fi] as usize == c {
+                    mesh.neighbour[fi]
+                } else {
+                    mesh.owner[fi]
+                };
+            }
+        }
+        self.boxes.push(BoxCell { b, next });
+        self.box_face.push(sides);
+        self.counts[2] += 1;
     }
 
     /// The outward unit normal of face `k` of the planar cell with slot `slot`.
@@ -394,6 +249,27 @@ impl FastCells {
     pub fn kind(&self, c: usize) -> CellKind {
         self.slots[c].kind
     }
+}
+
+/// Every face's plane (unit area vector, offset from the face centre) as seen from its owner;
+/// `None` for a degenerate face. Computed once per face, so that the two cells of a face agree on
+/// it bit for bit.
+fn face_planes(geom: &MeshGeometry, n_faces: usize) -> Vec<Option<Plane>> {
+    (0..n_faces)
+        .into_par_iter()
+        .map(|f| {
+            let a = geom.face_areas[f];
+            let m = mag(&a);
+            if !(m.is_finite() && m > 0.0) {
+                return None;
+            }
+            let n = a / m;
+            Some(Plane {
+                n: [n.x, n.y, n.z],
+                w: dot(&n, &geom.face_centres[f]),
+            })
+        })
+        .collect()
 }
 
 fn classify(
