@@ -20,8 +20,8 @@
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use rarefoam::foam::mesh_io::{PolyMesh, Vec3};
-use rarefoam::mesh::track::fast::FastPath;
 use rarefoam::mesh::generate::hex_box;
+use rarefoam::mesh::track::fast::FastPath;
 use rarefoam::mesh::track::{Outcome, Particles, TrackMesh};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -116,17 +116,10 @@ fn sort_by_cell(p: &mut Particles) {
     p.tet = order.iter().map(|&i| p.tet[i]).collect();
 }
 
-fn bench_mesh(
-    name: &str,
-    mut tm: TrackMesh,
-    n_candidates: usize,
-    steps: usize,
-    cfl: f64,
-    threads: &[usize],
-    paths: &[FastPath],
-) {
-    for k in tm.boundary.kinds.iter_mut() {
-        *k = rarefoam::mesh::boundary::PatchKind::Symmetry;
+fn bench_mesh(name: &str, mut tm: TrackMesh, n_candidates: usize, k: &Knobs) {
+    let (steps, cfl, threads, paths) = (k.steps, k.cfl, &k.threads, &k.paths);
+    for kind in tm.boundary.kinds.iter_mut() {
+        *kind = rarefoam::mesh::boundary::PatchKind::Symmetry;
     }
     let vol: f64 = tm.geom.cell_volumes.iter().sum();
     let h = (vol / tm.n_cells() as f64).cbrt();
@@ -146,10 +139,10 @@ fn bench_mesh(
         n_candidates,
         t.elapsed().as_secs_f64()
     );
-    for &path in paths {
+    for &path in paths.iter() {
         tm.set_fast_path(path);
         let mut reference: Option<Vec<Vec3>> = None;
-        for &th in threads {
+        for &th in threads.iter() {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(th)
                 .build()
@@ -198,180 +191,192 @@ fn bench_mesh(
     }
 }
 
-fn main() {
-    let side: usize = env("TRACKING_BENCH_CELLS", 100);
-    let n: usize = env("TRACKING_BENCH_N", 5_000_000);
-    let steps: usize = env("TRACKING_BENCH_STEPS", 4);
-    let cfl: f64 = env("TRACKING_BENCH_CFL", 0.5);
-    let dual: usize = env("TRACKING_BENCH_DUAL", 40);
-    let threads: Vec<usize> = env("TRACKING_BENCH_THREADS", "1,2".to_string())
-        .split(',')
-        .filter_map(|s| s.trim().parse().ok())
-        .collect();
-    let paths: Vec<FastPath> = env("TRACKING_BENCH_PATHS", "auto,planar,off".to_string())
-        .split(',')
-        .map(|s| match s.trim() {
-            "auto" => FastPath::Auto,
-            "planar" => FastPath::Planar,
-            "off" => FastPath::Off,
-            other => panic!("TRACKING_BENCH_PATHS: unknown path '{other}' (auto, planar, off)"),
-        })
-        .collect();
-    let meshes: String = env(
-        "TRACKING_BENCH_MESHES",
-        "box,rotated,sparta,dual".to_string(),
-    );
-    let meshes: Vec<&str> = meshes.split(',').map(|s| s.trim()).collect();
-    let sparta_n: usize = env("TRACKING_BENCH_SPARTA_N", 1_000_000);
+/// The benchmark's knobs (see the module documentation).
+struct Knobs {
+    side: usize,
+    n: usize,
+    steps: usize,
+    cfl: f64,
+    dual: usize,
+    threads: Vec<usize>,
+    paths: Vec<FastPath>,
+    meshes: Vec<String>,
+    sparta_n: usize,
+}
 
-    if meshes.contains(&"box") || meshes.contains(&"rotated") {
-        let t = Instant::now();
-        let mut mesh = hex_box([side; 3], Vec3::zeros(), Vec3::repeat(1.0));
-        for p in mesh.patches.iter_mut() {
-            p.patch_type = "symmetryPlane".into();
-        }
-        let tm = TrackMesh::new(mesh.clone()).unwrap();
-        println!(
-            "hex box {side}^3: {} cells, TrackMesh built in {:.2} s",
-            tm.n_cells(),
-            t.elapsed().as_secs_f64()
-        );
-        // Point location: 1e6 random points.
-        let mut rng = Pcg64::seed_from_u64(1);
-        let pts: Vec<Vec3> = (0..1_000_000)
-            .map(|_| Vec3::new(rng.gen(), rng.gen(), rng.gen()))
-            .collect();
-        for &th in &threads {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(th)
-                .build()
-                .unwrap();
-            let t = Instant::now();
-            let found = pool.install(|| pts.par_iter().filter(|x| tm.locate(x).is_ok()).count());
-            println!(
-                "locate 1e6 random points in {} cells, {th} thread(s): {:.2} s ({found} found)",
-                tm.n_cells(),
-                t.elapsed().as_secs_f64()
-            );
-            assert_eq!(found, pts.len());
-        }
-        if meshes.contains(&"box") {
-            bench_mesh(
-                &format!("hex box {side}^3"),
-                tm,
-                n,
-                steps,
-                cfl,
-                &threads,
-                &paths,
-            );
-        } else {
-            drop(tm);
-        }
-        if meshes.contains(&"rotated") {
-            // The same box rotated about (1, 2, 3) by 0.7 rad: every face planar, none
-            // axis-aligned (a general hex mesh for the face-plane path).
-            let r = nalgebra::Rotation3::from_axis_angle(
-                &nalgebra::Unit::new_normalize(Vec3::new(1.0, 2.0, 3.0)),
-                0.7,
-            );
-            for p in mesh.points.iter_mut() {
-                *p = r * *p;
-            }
-            let tm = TrackMesh::new(mesh).unwrap();
-            bench_mesh(
-                &format!("rotated hex box {side}^3"),
-                tm,
-                n,
-                steps,
-                cfl,
-                &threads,
-                &paths,
-            );
+impl Knobs {
+    fn from_env() -> Knobs {
+        Knobs {
+            side: env("TRACKING_BENCH_CELLS", 100),
+            n: env("TRACKING_BENCH_N", 5_000_000),
+            steps: env("TRACKING_BENCH_STEPS", 4),
+            cfl: env("TRACKING_BENCH_CFL", 0.5),
+            dual: env("TRACKING_BENCH_DUAL", 40),
+            threads: env("TRACKING_BENCH_THREADS", "1,2".to_string())
+                .split(',')
+                .filter_map(|s| s.trim().parse().ok())
+                .collect(),
+            paths: env("TRACKING_BENCH_PATHS", "auto,planar,off".to_string())
+                .split(',')
+                .map(|s| match s.trim() {
+                    "auto" => FastPath::Auto,
+                    "planar" => FastPath::Planar,
+                    "off" => FastPath::Off,
+                    other => {
+                        panic!("TRACKING_BENCH_PATHS: unknown path '{other}' (auto, planar, off)")
+                    }
+                })
+                .collect(),
+            meshes: env(
+                "TRACKING_BENCH_MESHES",
+                "box,rotated,sparta,dual".to_string(),
+            )
+            .split(',')
+            .map(|s| s.trim().to_string())
+            .collect(),
+            sparta_n: env("TRACKING_BENCH_SPARTA_N", 1_000_000),
         }
     }
-    if meshes.contains(&"sparta") {
+
+    fn wants(&self, mesh: &str) -> bool {
+        self.meshes.iter().any(|m| m == mesh)
+    }
+}
+
+fn main() {
+    let k = Knobs::from_env();
+    if k.wants("box") || k.wants("rotated") {
+        bench_boxes(&k);
+    }
+    if k.wants("sparta") {
         // SPARTA's free-molecular benchmark box: 40 x 50 x 50 cells, specular walls.
         let mut mesh = hex_box([40, 50, 50], Vec3::zeros(), Vec3::new(0.8, 1.0, 1.0));
         for p in mesh.patches.iter_mut() {
             p.patch_type = "symmetryPlane".into();
         }
         let tm = TrackMesh::new(mesh).unwrap();
-        bench_mesh(
-            "SPARTA free-molecular box 40x50x50",
-            tm,
-            sparta_n,
-            steps,
-            cfl,
-            &threads,
-            &paths,
-        );
+        bench_mesh("SPARTA free-molecular box 40x50x50", tm, k.sparta_n, &k);
     }
-
-    if dual > 0 && meshes.contains(&"dual") {
-        if !std::path::Path::new("/usr/bin/polyDualMesh").exists() {
+    if k.dual > 0 && k.wants("dual") {
+        let Some(mesh) = dual_mesh(k.dual) else {
             println!("polyDualMesh not installed: polyhedral benchmark skipped");
             return;
-        }
-        let dir = tempfile::tempdir().unwrap();
-        let case = dir.path();
-        std::fs::create_dir_all(case.join("system")).unwrap();
-        std::fs::write(
-            case.join("system/controlDict"),
-            "FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }\n\
-             application blockMesh; startFrom startTime; startTime 0; stopAt endTime; endTime 1;\n\
-             deltaT 1; writeControl timeStep; writeInterval 1; writeFormat binary;\n\
-             writePrecision 17; writeCompression off; timeFormat general; timePrecision 6;\n",
-        )
-        .unwrap();
-        std::fs::write(
-            case.join("system/fvSchemes"),
-            "FoamFile { version 2.0; format ascii; class dictionary; object fvSchemes; }\n\
-             ddtSchemes { default Euler; } gradSchemes { default Gauss linear; }\n\
-             divSchemes { default none; } laplacianSchemes { default Gauss linear corrected; }\n\
-             interpolationSchemes { default linear; } snGradSchemes { default corrected; }\n",
-        )
-        .unwrap();
-        std::fs::write(
-            case.join("system/fvSolution"),
-            "FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }\n",
-        )
-        .unwrap();
-        std::fs::write(
-            case.join("system/blockMeshDict"),
-            format!(
-                "FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}\n\
-                 convertToMeters 1;\n\
-                 vertices ( (0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 1) (1 0 1) (1 1 1) (0 1 1) );\n\
-                 blocks ( hex (0 1 2 3 4 5 6 7) ({dual} {dual} {dual}) simpleGrading (1 1 1) );\n\
-                 edges (); boundary ( walls {{ type wall; faces ( (0 4 7 3) (1 2 6 5) (0 1 5 4)\n\
-                 (3 7 6 2) (0 3 2 1) (4 5 6 7) ); }} ); mergePatchPairs ();\n"
-            ),
-        )
-        .unwrap();
-        for (tool, args) in [
-            ("blockMesh", vec![]),
-            ("polyDualMesh", vec!["80", "-overwrite"]),
-        ] {
-            let out = std::process::Command::new(format!("/usr/bin/{tool}"))
-                .args(&args)
-                .current_dir(case)
-                .env("WM_PROJECT_DIR", "/usr/share/openfoam")
-                .output()
-                .unwrap();
-            assert!(out.status.success(), "{tool} failed");
-        }
-        let mesh = PolyMesh::read(&case.join("constant/polyMesh")).unwrap();
+        };
         let tm = TrackMesh::new(mesh).unwrap();
-        let n_dual = (n / 5).max(1);
-        bench_mesh(
-            &format!("polyDualMesh of {dual}^3"),
-            tm,
-            n_dual,
-            steps,
-            cfl,
-            &threads,
-            &paths,
-        );
+        let n_dual = (k.n / 5).max(1);
+        bench_mesh(&format!("polyDualMesh of {}^3", k.dual), tm, n_dual, &k);
     }
+}
+
+/// The hex box (and point location in it) and the same box rotated.
+fn bench_boxes(k: &Knobs) {
+    let side = k.side;
+    let t = Instant::now();
+    let mut mesh = hex_box([side; 3], Vec3::zeros(), Vec3::repeat(1.0));
+    for p in mesh.patches.iter_mut() {
+        p.patch_type = "symmetryPlane".into();
+    }
+    let tm = TrackMesh::new(mesh.clone()).unwrap();
+    println!(
+        "hex box {side}^3: {} cells, TrackMesh built in {:.2} s",
+        tm.n_cells(),
+        t.elapsed().as_secs_f64()
+    );
+    bench_locate(&tm, &k.threads);
+    if k.wants("box") {
+        bench_mesh(&format!("hex box {side}^3"), tm, k.n, k);
+    } else {
+        drop(tm);
+    }
+    if k.wants("rotated") {
+        // The same box rotated about (1, 2, 3) by 0.7 rad: every face planar, none
+        // axis-aligned (a general hex mesh for the face-plane path).
+        let r = nalgebra::Rotation3::from_axis_angle(
+            &nalgebra::Unit::new_normalize(Vec3::new(1.0, 2.0, 3.0)),
+            0.7,
+        );
+        for p in mesh.points.iter_mut() {
+            *p = r * *p;
+        }
+        let tm = TrackMesh::new(mesh).unwrap();
+        bench_mesh(&format!("rotated hex box {side}^3"), tm, k.n, k);
+    }
+}
+
+/// Point location: 1e6 random points.
+fn bench_locate(tm: &TrackMesh, threads: &[usize]) {
+    let mut rng = Pcg64::seed_from_u64(1);
+    let pts: Vec<Vec3> = (0..1_000_000)
+        .map(|_| Vec3::new(rng.gen(), rng.gen(), rng.gen()))
+        .collect();
+    for &th in threads {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(th)
+            .build()
+            .unwrap();
+        let t = Instant::now();
+        let found = pool.install(|| pts.par_iter().filter(|x| tm.locate(x).is_ok()).count());
+        println!(
+            "locate 1e6 random points in {} cells, {th} thread(s): {:.2} s ({found} found)",
+            tm.n_cells(),
+            t.elapsed().as_secs_f64()
+        );
+        assert_eq!(found, pts.len());
+    }
+}
+
+/// Debian's polyDualMesh of a blockMesh box of `dual`^3 cells (`None` without OpenFOAM).
+fn dual_mesh(dual: usize) -> Option<PolyMesh> {
+    if !std::path::Path::new("/usr/bin/polyDualMesh").exists() {
+        return None;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path();
+    std::fs::create_dir_all(case.join("system")).unwrap();
+    std::fs::write(
+        case.join("system/controlDict"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }\n\
+         application blockMesh; startFrom startTime; startTime 0; stopAt endTime; endTime 1;\n\
+         deltaT 1; writeControl timeStep; writeInterval 1; writeFormat binary;\n\
+         writePrecision 17; writeCompression off; timeFormat general; timePrecision 6;\n",
+    )
+    .unwrap();
+    std::fs::write(
+        case.join("system/fvSchemes"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object fvSchemes; }\n\
+         ddtSchemes { default Euler; } gradSchemes { default Gauss linear; }\n\
+         divSchemes { default none; } laplacianSchemes { default Gauss linear corrected; }\n\
+         interpolationSchemes { default linear; } snGradSchemes { default corrected; }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        case.join("system/fvSolution"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        case.join("system/blockMeshDict"),
+        format!(
+            "FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}\n\
+             convertToMeters 1;\n\
+             vertices ( (0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 1) (1 0 1) (1 1 1) (0 1 1) );\n\
+             blocks ( hex (0 1 2 3 4 5 6 7) ({dual} {dual} {dual}) simpleGrading (1 1 1) );\n\
+             edges (); boundary ( walls {{ type wall; faces ( (0 4 7 3) (1 2 6 5) (0 1 5 4)\n\
+             (3 7 6 2) (0 3 2 1) (4 5 6 7) ); }} ); mergePatchPairs ();\n"
+        ),
+    )
+    .unwrap();
+    for (tool, args) in [
+        ("blockMesh", vec![]),
+        ("polyDualMesh", vec!["80", "-overwrite"]),
+    ] {
+        let out = std::process::Command::new(format!("/usr/bin/{tool}"))
+            .args(&args)
+            .current_dir(case)
+            .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{tool} failed");
+    }
+    Some(PolyMesh::read(&case.join("constant/polyMesh")).unwrap())
 }
