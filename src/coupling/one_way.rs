@@ -34,7 +34,7 @@ pub(super) fn push_parcels(c: &mut Coupling, gas: &Gas, cloud: &mut SolidCloud, 
     let heat = c.heat;
     let loth = c.transition == TransitionCorrection::Loth;
     let cs = &gas.cell_start;
-    let vols = crate::dsmc::axisym::cell_volumes(mesh);
+    let vols = mesh.density_volumes();
     let p = &mut cloud.parcels;
     type Sum = (Vec3, f64, u64);
     let (impulse, energy, low): Sum = p

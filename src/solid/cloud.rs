@@ -181,7 +181,7 @@ impl SolidCloud {
         let n_cells = mesh.n_cells();
         let n_inj = config.injections.len();
         // `v / 1.0` is `v`: 3-D runs keep their bits.
-        let vols = crate::dsmc::axisym::cell_volumes(&mesh);
+        let vols = mesh.density_volumes();
         let collide_volume = (0..n_cells)
             .map(|c| vols[c] / mesh.radial_weight(c))
             .collect();
@@ -302,7 +302,7 @@ impl SolidCloud {
                             }
                             // Axisymmetric mode: the volume of revolution, and parcels of
                             // nParticle w_c grains (`wc * 1.0`, `vol`: 3-D bits kept).
-                            let vol = crate::dsmc::axisym::cell_volumes(&mesh)[c];
+                            let vol = mesh.density_volumes()[c];
                             let wc = w * mesh.radial_weight(c);
                             let (lo, hi) = cell_bounds(&mesh, c);
                             let mut done = 0.0;

@@ -267,7 +267,7 @@ impl Opened {
 /// Real molecules per radial bin (`bins` equal bins of r over [0, radius], cells by their centroid
 /// radius) and the bins' volumes of revolution.
 pub fn radial_bins(g: &Gas, bins: usize, radius: f64) -> (Vec<f64>, Vec<f64>) {
-    let vols = crate::dsmc::axisym::cell_volumes(&g.mesh);
+    let vols = g.mesh.density_volumes();
     let r = g
         .mesh
         .cell_radii()
