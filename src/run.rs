@@ -146,7 +146,7 @@ fn run_in_pool(
         .filter_map(|s| signal_hook::flag::register(s, stop.clone()).ok())
         .collect();
     let mut summary = RunSummary::default();
-    let mut progress = Progress::new(opts.quiet);
+    let mut progress = Progress::new(opts.quiet, start_wall);
     let mut run = Run {
         case: &mut case,
         rt: &mut rt,
@@ -301,9 +301,15 @@ impl Run<'_> {
     }
 }
 
-/// The progress line: every 2 s of wall time, at write times and at the end.
+/// The progress report: every 2 s of wall time, at write times and at the end. It is framed by
+/// OpenFOAM's two lines, `Time = <t>` and `ExecutionTime = <cpu> s  ClockTime = <wall> s`, so
+/// that PyFoam, foamLog and other readers of OpenFOAM logs follow a run as they follow
+/// dsmcFoam's (which prints them every step; we print them with the report only, so that a run
+/// of 1e6 steps does not write 3e6 lines).
 struct Progress {
     quiet: bool,
+    /// Where the run started (OpenFOAM's `ClockTime` counts from the start of the application).
+    run_start: Instant,
     loop_start: Instant,
     last_print: Instant,
     recent: Duration,
@@ -311,9 +317,10 @@ struct Progress {
 }
 
 impl Progress {
-    fn new(quiet: bool) -> Progress {
+    fn new(quiet: bool, run_start: Instant) -> Progress {
         Progress {
             quiet,
+            run_start,
             loop_start: Instant::now(),
             last_print: Instant::now() - Duration::from_secs(10),
             recent: Duration::ZERO,
@@ -343,10 +350,10 @@ impl Progress {
             .iter()
             .map(|(n, c)| format!("{n} {c}"))
             .collect();
+        let _ = writeln!(log, "Time = {}", rt.name());
         let _ = writeln!(
             log,
-            "Time = {} step {}  particles: {}  {:.3e} s/step  {}  left {}{}",
-            rt.name(),
+            "  step {}  particles: {}  {:.3e} s/step  {}  left {}{}",
             rt.index(),
             counts.join(", "),
             per_step,
@@ -357,6 +364,13 @@ impl Progress {
             } else {
                 ""
             }
+        );
+        // OpenFOAM's form: CPU seconds of the process with two decimals, wall seconds whole.
+        let _ = writeln!(
+            log,
+            "ExecutionTime = {:.2} s  ClockTime = {} s",
+            crate::scene::timer::process_cpu_time().as_secs_f64(),
+            self.run_start.elapsed().as_secs_f64().round() as u64
         );
         self.last_print = Instant::now();
         self.recent = Duration::ZERO;

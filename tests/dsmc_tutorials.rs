@@ -121,6 +121,25 @@ fn counts(log: &str) -> Vec<usize> {
         .collect()
 }
 
+/// OpenFOAM's frame of each progress report: `Time = <t>` alone on its line, then `ExecutionTime =
+/// <cpu> s  ClockTime = <wall> s` (PyFoam's and foamLog's patterns); returns (t, cpu) per report.
+fn openfoam_frames(log: &str) -> Vec<(f64, f64)> {
+    let mut frames = Vec::new();
+    let mut time = None;
+    for l in log.lines() {
+        if let Some(t) = l.strip_prefix("Time = ") {
+            assert!(time.is_none(), "two Time lines without ExecutionTime: {log}");
+            time = Some(t.parse::<f64>().unwrap_or_else(|_| panic!("`{l}`")));
+        } else if let Some(r) = l.strip_prefix("ExecutionTime = ") {
+            let (cpu, clock) = r.split_once(" s  ClockTime = ").expect(l);
+            assert!(clock.ends_with(" s") && clock[..clock.len() - 2].parse::<u64>().is_ok());
+            frames.push((time.take().expect(l), cpu.parse().expect(l)));
+        }
+    }
+    assert!(time.is_none(), "a Time line without ExecutionTime: {log}");
+    frames
+}
+
 #[test]
 fn free_space_periodic() {
     let Some((_d, c, log)) = run_tutorial("freeSpacePeriodic", 5) else {
@@ -137,6 +156,12 @@ fn free_space_periodic() {
     let n = counts(&log);
     assert!(!n.is_empty());
     assert!(n.iter().all(|&k| k == n0), "{n:?} vs {n0}");
+    // One OpenFOAM frame per report, the last at the end time, CPU time not decreasing.
+    let frames = openfoam_frames(&log);
+    assert_eq!(frames.len(), n.len(), "{log}");
+    let end: f64 = latest(&c).file_name().unwrap().to_str().unwrap().parse().unwrap();
+    assert!((frames.last().unwrap().0 - end).abs() <= 1e-12 * end, "{log}");
+    assert!(frames.windows(2).all(|w| w[0].1 <= w[1].1), "{log}");
     // Collisions happen (LarsenBorgnakkeVariableHardSphere): the internal temperature is
     // written and finite.
     let t = latest(&c);

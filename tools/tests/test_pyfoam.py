@@ -4,9 +4,8 @@ on rarefoam's run log and, for comparison, on dsmcFoam's.
 PyFoam takes the time of each step from a line `Time = <t>` (its timeRegExp
 `^(Time =|Iteration:) ([^s]+)s?$`) and the run time from `ExecutionTime = <cpu> s  ClockTime =
 <wall> s` (`^ExecutionTime = (.+) s .ClockTime = (.+) s$`), as OpenFOAM's solvers print them.
-rarefoam's progress line `Time = 5e-07 step 1  particles: ...` carries more after the time, so
-PyFoam reads no time from it: test_our_log_has_the_openfoam_lines is expected to fail (strict)
-until the run log also prints OpenFOAM's two lines; then remove its xfail mark.
+rarefoam frames each progress report (every 2 s of wall time, at write times and at the end)
+with these two lines, so PyFoam follows a run at the times the log reports.
 """
 import re
 
@@ -42,7 +41,7 @@ def test_dsmcfoam_log(fsp_pair):
 
 def test_our_log_parses_as_it_is(flat_plate):
     """What PyFoam gets from rarefoam's log today: it reads the log without error, and finds as
-    many execution-time entries as the log has OpenFOAM `ExecutionTime` lines (none yet), each
+    many execution-time entries as the log has OpenFOAM `ExecutionTime` lines, each
     at a time the log printed as `Time = <t>`."""
     log = f"{flat_plate}/log.run"
     steps, execs = openfoam_lines(log)
@@ -52,8 +51,6 @@ def test_our_log_parses_as_it_is(flat_plate):
     assert "End:" in open(log).read()
 
 
-@pytest.mark.xfail(strict=True, reason="rarefoam's log does not print OpenFOAM's `Time = t` and "
-                   "`ExecutionTime = ... s  ClockTime = ... s` lines yet")
 def test_our_log_has_the_openfoam_lines(flat_plate):
     """PyFoam follows a rarefoam run as it follows dsmcFoam's: the end time (1e-4 s) and a run
     time per reported step."""
