@@ -2,7 +2,7 @@
 use rarefoam::verification::dsmc::rotational_relaxation::*;
 use rarefoam::verification::report::mean_se;
 
-/// zeta = 3, omega = 1, Z = 5. The independent-relaxation rate is -0.200 (physics.md); dsmcFoam's
+/// zeta = 3, omega = 1, Z = 5. The independent-relaxation rate is -0.200 (physics.md 8 row 2); dsmcFoam's
 /// serial procedure (the second molecule relaxes against what the first left) has the exact rate
 /// -0.190 for Maxwell molecules (docs/collisions.md). The mean slope of 6 replicas must lie within
 /// 4 standard errors of the replica mean of the serial rate, and so within ~5 % of -0.200.

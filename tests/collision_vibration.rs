@@ -3,8 +3,7 @@ use rarefoam::verification::dsmc::collision_box::*;
 use rarefoam::verification::dsmc::vibrational_equilibrium::*;
 
 /// From T_tr 3000 K, T_rot = T_vib = 300 K, the box must end at the T_eq of its energy
-/// (1390.2 K for theta = 2294, 5262, 5404 K; physics.md quotes 1395.5 K, which its own run
-/// (T_tr 1390.5 K) and the energy balance contradict), with T_rot = T_tr and every mode's level
+/// (1390.18 K for theta = 2294, 5262, 5404 K, physics.md 8 row 3), with T_rot = T_tr and every mode's level
 /// populations Boltzmann, (1 - x) x^i, x = exp(-theta/T_eq).
 ///
 /// Tolerances: 4 sigma. T_tr and T_rot: one snapshot has sigma T sqrt(2/(f N)) (f = 3 or zeta,

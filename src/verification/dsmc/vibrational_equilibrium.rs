@@ -196,7 +196,7 @@ pub fn vibrational_equilibrium(quick: bool) -> RunResult<Vec<CaseReport>> {
     notes.insert(
         0,
         format!(
-            "T_eq = {t_eq:.2} K solved from the box's energy (physics.md 8 row 3 quotes 1395.5 K; the energy balance with theta = 2294, 5262, 5404 K gives 1390.2 K)"
+            "T_eq = {t_eq:.2} K solved from the box's energy (the energy balance with theta = 2294, 5262, 5404 K, physics.md 8 row 3: 1390.18 K from the start state)"
         ),
     );
     Ok(vec![CaseReport {
