@@ -7,6 +7,7 @@ pub mod context;
 pub mod coupling;
 pub mod dsmc;
 pub mod foam;
+pub mod function_objects;
 pub mod math;
 pub mod mesh;
 pub mod rng;

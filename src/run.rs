@@ -14,6 +14,7 @@
 use crate::context::{RunError, RunResult, StepContext, WriteContext};
 use crate::foam::case::{write_time_dict, Case, RunTime, StopAt, TimeWriter};
 use crate::foam::error::FoamError;
+use crate::function_objects::FunctionObjects;
 use crate::scene::{GasStart, Scene};
 use std::io::Write;
 use std::path::Path;
@@ -139,7 +140,14 @@ fn run_in_pool(
              constant/kinematicCloudProperties (solid)",
         )));
     }
+    let (mut functions, fo_warnings) = FunctionObjects::build(&case, &rt, &scene)?;
     log_start(log, dir, &case, &rt, &scene);
+    for l in functions.report() {
+        let _ = writeln!(log, "  {l}");
+    }
+    for w in fo_warnings {
+        let _ = writeln!(log, "warning: {w}");
+    }
     let stop = Arc::new(AtomicBool::new(false));
     let sig_ids: Vec<_> = [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM]
         .into_iter()
@@ -152,6 +160,7 @@ fn run_in_pool(
         rt: &mut rt,
         scene: &mut scene,
         summary: &mut summary,
+        functions: &mut functions,
         log,
     };
     let result = run.time_loop(&stop, hook, &mut progress);
@@ -235,6 +244,7 @@ struct Run<'a> {
     rt: &'a mut RunTime,
     scene: &'a mut Scene,
     summary: &'a mut RunSummary,
+    functions: &'a mut FunctionObjects,
     log: &'a mut (dyn Write + Send),
 }
 
@@ -272,6 +282,7 @@ impl Run<'_> {
             for w in self.rt.take_warnings() {
                 let _ = writeln!(self.log, "warning: {w}");
             }
+            self.functions.after_step(self.scene, self.rt, ctx.dt)?;
             if self.rt.is_write_time() {
                 let name = write_now(self.case, self.rt, self.scene)?;
                 self.summary.written.push(name);

@@ -128,7 +128,10 @@ fn openfoam_frames(log: &str) -> Vec<(f64, f64)> {
     let mut time = None;
     for l in log.lines() {
         if let Some(t) = l.strip_prefix("Time = ") {
-            assert!(time.is_none(), "two Time lines without ExecutionTime: {log}");
+            assert!(
+                time.is_none(),
+                "two Time lines without ExecutionTime: {log}"
+            );
             time = Some(t.parse::<f64>().unwrap_or_else(|_| panic!("`{l}`")));
         } else if let Some(r) = l.strip_prefix("ExecutionTime = ") {
             let (cpu, clock) = r.split_once(" s  ClockTime = ").expect(l);
@@ -159,8 +162,17 @@ fn free_space_periodic() {
     // One OpenFOAM frame per report, the last at the end time, CPU time not decreasing.
     let frames = openfoam_frames(&log);
     assert_eq!(frames.len(), n.len(), "{log}");
-    let end: f64 = latest(&c).file_name().unwrap().to_str().unwrap().parse().unwrap();
-    assert!((frames.last().unwrap().0 - end).abs() <= 1e-12 * end, "{log}");
+    let end: f64 = latest(&c)
+        .file_name()
+        .unwrap()
+        .to_str()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (frames.last().unwrap().0 - end).abs() <= 1e-12 * end,
+        "{log}"
+    );
     assert!(frames.windows(2).all(|w| w[0].1 <= w[1].1), "{log}");
     // Collisions happen (LarsenBorgnakkeVariableHardSphere): the internal temperature is
     // written and finite.

@@ -7,6 +7,7 @@
 
 pub mod axisym;
 pub mod cloud;
+pub mod functions;
 pub mod key;
 
 pub use key::{Key, Kind, Rule, Section};
@@ -16,7 +17,10 @@ use crate::foam::error::Result;
 
 /// Every section of every case file the configuration reads, in the reference's order.
 pub fn sections() -> Vec<&'static Section> {
-    [axisym::SECTIONS].iter().flat_map(|s| s.iter()).collect()
+    [axisym::SECTIONS, functions::SECTIONS]
+        .iter()
+        .flat_map(|s| s.iter())
+        .collect()
 }
 
 /// The keyword reference, `docs/keywords.md` (`rarefoam keywords` prints it; a test fails when

@@ -20,6 +20,7 @@ use super::collide::CollideCounts;
 use super::config::{CloudConfig, FillAmount, InjectionKind, WallAction};
 use super::mppic::{Mppic, ParcelsView};
 use super::parcels::{Parcel, Parcels, Scratch};
+use super::wall_load::{Grains, Hit, WallLoads};
 use crate::context::{RunError, RunResult, StepContext, WriteContext};
 use crate::foam::case::{Case, RunTime};
 use crate::foam::mesh_io::Vec3;
@@ -63,6 +64,8 @@ pub struct SolidCloud {
     /// The next origId.
     pub next_id: i64,
     pub stats: Stats,
+    /// What the grains gave each patch in the last move (not part of the restart state).
+    pub wall_loads: WallLoads,
     /// Warnings for the log (points dropped, ...).
     pub warnings: Vec<String>,
     scratch: Scratch,
@@ -194,6 +197,7 @@ impl SolidCloud {
             injected: vec![false; n_inj],
             next_id: 0,
             stats: Stats::default(),
+            wall_loads: WallLoads::default(),
             warnings: Vec::new(),
             scratch: Scratch::default(),
             keep: Vec::new(),
@@ -598,7 +602,8 @@ impl SolidCloud {
         } else {
             (&mut p.velocity, &mut [])
         };
-        let res: Result<(u64, u64, u64), TrackError> = p
+        type Moved = (u64, u64, u64, Vec<Hit>);
+        let res: Result<Moved, TrackError> = p
             .position
             .par_iter_mut()
             .zip(vel.par_iter_mut())
@@ -609,7 +614,7 @@ impl SolidCloud {
             .with_min_len(1024)
             .map(|(i, ((((x, u), t), act), keep))| {
                 if !*act {
-                    return Ok((0, 0, 0));
+                    return Ok((0, 0, 0, Vec::new()));
                 }
                 let frac = fresh
                     .iter()
@@ -625,6 +630,17 @@ impl SolidCloud {
                 let mut f = frac;
                 let mut bounces = 0u64;
                 let (mut escaped, mut stuck) = (0u64, 0u64);
+                let mut hits = Vec::new();
+                // The parcel stands for its grains at the weight of the cell it starts from
+                // (a change of weight is settled after the move, by `reweigh`).
+                let start_cell = t.cell;
+                let hit = |patch: usize, before: Vec3, after: Vec3| Hit {
+                    parcel: i as u32,
+                    cell: start_cell,
+                    patch: patch as u32,
+                    before,
+                    after,
+                };
                 // A correction move bounces off walls like any move, but the velocity gains the
                 // correction as computed, not as reflected (MPPICParcel's tpCorrectTrack:
                 // U = U0 + UCorrect after the track); reflecting it too double-counts the wall.
@@ -650,10 +666,14 @@ impl SolidCloud {
                             let nw = a / a.norm();
                             let un = u.dot(&nw);
                             let ut = *u - nw * un;
+                            let before = *u;
                             if un > 0.0 {
                                 *u -= nw * ((1.0 + e) * un);
                             }
                             *u -= ut * mu;
+                            if !correction {
+                                hits.push(hit(patch, before, *u));
+                            }
                             f = left;
                             bounces += 1;
                             if bounces as usize > MAX_BOUNCES {
@@ -667,6 +687,9 @@ impl SolidCloud {
                             }
                         }
                         Some(WallAction::Stick) => {
+                            if !correction {
+                                hits.push(hit(patch, *u, Vec3::zeros()));
+                            }
                             *u = Vec3::zeros();
                             *act = false;
                             stuck = 1;
@@ -687,16 +710,33 @@ impl SolidCloud {
                 if correction && *act {
                     *u = orig;
                 }
-                Ok((escaped, stuck, bounces))
+                Ok((escaped, stuck, bounces, hits))
             })
-            .try_reduce(|| (0, 0, 0), |a, b| Ok((a.0 + b.0, a.1 + b.1, a.2 + b.2)));
-        let (escaped, stuck, bounces) = res?;
+            // In parcel order (rayon's reduce keeps it), so the loads are summed in the same
+            // order for any number of threads.
+            .try_reduce(
+                || (0, 0, 0, Vec::new()),
+                |mut a, mut b| {
+                    a.3.append(&mut b.3);
+                    Ok((a.0 + b.0, a.1 + b.1, a.2 + b.2, a.3))
+                },
+            );
+        let (escaped, stuck, bounces, hits) = res?;
         if correction {
             for ((v, c), k) in extra.iter_mut().zip(self.u_corr.iter()).zip(&self.keep) {
                 if *k {
                     *v += c;
                 }
             }
+        }
+        if !correction {
+            let p = &self.parcels;
+            let grains = Grains {
+                d: &p.d,
+                rho: &p.rho,
+                n_particle: &p.n_particle,
+            };
+            self.wall_loads = WallLoads::tally(&hits, &grains, mesh);
         }
         self.stats.escaped += escaped;
         self.stats.stuck += stuck;

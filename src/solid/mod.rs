@@ -19,5 +19,6 @@ pub mod io;
 pub mod mppic;
 pub mod parcels;
 pub mod region;
+pub mod wall_load;
 
 pub use cloud::{build, SolidCloud};
