@@ -371,3 +371,61 @@ fn headings_and_table_rows() {
     assert_eq!(s["1.1"], BTreeSet::from([2]));
     assert_eq!(s["2"], BTreeSet::from([3]));
 }
+
+/// The repository paths a document names (`src/...`, `tests/...`, `benches/...`, `tools/...`,
+/// `tutorials/...` ending in a file extension), with their line numbers; a path preceded by
+/// `repository's` names a file of another project.
+fn named_paths(text: &str) -> Vec<(usize, String)> {
+    static PATH: OnceLock<Regex> = OnceLock::new();
+    let r = re(
+        &PATH,
+        r"(repository's )?`?((?:src|tests|benches|tools|tutorials)/[A-Za-z0-9_./-]*\.(?:rs|py|md|sh|toml))",
+    );
+    let mut out = Vec::new();
+    for (i, l) in text.lines().enumerate() {
+        for c in r.captures_iter(l) {
+            if c.get(1).is_none() {
+                out.push((i + 1, c[2].to_string()));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_docs_name_only_files_that_exist() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    files_under(&root.join("docs"), &mut files);
+    files.push(root.join("README.md"));
+    let mut missing = Vec::new();
+    let mut count = 0;
+    for f in &files {
+        let Ok(text) = std::fs::read_to_string(f) else {
+            continue;
+        };
+        for (line, p) in named_paths(&text) {
+            count += 1;
+            if !root.join(&p).exists() {
+                missing.push(format!(
+                    "{}:{line}: {p}",
+                    f.strip_prefix(root).unwrap().display()
+                ));
+            }
+        }
+    }
+    assert!(count > 50, "only {count} paths found: the scan is broken");
+    assert!(
+        missing.is_empty(),
+        "the docs name files that do not exist:\n{}",
+        missing.join("\n")
+    );
+}
+
+#[test]
+fn a_missing_path_is_found() {
+    // The mutation of the check: a path that does not exist is reported, one of another
+    // repository is not.
+    let t = "see `src/no/such_file.rs` and the\nrepository's `src/particle/x.rs`";
+    assert_eq!(named_paths(t), vec![(1, "src/no/such_file.rs".to_string())]);
+}

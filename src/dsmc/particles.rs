@@ -225,7 +225,7 @@ const HUGE_PAGE: usize = 2 << 20;
 /// An empty vector of capacity `cap` whose memory the kernel is asked to back with transparent
 /// huge pages (`madvise(MADV_HUGEPAGE)`, before any page is touched), recorded in `advised`.
 /// The sort's gathers and the collision pass walk ~25 MB columns for 1M particles: with 4 KiB
-/// pages most of their accesses miss the TLB (docs/collisions.md, "Speed, session 4"). Only a
+/// pages most of their accesses miss the TLB (docs/collisions.md, "Implementation and speed"). Only a
 /// hint: the contents and the results are the same with or without it.
 fn fresh_huge<T>(cap: usize, advised: &mut Vec<usize>) -> Vec<T> {
     let v: Vec<T> = Vec::with_capacity(cap);
