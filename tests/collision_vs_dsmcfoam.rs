@@ -9,6 +9,7 @@
 mod fields;
 
 use fields::{copy_dir, openfoam_tool, run_tool, DSMC_TUTORIAL};
+use rarefoam::config::gas::collision::CollisionConfig;
 use rarefoam::dsmc::collision::CollisionModel;
 use rarefoam::dsmc::species::SpeciesTable;
 use rarefoam::foam::dict::Dict;
@@ -70,8 +71,8 @@ fn dsmcfoam_and_rarefoam_collision_rates_agree() {
 
     // Our model from the tutorial's own files.
     let props = Dict::read(&case.join("constant/dsmcProperties")).unwrap();
-    let table = SpeciesTable::from_dict(&props).unwrap();
-    let model = CollisionModel::from_dict(&props, &table).unwrap();
+    let table = SpeciesTable::read(&props).unwrap();
+    let model = CollisionModel::new(&CollisionConfig::read(&props, &table).unwrap(), &table);
     let init = Dict::read(&case.join("system/dsmcInitialiseDict")).unwrap();
     let dens = init.sub_dict("numberDensities").unwrap();
     let n: Vec<f64> = table

@@ -166,10 +166,10 @@ fn resolve(dir: &Path) -> Result<(InflowFaces, rarefoam::mesh::track::TrackMesh)
     assert!(ok, "{t}");
     let case = rarefoam::foam::case::Case::open(dir).unwrap();
     let mesh = rarefoam::scene::read_mesh(&case).unwrap();
-    let props = rarefoam::dsmc::props::DsmcProperties::read_case(dir)
+    let props = rarefoam::config::gas::DsmcProperties::read_case(dir)
         .map_err(|e| e.to_string())?
         .unwrap();
-    let b = rarefoam::dsmc::props::BoundaryData::read(&dir.join("0"), &mesh).unwrap();
+    let b = rarefoam::dsmc::boundary::BoundaryData::read(&dir.join("0"), &mesh).unwrap();
     let b = b.with_inflow(&props, &mesh).map_err(|e| e.to_string())?;
     Ok((b.inflow, mesh))
 }
@@ -594,7 +594,7 @@ fn axisymmetric_nozzle_faces_inject_through_their_surface_of_revolution() {
     let (n_eq, dt, steps) = (1e11, 1e-6, 2000u64);
     let ns = 1;
     let mut acc = vec![0.0; inf.faces.len() * ns];
-    let species = rarefoam::dsmc::props::DsmcProperties::read_case(&c)
+    let species = rarefoam::config::gas::DsmcProperties::read_case(&c)
         .unwrap()
         .unwrap()
         .species;
@@ -611,10 +611,16 @@ fn axisymmetric_nozzle_faces_inject_through_their_surface_of_revolution() {
             time: (step - 1) as f64 * dt,
             dt,
         };
-        inflow::inject(
-            &mesh, &species, n_eq, &mut inf, &mut acc, &ctx, &mut out, &mut frac,
-        )
-        .unwrap();
+        let gas = inflow::InflowGas {
+            mesh: &mesh,
+            species: &species,
+            n_equivalent: n_eq,
+        };
+        let mut entering = inflow::Entering {
+            particles: &mut out,
+            fraction: &mut frac,
+        };
+        inflow::inject(&gas, &mut inf, &mut acc, &ctx, &mut entering).unwrap();
         for i in 0..out.len() {
             let k = inf
                 .faces

@@ -3,10 +3,13 @@
 //! it; with `--fromFields`, re-seed the start time from its macroscopic fields
 //! ([`crate::dsmc::init::fill_cells`]).
 
+use crate::config::gas::averaging::Averaging;
+use crate::config::gas::initialise::InitialiseDict;
+use crate::config::gas::DsmcProperties;
 use crate::dsmc::axisym::simulator_volume;
-use crate::dsmc::gas::{Accumulators, Averaging, Gas};
-use crate::dsmc::init::{fill, fill_cells, CellState, InitialiseDict};
-use crate::dsmc::props::{BoundaryData, DsmcProperties};
+use crate::dsmc::boundary::BoundaryData;
+use crate::dsmc::gas::{Accumulators, Gas};
+use crate::dsmc::init::{fill, fill_cells, CellState};
 use crate::dsmc::{build_gas, check_memory, check_memory_for, io};
 use crate::foam::case::{write_time_dict, Case, RunTime, TimeWriter};
 use crate::foam::error::{FoamError, Result};

@@ -7,6 +7,7 @@
 
 pub mod axisym;
 pub mod cloud;
+pub mod gas;
 pub mod key;
 
 pub use key::{Key, Kind, Rule, Section};
@@ -16,7 +17,21 @@ use crate::foam::error::Result;
 
 /// Every section of every case file the configuration reads, in the reference's order.
 pub fn sections() -> Vec<&'static Section> {
-    [axisym::SECTIONS].iter().flat_map(|s| s.iter()).collect()
+    [
+        axisym::SECTIONS,
+        gas::SECTIONS,
+        gas::species::SECTIONS,
+        gas::collision::SECTIONS,
+        gas::wall::SECTIONS,
+        gas::free_stream::SECTIONS,
+        gas::nozzle::SECTIONS,
+        gas::initialise::SECTIONS,
+        gas::averaging::SECTIONS,
+        gas::boundary::SECTIONS,
+    ]
+    .iter()
+    .flat_map(|s| s.iter())
+    .collect()
 }
 
 /// The keyword reference, `docs/keywords.md` (`rarefoam keywords` prints it; a test fails when

@@ -8,12 +8,16 @@
 //! particles or cells, and sums that cross threads (wall fluxes, counters) are added in a fixed
 //! order, so the result is the same for any number of threads.
 
-use super::models::{CellCollisionState, CellParticles, SpeciesTable, KB};
+use super::boundary::BoundaryData;
+use super::models::{CellCollisionState, CellParticles, CollisionModel, Species, SpeciesTable, KB};
 use super::particles::{Particles, SortScratch, GONE};
-use super::props::{BoundaryData, DsmcProperties, WallModel};
+use crate::config::gas::averaging::Averaging;
+use crate::config::gas::wall::WallModel;
+use crate::config::gas::DsmcProperties;
 use crate::context::{RunError, RunResult, StepContext};
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::geometry::{cross, dot};
+use crate::mesh::locate::Tet;
 use crate::mesh::track::{Outcome, TrackMesh};
 use crate::rng::{stream, Purpose, Rng};
 use rand::Rng as _;
@@ -118,17 +122,12 @@ impl Accumulators {
     }
 }
 
-/// Averaging windows (fieldAverage's `periodicRestart`/`restartPeriod`, `restartTime`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Averaging {
-    pub restart_period: Option<f64>,
-    pub restart_time: Option<f64>,
-}
-
 /// The gas phase.
 pub struct Gas {
     pub mesh: Arc<TrackMesh>,
     pub props: DsmcProperties,
+    /// The binary collision model of `props`, built for its species.
+    pub collision: CollisionModel,
     pub bdata: BoundaryData,
     pub p: Particles,
     pub cell_start: Vec<u32>,
@@ -186,7 +185,9 @@ impl Gas {
         if !bdata.inflow.resolved {
             // Built without `BoundaryData::with_inflow`: resolve here, and report a failure at
             // the first inflow step (this constructor cannot fail).
-            match super::inflow::InflowFaces::resolve(&props, &mesh, &bdata.t, &bdata.u) {
+            let inflow =
+                super::inflow::InflowFaces::new(&props.inflow, ns, &mesh, &bdata.t, &bdata.u);
+            match inflow {
                 Ok(i) => bdata.inflow = i,
                 Err(e) => bdata.inflow.error = Some(e.to_string()),
             }
@@ -197,6 +198,7 @@ impl Gas {
         let axi = super::axisym::AxiGas::new(&mesh, props.n_equivalent);
         let mut g = Gas {
             axi,
+            collision: CollisionModel::new(&props.collision, &props.species),
             mesh,
             bdata,
             p,
@@ -267,15 +269,21 @@ impl Gas {
         self.inserted.clear();
         self.inserted_fraction.clear();
         self.first_inserted = self.p.len();
+        let gas = super::inflow::InflowGas {
+            mesh: &self.mesh,
+            species: &self.props.species,
+            n_equivalent: self.props.n_equivalent,
+        };
+        let mut out = super::inflow::Entering {
+            particles: &mut self.inserted,
+            fraction: &mut self.inserted_fraction,
+        };
         super::inflow::inject(
-            &self.mesh,
-            &self.props.species,
-            self.props.n_equivalent,
+            &gas,
             &mut self.bdata.inflow,
             &mut self.inflow_acc,
             ctx,
-            &mut self.inserted,
-            &mut self.inserted_fraction,
+            &mut out,
         )?;
         self.p.append(&self.inserted);
         Ok(())
@@ -290,31 +298,34 @@ impl Gas {
         }
         // Radial weighting: per chunk, the simulators to clone (`super::axisym`).
         self.axi.clear_clones(n_chunks);
-        let weighted = self.axi.weighted;
-        let cell_w = &self.axi.weight;
-        let bface_area = &self.axi.bface_area;
-        let clone_lists = &mut self.axi.clones[..n_chunks];
         let mesh = &*self.mesh;
-        let species = &self.props.species;
-        let wall = self.props.wall;
-        let bdata = &self.bdata;
-        let n_int = mesh.mesh.n_internal_faces();
-        let weight = self.props.n_equivalent / ctx.dt;
-        let stride = species.vib_stride;
-        let first_new = if !self.inflow_faces.is_empty() {
-            self.first_inserted.min(n)
-        } else {
-            n
+        let mover = Mover {
+            mesh,
+            species: &self.props.species,
+            wall: self.props.wall,
+            bdata: &self.bdata,
+            n_int: mesh.mesh.n_internal_faces(),
+            weight: self.props.n_equivalent / ctx.dt,
+            first_new: if !self.inflow_faces.is_empty() {
+                self.first_inserted.min(n)
+            } else {
+                n
+            },
+            new_fraction: &self.inserted_fraction,
+            weighted: self.axi.weighted,
+            cell_w: &self.axi.weight,
+            bface_area: &self.axi.bface_area,
+            ctx,
         };
-        let new_fraction = &self.inserted_fraction;
+        let clone_lists = &mut self.axi.clones[..n_chunks];
+        let stride = self.props.species.vib_stride;
         let p = &mut self.p;
         let vib_chunks: Vec<&mut [u16]> = if stride > 0 {
             p.vib.chunks_mut(CHUNK * stride).collect()
         } else {
             (0..n_chunks).map(|_| &mut [][..]).collect()
         };
-        let res: RunResult<()> = p
-            .position
+        p.position
             .par_chunks_mut(CHUNK)
             .zip(p.velocity.par_chunks_mut(CHUNK))
             .zip(p.tet.par_chunks_mut(CHUNK))
@@ -323,120 +334,19 @@ impl Gas {
             .zip(vib_chunks.into_par_iter())
             .zip(self.hits[..n_chunks].par_iter_mut().zip(clone_lists))
             .enumerate()
-            .try_for_each(|(k, ((((((xs, us), tets), sps), ers), vb), (hits, cl)))| {
-                hits.clear();
-                let mut rng = stream(ctx.seed, ctx.step, Purpose::GasWall, k as u64);
-                // Clone/delete draws: one per simulator that changed cell, in chunk order.
-                let mut rw = stream(ctx.seed, ctx.step, Purpose::RadialWeighting, k as u64);
-                for i in 0..xs.len() {
-                    let id = k * CHUNK + i;
-                    // The cell (and weight) the simulator had at the start of the step.
-                    let c_old = tets[i].cell as usize;
-                    let mut frac = if id >= first_new {
-                        new_fraction[id - first_new]
-                    } else {
-                        1.0
-                    };
-                    // Watchdog: a non-finite state would move without a trace (a NaN
-                    // component makes the exit test pick another face, and a diffuse wall then
-                    // overwrites the velocity) and corrupt the wall fluxes; stop here instead.
-                    if !(us[i].iter().all(|x| x.is_finite()) && ers[i].is_finite()) {
-                        return Err(non_finite_particle(ctx, id, tets[i].cell, us[i], ers[i]));
-                    }
-                    let mut n_hits = 0usize;
-                    loop {
-                        let (out, _) =
-                            mesh.track(&mut xs[i], &mut us[i], &mut tets[i], ctx.dt, frac, id)?;
-                        match out {
-                            Outcome::Done => break,
-                            Outcome::Left { .. } => {
-                                tets[i].cell = GONE;
-                                break;
-                            }
-                            Outcome::Wall { face, fraction, .. } => {
-                                n_hits += 1;
-                                if n_hits > MAX_WALL_HITS {
-                                    return Err(RunError::Watchdog {
-                                        phase: "gas",
-                                        time: ctx.time,
-                                        step: ctx.step,
-                                        message: format!(
-                                            "particle {id} hit walls {n_hits} times in one step \
-                                             near ({} {} {}) (face {face})",
-                                            xs[i].x, xs[i].y, xs[i].z
-                                        ),
-                                        cause: "a wall face that is not planar or a corner \
-                                                that traps the particle; check the mesh"
-                                            .into(),
-                                    });
-                                }
-                                frac = fraction;
-                                let f = face as usize;
-                                let b = f - n_int;
-                                let sp = &species.species[sps[i] as usize];
-                                let av = mesh.geom.face_areas[f];
-                                let fa = av.norm();
-                                let nw = av / fa;
-                                let v = &mut vb[i * stride..(i + 1) * stride];
-                                let pre_e = 0.5 * sp.mass * us[i].norm_squared()
-                                    + ers[i]
-                                    + sp.vibrational_energy(v);
-                                let pre_m = us[i] * sp.mass;
-                                let diffuse = match wall {
-                                    WallModel::MaxwellianThermal => true,
-                                    WallModel::Specular => false,
-                                    WallModel::Mixed { diffuse_fraction } => {
-                                        diffuse_fraction > rng.gen::<f64>()
-                                    }
-                                };
-                                if diffuse {
-                                    let tw = bdata.t[b];
-                                    let (t1, t2) = tangents(&nw);
-                                    let sig = (KB * tw / sp.mass).sqrt();
-                                    let g1: f64 = StandardNormal.sample(&mut rng);
-                                    let g2: f64 = StandardNormal.sample(&mut rng);
-                                    let un =
-                                        (-2.0 * (1.0 - rng.gen::<f64>()).max(1e-300).ln()).sqrt();
-                                    us[i] = (t1 * g1 + t2 * g2 - nw * un) * sig + bdata.u[b];
-                                    ers[i] = sp.sample_rotational_energy(tw, &mut rng);
-                                    sp.sample_vibrational_levels(tw, &mut rng, v);
-                                } else {
-                                    let un = dot(&us[i], &nw);
-                                    if un > 0.0 {
-                                        us[i] -= nw * (2.0 * un);
-                                    }
-                                }
-                                let post_e = 0.5 * sp.mass * us[i].norm_squared()
-                                    + ers[i]
-                                    + sp.vibrational_energy(v);
-                                let post_m = us[i] * sp.mass;
-                                // Fn w / (dt A): the simulator's weight over the face's area
-                                // (of revolution, in the axisymmetric mode).
-                                let w = weight * cell_w[c_old] / bface_area[b];
-                                hits.push(WallHit {
-                                    bface: b as u32,
-                                    dq: w * (pre_e - post_e),
-                                    dfd: (pre_m - post_m) * w,
-                                });
-                            }
-                        }
-                    }
-                    if weighted {
-                        let c_new = tets[i].cell;
-                        if c_new != GONE && c_new as usize != c_old {
-                            let ratio = cell_w[c_old] / cell_w[c_new as usize];
-                            match crate::mesh::axisym::copies(ratio, rw.gen()) {
-                                0 => tets[i].cell = GONE,
-                                1 => {}
-                                m => cl.push((i as u32, (m - 1) as u32)),
-                            }
-                        }
-                    }
-                }
-                Ok(())
-            });
-        res?;
-        if weighted {
+            .try_for_each(|(k, ((((((xs, us), tets), sps), ers), vib), (hits, cl)))| {
+                let cols = Chunk {
+                    xs,
+                    us,
+                    tets,
+                    sps,
+                    ers,
+                    vib,
+                    stride,
+                };
+                mover.move_chunk(k, cols, hits, cl)
+            })?;
+        if self.axi.weighted {
             super::axisym::append_clones(
                 &mut self.p,
                 &self.axi.clones[..n_chunks],
@@ -444,13 +354,18 @@ impl Gas {
                 &self.mesh,
             );
         }
+        self.add_wall_hits(n_chunks);
+        Ok(())
+    }
+
+    /// The wall fluxes of this step: the hits the move recorded, added in chunk order.
+    fn add_wall_hits(&mut self, n_chunks: usize) {
         self.wall_q.fill(0.0);
         self.wall_fd.fill(Vec3::zeros());
         for h in self.hits[..n_chunks].iter().flatten() {
             self.wall_q[h.bface as usize] += h.dq;
             self.wall_fd[h.bface as usize] += h.dfd;
         }
-        Ok(())
     }
 
     /// Sort the simulators by cell (each cell's particles become one contiguous slice,
@@ -475,205 +390,66 @@ impl Gas {
     /// [`Gas::sample`]'s pass would) and returns `Some(the lowest cell whose sums are not
     /// finite)`; `None` when there are no collisions (nothing sampled).
     fn collide_cells(&mut self, ctx: &StepContext) -> RunResult<Option<Option<usize>>> {
-        if self.props.collision.is_none() {
+        if self.collision.is_none() {
             self.last_collisions = 0;
             return Ok(None);
         }
         let ns = self.props.species.species.len();
         let n_cells = self.mesh.n_cells();
         let cs = &self.cell_start;
-        // Blocks of whole cells with about 8192 particles each, found by bisecting
-        // `cell_start` (no pass over the cells: the blocks only group work; every cell's result
-        // is its own, so they do not change the results).
-        let mut bounds: Vec<usize> = vec![0];
-        let n_part = cs[n_cells] as usize;
-        let mut next = 8192usize;
-        while next < n_part {
-            // The first cell that starts at or after particle `next`.
-            let c = cs[..n_cells].partition_point(|&s| (s as usize) < next);
-            let last = *bounds.last().unwrap_or(&0);
-            let c = c.max(last + 1);
-            if c >= n_cells {
-                break;
-            }
-            bounds.push(c);
-            next = cs[c] as usize + 8192;
-        }
-        if *bounds.last().unwrap_or(&0) != n_cells {
-            bounds.push(n_cells);
-        }
+        let bounds = cell_blocks(cs, n_cells);
         let stride = self.p.vib_stride;
-        struct Block<'a> {
-            c0: usize,
-            pos: &'a [Vec3],
-            vel: &'a mut [Vec3],
-            er: &'a mut [f64],
-            vib: &'a mut [u16],
-            sp: &'a [u16],
-            st: &'a mut [CellCollisionState],
-            ncoll: &'a mut u64,
-            inst: &'a mut [CellSum],
-            acc: &'a mut [CellSum],
-            acc_sp: &'a mut [f64],
-        }
         let nb = bounds.len() - 1;
         self.step_collisions.clear();
         self.step_collisions.resize(nb, 0);
-        let mut blocks: Vec<Block> = Vec::with_capacity(nb);
-        {
-            let mut pos: &[Vec3] = &self.p.position;
-            let mut vel: &mut [Vec3] = &mut self.p.velocity;
-            let mut er: &mut [f64] = &mut self.p.erot;
-            let mut vib: &mut [u16] = &mut self.p.vib;
-            let mut sp: &[u16] = &self.p.species;
-            let mut st: &mut [CellCollisionState] = &mut self.coll;
-            let mut nc: &mut [u64] = &mut self.step_collisions;
-            let mut inst: &mut [CellSum] = &mut self.inst;
-            let mut acc: &mut [CellSum] = &mut self.acc.cells;
-            let mut acc_sp: &mut [f64] = &mut self.acc.species;
-            for w in bounds.windows(2) {
-                let (c0, c1) = (w[0], w[1]);
-                let np = (cs[c1] - cs[c0]) as usize;
-                let (a, r) = pos.split_at(np);
-                pos = r;
-                let (b, r) = std::mem::take(&mut vel).split_at_mut(np);
-                vel = r;
-                let (e, r) = std::mem::take(&mut er).split_at_mut(np);
-                er = r;
-                let (v, r) = std::mem::take(&mut vib).split_at_mut(np * stride);
-                vib = r;
-                let (s, r) = sp.split_at(np);
-                sp = r;
-                let (t, r) = std::mem::take(&mut st).split_at_mut(c1 - c0);
-                st = r;
-                let (n1, r) = std::mem::take(&mut nc).split_at_mut(1);
-                nc = r;
-                let (i1, r) = std::mem::take(&mut inst).split_at_mut(c1 - c0);
-                inst = r;
-                let (a1, r) = std::mem::take(&mut acc).split_at_mut(c1 - c0);
-                acc = r;
-                let (s1, r) = std::mem::take(&mut acc_sp).split_at_mut((c1 - c0) * ns);
-                acc_sp = r;
-                blocks.push(Block {
-                    c0,
-                    pos: a,
-                    vel: b,
-                    er: e,
-                    vib: v,
-                    sp: s,
-                    st: t,
-                    ncoll: &mut n1[0],
-                    inst: i1,
-                    acc: a1,
-                    acc_sp: s1,
-                });
-            }
-        }
-        let model = &self.props.collision;
-        let species = &self.props.species;
-        // Fn w_c / V_c: the cell's real molecules per simulator over its volume (of
-        // revolution, in the axisymmetric mode; `super::axisym`).
-        let real_per_volume = &self.axi.real_per_volume;
-        let centres = &self.mesh.geom.cell_centres;
+        let mut rest = Rest {
+            pos: &self.p.position,
+            vel: &mut self.p.velocity,
+            er: &mut self.p.erot,
+            vib: &mut self.p.vib,
+            sp: &self.p.species,
+            st: &mut self.coll,
+            nc: &mut self.step_collisions,
+            inst: &mut self.inst,
+            acc: &mut self.acc.cells,
+            acc_sp: &mut self.acc.species,
+        };
+        let blocks: Vec<Block> = bounds
+            .windows(2)
+            .map(|w| rest.take(w[0], w[1], (cs[w[1]] - cs[w[0]]) as usize, ns, stride))
+            .collect();
+        let collider = Collider {
+            model: &self.collision,
+            species: &self.props.species,
+            // Fn w_c / V_c: the cell's real molecules per simulator over its volume (of
+            // revolution, in the axisymmetric mode; `super::axisym`).
+            real_per_volume: &self.axi.real_per_volume,
+            centres: &self.mesh.geom.cell_centres,
+            cs,
+            ctx,
+            stride,
+            ns,
+        };
         // The first cell (lowest index, whatever the threads) whose pair count explodes.
         // And the first cell whose sums are not finite.
         let (exploded, bad) = blocks
             .into_par_iter()
-            .map(|b| {
-                let mut worst: Option<(usize, u64, usize)> = None;
-                let mut bad: Option<usize> = None;
-                let base = cs[b.c0] as usize;
-                let mut total = 0u64;
-                for (j, state) in b.st.iter_mut().enumerate() {
-                    let c = b.c0 + j;
-                    let lo = cs[c] as usize - base;
-                    let hi = cs[c + 1] as usize - base;
-                    // The next particles' velocities and positions (the next cells' candidates
-                    // and octant pass), whose memory latency this cell's work hides.
-                    let ahead = hi..(hi + 16).min(b.vel.len());
-                    prefetch_lines(&b.vel[ahead.clone()]);
-                    prefetch_lines(&b.pos[ahead]);
-                    if hi - lo >= 2 {
-                        let mut rng: Option<Rng> = None;
-                        let cell = CellParticles {
-                            position: &b.pos[lo..hi],
-                            velocity: &mut b.vel[lo..hi],
-                            erot: &mut b.er[lo..hi],
-                            vib: &mut b.vib[lo * stride..hi * stride],
-                            vib_stride: stride,
-                            species: &b.sp[lo..hi],
-                            cell_centre: centres[c],
-                        };
-                        let k = model.collide_cell_with(
-                            species,
-                            cell,
-                            real_per_volume[c],
-                            ctx.dt,
-                            state,
-                            || {
-                                rng.insert(stream(
-                                    ctx.seed,
-                                    ctx.step,
-                                    Purpose::GasCollide,
-                                    c as u64,
-                                ))
-                            },
-                        );
-                        let n = hi - lo;
-                        if worst.is_none()
-                            && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64
-                        {
-                            worst = Some((c, k, n));
-                        }
-                        total += k;
-                    }
-                    // Sample the cell as it is after its collisions.
-                    let sum = sum_particles(
-                        species,
-                        &b.sp[lo..hi],
-                        &b.vel[lo..hi],
-                        &b.er[lo..hi],
-                        &b.vib[lo * stride..hi * stride],
-                        stride,
-                    );
-                    b.inst[j] = sum;
-                    b.acc[j].add(&sum);
-                    if ns > 0 {
-                        let out = &mut b.acc_sp[j * ns..(j + 1) * ns];
-                        for &s in &b.sp[lo..hi] {
-                            out[s as usize] += 1.0;
-                        }
-                    }
-                    if bad.is_none() && !sum_is_finite(&sum) {
-                        bad = Some(c);
-                    }
-                }
-                *b.ncoll = total;
-                (worst, bad)
-            })
+            .map(|b| collider.block(b))
             .reduce(|| (None, None), |a, b| (a.0.or(b.0), a.1.or(b.1)));
         self.last_collisions = self.step_collisions.iter().sum();
         self.total_collisions += self.last_collisions;
         if let Some((c, k, n)) = exploded {
-            return Err(RunError::Watchdog {
-                phase: "gas",
-                time: ctx.time + ctx.dt,
-                step: ctx.step,
-                message: format!(
-                    "cell {c}: {k} collisions among its {n} particles in one step ({:.0} per \
-                     particle; the limit is {MAX_COLLISIONS_PER_PARTICLE}), dsmcSigmaTcRMax {:e} m^3/s",
-                    2.0 * k as f64 / n as f64,
-                    self.coll[c].sigma_tc_r_max
-                ),
-                cause: "deltaT is far longer than the mean collision time (run `rarefoam check`: \
-                        it estimates both), or the gas is far denser than intended \
-                        (numberDensities, nEquivalentParticles)"
-                    .into(),
-            });
+            return Err(too_many_collisions(
+                ctx,
+                c,
+                k,
+                n,
+                self.coll[c].sigma_tc_r_max,
+            ));
         }
-        Ok(Some(bad))
         // Per-cell collision counts for the collision-time quality field are not kept per
         // cell by the models; the mean collision time is estimated from the rate instead.
+        Ok(Some(bad))
     }
 
     /// The per-cell sums of the particles as they are now (`inst`), without averaging them.
@@ -803,6 +579,401 @@ impl Gas {
     /// The species table.
     pub fn species(&self) -> &SpeciesTable {
         &self.props.species
+    }
+}
+
+/// What the move of every chunk reads: the mesh, the species, the wall model and the walls'
+/// state, the weights, and the entry fractions of the particles inserted this step.
+struct Mover<'a> {
+    mesh: &'a TrackMesh,
+    species: &'a SpeciesTable,
+    wall: WallModel,
+    bdata: &'a BoundaryData,
+    n_int: usize,
+    /// nEquivalentParticles / dt.
+    weight: f64,
+    /// The first particle inserted this step, and the fraction of the step each inserted one
+    /// moves.
+    first_new: usize,
+    new_fraction: &'a [f64],
+    /// Radial weighting: the cells' weights and the boundary faces' areas (of revolution).
+    weighted: bool,
+    cell_w: &'a [f64],
+    bface_area: &'a [f64],
+    ctx: &'a StepContext,
+}
+
+/// The columns of one chunk of particles.
+struct Chunk<'c> {
+    xs: &'c mut [Vec3],
+    us: &'c mut [Vec3],
+    tets: &'c mut [Tet],
+    sps: &'c [u16],
+    ers: &'c mut [f64],
+    vib: &'c mut [u16],
+    stride: usize,
+}
+
+/// The state of a molecule that a wall changes.
+struct AtWall<'p> {
+    sp: &'p Species,
+    u: &'p mut Vec3,
+    erot: &'p mut f64,
+    vib: &'p mut [u16],
+}
+
+impl Mover<'_> {
+    /// Move chunk `k` (its wall hits into `hits`, the simulators to clone into `clones`).
+    #[inline]
+    fn move_chunk(
+        &self,
+        k: usize,
+        mut c: Chunk,
+        hits: &mut Vec<WallHit>,
+        clones: &mut Vec<(u32, u32)>,
+    ) -> RunResult<()> {
+        let ctx = self.ctx;
+        hits.clear();
+        let mut rng = stream(ctx.seed, ctx.step, Purpose::GasWall, k as u64);
+        // Clone/delete draws: one per simulator that changed cell, in chunk order.
+        let mut rw = stream(ctx.seed, ctx.step, Purpose::RadialWeighting, k as u64);
+        for i in 0..c.xs.len() {
+            let c_old = self.move_one(k * CHUNK + i, &mut c, i, hits, &mut rng)?;
+            if self.weighted {
+                let c_new = c.tets[i].cell;
+                if c_new != GONE && c_new as usize != c_old {
+                    let ratio = self.cell_w[c_old] / self.cell_w[c_new as usize];
+                    match crate::mesh::axisym::copies(ratio, rw.gen()) {
+                        0 => c.tets[i].cell = GONE,
+                        1 => {}
+                        m => clones.push((i as u32, (m - 1) as u32)),
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Move particle `i` of the chunk (`id` in the gas) for its step; returns the cell it had
+    /// at the start of the step.
+    #[inline]
+    fn move_one(
+        &self,
+        id: usize,
+        c: &mut Chunk,
+        i: usize,
+        hits: &mut Vec<WallHit>,
+        rng: &mut Rng,
+    ) -> RunResult<usize> {
+        let ctx = self.ctx;
+        // The cell (and weight) the simulator had at the start of the step.
+        let c_old = c.tets[i].cell as usize;
+        let mut frac = if id >= self.first_new {
+            self.new_fraction[id - self.first_new]
+        } else {
+            1.0
+        };
+        // Watchdog: a non-finite state would move without a trace (a NaN component makes the
+        // exit test pick another face, and a diffuse wall then overwrites the velocity) and
+        // corrupt the wall fluxes; stop here instead.
+        if !(c.us[i].iter().all(|x| x.is_finite()) && c.ers[i].is_finite()) {
+            return Err(non_finite_particle(
+                ctx,
+                id,
+                c.tets[i].cell,
+                c.us[i],
+                c.ers[i],
+            ));
+        }
+        let mut n_hits = 0usize;
+        loop {
+            let (out, _) =
+                self.mesh
+                    .track(&mut c.xs[i], &mut c.us[i], &mut c.tets[i], ctx.dt, frac, id)?;
+            match out {
+                Outcome::Done => break,
+                Outcome::Left { .. } => {
+                    c.tets[i].cell = GONE;
+                    break;
+                }
+                Outcome::Wall { face, fraction, .. } => {
+                    n_hits += 1;
+                    if n_hits > MAX_WALL_HITS {
+                        return Err(trapped_particle(ctx, id, n_hits, c.xs[i], face));
+                    }
+                    frac = fraction;
+                    let m = AtWall {
+                        sp: &self.species.species[c.sps[i] as usize],
+                        u: &mut c.us[i],
+                        erot: &mut c.ers[i],
+                        vib: &mut c.vib[i * c.stride..(i + 1) * c.stride],
+                    };
+                    hits.push(self.wall_hit(face as usize, c_old, m, rng));
+                }
+            }
+        }
+        Ok(c_old)
+    }
+
+    /// The wall model at face `f` for a molecule of cell `c_old`: diffuse re-emission at the
+    /// wall's temperature and velocity, or specular reflection; returns the energy and momentum
+    /// it gave the wall, per unit area and time.
+    #[inline]
+    fn wall_hit(&self, f: usize, c_old: usize, m: AtWall, rng: &mut Rng) -> WallHit {
+        let b = f - self.n_int;
+        let AtWall { sp, u, erot, vib } = m;
+        let av = self.mesh.geom.face_areas[f];
+        let fa = av.norm();
+        let nw = av / fa;
+        let pre_e = 0.5 * sp.mass * u.norm_squared() + *erot + sp.vibrational_energy(vib);
+        let pre_m = *u * sp.mass;
+        let diffuse = match self.wall {
+            WallModel::MaxwellianThermal => true,
+            WallModel::Specular => false,
+            WallModel::Mixed { diffuse_fraction } => diffuse_fraction > rng.gen::<f64>(),
+        };
+        if diffuse {
+            let tw = self.bdata.t[b];
+            let (t1, t2) = tangents(&nw);
+            let sig = (KB * tw / sp.mass).sqrt();
+            let g1: f64 = StandardNormal.sample(rng);
+            let g2: f64 = StandardNormal.sample(rng);
+            let un = (-2.0 * (1.0 - rng.gen::<f64>()).max(1e-300).ln()).sqrt();
+            *u = (t1 * g1 + t2 * g2 - nw * un) * sig + self.bdata.u[b];
+            *erot = sp.sample_rotational_energy(tw, rng);
+            sp.sample_vibrational_levels(tw, rng, vib);
+        } else {
+            let un = dot(u, &nw);
+            if un > 0.0 {
+                *u -= nw * (2.0 * un);
+            }
+        }
+        let post_e = 0.5 * sp.mass * u.norm_squared() + *erot + sp.vibrational_energy(vib);
+        let post_m = *u * sp.mass;
+        // Fn w / (dt A): the simulator's weight over the face's area (of revolution, in the
+        // axisymmetric mode).
+        let w = self.weight * self.cell_w[c_old] / self.bface_area[b];
+        WallHit {
+            bface: b as u32,
+            dq: w * (pre_e - post_e),
+            dfd: (pre_m - post_m) * w,
+        }
+    }
+}
+
+/// The watchdog's stop for a particle that hits walls without end in one step.
+fn trapped_particle(ctx: &StepContext, id: usize, n_hits: usize, x: Vec3, face: u32) -> RunError {
+    RunError::Watchdog {
+        phase: "gas",
+        time: ctx.time,
+        step: ctx.step,
+        message: format!(
+            "particle {id} hit walls {n_hits} times in one step near ({} {} {}) (face {face})",
+            x.x, x.y, x.z
+        ),
+        cause: "a wall face that is not planar or a corner that traps the particle; check the \
+                mesh"
+            .into(),
+    }
+}
+
+/// Blocks of whole cells with about 8192 particles each, as the cells that start them (and
+/// `n_cells` last), found by bisecting `cs` (the cells' first particles; no pass over the
+/// cells: the blocks only group work; every cell's result is its own, so they do not change the
+/// results).
+fn cell_blocks(cs: &[u32], n_cells: usize) -> Vec<usize> {
+    let mut bounds: Vec<usize> = vec![0];
+    let n_part = cs[n_cells] as usize;
+    let mut next = 8192usize;
+    while next < n_part {
+        // The first cell that starts at or after particle `next`.
+        let c = cs[..n_cells].partition_point(|&s| (s as usize) < next);
+        let last = *bounds.last().unwrap_or(&0);
+        let c = c.max(last + 1);
+        if c >= n_cells {
+            break;
+        }
+        bounds.push(c);
+        next = cs[c] as usize + 8192;
+    }
+    if *bounds.last().unwrap_or(&0) != n_cells {
+        bounds.push(n_cells);
+    }
+    bounds
+}
+
+/// The particle columns and per-cell state of one block of cells, from cell `c0` on.
+struct Block<'a> {
+    c0: usize,
+    pos: &'a [Vec3],
+    vel: &'a mut [Vec3],
+    er: &'a mut [f64],
+    vib: &'a mut [u16],
+    sp: &'a [u16],
+    st: &'a mut [CellCollisionState],
+    ncoll: &'a mut u64,
+    inst: &'a mut [CellSum],
+    acc: &'a mut [CellSum],
+    acc_sp: &'a mut [f64],
+}
+
+/// The columns not yet given to a block.
+struct Rest<'a> {
+    pos: &'a [Vec3],
+    vel: &'a mut [Vec3],
+    er: &'a mut [f64],
+    vib: &'a mut [u16],
+    sp: &'a [u16],
+    st: &'a mut [CellCollisionState],
+    nc: &'a mut [u64],
+    inst: &'a mut [CellSum],
+    acc: &'a mut [CellSum],
+    acc_sp: &'a mut [f64],
+}
+
+impl<'a> Rest<'a> {
+    /// The block of cells `c0..c1` holding `np` particles, split off the front.
+    fn take(&mut self, c0: usize, c1: usize, np: usize, ns: usize, stride: usize) -> Block<'a> {
+        fn front<'s, T>(s: &mut &'s mut [T], n: usize) -> &'s mut [T] {
+            let (a, r) = std::mem::take(s).split_at_mut(n);
+            *s = r;
+            a
+        }
+        let (pos, r) = self.pos.split_at(np);
+        self.pos = r;
+        let (sp, r) = self.sp.split_at(np);
+        self.sp = r;
+        Block {
+            c0,
+            pos,
+            vel: front(&mut self.vel, np),
+            er: front(&mut self.er, np),
+            vib: front(&mut self.vib, np * stride),
+            sp,
+            st: front(&mut self.st, c1 - c0),
+            ncoll: &mut front(&mut self.nc, 1)[0],
+            inst: front(&mut self.inst, c1 - c0),
+            acc: front(&mut self.acc, c1 - c0),
+            acc_sp: front(&mut self.acc_sp, (c1 - c0) * ns),
+        }
+    }
+}
+
+/// What the collisions of every block read.
+struct Collider<'a> {
+    model: &'a CollisionModel,
+    species: &'a SpeciesTable,
+    real_per_volume: &'a [f64],
+    centres: &'a [Vec3],
+    cs: &'a [u32],
+    ctx: &'a StepContext,
+    stride: usize,
+    ns: usize,
+}
+
+/// A cell whose collisions exploded: (cell, accepted collisions, particles).
+type Exploded = (usize, u64, usize);
+
+impl Collider<'_> {
+    /// Collide and sample every cell of the block; returns its first exploded cell and its
+    /// first cell whose sums are not finite.
+    #[inline]
+    fn block(&self, mut b: Block) -> (Option<Exploded>, Option<usize>) {
+        let mut worst: Option<Exploded> = None;
+        let mut bad: Option<usize> = None;
+        let base = self.cs[b.c0] as usize;
+        let mut total = 0u64;
+        for j in 0..b.st.len() {
+            let c = b.c0 + j;
+            let lo = self.cs[c] as usize - base;
+            let hi = self.cs[c + 1] as usize - base;
+            // The next particles' velocities and positions (the next cells' candidates and
+            // octant pass), whose memory latency this cell's work hides.
+            let ahead = hi..(hi + 16).min(b.vel.len());
+            prefetch_lines(&b.vel[ahead.clone()]);
+            prefetch_lines(&b.pos[ahead]);
+            if hi - lo >= 2 {
+                let k = self.collide(&mut b, j, lo, hi);
+                let n = hi - lo;
+                if worst.is_none() && 2.0 * k as f64 > MAX_COLLISIONS_PER_PARTICLE * n as f64 {
+                    worst = Some((c, k, n));
+                }
+                total += k;
+            }
+            if !self.sample(&mut b, j, lo, hi) && bad.is_none() {
+                bad = Some(c);
+            }
+        }
+        *b.ncoll = total;
+        (worst, bad)
+    }
+
+    /// The NTC collisions of cell `b.c0 + j` (its particles `lo..hi` of the block); returns the
+    /// accepted collisions.
+    #[inline]
+    fn collide(&self, b: &mut Block, j: usize, lo: usize, hi: usize) -> u64 {
+        let (c, stride, ctx) = (b.c0 + j, self.stride, self.ctx);
+        let mut rng: Option<Rng> = None;
+        let cell = CellParticles {
+            position: &b.pos[lo..hi],
+            velocity: &mut b.vel[lo..hi],
+            erot: &mut b.er[lo..hi],
+            vib: &mut b.vib[lo * stride..hi * stride],
+            vib_stride: stride,
+            species: &b.sp[lo..hi],
+            cell_centre: self.centres[c],
+        };
+        self.model.collide_cell_with(
+            self.species,
+            cell,
+            self.real_per_volume[c],
+            ctx.dt,
+            &mut b.st[j],
+            || rng.insert(stream(ctx.seed, ctx.step, Purpose::GasCollide, c as u64)),
+        )
+    }
+
+    /// Sample cell `b.c0 + j` as it is after its collisions; returns whether its sums are
+    /// finite.
+    #[inline]
+    fn sample(&self, b: &mut Block, j: usize, lo: usize, hi: usize) -> bool {
+        let (stride, ns) = (self.stride, self.ns);
+        let sum = sum_particles(
+            self.species,
+            &b.sp[lo..hi],
+            &b.vel[lo..hi],
+            &b.er[lo..hi],
+            &b.vib[lo * stride..hi * stride],
+            stride,
+        );
+        b.inst[j] = sum;
+        b.acc[j].add(&sum);
+        if ns > 0 {
+            let out = &mut b.acc_sp[j * ns..(j + 1) * ns];
+            for &s in &b.sp[lo..hi] {
+                out[s as usize] += 1.0;
+            }
+        }
+        sum_is_finite(&sum)
+    }
+}
+
+/// The watchdog's stop for cell `c` whose `k` collisions among `n` particles in one step are
+/// too many (`sigma`: its dsmcSigmaTcRMax).
+fn too_many_collisions(ctx: &StepContext, c: usize, k: u64, n: usize, sigma: f64) -> RunError {
+    RunError::Watchdog {
+        phase: "gas",
+        time: ctx.time + ctx.dt,
+        step: ctx.step,
+        message: format!(
+            "cell {c}: {k} collisions among its {n} particles in one step ({:.0} per particle; the \
+             limit is {MAX_COLLISIONS_PER_PARTICLE}), dsmcSigmaTcRMax {sigma:e} m^3/s",
+            2.0 * k as f64 / n as f64,
+        ),
+        cause: "deltaT is far longer than the mean collision time (run `rarefoam check`: it \
+                estimates both), or the gas is far denser than intended (numberDensities, \
+                nEquivalentParticles)"
+            .into(),
     }
 }
 

@@ -1,7 +1,9 @@
 //! Gas inflow boundaries: dsmcFoam's `FreeStream` (optionally restricted to named patches) and
 //! `NozzleInflow`, a named patch with per-face number densities, temperatures and velocities from
 //! a table (radius or face index -> n, T, U, interpolated at each face centre) or from the patch
-//! values of field files, optionally varying in time. Keywords: docs/dsmc.md, "Inflow boundaries".
+//! values of field files, optionally varying in time. Their configuration is
+//! [`crate::config::gas::free_stream`] and [`crate::config::gas::nozzle`]; here they are resolved
+//! on the mesh and molecules enter.
 //!
 //! Entering molecules (both models, Bird 1994 eqs 4.22 and 12.5): per face and species the number
 //! flux of a Maxwellian drifting with velocity `U` through the face,
@@ -31,12 +33,14 @@
 //! Random numbers: face `f` draws from `stream(seed, step, GasInflow, f)`, so the inflow is the
 //! same for any number of threads and needs no state on restart beyond the remainders.
 
-// The double-precision error function (the gas engine's `gas::erf` is good to 1.2e-7 only).
-use super::models::{SpeciesTable, KB};
+use super::models::{Species, SpeciesTable, KB};
 use super::particles::Particles;
+use crate::config::gas::free_stream::{FreeStream, PATCHES};
+use crate::config::gas::nozzle::{self, Coordinate, NozzleInflow, OutOfBounds, Profile};
+use crate::config::gas::nozzle_profile::Row;
+use crate::config::gas::Inflow;
 use crate::context::{RunError, RunResult, StepContext};
-use crate::foam::dict::{Dict, Value, ValueKind};
-use crate::foam::error::{FoamError, Loc, Result, SourceFile};
+use crate::foam::error::{FoamError, Loc, Result};
 use crate::foam::field_io::VolField;
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::axisym::revolution_area;
@@ -44,616 +48,15 @@ use crate::mesh::boundary::PatchKind;
 use crate::mesh::geometry::{cross, dot};
 use crate::mesh::locate::Tet;
 use crate::mesh::track::TrackMesh;
-use crate::rng::{stream, Purpose};
+use crate::rng::{stream, Purpose, Rng};
+// The double-precision error function (the gas engine's `gas::erf` is good to 1.2e-7 only).
 use crate::solid::distribution::libm_erf as erf;
 use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
-use std::path::{Path, PathBuf};
-
-/// `NozzleInflowCoeffs/profile`.
-pub const PROFILES: &[&str] = &["table", "field"];
-/// `NozzleInflowCoeffs/temperatureModel`.
-pub const TEMPERATURE_MODELS: &[&str] = &["equilibrium", "nonEquilibrium"];
-/// `NozzleInflowCoeffs/coordinate` (table profiles).
-pub const COORDINATES: &[&str] = &["radius", "faceIndex"];
-/// `NozzleInflowCoeffs/outOfBounds` (time-varying profiles).
-pub const OUT_OF_BOUNDS: &[&str] = &["clamp", "error"];
-
-/// The table's independent variable.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Coordinate {
-    /// Distance of the face centre from the axis through `origin` along `axis` (unit); the
-    /// velocity columns are (axial, radial, swirl) components.
-    Radius { origin: Vec3, axis: Vec3 },
-    /// The face's index in the patch (0 ..); one row per face, in order; Cartesian velocity.
-    FaceIndex,
-}
-
-/// One table row.
-#[derive(Clone, Debug)]
-pub struct Row {
-    pub x: f64,
-    /// Number density of each column species, m^-3.
-    pub n: Vec<f64>,
-    /// Translational, rotational, vibrational temperature, K.
-    pub t: [f64; 3],
-    /// Velocity, m/s (see [`Coordinate`] for the components).
-    pub u: Vec3,
-    pub loc: Loc,
-}
-
-/// A profile at one time.
-#[derive(Clone, Debug)]
-pub enum Profile {
-    Table(Vec<Row>),
-    /// The time directory holding the fields.
-    Field {
-        time_name: String,
-    },
-}
-
-/// Field names of `profile field`.
-#[derive(Clone, Debug)]
-pub struct FieldNames {
-    /// Per column species: the field of its number density.
-    pub n: Vec<String>,
-    /// Translational, rotational, vibrational temperature fields (one name three times for
-    /// `temperatureModel equilibrium`).
-    pub t: [String; 3],
-    pub u: String,
-    pub loc: Loc,
-}
-
-/// `InflowBoundaryModel NozzleInflow`.
-#[derive(Clone, Debug)]
-pub struct NozzleInflow {
-    pub patch: String,
-    pub patch_loc: Loc,
-    /// Species of the number-density columns (indices into the species table).
-    pub species: Vec<usize>,
-    /// 1 (`equilibrium`: one temperature for every mode) or 3 (`nonEquilibrium`).
-    pub n_temperatures: usize,
-    pub coordinate: Option<Coordinate>,
-    pub fields: Option<FieldNames>,
-    /// One profile per time (a single profile: steady).
-    pub times: Vec<f64>,
-    pub profiles: Vec<Profile>,
-    /// Outside `times`: hold the first/last profile (`clamp`) or stop the run (`error`).
-    pub clamp: bool,
-    pub out_of_bounds_loc: Option<Loc>,
-    pub case_root: PathBuf,
-}
+use std::path::Path;
 
 fn err(loc: &Loc, key: &str, msg: impl Into<String>) -> FoamError {
     FoamError::at_key(loc, key, msg)
-}
-
-/// All numbers of a (possibly nested) value, in order.
-fn flatten(v: &Value, key: &str, out: &mut Vec<f64>) -> Result<()> {
-    match &v.kind {
-        ValueKind::Int(i) => out.push(*i as f64),
-        ValueKind::Float(x) => out.push(*x),
-        ValueKind::List(_)
-        | ValueKind::Scalars(_)
-        | ValueKind::Labels(_)
-        | ValueKind::Vectors(_)
-        | ValueKind::LabelLists(_) => {
-            for e in v.as_list()?.iter() {
-                flatten(e, key, out)?;
-            }
-        }
-        _ => {
-            return Err(err(
-                &v.loc,
-                key,
-                format!("expected a number, found {}", v.describe()),
-            ))
-        }
-    }
-    Ok(())
-}
-
-/// The column layout, for messages.
-fn layout(species: &[String], n_t: usize, radius: bool) -> String {
-    let n: Vec<String> = species.iter().map(|s| format!("n_{s}")).collect();
-    let t = if n_t == 1 { "T" } else { "Ttr Trot Tvib" };
-    let u = if radius {
-        "Uaxial Uradial Uswirl"
-    } else {
-        "Ux Uy Uz"
-    };
-    format!("x {} {t} {u}", n.join(" "))
-}
-
-struct Layout<'a> {
-    names: &'a [String],
-    n_t: usize,
-    radius: bool,
-    key: &'a str,
-}
-
-impl Layout<'_> {
-    fn width(&self) -> usize {
-        1 + self.names.len() + self.n_t + 3
-    }
-    /// One row from its numbers, checked.
-    fn row(&self, v: &[f64], loc: &Loc, index: usize) -> Result<Row> {
-        let key = self.key;
-        let coord = if self.radius { "radius" } else { "face index" };
-        if v.len() != self.width() {
-            return Err(err(
-                loc,
-                key,
-                format!(
-                    "row {index} has {} numbers; a row is `{}` ({} numbers: the {coord}, a number \
-                     density per species, {} temperature(s), 3 velocity components)",
-                    v.len(),
-                    layout(self.names, self.n_t, self.radius),
-                    self.width(),
-                    self.n_t
-                ),
-            ));
-        }
-        if v.iter().any(|x| !x.is_finite()) {
-            return Err(err(
-                loc,
-                key,
-                format!("row {index}: a number is not finite"),
-            ));
-        }
-        let ns = self.names.len();
-        let n = v[1..1 + ns].to_vec();
-        for (s, &x) in n.iter().enumerate() {
-            if x < 0.0 {
-                return Err(err(
-                    loc,
-                    key,
-                    format!(
-                        "row {index}: the number density of {} is negative ({x}); it must be >= 0",
-                        self.names[s]
-                    ),
-                ));
-            }
-        }
-        if n.iter().sum::<f64>() <= 0.0 {
-            return Err(err(
-                loc,
-                key,
-                format!(
-                    "row {index}: zero number density on the inflow patch (every species is 0): \
-                     an inflow face must carry gas; leave the face out of the nozzle patch instead"
-                ),
-            ));
-        }
-        let mut t = [0.0; 3];
-        for (k, slot) in t.iter_mut().enumerate() {
-            let x = v[1 + ns + k.min(self.n_t - 1)];
-            if x <= 0.0 {
-                return Err(err(
-                    loc,
-                    key,
-                    format!("row {index}: the temperature must be positive, not {x} K"),
-                ));
-            }
-            *slot = x;
-        }
-        let o = 1 + ns + self.n_t;
-        Ok(Row {
-            x: v[0],
-            n,
-            t,
-            u: Vec3::new(v[o], v[o + 1], v[o + 2]),
-            loc: loc.clone(),
-        })
-    }
-
-    /// The rows of a table, checked: strictly increasing coordinates (radius >= 0; face
-    /// indices 0, 1, 2 ... in order).
-    fn check(&self, rows: &[Row], at: &Loc) -> Result<()> {
-        let key = self.key;
-        if rows.is_empty() {
-            return Err(err(at, key, "the profile table has no rows"));
-        }
-        for (i, r) in rows.iter().enumerate() {
-            if self.radius {
-                if r.x < 0.0 {
-                    return Err(err(
-                        &r.loc,
-                        key,
-                        format!("row {i}: the radius must be >= 0, not {}", r.x),
-                    ));
-                }
-                if i > 0 && r.x <= rows[i - 1].x {
-                    return Err(err(
-                        &r.loc,
-                        key,
-                        format!(
-                            "row {i}: the radii must increase strictly from row to row ({} after {})",
-                            r.x,
-                            rows[i - 1].x
-                        ),
-                    ));
-                }
-            } else if r.x != i as f64 {
-                return Err(err(
-                    &r.loc,
-                    key,
-                    format!(
-                        "row {i}: face index {} where {i} is expected (one row per face of the \
-                         patch, in order, starting at 0)",
-                        r.x
-                    ),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
-
-/// A path of the dictionary, relative to the case directory (`$FOAM_CASE/` and `<case>/`
-/// prefixes accepted).
-fn case_path(root: &Path, s: &str) -> PathBuf {
-    let s = s
-        .strip_prefix("$FOAM_CASE/")
-        .or_else(|| s.strip_prefix("<case>/"))
-        .unwrap_or(s);
-    let p = Path::new(s);
-    if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        root.join(p)
-    }
-}
-
-/// Rows of a plain text file: numbers separated by blanks or commas (brackets ignored, so the
-/// rows of a dictionary list can be pasted), `#` and `//` start comments, blank lines skipped.
-fn read_rows_file(path: &Path, lay: &Layout, at: &Loc) -> Result<Vec<Row>> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        err(
-            at,
-            lay.key,
-            format!("cannot read the profile file {}: {e}", path.display()),
-        )
-    })?;
-    let src = SourceFile::new(path, text.clone());
-    let mut rows = Vec::new();
-    for (ln, line) in text.lines().enumerate() {
-        let body = line.split('#').next().unwrap_or("");
-        let body = body.split("//").next().unwrap_or("");
-        let loc = Loc::new(src.clone(), ln as u32 + 1, 1);
-        let mut v = Vec::new();
-        for tok in body
-            .split(|c: char| c.is_whitespace() || c == ',' || c == '(' || c == ')')
-            .filter(|t| !t.is_empty())
-        {
-            match tok.parse::<f64>() {
-                Ok(x) => v.push(x),
-                Err(_) => {
-                    let col = body.find(tok).unwrap_or(0) as u32 + 1;
-                    return Err(err(
-                        &Loc::new(src.clone(), ln as u32 + 1, col),
-                        lay.key,
-                        format!("'{tok}' is not a number"),
-                    ));
-                }
-            }
-        }
-        if v.is_empty() {
-            continue;
-        }
-        let i = rows.len();
-        rows.push(lay.row(&v, &loc, i)?);
-    }
-    lay.check(&rows, &Loc::new(src, 1, 1))?;
-    Ok(rows)
-}
-
-/// Rows of an inline list `( (x n.. T.. (u v w)) ... )`.
-fn inline_rows(v: &Value, lay: &Layout) -> Result<Vec<Row>> {
-    let list = v.as_list().map_err(|e| e.with_key(lay.key))?;
-    let mut rows = Vec::new();
-    for (i, r) in list.iter().enumerate() {
-        let mut nums = Vec::new();
-        flatten(r, lay.key, &mut nums)?;
-        rows.push(lay.row(&nums, &r.loc, i)?);
-    }
-    lay.check(&rows, &v.loc)?;
-    Ok(rows)
-}
-
-impl NozzleInflow {
-    /// Parse `NozzleInflowCoeffs` (`c`). `root` is the case directory (profile files are
-    /// relative to it).
-    pub fn from_dict(c: &Dict, species: &SpeciesTable, root: &Path) -> Result<NozzleInflow> {
-        let patch: String = c.lookup("patch")?;
-        let patch_loc = c.entry("patch")?.key_loc.clone();
-        // Species of the columns.
-        let sp_val = c.value("species")?;
-        let mut sp = Vec::new();
-        let mut names = Vec::new();
-        for e in sp_val.as_list().map_err(|e| e.with_key("species"))?.iter() {
-            let w = e.as_word().map_err(|x| x.with_key("species"))?;
-            let Some(i) = species.index_of(w) else {
-                return Err(err(
-                    &e.loc,
-                    "species",
-                    format!(
-                        "species '{w}' is not in typeIdList ({})",
-                        species
-                            .species
-                            .iter()
-                            .map(|s| s.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                ));
-            };
-            if sp.contains(&i) {
-                return Err(err(&e.loc, "species", format!("species '{w}' twice")));
-            }
-            sp.push(i);
-            names.push(w.to_string());
-        }
-        if sp.is_empty() {
-            return Err(err(
-                &sp_val.loc,
-                "species",
-                "list the species whose number densities the profile gives",
-            ));
-        }
-        let n_t = match c.lookup_choice("temperatureModel", TEMPERATURE_MODELS)? {
-            "equilibrium" => 1,
-            _ => 3,
-        };
-        let profile = c.lookup_choice("profile", PROFILES)?;
-        let mut me = NozzleInflow {
-            patch,
-            patch_loc,
-            species: sp,
-            n_temperatures: n_t,
-            coordinate: None,
-            fields: None,
-            times: Vec::new(),
-            profiles: Vec::new(),
-            clamp: true,
-            out_of_bounds_loc: None,
-            case_root: root.to_path_buf(),
-        };
-        let varying = c.contains("times");
-        if varying {
-            me.clamp = c.lookup_choice("outOfBounds", OUT_OF_BOUNDS)? == "clamp";
-            me.out_of_bounds_loc = Some(c.entry("outOfBounds")?.key_loc.clone());
-        }
-        if profile == "table" {
-            let coord = c.lookup_choice("coordinate", COORDINATES)?;
-            let radius = coord == "radius";
-            me.coordinate = Some(if radius {
-                let o: [f64; 3] = c
-                    .value("origin")?
-                    .as_vector()
-                    .map_err(|e| e.with_key("origin"))?;
-                let a: [f64; 3] = c
-                    .value("axis")?
-                    .as_vector()
-                    .map_err(|e| e.with_key("axis"))?;
-                let a = Vec3::new(a[0], a[1], a[2]);
-                if !(a.norm() > 0.0 && a.norm().is_finite()) {
-                    return Err(err(
-                        &c.entry("axis")?.key_loc,
-                        "axis",
-                        "the axis direction must be a non-zero vector",
-                    ));
-                }
-                Coordinate::Radius {
-                    origin: Vec3::new(o[0], o[1], o[2]),
-                    axis: a / a.norm(),
-                }
-            } else {
-                Coordinate::FaceIndex
-            });
-            let one = |key: &str| -> Result<Vec<Row>> {
-                let lay = Layout {
-                    names: &names,
-                    n_t,
-                    radius,
-                    key,
-                };
-                let v = c.value(key)?;
-                match key {
-                    "table" | "tables" => inline_rows(v, &lay),
-                    _ => {
-                        let s = v.as_text().map_err(|e| e.with_key(key))?;
-                        read_rows_file(&case_path(root, s), &lay, &v.loc)
-                    }
-                }
-            };
-            let given: Vec<&str> = ["table", "file", "tables", "files"]
-                .into_iter()
-                .filter(|k| c.contains(k))
-                .collect();
-            let want: &[&str] = if varying {
-                &["tables", "files"]
-            } else {
-                &["table", "file"]
-            };
-            if given.len() != 1 || !want.contains(&given[0]) {
-                let at = given
-                    .first()
-                    .and_then(|k| c.get(k))
-                    .map(|e| e.key_loc.clone())
-                    .unwrap_or_else(|| c.loc.clone());
-                return Err(err(
-                    &at,
-                    given.first().copied().unwrap_or("table"),
-                    format!(
-                        "a {} table profile needs exactly one of `{}` (found: {})",
-                        if varying {
-                            "time-varying (`times`)"
-                        } else {
-                            "steady"
-                        },
-                        want.join("` or `"),
-                        if given.is_empty() {
-                            "none".to_string()
-                        } else {
-                            given.join(", ")
-                        }
-                    ),
-                ));
-            }
-            if !varying {
-                me.times = vec![0.0];
-                me.profiles = vec![Profile::Table(one(given[0])?)];
-            } else {
-                let key = given[0];
-                let items = c.value(key)?;
-                let list = items.as_list().map_err(|e| e.with_key(key))?;
-                let lay = Layout {
-                    names: &names,
-                    n_t,
-                    radius,
-                    key,
-                };
-                for v in list.iter() {
-                    let rows = if key == "tables" {
-                        inline_rows(v, &lay)?
-                    } else {
-                        let s = v.as_text().map_err(|e| e.with_key(key))?;
-                        read_rows_file(&case_path(root, s), &lay, &v.loc)?
-                    };
-                    me.profiles.push(Profile::Table(rows));
-                }
-                me.times = read_times(c, me.profiles.len(), key)?;
-            }
-        } else {
-            // Field profiles.
-            let nd = c.sub_dict("numberDensityFields")?;
-            let mut n = Vec::new();
-            for name in &names {
-                n.push(nd.lookup::<String>(name)?);
-            }
-            for e in &nd.entries {
-                if !names.contains(&e.key) {
-                    return Err(err(
-                        &e.key_loc,
-                        &e.key,
-                        format!(
-                            "numberDensityFields: '{}' is not one of the nozzle's species ({})",
-                            e.key,
-                            names.join(", ")
-                        ),
-                    ));
-                }
-            }
-            let t = if n_t == 1 {
-                let t: String = c.lookup("temperatureField")?;
-                [t.clone(), t.clone(), t]
-            } else {
-                [
-                    c.lookup("translationalTemperatureField")?,
-                    c.lookup("rotationalTemperatureField")?,
-                    c.lookup("vibrationalTemperatureField")?,
-                ]
-            };
-            me.fields = Some(FieldNames {
-                n,
-                t,
-                u: c.lookup("velocityField")?,
-                loc: c.loc.clone(),
-            });
-            let time_names: Vec<(String, Loc)> = if varying {
-                let v = c.value("times")?;
-                v.as_list()
-                    .map_err(|e| e.with_key("times"))?
-                    .iter()
-                    .map(|x| (time_token(x), x.loc.clone()))
-                    .collect()
-            } else {
-                let v = c.value("time")?;
-                vec![(time_token(v), v.loc.clone())]
-            };
-            let key = if varying { "times" } else { "time" };
-            let instants = crate::foam::case::list_times(root)?;
-            for (name, loc) in &time_names {
-                let Some(value) = crate::foam::case::parse_time_name(name) else {
-                    return Err(err(loc, key, format!("'{name}' is not a time")));
-                };
-                let Some(inst) = instants
-                    .iter()
-                    .find(|i| i.name == *name || (i.value - value).abs() <= 1e-12 * value.abs())
-                else {
-                    return Err(err(
-                        loc,
-                        key,
-                        format!(
-                            "the case has no time directory {name} (times: {})",
-                            instants
-                                .iter()
-                                .map(|i| i.name.as_str())
-                                .collect::<Vec<_>>()
-                                .join(" ")
-                        ),
-                    ));
-                };
-                me.times.push(value);
-                me.profiles.push(Profile::Field {
-                    time_name: inst.name.clone(),
-                });
-            }
-            if varying {
-                check_times(&me.times, &c.value("times")?.loc)?;
-            }
-        }
-        Ok(me)
-    }
-}
-
-fn time_token(v: &Value) -> String {
-    match &v.kind {
-        ValueKind::Word(w) | ValueKind::Str(w) => w.clone(),
-        ValueKind::Int(i) => i.to_string(),
-        ValueKind::Float(x) => format!("{x}"),
-        _ => String::new(),
-    }
-}
-
-fn check_times(t: &[f64], loc: &Loc) -> Result<()> {
-    if t.len() < 2 {
-        return Err(err(
-            loc,
-            "times",
-            "a time-varying profile needs at least two times (a steady one: `table`/`file`/`time`)",
-        ));
-    }
-    for i in 1..t.len() {
-        if t[i].partial_cmp(&t[i - 1]) != Some(std::cmp::Ordering::Greater) {
-            return Err(err(
-                loc,
-                "times",
-                format!(
-                    "the times must increase strictly ({} after {})",
-                    t[i],
-                    t[i - 1]
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-fn read_times(c: &Dict, n: usize, key: &str) -> Result<Vec<f64>> {
-    let v = c.value("times")?;
-    let mut t = Vec::new();
-    flatten(v, "times", &mut t)?;
-    if t.len() != n {
-        return Err(err(
-            &v.loc,
-            "times",
-            format!("{} times for {n} profiles in `{key}`", t.len()),
-        ));
-    }
-    check_times(&t, &v.loc)?;
-    Ok(t)
 }
 
 /// Per-face inflow state: `n[face * n_species + s]`, temperatures (translational, rotational,
@@ -678,7 +81,7 @@ impl FaceStates {
 /// The inflow of a gas, resolved on the mesh: which faces inject, and their state.
 #[derive(Clone, Debug, Default)]
 pub struct InflowFaces {
-    /// Whether [`InflowFaces::resolve`] ran (a gas built without it resolves in `Gas::new`).
+    /// Whether [`InflowFaces::new`] ran (a gas built without it resolves in `Gas::new`).
     pub resolved: bool,
     /// Inflow faces (global face labels).
     pub faces: Vec<u32>,
@@ -709,114 +112,84 @@ fn patch_list(mesh: &TrackMesh) -> String {
         .join(", ")
 }
 
+/// The global face labels of patch `pi`.
+fn patch_faces(mesh: &TrackMesh, pi: usize) -> impl Iterator<Item = u32> {
+    let p = &mesh.mesh.patches[pi];
+    (p.start_face..p.start_face + p.n_faces).map(|f| f as u32)
+}
+
 impl InflowFaces {
-    /// Resolve the inflow of `props` on the mesh: the FreeStream faces (every `patch` patch, or
-    /// those of `FreeStreamCoeffs/patches`) with the boundaryT/boundaryU values of the faces, or
-    /// the nozzle patch with its profiles interpolated at the face centres.
-    pub fn resolve(
-        props: &super::props::DsmcProperties,
+    /// The inflow of `inflow` on the mesh, for a gas of `n_species` species: the FreeStream
+    /// faces (every `patch` patch, or those of `FreeStreamCoeffs/patches`) with the
+    /// boundaryT/boundaryU values `bt`, `bu` of the faces, or the nozzle patch with its profiles
+    /// interpolated at the face centres. Errors for a patch that does not exist or is not a
+    /// `patch`, profile lengths that do not match the patch, radii outside the table ...
+    pub fn new(
+        inflow: &Inflow,
+        n_species: usize,
         mesh: &TrackMesh,
         bt: &[f64],
         bu: &[Vec3],
     ) -> Result<InflowFaces> {
-        let ns = props.species.species.len();
+        match inflow {
+            Inflow::None => Ok(InflowFaces {
+                resolved: true,
+                clamp: true,
+                ..Default::default()
+            }),
+            Inflow::FreeStream(fs) => Self::free_stream(fs, n_species, mesh, bt, bu),
+            Inflow::Nozzle(nz) => Self::nozzle(nz, n_species, mesh),
+        }
+    }
+
+    /// FreeStream: fixed states from the boundary data.
+    fn free_stream(
+        fs: &FreeStream,
+        ns: usize,
+        mesh: &TrackMesh,
+        bt: &[f64],
+        bu: &[Vec3],
+    ) -> Result<InflowFaces> {
         let n_int = mesh.mesh.n_internal_faces();
         let mut me = InflowFaces {
             resolved: true,
             clamp: true,
             ..Default::default()
         };
-        if let Some(fs) = &props.inflow {
-            let selected: Vec<usize> = match &fs.patches {
-                None => (0..mesh.mesh.patches.len())
-                    .filter(|&i| mesh.boundary.kinds[i] == PatchKind::Outflow)
-                    .collect(),
-                Some(list) => {
-                    let mut v = Vec::new();
-                    for (name, loc) in list {
-                        let Some(i) = mesh.mesh.patches.iter().position(|p| &p.name == name) else {
-                            return Err(err(
-                                loc,
-                                "patches",
-                                format!(
-                                    "FreeStreamCoeffs/patches: the mesh has no patch '{name}' \
-                                     (patches: {})",
-                                    patch_list(mesh)
-                                ),
-                            ));
-                        };
-                        if mesh.boundary.kinds[i] != PatchKind::Outflow {
-                            return Err(err(
-                                loc,
-                                "patches",
-                                format!(
-                                    "FreeStreamCoeffs/patches: patch '{name}' is of type {}; an \
-                                     inflow patch must be of type `patch`",
-                                    mesh.mesh.patches[i].patch_type
-                                ),
-                            ));
-                        }
-                        if !v.contains(&i) {
-                            v.push(i);
-                        }
-                    }
-                    v.sort_unstable();
-                    v
-                }
-            };
-            for i in selected {
-                let p = &mesh.mesh.patches[i];
-                me.faces
-                    .extend((p.start_face..p.start_face + p.n_faces).map(|f| f as u32));
-            }
-            me.order = fs.densities.iter().map(|d| d.0).collect();
-            let nf = me.faces.len();
-            me.now = FaceStates::with_faces(nf, ns);
-            for (k, &f) in me.faces.iter().enumerate() {
-                let b = f as usize - n_int;
-                for &(s, n) in &fs.densities {
-                    me.now.n[k * ns + s] = n;
-                }
-                me.now.t[k] = [bt[b]; 3];
-                me.now.u[k] = bu[b];
-            }
-        } else if let Some(nz) = &props.nozzle {
-            let Some(pi) = mesh.mesh.patches.iter().position(|p| p.name == nz.patch) else {
-                return Err(err(
-                    &nz.patch_loc,
-                    "patch",
-                    format!(
-                        "NozzleInflowCoeffs: the mesh has no patch '{}' (patches: {})",
-                        nz.patch,
-                        patch_list(mesh)
-                    ),
-                ));
-            };
-            let p = &mesh.mesh.patches[pi];
-            if mesh.boundary.kinds[pi] != PatchKind::Outflow {
-                return Err(err(
-                    &nz.patch_loc,
-                    "patch",
-                    format!(
-                        "NozzleInflowCoeffs: patch '{}' is of type {}; the nozzle patch must be of \
-                         type `patch` (molecules reaching it leave the domain)",
-                        nz.patch, p.patch_type
-                    ),
-                ));
-            }
-            me.faces = (p.start_face..p.start_face + p.n_faces)
-                .map(|f| f as u32)
-                .collect();
-            me.order = (0..ns).collect();
-            me.nozzle_patch = Some(nz.patch.clone());
-            me.times = nz.times.clone();
-            me.clamp = nz.clamp;
-            me.out_of_bounds_loc = nz.out_of_bounds_loc.clone();
-            for prof in &nz.profiles {
-                me.profiles.push(resolve_profile(nz, prof, mesh, pi, ns)?);
-            }
-            me.now = me.profiles[0].clone();
+        for i in free_stream_patches(fs, mesh)? {
+            me.faces.extend(patch_faces(mesh, i));
         }
+        me.order = fs.densities.iter().map(|d| d.0).collect();
+        me.now = FaceStates::with_faces(me.faces.len(), ns);
+        for (k, &f) in me.faces.iter().enumerate() {
+            let b = f as usize - n_int;
+            for &(s, n) in &fs.densities {
+                me.now.n[k * ns + s] = n;
+            }
+            me.now.t[k] = [bt[b]; 3];
+            me.now.u[k] = bu[b];
+        }
+        Ok(me)
+    }
+
+    /// NozzleInflow: the patch's faces and their states at every profile time.
+    fn nozzle(nz: &NozzleInflow, ns: usize, mesh: &TrackMesh) -> Result<InflowFaces> {
+        let pi = nozzle_patch(nz, mesh)?;
+        let mut me = InflowFaces {
+            resolved: true,
+            faces: patch_faces(mesh, pi).collect(),
+            order: (0..ns).collect(),
+            nozzle_patch: Some(nz.patch.clone()),
+            times: nz.times.clone(),
+            clamp: nz.out_of_bounds == OutOfBounds::Clamp,
+            out_of_bounds_loc: nz.out_of_bounds_loc.clone(),
+            ..Default::default()
+        };
+        let patch = PatchOf { mesh, pi, ns };
+        for prof in &nz.profiles {
+            me.profiles.push(patch.resolve(nz, prof)?);
+        }
+        me.now = me.profiles[0].clone();
         Ok(me)
     }
 
@@ -866,8 +239,8 @@ impl InflowFaces {
                     self.times[0], self.times[last]
                 );
                 return Err(RunError::Foam(match &self.out_of_bounds_loc {
-                    Some(l) => err(l, "outOfBounds", msg),
-                    None => FoamError::file("constant/dsmcProperties", msg),
+                    Some(l) => err(l, nozzle::OUT_OF_BOUNDS.name, msg),
+                    None => FoamError::file(crate::config::gas::FILE, msg),
                 }));
             }
             if t <= self.times[0] {
@@ -912,186 +285,290 @@ fn radial_frame(mesh: &TrackMesh, fc: &Vec3, origin: &Vec3, axis: &Vec3) -> (f64
     (r, er, cross(axis, &er))
 }
 
-fn resolve_profile(
-    nz: &NozzleInflow,
-    prof: &Profile,
-    mesh: &TrackMesh,
+/// The inflow patches of a free stream: every `patch` patch, or the listed ones (which must
+/// exist and be of type `patch`), in the mesh's order.
+fn free_stream_patches(fs: &FreeStream, mesh: &TrackMesh) -> Result<Vec<usize>> {
+    let Some(list) = &fs.patches else {
+        return Ok((0..mesh.mesh.patches.len())
+            .filter(|&i| mesh.boundary.kinds[i] == PatchKind::Outflow)
+            .collect());
+    };
+    let mut v = Vec::new();
+    for (name, loc) in list {
+        let Some(i) = mesh.mesh.patches.iter().position(|p| &p.name == name) else {
+            return Err(err(
+                loc,
+                PATCHES.name,
+                format!(
+                    "FreeStreamCoeffs/patches: the mesh has no patch '{name}' (patches: {})",
+                    patch_list(mesh)
+                ),
+            ));
+        };
+        if mesh.boundary.kinds[i] != PatchKind::Outflow {
+            return Err(err(
+                loc,
+                PATCHES.name,
+                format!(
+                    "FreeStreamCoeffs/patches: patch '{name}' is of type {}; an inflow patch must \
+                     be of type `patch`",
+                    mesh.mesh.patches[i].patch_type
+                ),
+            ));
+        }
+        if !v.contains(&i) {
+            v.push(i);
+        }
+    }
+    v.sort_unstable();
+    Ok(v)
+}
+
+/// The nozzle's patch: it exists and is of type `patch`.
+fn nozzle_patch(nz: &NozzleInflow, mesh: &TrackMesh) -> Result<usize> {
+    let Some(pi) = mesh.mesh.patches.iter().position(|p| p.name == nz.patch) else {
+        return Err(err(
+            &nz.patch_loc,
+            nozzle::PATCH.name,
+            format!(
+                "NozzleInflowCoeffs: the mesh has no patch '{}' (patches: {})",
+                nz.patch,
+                patch_list(mesh)
+            ),
+        ));
+    };
+    if mesh.boundary.kinds[pi] != PatchKind::Outflow {
+        return Err(err(
+            &nz.patch_loc,
+            nozzle::PATCH.name,
+            format!(
+                "NozzleInflowCoeffs: patch '{}' is of type {}; the nozzle patch must be of type \
+                 `patch` (molecules reaching it leave the domain)",
+                nz.patch, mesh.mesh.patches[pi].patch_type
+            ),
+        ));
+    }
+    Ok(pi)
+}
+
+/// The nozzle patch `pi` of the mesh, for a gas of `ns` species: where a profile is resolved.
+struct PatchOf<'m> {
+    mesh: &'m TrackMesh,
     pi: usize,
     ns: usize,
-) -> Result<FaceStates> {
-    let p = &mesh.mesh.patches[pi];
-    let nf = p.n_faces;
-    let mut st = FaceStates::with_faces(nf, ns);
-    match prof {
-        Profile::Table(rows) => {
-            let coord = nz
-                .coordinate
-                .as_ref()
-                .expect("table profiles have a coordinate");
-            if let Coordinate::Radius { origin, axis } = coord {
-                if mesh.axi.is_some() && (cross(axis, &Vec3::x()).norm() > 1e-9 || origin.y != 0.0)
-                {
-                    return Err(err(
-                        &nz.patch_loc,
-                        "axis",
-                        "in the 2-D axisymmetric mode the radius is y: give `origin (0 0 0); \
-                         axis (1 0 0);` (the x axis)",
+}
+
+impl PatchOf<'_> {
+    /// The face states of one profile.
+    fn resolve(&self, nz: &NozzleInflow, prof: &Profile) -> Result<FaceStates> {
+        match prof {
+            Profile::Table(rows) => self.table(nz, rows),
+            Profile::Field { time_name } => self.field(nz, time_name),
+        }
+    }
+
+    /// A table profile: the rows at each face (by index, or interpolated at the face centre's
+    /// radius, the velocity turned from the (axial, radial, swirl) frame).
+    fn table(&self, nz: &NozzleInflow, rows: &[Row]) -> Result<FaceStates> {
+        let (mesh, ns) = (self.mesh, self.ns);
+        let p = &mesh.mesh.patches[self.pi];
+        let nf = p.n_faces;
+        let coord = nz
+            .coordinate
+            .as_ref()
+            .expect("table profiles have a coordinate");
+        check_table_fits(nz, coord, rows, mesh, nf)?;
+        let mut st = FaceStates::with_faces(nf, ns);
+        for k in 0..nf {
+            let fc = mesh.geom.face_centres[p.start_face + k];
+            let (row, u) = match coord {
+                Coordinate::FaceIndex => (rows[k].clone(), rows[k].u),
+                Coordinate::Radius { origin, axis } => {
+                    let (r, er, es) = radial_frame(mesh, &fc, origin, axis);
+                    let row = interpolate(rows, r).ok_or_else(|| {
+                        err(
+                            &rows[0].loc,
+                            nozzle::TABLE.name,
+                            format!(
+                                "face {k} of patch '{}' (centre {} {} {}) is at radius {r:e} m, \
+                                 outside the table's radii [{:e}, {:e}] m",
+                                nz.patch,
+                                fc.x,
+                                fc.y,
+                                fc.z,
+                                rows[0].x,
+                                rows[rows.len() - 1].x
+                            ),
+                        )
+                    })?;
+                    let ax = *axis;
+                    let u = ax * row.u.x + er * row.u.y + es * row.u.z;
+                    (row, u)
+                }
+            };
+            for (j, &s) in nz.species.iter().enumerate() {
+                st.n[k * ns + s] = row.n[j];
+            }
+            st.t[k] = row.t;
+            st.u[k] = u;
+        }
+        Ok(st)
+    }
+
+    /// A field profile: the patch values of the fields of time directory `time_name`.
+    fn field(&self, nz: &NozzleInflow, time_name: &str) -> Result<FaceStates> {
+        let names = nz.fields.as_ref().expect("field profiles have names");
+        let dir = nz.case_root.join(time_name);
+        let ns = self.ns;
+        let nf = self.mesh.mesh.patches[self.pi].n_faces;
+        let mut st = FaceStates::with_faces(nf, ns);
+        for (j, &s) in nz.species.iter().enumerate() {
+            let v = self.values(&dir, &names.n[j], 1)?;
+            for (k, &x) in v.iter().enumerate() {
+                if x < 0.0 {
+                    return Err(self.bad(
+                        &dir,
+                        &names.n[j],
+                        format!("face {k}: negative number density {x}"),
                     ));
                 }
+                st.n[k * ns + s] = x;
             }
-            if *coord == Coordinate::FaceIndex && rows.len() != nf {
-                return Err(err(
-                    &rows[0].loc,
-                    "table",
+        }
+        for k in 0..nf {
+            if nz.species.iter().map(|&s| st.n[k * ns + s]).sum::<f64>() <= 0.0 {
+                return Err(self.bad(
+                    &dir,
+                    &names.n[0],
                     format!(
-                        "{} rows for the {nf} faces of patch '{}' (coordinate faceIndex: one row \
-                         per face)",
-                        rows.len(),
-                        nz.patch
+                        "face {k}: zero number density on the inflow patch (every species is 0)"
                     ),
                 ));
             }
-            for k in 0..nf {
-                let f = p.start_face + k;
-                let fc = mesh.geom.face_centres[f];
-                let (row, u) = match coord {
-                    Coordinate::FaceIndex => (rows[k].clone(), rows[k].u),
-                    Coordinate::Radius { origin, axis } => {
-                        let (r, er, es) = radial_frame(mesh, &fc, origin, axis);
-                        let row = interpolate(rows, r).ok_or_else(|| {
-                            err(
-                                &rows[0].loc,
-                                "table",
-                                format!(
-                                    "face {k} of patch '{}' (centre {} {} {}) is at radius {r:e} \
-                                     m, outside the table's radii [{:e}, {:e}] m",
-                                    nz.patch,
-                                    fc.x,
-                                    fc.y,
-                                    fc.z,
-                                    rows[0].x,
-                                    rows[rows.len() - 1].x
-                                ),
-                            )
-                        })?;
-                        let ax = *axis;
-                        let u = ax * row.u.x + er * row.u.y + es * row.u.z;
-                        (row, u)
-                    }
-                };
-                for (j, &s) in nz.species.iter().enumerate() {
-                    st.n[k * ns + s] = row.n[j];
+        }
+        for m in 0..3 {
+            let v = self.values(&dir, &names.t[m], 1)?;
+            for (k, &x) in v.iter().enumerate() {
+                if x <= 0.0 {
+                    return Err(self.bad(
+                        &dir,
+                        &names.t[m],
+                        format!("face {k}: the temperature must be positive, not {x}"),
+                    ));
                 }
-                st.t[k] = row.t;
-                st.u[k] = u;
+                st.t[k][m] = x;
             }
         }
-        Profile::Field { time_name } => {
-            let names = nz.fields.as_ref().expect("field profiles have names");
-            let dir = nz.case_root.join(time_name);
-            let values = |name: &str, ncomp: usize| -> Result<Vec<f64>> {
-                let path = dir.join(name);
-                let f = VolField::read(&path)?;
-                let Some(pf) = f.patch_for(&p.name, &p.in_groups) else {
-                    return Err(FoamError::file(
-                        &path,
-                        format!(
-                            "boundaryField has no entry for the nozzle patch '{}'",
-                            p.name
-                        ),
-                    ));
-                };
-                let Some(v) = pf.value() else {
-                    return Err(FoamError::file(
-                        &path,
-                        format!(
-                            "boundaryField/{}: the nozzle patch needs a `value` (uniform or \
-                             nonuniform List)",
-                            p.name
-                        ),
-                    ));
-                };
-                if v.kind.n_comp() != ncomp {
-                    return Err(FoamError::file(
-                        &path,
-                        format!(
-                            "boundaryField/{}/value: {} components where {ncomp} are expected",
-                            p.name,
-                            v.kind.n_comp()
-                        ),
-                    ));
-                }
-                if let Some(m) = v.n_elements() {
-                    if m != nf {
-                        return Err(FoamError::file(
-                            &path,
-                            format!(
-                                "boundaryField/{}/value: {m} values for the {nf} faces of the patch",
-                                p.name
-                            ),
-                        ));
-                    }
-                }
-                let x = v.expand(nf);
-                if let Some(i) = x.iter().position(|x| !x.is_finite()) {
-                    return Err(FoamError::file(
-                        &path,
-                        format!(
-                            "boundaryField/{}/value: value {} is not finite",
-                            p.name,
-                            i / ncomp
-                        ),
-                    ));
-                }
-                Ok(x)
-            };
-            let bad = |name: &str, msg: String| {
-                FoamError::file(
-                    dir.join(name),
-                    format!("boundaryField/{}/value: {msg}", p.name),
-                )
-            };
-            for (j, &s) in nz.species.iter().enumerate() {
-                let v = values(&names.n[j], 1)?;
-                for (k, &x) in v.iter().enumerate() {
-                    if x < 0.0 {
-                        return Err(bad(
-                            &names.n[j],
-                            format!("face {k}: negative number density {x}"),
-                        ));
-                    }
-                    st.n[k * ns + s] = x;
-                }
+        let v = self.values(&dir, &names.u, 3)?;
+        for k in 0..nf {
+            st.u[k] = Vec3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+        }
+        Ok(st)
+    }
+
+    /// The finite values (`ncomp` per face) of the patch in field `name` of `dir`.
+    fn values(&self, dir: &Path, name: &str, ncomp: usize) -> Result<Vec<f64>> {
+        let p = &self.mesh.mesh.patches[self.pi];
+        let nf = p.n_faces;
+        let path = dir.join(name);
+        let f = VolField::read(&path)?;
+        let Some(pf) = f.patch_for(&p.name, &p.in_groups) else {
+            return Err(FoamError::file(
+                &path,
+                format!(
+                    "boundaryField has no entry for the nozzle patch '{}'",
+                    p.name
+                ),
+            ));
+        };
+        let Some(v) = pf.value() else {
+            return Err(FoamError::file(
+                &path,
+                format!(
+                    "boundaryField/{}: the nozzle patch needs a `value` (uniform or nonuniform \
+                     List)",
+                    p.name
+                ),
+            ));
+        };
+        if v.kind.n_comp() != ncomp {
+            return Err(FoamError::file(
+                &path,
+                format!(
+                    "boundaryField/{}/value: {} components where {ncomp} are expected",
+                    p.name,
+                    v.kind.n_comp()
+                ),
+            ));
+        }
+        if let Some(m) = v.n_elements() {
+            if m != nf {
+                return Err(FoamError::file(
+                    &path,
+                    format!(
+                        "boundaryField/{}/value: {m} values for the {nf} faces of the patch",
+                        p.name
+                    ),
+                ));
             }
-            for k in 0..nf {
-                if nz.species.iter().map(|&s| st.n[k * ns + s]).sum::<f64>() <= 0.0 {
-                    return Err(bad(
-                        &names.n[0],
-                        format!(
-                            "face {k}: zero number density on the inflow patch (every species is 0)"
-                        ),
-                    ));
-                }
-            }
-            for m in 0..3 {
-                let v = values(&names.t[m], 1)?;
-                for (k, &x) in v.iter().enumerate() {
-                    if x <= 0.0 {
-                        return Err(bad(
-                            &names.t[m],
-                            format!("face {k}: the temperature must be positive, not {x}"),
-                        ));
-                    }
-                    st.t[k][m] = x;
-                }
-            }
-            let v = values(&names.u, 3)?;
-            for k in 0..nf {
-                st.u[k] = Vec3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
-            }
+        }
+        let x = v.expand(nf);
+        if let Some(i) = x.iter().position(|x| !x.is_finite()) {
+            return Err(FoamError::file(
+                &path,
+                format!(
+                    "boundaryField/{}/value: value {} is not finite",
+                    p.name,
+                    i / ncomp
+                ),
+            ));
+        }
+        Ok(x)
+    }
+
+    /// An error about the patch's values in field `name` of `dir`.
+    fn bad(&self, dir: &Path, name: &str, msg: String) -> FoamError {
+        FoamError::file(
+            dir.join(name),
+            format!(
+                "boundaryField/{}/value: {msg}",
+                self.mesh.mesh.patches[self.pi].name
+            ),
+        )
+    }
+}
+
+/// A table fits the patch: the radius of the axisymmetric mode is y about the x axis, and a
+/// face-index table has one row per face.
+fn check_table_fits(
+    nz: &NozzleInflow,
+    coord: &Coordinate,
+    rows: &[Row],
+    mesh: &TrackMesh,
+    nf: usize,
+) -> Result<()> {
+    if let Coordinate::Radius { origin, axis } = coord {
+        if mesh.axi.is_some() && (cross(axis, &Vec3::x()).norm() > 1e-9 || origin.y != 0.0) {
+            return Err(err(
+                &nz.patch_loc,
+                nozzle::AXIS.name,
+                "in the 2-D axisymmetric mode the radius is y: give `origin (0 0 0); axis (1 0 0);` \
+                 (the x axis)",
+            ));
         }
     }
-    Ok(st)
+    if *coord == Coordinate::FaceIndex && rows.len() != nf {
+        return Err(err(
+            &rows[0].loc,
+            nozzle::TABLE.name,
+            format!(
+                "{} rows for the {nf} faces of patch '{}' (coordinate faceIndex: one row per face)",
+                rows.len(),
+                nz.patch
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Linear interpolation of the rows at `x` (rows sorted by x); `None` outside the table (a
@@ -1161,131 +638,243 @@ pub fn flux_area(mesh: &TrackMesh, f: usize) -> (f64, f64) {
     (rev / mesh.radial_weight(owner), ymax)
 }
 
-/// Insert this step's entering molecules of every inflow face into `out` (and their entry
-/// fractions of the step into `fraction`). `acc[face * n_species + s]` are the remainders.
-#[allow(clippy::too_many_arguments)]
+/// What the inflow reads of the gas: the mesh, the species and the real molecules a simulator
+/// stands for.
+pub struct InflowGas<'a> {
+    pub mesh: &'a TrackMesh,
+    pub species: &'a SpeciesTable,
+    pub n_equivalent: f64,
+}
+
+/// Where the entering molecules go: the particles, and the fraction of the step each moves in
+/// its first step.
+pub struct Entering<'a> {
+    pub particles: &'a mut Particles,
+    pub fraction: &'a mut Vec<f64>,
+}
+
+/// Insert this step's entering molecules of every inflow face into `out`. `acc[face *
+/// n_species + s]` are the remainders.
 pub fn inject(
-    mesh: &TrackMesh,
-    species: &SpeciesTable,
-    n_equivalent: f64,
+    gas: &InflowGas,
     inflow: &mut InflowFaces,
     acc: &mut [f64],
     ctx: &StepContext,
-    out: &mut Particles,
-    fraction: &mut Vec<f64>,
+    out: &mut Entering,
 ) -> RunResult<()> {
     if let Some(e) = &inflow.error {
         return Err(RunError::Other(e.clone()));
     }
     inflow.update(ctx.time, ctx.dt)?;
-    let ns = species.species.len();
-    let stride = species.vib_stride;
-    let axi = mesh.axi.is_some();
+    let ns = gas.species.species.len();
     let st = &inflow.now;
     for (k, &f) in inflow.faces.iter().enumerate() {
-        let f = f as usize;
+        let Some(face) = EntryFace::new(gas.mesh, f as usize) else {
+            continue;
+        };
+        let [t_tr, t_rot, t_vib] = st.t[k];
+        let mut rng = stream(ctx.seed, ctx.step, Purpose::GasInflow, f as u64);
+        for &s in &inflow.order {
+            let nd = st.n[k * ns + s];
+            if nd <= 0.0 {
+                continue;
+            }
+            let beam = Beam::new(gas.species, s, &face, t_tr, st.u[k], [t_rot, t_vib]);
+            let a = &mut acc[k * ns + s];
+            *a += face.flux_a * number_flux(nd, beam.mps, beam.s_cos) * ctx.dt / gas.n_equivalent;
+            let mut ni = a.max(0.0).floor();
+            if *a - ni > rng.gen::<f64>() {
+                ni += 1.0;
+            }
+            *a -= ni;
+            for _ in 0..ni as u64 {
+                face.emit(&beam, &mut rng, out);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// An inflow face: its geometry and the frame of the entering velocities.
+struct EntryFace<'m> {
+    mesh: &'m TrackMesh,
+    f: usize,
+    /// The face's points, centre and area.
+    pts: &'m [u32],
+    fc: Vec3,
+    fa: f64,
+    /// The flux area and, in the axisymmetric mode, the largest radius of the points
+    /// ([`flux_area`]).
+    flux_a: f64,
+    ymax: f64,
+    /// The unit normal into the domain and two unit tangents.
+    n_in: Vec3,
+    t1: Vec3,
+    t2: Vec3,
+}
+
+impl<'m> EntryFace<'m> {
+    /// Face `f`; `None` when it has no area (or no flux area) to enter through.
+    fn new(mesh: &'m TrackMesh, f: usize) -> Option<EntryFace<'m>> {
         let area_v = mesh.geom.face_areas[f];
         let fa = area_v.norm();
         if fa <= 0.0 {
-            continue;
+            return None;
         }
         let (flux_a, ymax) = flux_area(mesh, f);
         if flux_a <= 0.0 {
-            continue;
+            return None;
         }
         let n_in = -area_v / fa;
-        let [t_tr, t_rot, t_vib] = st.t[k];
-        let uf = st.u[k];
-        let mut rng = stream(ctx.seed, ctx.step, Purpose::GasInflow, f as u64);
         let fc = mesh.geom.face_centres[f];
         let pts = mesh.mesh.faces.get(f);
         let t1v = fc - mesh.mesh.points[pts[0] as usize];
         let t1 = t1v / t1v.norm();
         let t2v = cross(&n_in, &t1);
         let t2 = t2v / t2v.norm();
-        let nt = pts.len();
-        let owner = mesh.mesh.owner[f];
-        for &s in &inflow.order {
-            let nd = st.n[k * ns + s];
-            if nd <= 0.0 {
-                continue;
+        Some(EntryFace {
+            mesh,
+            f,
+            pts,
+            fc,
+            fa,
+            flux_a,
+            ymax,
+            n_in,
+            t1,
+            t2,
+        })
+    }
+
+    /// A uniformly distributed point of the face (its triangles `(centre, p_i, p_i+1)` chosen by
+    /// area; in the axisymmetric mode uniform on the surface of revolution), and its triangle.
+    #[inline]
+    fn sample_point(&self, rng: &mut Rng) -> (Vec3, usize) {
+        let points = &self.mesh.mesh.points;
+        let (pts, fc, nt) = (self.pts, self.fc, self.pts.len());
+        let axi = self.mesh.axi.is_some();
+        loop {
+            // Triangle by area.
+            let sel = rng.gen::<f64>();
+            let mut cum = 0.0;
+            let mut tri = nt - 1;
+            for i in 0..nt {
+                let a = points[pts[i] as usize];
+                let c = points[pts[(i + 1) % nt] as usize];
+                cum += 0.5 * cross(&(a - fc), &(c - fc)).norm() / self.fa;
+                if cum >= sel {
+                    tri = i;
+                    break;
+                }
             }
-            let sp = &species.species[s];
-            let mps = (2.0 * KB * t_tr / sp.mass).sqrt();
-            let s_cos = dot(&uf, &n_in) / mps;
-            let a = &mut acc[k * ns + s];
-            *a += flux_a * number_flux(nd, mps, s_cos) * ctx.dt / n_equivalent;
-            let mut ni = a.max(0.0).floor();
-            if *a - ni > rng.gen::<f64>() {
-                ni += 1.0;
-            }
-            *a -= ni;
-            let ca = s_cos + (s_cos * s_cos + 2.0).sqrt();
-            let cb = 0.5 * (1.0 + s_cos * (s_cos - (s_cos * s_cos + 2.0).sqrt()));
-            let scaling = if s_cos < -3.0 { s_cos.abs() + 1.0 } else { 3.0 };
-            let mut vib = [0u16; 16];
-            for _ in 0..ni as u64 {
-                let (x, tri) = loop {
-                    // Triangle by area.
-                    let sel = rng.gen::<f64>();
-                    let mut cum = 0.0;
-                    let mut tri = nt - 1;
-                    for i in 0..nt {
-                        let a = mesh.mesh.points[pts[i] as usize];
-                        let c = mesh.mesh.points[pts[(i + 1) % nt] as usize];
-                        cum += 0.5 * cross(&(a - fc), &(c - fc)).norm() / fa;
-                        if cum >= sel {
-                            tri = i;
-                            break;
-                        }
-                    }
-                    let a = mesh.mesh.points[pts[tri] as usize];
-                    let c = mesh.mesh.points[pts[(tri + 1) % nt] as usize];
-                    let s1 = rng.gen::<f64>().sqrt();
-                    let t = rng.gen::<f64>();
-                    let x = fc * (1.0 - s1) + a * (s1 * (1.0 - t)) + c * (s1 * t);
-                    // Axisymmetric: uniform on the surface of revolution (density ~ radius).
-                    if !axi || x.y >= ymax * rng.gen::<f64>() {
-                        break (x, tri);
-                    }
-                };
-                let un = loop {
-                    let th = scaling * (2.0 * rng.gen::<f64>() - 1.0);
-                    let un = th + s_cos;
-                    let p = if un < 0.0 {
-                        -1.0
-                    } else {
-                        2.0 * un / ca * (cb - th * th).exp()
-                    };
-                    if p >= rng.gen::<f64>() {
-                        break un;
-                    }
-                };
-                let sig = (KB * t_tr / sp.mass).sqrt();
-                let g1: f64 = StandardNormal.sample(&mut rng);
-                let g2: f64 = StandardNormal.sample(&mut rng);
-                let u = (t1 * g1 + t2 * g2) * sig
-                    + t1 * dot(&t1, &uf)
-                    + t2 * dot(&t2, &uf)
-                    + n_in * (mps * un);
-                let erot = sp.sample_rotational_energy(t_rot, &mut rng);
-                sp.sample_vibrational_levels(t_vib, &mut rng, &mut vib[..stride]);
-                // (0, 1]: a particle never stays exactly on the face.
-                fraction.push(1.0 - rng.gen::<f64>());
-                out.push(
-                    x,
-                    u,
-                    Tet {
-                        cell: owner,
-                        face: f as u32,
-                        pt: tri as u32,
-                    },
-                    s as u16,
-                    erot,
-                    &vib[..stride],
-                );
+            let a = points[pts[tri] as usize];
+            let c = points[pts[(tri + 1) % nt] as usize];
+            let s1 = rng.gen::<f64>().sqrt();
+            let t = rng.gen::<f64>();
+            let x = fc * (1.0 - s1) + a * (s1 * (1.0 - t)) + c * (s1 * t);
+            // Axisymmetric: uniform on the surface of revolution (density ~ radius).
+            if !axi || x.y >= self.ymax * rng.gen::<f64>() {
+                return (x, tri);
             }
         }
     }
-    Ok(())
+
+    /// One entering molecule of `beam`.
+    #[inline]
+    fn emit(&self, beam: &Beam, rng: &mut Rng, out: &mut Entering) {
+        let (x, tri) = self.sample_point(rng);
+        let un = beam.normal_speed(rng);
+        let g1: f64 = StandardNormal.sample(rng);
+        let g2: f64 = StandardNormal.sample(rng);
+        let (t1, t2, uf) = (self.t1, self.t2, beam.uf);
+        let u = (t1 * g1 + t2 * g2) * beam.sig
+            + t1 * dot(&t1, &uf)
+            + t2 * dot(&t2, &uf)
+            + self.n_in * (beam.mps * un);
+        let sp = beam.sp;
+        let erot = sp.sample_rotational_energy(beam.t_int[0], rng);
+        let mut vib = [0u16; 16];
+        let vib = &mut vib[..beam.stride];
+        sp.sample_vibrational_levels(beam.t_int[1], rng, vib);
+        // (0, 1]: a particle never stays exactly on the face.
+        out.fraction.push(1.0 - rng.gen::<f64>());
+        out.particles.push(
+            x,
+            u,
+            Tet {
+                cell: self.mesh.mesh.owner[self.f],
+                face: self.f as u32,
+                pt: tri as u32,
+            },
+            beam.typ,
+            erot,
+            vib,
+        );
+    }
+}
+
+/// The molecules of one species entering through one face: a Maxwellian at the translational
+/// temperature drifting with `uf`, the internal energy at the rotational and vibrational
+/// temperatures `t_int`.
+struct Beam<'s> {
+    sp: &'s Species,
+    typ: u16,
+    stride: usize,
+    /// The most probable speed, and the drift along the inward normal in units of it.
+    mps: f64,
+    s_cos: f64,
+    /// Constants of the normal speed's acceptance-rejection (Bird 1994 eq. 12.5).
+    ca: f64,
+    cb: f64,
+    scaling: f64,
+    /// The standard deviation of a tangential velocity component.
+    sig: f64,
+    uf: Vec3,
+    t_int: [f64; 2],
+}
+
+impl<'s> Beam<'s> {
+    fn new(
+        species: &'s SpeciesTable,
+        s: usize,
+        face: &EntryFace,
+        t_tr: f64,
+        uf: Vec3,
+        t_int: [f64; 2],
+    ) -> Beam<'s> {
+        let sp = &species.species[s];
+        let mps = (2.0 * KB * t_tr / sp.mass).sqrt();
+        let s_cos = dot(&uf, &face.n_in) / mps;
+        Beam {
+            sp,
+            typ: s as u16,
+            stride: species.vib_stride,
+            mps,
+            s_cos,
+            ca: s_cos + (s_cos * s_cos + 2.0).sqrt(),
+            cb: 0.5 * (1.0 + s_cos * (s_cos - (s_cos * s_cos + 2.0).sqrt())),
+            scaling: if s_cos < -3.0 { s_cos.abs() + 1.0 } else { 3.0 },
+            sig: (KB * t_tr / sp.mass).sqrt(),
+            uf,
+            t_int,
+        }
+    }
+
+    /// The normal speed in units of `mps`, from the flux-weighted distribution
+    /// `(c_n) exp(-(c_n/c_mp - s)^2)`, `c_n > 0` (Bird's acceptance-rejection, as dsmcFoam).
+    #[inline]
+    fn normal_speed(&self, rng: &mut Rng) -> f64 {
+        loop {
+            let th = self.scaling * (2.0 * rng.gen::<f64>() - 1.0);
+            let un = th + self.s_cos;
+            let p = if un < 0.0 {
+                -1.0
+            } else {
+                2.0 * un / self.ca * (self.cb - th * th).exp()
+            };
+            if p >= rng.gen::<f64>() {
+                return un;
+            }
+        }
+    }
 }

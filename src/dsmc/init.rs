@@ -8,10 +8,8 @@
 
 use super::models::{CellCollisionState, KB};
 use super::particles::Particles;
-use super::props::DsmcProperties;
-use crate::foam::case::Case;
-use crate::foam::dict::Dict;
-use crate::foam::error::{FoamError, Result};
+use crate::config::gas::initialise::InitialiseDict;
+use crate::config::gas::DsmcProperties;
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::locate::Tet;
 use crate::mesh::track::TrackMesh;
@@ -19,76 +17,6 @@ use crate::rng::{stream, Purpose};
 use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
-
-/// `system/dsmcInitialiseDict`.
-pub struct InitialiseDict {
-    pub temperature: f64,
-    pub velocity: Vec3,
-    /// (species index, number density m^-3), in the file's order.
-    pub densities: Vec<(usize, f64)>,
-}
-
-impl InitialiseDict {
-    pub fn read(case: &Case, props: &DsmcProperties) -> Result<InitialiseDict> {
-        let path = case.system_dir().join("dsmcInitialiseDict");
-        let d = Dict::read(&path)?;
-        let temperature: f64 = d.lookup("temperature")?;
-        if !(temperature > 0.0 && temperature.is_finite()) {
-            return Err(FoamError::at_key(
-                &d.entry("temperature")?.key_loc,
-                "temperature",
-                format!("the temperature must be positive (K), not {temperature}"),
-            ));
-        }
-        let v = d
-            .value("velocity")?
-            .as_vector()
-            .map_err(|e| e.with_key("velocity"))?;
-        let nd = d.sub_dict("numberDensities")?;
-        let mut densities = Vec::new();
-        for e in &nd.entries {
-            let Some(s) = props.species.index_of(&e.key) else {
-                return Err(FoamError::at_key(
-                    &e.key_loc,
-                    &e.key,
-                    format!(
-                        "molecule type '{}' is not in typeIdList of {} ({})",
-                        e.key,
-                        props.path.display(),
-                        props
-                            .species
-                            .species
-                            .iter()
-                            .map(|s| s.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                ));
-            };
-            let n: f64 = nd.lookup(&e.key)?;
-            if !(n >= 0.0 && n.is_finite()) {
-                return Err(FoamError::at_key(
-                    &e.key_loc,
-                    &e.key,
-                    format!("the number density must not be negative, not {n}"),
-                ));
-            }
-            densities.push((s, n));
-        }
-        if densities.is_empty() {
-            return Err(FoamError::at_key(
-                &nd.loc,
-                "numberDensities",
-                "no species given",
-            ));
-        }
-        Ok(InitialiseDict {
-            temperature,
-            velocity: Vec3::new(v[0], v[1], v[2]),
-            densities,
-        })
-    }
-}
 
 /// A uniformly distributed point in the tet (a, b, c, d): OpenFOAM's `tetrahedron::randomPoint`
 /// (Rocchini & Cignoni 2000, "Generating random points in a tetrahedron").

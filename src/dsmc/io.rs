@@ -18,6 +18,7 @@ use super::models::{CellCollisionState, KB};
 use super::particles::Particles;
 use crate::foam::case::{TimeWriter, WriteOptions};
 use crate::foam::cloud_io::{Cloud, CloudFieldData};
+use crate::foam::dict::Dict;
 use crate::foam::error::{FoamError, Result};
 use crate::foam::field_io::{FieldData, FieldKind, PatchField, VolField};
 use crate::foam::mesh_io::Vec3;
@@ -285,7 +286,7 @@ pub fn write(
         let gamma = (5.0 + zeta) / (3.0 + zeta);
         if t_tr[c] > 0.0 {
             ma[c] = u.norm() / (gamma * KB * t_tr[c] / mbar).sqrt();
-            let tref = g.props.t_ref.unwrap_or(t_tr[c]);
+            let tref = g.props.collision.t_ref.unwrap_or(t_tr[c]);
             let ratio = t_tr[c] / tref;
             let lambda = ratio.powf(wbar - 0.5)
                 / (std::f64::consts::SQRT_2 * std::f64::consts::PI * dbar * dbar * rn);
@@ -833,4 +834,19 @@ pub fn read_sigma_tcr_max(time_dir: &Path, n_cells: usize) -> Result<Option<Vec<
         }
     }
     Ok(Some(v.expand(n_cells)))
+}
+
+/// Particles of the start directory, read from the header of its state or from its
+/// cloudProperties (for the memory check before the cloud is read).
+pub fn particles_in(dir: &Path) -> Option<f64> {
+    if let Ok(b) = std::fs::read(dir.join(STATE_FILE)) {
+        if b.len() > 29 {
+            let m = MAGIC.len();
+            return Some(u64::from_le_bytes(b[m..m + 8].try_into().ok()?) as f64);
+        }
+    }
+    let p = dir.join("uniform/lagrangian/dsmc/cloudProperties");
+    let d = Dict::read(&p).ok()?;
+    let sub = d.opt_sub_dict("processor0").ok()??;
+    sub.lookup_opt::<f64>("particleCount").ok()?
 }

@@ -2,6 +2,7 @@
 //! `system/dsmcInitialiseDict`, `boundaryT`, `boundaryU`, `lagrangian/dsmc`). See `docs/dsmc.md`.
 
 pub mod axisym;
+pub mod boundary;
 pub mod collision;
 pub mod gas;
 pub mod inflow;
@@ -9,60 +10,27 @@ pub mod init;
 pub mod io;
 pub mod models;
 pub mod particles;
-pub mod props;
 pub mod species;
 
+use crate::config::gas::averaging::Averaging;
+use crate::config::gas::initialise::InitialiseDict;
+use crate::config::gas::wall::WallModel;
+use crate::config::gas::{DsmcProperties, Inflow};
 use crate::context::{RunError, RunResult, WriteContext};
 use crate::foam::case::{Case, RunTime};
-use crate::foam::dict::{Dict, EntryKind};
 use crate::foam::error::{FoamError, Result};
 use crate::mesh::track::TrackMesh;
 use crate::rng::{stream, Purpose};
-use gas::{Averaging, Gas};
+use boundary::BoundaryData;
+use gas::Gas;
 use models::{CellCollisionState, KB};
 use particles::Particles;
-use props::{BoundaryData, DsmcProperties, WallModel};
 use rand::Rng as _;
 use std::sync::Arc;
 
 /// Peak bytes per particle of a run: the stored state (70 B plus 2 B per vibrational mode), the
 /// sort scratch (28 B) and the transient copies made while the cloud is written (about 150 B).
 pub const PEAK_BYTES_PER_PARTICLE: usize = 256;
-
-/// The averaging windows of the case: the first `fieldAverage` function object of
-/// system/controlDict with `periodicRestart yes; restartPeriod T;` or `restartTime T;`
-/// (OpenFOAM's keywords; without them the averages run from the start of the run, as
-/// dsmcFoam's tutorials have them).
-pub fn read_averaging(case: &Case) -> Result<Averaging> {
-    let path = case.system_dir().join("controlDict");
-    let d = Dict::read(&path)?;
-    let mut a = Averaging::default();
-    let Some(funcs) = d.opt_sub_dict("functions")? else {
-        return Ok(a);
-    };
-    for e in &funcs.entries {
-        let EntryKind::Dict(f) = &e.kind else {
-            continue;
-        };
-        if f.lookup_opt::<String>("type")?.as_deref() != Some("fieldAverage") {
-            continue;
-        }
-        if f.lookup_opt::<bool>("periodicRestart")?.unwrap_or(false) {
-            let p: f64 = f.lookup("restartPeriod")?;
-            if p.is_nan() || p <= 0.0 {
-                return Err(FoamError::at_key(
-                    &f.entry("restartPeriod")?.key_loc,
-                    "restartPeriod",
-                    format!("must be positive, not {p}"),
-                ));
-            }
-            a.restart_period = Some(p);
-        }
-        a.restart_time = f.lookup_opt::<f64>("restartTime")?;
-        break;
-    }
-    Ok(a)
-}
 
 /// Bytes of memory available (`MemAvailable` of /proc/meminfo), if it can be read.
 pub fn mem_available() -> Option<u64> {
@@ -98,26 +66,12 @@ pub fn check_memory(n_particles: f64, mesh: &TrackMesh, what: &std::path::Path) 
 pub fn check_memory_for(
     props: &DsmcProperties,
     mesh: &TrackMesh,
-    init: &init::InitialiseDict,
+    init: &InitialiseDict,
 ) -> Result<()> {
     // Sum of V_c / w_c (volumes of revolution and radial weights in the axisymmetric mode).
     let vol = axisym::simulator_volume(mesh, |_| 1.0);
     let n: f64 = init.densities.iter().map(|(_, n)| n).sum::<f64>() * vol / props.n_equivalent;
     check_memory(n, mesh, &props.path)
-}
-
-/// Particles of the start directory, read from the header of its state or its cloudProperties.
-fn particles_in(dir: &std::path::Path) -> Option<f64> {
-    if let Ok(b) = std::fs::read(dir.join(io::STATE_FILE)) {
-        if b.len() > 29 {
-            let m = b"rarefoam dsmcState 1\n".len();
-            return Some(u64::from_le_bytes(b[m..m + 8].try_into().ok()?) as f64);
-        }
-    }
-    let p = dir.join("uniform/lagrangian/dsmc/cloudProperties");
-    let d = Dict::read(&p).ok()?;
-    let sub = d.opt_sub_dict("processor0").ok()??;
-    sub.lookup_opt::<f64>("particleCount").ok()?
 }
 
 /// Build the gas phase of a case from its start time, or `None` when it has no
@@ -135,11 +89,11 @@ pub fn build_gas(case: &Case, mesh: &Arc<TrackMesh>, run_time: &RunTime) -> RunR
         )));
     }
     let bdata = BoundaryData::read(&dir, mesh)?.with_inflow(&props, mesh)?;
-    let averaging = read_averaging(case)?;
+    let averaging = Averaging::read(case)?;
     let ns = props.species.species.len();
     let stride = props.species.vib_stride;
     let n_inflow = bdata.inflow.faces.len() * ns;
-    if let Some(n) = particles_in(&dir) {
+    if let Some(n) = io::particles_in(&dir) {
         check_memory(n, mesh, &dir)?;
     }
     let n_cells = mesh.n_cells();
@@ -207,10 +161,10 @@ pub fn build_preview(
     let seed = case.control.seed;
     let dir = case.time_dir(run_time.start_dir().unwrap_or(run_time.name()));
     let bdata = BoundaryData::read(&dir, mesh)?.with_inflow(&props, mesh)?;
-    let init = init::InitialiseDict::read(case, &props)?;
+    let init = InitialiseDict::read(case, &props)?;
     check_memory_for(&props, mesh, &init)?;
     let (p, coll) = init::fill(mesh, &props, &init, seed, run_time.index().max(0) as u64);
-    let mut g = Gas::new(mesh.clone(), props, bdata, p, coll, read_averaging(case)?);
+    let mut g = Gas::new(mesh.clone(), props, bdata, p, coll, Averaging::read(case)?);
     g.last_dt = run_time.delta_t();
     g.sample_now();
     Ok(Some(g))
@@ -246,7 +200,7 @@ pub fn estimates(g: &Gas) -> Estimates {
     let (mut mbar, mut dbar, mut wbar) = (0.0, 0.0, 0.0);
     let weights: Vec<f64> = if tot > 0.0 {
         counts.iter().map(|c| c / tot).collect()
-    } else if let Some(fs) = &g.props.inflow {
+    } else if let Some(fs) = g.props.free_stream() {
         let t: f64 = fs.densities.iter().map(|d| d.1).sum();
         let mut w = vec![0.0; sp.len()];
         for &(s, n) in &fs.densities {
@@ -280,7 +234,7 @@ pub fn estimates(g: &Gas) -> Estimates {
         let n = s.n * real_per_volume[c];
         let u = s.mom / s.mass;
         let t = (2.0 / (3.0 * KB * s.n) * (s.lke - 0.5 * s.mass * u.norm_squared())).max(1e-3);
-        let tref = g.props.t_ref.unwrap_or(t);
+        let tref = g.props.collision.t_ref.unwrap_or(t);
         let l = (t / tref).powf(wbar - 0.5)
             / (std::f64::consts::SQRT_2 * std::f64::consts::PI * dbar * dbar * n);
         let nu = 4.0
@@ -388,18 +342,26 @@ impl Gas {
                 s.name, s.mass, s.d_ref, s.omega, s.rot_dof, s.vib_theta.len()
             ));
         }
-        out.push(format!("  BinaryCollisionModel {}", p.collision_name));
+        out.push(format!("  BinaryCollisionModel {}", p.collision.model));
         out.push(format!(
             "  WallInteractionModel {}",
             match p.wall {
-                WallModel::MaxwellianThermal => "MaxwellianThermal".to_string(),
-                WallModel::Specular => "SpecularReflection".to_string(),
                 WallModel::Mixed { diffuse_fraction } =>
-                    format!("MixedDiffuseSpecular (diffuseFraction {diffuse_fraction})"),
+                    format!("{} (diffuseFraction {diffuse_fraction})", p.wall.keyword()),
+                w => w.keyword().to_string(),
             }
         ));
-        match &p.inflow {
-            None => out.push(match &g.bdata.inflow.nozzle_patch {
+        out.push(match &p.inflow {
+            Inflow::FreeStream(fs) => format!(
+                "  InflowBoundaryModel FreeStream on {} faces: {}",
+                g.inflow_faces.len(),
+                fs.densities
+                    .iter()
+                    .map(|(s, n)| format!("{} {n:e} m^-3", p.species.species[*s].name))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            Inflow::None | Inflow::Nozzle(_) => match &g.bdata.inflow.nozzle_patch {
                 None => "  InflowBoundaryModel none".into(),
                 Some(patch) => format!(
                     "  InflowBoundaryModel NozzleInflow on patch {patch} ({} faces, {} profile \
@@ -413,17 +375,8 @@ impl Gas {
                         g.last_dt
                     )
                 ),
-            }),
-            Some(fs) => out.push(format!(
-                "  InflowBoundaryModel FreeStream on {} faces: {}",
-                g.inflow_faces.len(),
-                fs.densities
-                    .iter()
-                    .map(|(s, n)| format!("{} {n:e} m^-3", p.species.species[*s].name))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )),
-        }
+            },
+        });
         let e = estimates(g);
         out.extend(e.lines);
         out.extend(e.warnings.into_iter().map(|w| format!("warning: {w}")));

@@ -1,4 +1,5 @@
-//! Binary collisions of the gas: the `BinaryCollisionModel` of `constant/dsmcProperties`.
+//! Binary collisions of the gas: the `BinaryCollisionModel` of `constant/dsmcProperties` (its
+//! configuration is [`crate::config::gas::collision`]).
 //!
 //! Models (dsmcFoam v1912 names first, then ours; see docs/collisions.md):
 //! - `none`: no collisions (free-molecular flow);
@@ -20,9 +21,9 @@ pub mod vhs;
 pub mod vibration;
 pub mod vss;
 
+pub use crate::config::gas::collision::BinaryCollision;
+use crate::config::gas::collision::{CollisionConfig, VibrationConfig};
 use crate::dsmc::species::SpeciesTable;
-use crate::foam::dict::Dict;
-use crate::foam::error::{FoamError, Result};
 use crate::rng::Rng;
 use larsen_borgnakke::RotSampler;
 use vhs::PairConstants;
@@ -58,56 +59,6 @@ pub struct Molecule<'a> {
     pub vib: &'a mut [u16],
 }
 
-/// The `BinaryCollisionModel` names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ModelKind {
-    None,
-    VariableHardSphere,
-    LarsenBorgnakkeVariableHardSphere,
-    VariableSoftSphere,
-    LarsenBorgnakkeVariableSoftSphere,
-}
-
-impl ModelKind {
-    pub const NAMES: [&'static str; 5] = [
-        "none",
-        "VariableHardSphere",
-        "LarsenBorgnakkeVariableHardSphere",
-        "VariableSoftSphere",
-        "LarsenBorgnakkeVariableSoftSphere",
-    ];
-
-    pub fn name(self) -> &'static str {
-        Self::NAMES[self as usize]
-    }
-
-    fn from_name(n: &str) -> Option<Self> {
-        Some(match n {
-            "none" => ModelKind::None,
-            "VariableHardSphere" => ModelKind::VariableHardSphere,
-            "LarsenBorgnakkeVariableHardSphere" => ModelKind::LarsenBorgnakkeVariableHardSphere,
-            "VariableSoftSphere" => ModelKind::VariableSoftSphere,
-            "LarsenBorgnakkeVariableSoftSphere" => ModelKind::LarsenBorgnakkeVariableSoftSphere,
-            _ => return None,
-        })
-    }
-
-    fn soft(self) -> bool {
-        matches!(
-            self,
-            ModelKind::VariableSoftSphere | ModelKind::LarsenBorgnakkeVariableSoftSphere
-        )
-    }
-
-    fn larsen_borgnakke(self) -> bool {
-        matches!(
-            self,
-            ModelKind::LarsenBorgnakkeVariableHardSphere
-                | ModelKind::LarsenBorgnakkeVariableSoftSphere
-        )
-    }
-}
-
 /// Larsen-Borgnakke internal-energy exchange data.
 #[derive(Clone, Debug)]
 pub struct InternalExchange {
@@ -120,37 +71,72 @@ pub struct InternalExchange {
 }
 
 impl InternalExchange {
-    /// The serial LB steps of one molecule (species `m`, rotation sampler `rot_index`): its
-    /// vibrational modes, then its rotation. Returns whether any energy moved.
-    #[allow(clippy::too_many_arguments)]
+    /// The exchange of a Larsen-Borgnakke model: rotational relaxation number `z_rot`, the
+    /// rotation samplers of every pair (`pairs[p * n + q]`), and the vibration of `vibration`
+    /// when a species has modes.
+    fn new(
+        z_rot: f64,
+        vibration: Option<VibrationConfig>,
+        species: &SpeciesTable,
+        pairs: &[PairConstants],
+    ) -> InternalExchange {
+        let n = species.len();
+        let mut rot = Vec::with_capacity(n * n);
+        for (ip, p) in species.species.iter().enumerate() {
+            for iq in 0..n {
+                rot.push(RotSampler::new(p, pairs[ip * n + iq].omega));
+            }
+        }
+        let vib = vibration
+            .filter(|_| species.vib_stride > 0)
+            .map(|v| Vibration::new(ZvModel::of(v), &species.species));
+        InternalExchange {
+            inv_z_rot: 1.0 / z_rot,
+            rot,
+            vib,
+        }
+    }
+
+    /// The serial LB steps of one molecule `m` (rotation sampler `rot_index`) in a pair: its
+    /// vibrational modes, then its rotation, each taking from and giving to the pair's
+    /// translational energy. Returns whether any energy moved.
     #[inline]
     fn exchange(
         &self,
         table: &SpeciesTable,
-        m: usize,
+        m: &mut Molecule,
         rot_index: usize,
-        omega_pq: f64,
-        e_t: &mut f64,
-        erot: &mut f64,
-        vib: &mut [u16],
+        pair: &mut PairEnergy,
         rng: &mut Rng,
     ) -> bool {
         let mut changed = false;
         if let Some(v) = &self.vib {
-            if !table.species[m].vib_theta.is_empty() {
-                changed |= v.relax_molecule(m, omega_pq, e_t, vib, rng);
+            if !table.species[m.species].vib_theta.is_empty() {
+                changed |= v.relax_molecule(m.species, pair.omega, &mut pair.e_t, m.vib, rng);
             }
         }
-        changed |=
-            larsen_borgnakke::relax_rotation(&self.rot[rot_index], self.inv_z_rot, e_t, erot, rng);
+        changed |= larsen_borgnakke::relax_rotation(
+            &self.rot[rot_index],
+            self.inv_z_rot,
+            &mut pair.e_t,
+            m.erot,
+            rng,
+        );
         changed
     }
+}
+
+/// The energy a Larsen-Borgnakke collision shares out: the pair's omega and its translational
+/// energy left, `m_r c_r^2 / 2`.
+struct PairEnergy {
+    omega: f64,
+    e_t: f64,
 }
 
 /// A binary collision model built for a species table.
 #[derive(Clone, Debug)]
 pub struct CollisionModel {
-    pub kind: ModelKind,
+    pub kind: BinaryCollision,
     /// Reference temperature of the cross-section, K.
     pub t_ref: f64,
     n_species: usize,
@@ -160,58 +146,20 @@ pub struct CollisionModel {
 }
 
 impl CollisionModel {
-    /// Read `BinaryCollisionModel` and its coefficients from `dsmc_properties`.
-    pub fn from_dict(dsmc_properties: &Dict, species: &SpeciesTable) -> Result<CollisionModel> {
-        let v = dsmc_properties.value("BinaryCollisionModel")?;
-        let name = v
-            .as_word()
-            .map_err(|e| e.with_key("BinaryCollisionModel"))?;
-        let kind = ModelKind::from_name(name).ok_or_else(|| {
-            FoamError::at_key(
-                &v.loc,
-                "BinaryCollisionModel",
-                format!(
-                    "unknown model '{name}'; valid models: {}",
-                    ModelKind::NAMES.join(", ")
-                ),
-            )
-        })?;
+    /// The model of `config` for the species: the constants of every pair, and the
+    /// Larsen-Borgnakke samplers.
+    pub fn new(config: &CollisionConfig, species: &SpeciesTable) -> CollisionModel {
+        let kind = config.model;
         let n = species.len();
-        if kind == ModelKind::None {
-            return Ok(CollisionModel {
+        let Some(t_ref) = config.t_ref.filter(|_| kind != BinaryCollision::None) else {
+            return CollisionModel {
                 kind,
                 t_ref: 0.0,
                 n_species: n,
                 pairs: Vec::new(),
                 internal: None,
-            });
-        }
-        let coeffs_name = format!("{}Coeffs", kind.name());
-        let coeffs = dsmc_properties.sub_dict(&coeffs_name)?;
-        let t_ref: f64 = coeffs.lookup("Tref")?;
-        if !(t_ref > 0.0 && t_ref.is_finite()) {
-            return Err(FoamError::at_key(
-                &coeffs.value("Tref")?.loc,
-                "Tref",
-                format!("must be a positive temperature (K), found {t_ref}"),
-            ));
-        }
-        if kind.soft() {
-            for s in &species.species {
-                if s.alpha.is_none() {
-                    return Err(FoamError::at_key(
-                        &species_loc(dsmc_properties, &s.name),
-                        "alpha",
-                        format!(
-                            "species '{}' needs the VSS scattering exponent 'alpha' for {} \
-                             (1 = VHS; argon 1.40, N2 1.36: Bird 1994 table A1)",
-                            s.name,
-                            kind.name()
-                        ),
-                    ));
-                }
-            }
-        }
+            };
+        };
         let mut pairs = Vec::with_capacity(n * n);
         for p in &species.species {
             for q in &species.species {
@@ -223,90 +171,22 @@ impl CollisionModel {
                 pairs.push(PairConstants::new(p, q, t_ref, alpha));
             }
         }
-        let internal = if kind.larsen_borgnakke() {
-            let z: f64 = coeffs.lookup("relaxationCollisionNumber")?;
-            if !(z >= 1.0 && z.is_finite()) {
-                return Err(FoamError::at_key(
-                    &coeffs.value("relaxationCollisionNumber")?.loc,
-                    "relaxationCollisionNumber",
-                    format!("must be at least 1 (a probability 1/Z per collision), found {z}"),
-                ));
-            }
-            let mut rot = Vec::with_capacity(n * n);
-            for (ip, p) in species.species.iter().enumerate() {
-                for iq in 0..n {
-                    rot.push(RotSampler::new(p, pairs[ip * n + iq].omega));
-                }
-            }
-            let vib = if species.vib_stride > 0 {
-                Some(Self::read_vibration(coeffs, dsmc_properties, species)?)
-            } else {
-                None
-            };
-            Some(InternalExchange {
-                inv_z_rot: 1.0 / z,
-                rot,
-                vib,
-            })
-        } else {
-            None
-        };
-        Ok(CollisionModel {
+        let internal = config
+            .z_rot
+            .filter(|_| kind.larsen_borgnakke())
+            .map(|z| InternalExchange::new(z, config.vibration, species, &pairs));
+        CollisionModel {
             kind,
             t_ref,
             n_species: n,
             pairs,
             internal,
-        })
-    }
-
-    fn read_vibration(coeffs: &Dict, props: &Dict, species: &SpeciesTable) -> Result<Vibration> {
-        let which = coeffs.lookup_choice("vibrationalRelaxation", &["constant", "Bird2010"])?;
-        let model = if which == "constant" {
-            let z: f64 = coeffs.lookup("vibrationalRelaxationCollisionNumber")?;
-            if !(z >= 1.0 && z.is_finite()) {
-                return Err(FoamError::at_key(
-                    &coeffs.value("vibrationalRelaxationCollisionNumber")?.loc,
-                    "vibrationalRelaxationCollisionNumber",
-                    format!("must be at least 1, found {z}"),
-                ));
-            }
-            ZvModel::Constant { inv_zv: 1.0 / z }
-        } else {
-            for s in &species.species {
-                if s.vib_modes() == 0 {
-                    continue;
-                }
-                let loc = species_loc(props, &s.name);
-                if s.theta_d.is_none() {
-                    return Err(FoamError::at_key(
-                        &loc,
-                        "dissociationTemperature",
-                        format!(
-                            "species '{}' needs 'dissociationTemperature' (K) for vibrationalRelaxation Bird2010",
-                            s.name
-                        ),
-                    ));
-                }
-                if s.zv_bird.is_empty() {
-                    return Err(FoamError::at_key(
-                        &loc,
-                        "Zref",
-                        format!(
-                            "species '{}' needs 'Zref' and 'TrefZv' (one per vibrational mode) for vibrationalRelaxation Bird2010",
-                            s.name
-                        ),
-                    ));
-                }
-            }
-            ZvModel::Bird2010
-        };
-        Ok(Vibration::new(model, &species.species))
+        }
     }
 
     /// No collisions at all (`BinaryCollisionModel none`).
     pub fn is_none(&self) -> bool {
-        self.kind == ModelKind::None
+        self.kind == BinaryCollision::None
     }
 
     /// The constants of the pair (p, q). Panics for `none` (there are no pairs).
@@ -334,7 +214,13 @@ impl CollisionModel {
     /// Collide one pair (the post-collision state replaces the pre-collision one). Energy (with the
     /// internal energies) and momentum are conserved exactly up to rounding.
     #[inline]
-    pub fn collide_pair(&self, table: &SpeciesTable, p: Molecule, q: Molecule, rng: &mut Rng) {
+    pub fn collide_pair(
+        &self,
+        table: &SpeciesTable,
+        mut p: Molecule,
+        mut q: Molecule,
+        rng: &mut Rng,
+    ) {
         if self.is_none() {
             return;
         }
@@ -346,32 +232,16 @@ impl CollisionModel {
         let g2 = g.norm_squared();
         let mut speed = g2.sqrt();
         if let Some(ie) = &self.internal {
-            let mut e_t = 0.5 * pc.m_r * g2;
-            let mut changed = false;
+            let mut pair = PairEnergy {
+                omega: pc.omega,
+                e_t: 0.5 * pc.m_r * g2,
+            };
             let n = self.n_species;
             let (sp, sq) = (p.species, q.species);
-            changed |= ie.exchange(
-                table,
-                sp,
-                n * sp + sq,
-                pc.omega,
-                &mut e_t,
-                p.erot,
-                p.vib,
-                rng,
-            );
-            changed |= ie.exchange(
-                table,
-                sq,
-                n * sq + sp,
-                pc.omega,
-                &mut e_t,
-                q.erot,
-                q.vib,
-                rng,
-            );
+            let mut changed = ie.exchange(table, &mut p, n * sp + sq, &mut pair, rng);
+            changed |= ie.exchange(table, &mut q, n * sq + sp, &mut pair, rng);
             if changed {
-                speed = (2.0 * e_t / pc.m_r).sqrt();
+                speed = (2.0 * pair.e_t / pc.m_r).sqrt();
             }
         }
         let dir = if pc.alpha_inv == 1.0 || g2 < 1e-300 {
@@ -391,7 +261,7 @@ impl CollisionModel {
 
     /// Lines for `rarefoam check` and the log.
     pub fn describe(&self, species: &SpeciesTable) -> Vec<String> {
-        let mut out = vec![format!("binary collisions: {}", self.kind.name())];
+        let mut out = vec![format!("binary collisions: {}", self.kind)];
         if self.is_none() {
             return out;
         }
@@ -431,15 +301,4 @@ impl CollisionModel {
         }
         out
     }
-}
-
-/// Where a species' properties start (for errors about a missing keyword), else the file.
-fn species_loc(props: &Dict, name: &str) -> crate::foam::error::Loc {
-    props
-        .get("moleculeProperties")
-        .and_then(|e| e.as_dict())
-        .and_then(|d| d.get(name))
-        .and_then(|e| e.as_dict())
-        .map(|d| d.loc.clone())
-        .unwrap_or_else(|| props.loc.clone())
 }

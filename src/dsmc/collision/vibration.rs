@@ -14,6 +14,7 @@
 //! `T_coll = i_max theta / (7/2 - omega_pq)` (see [`crate::dsmc::species::ZvBird`]); a Z_v below 1
 //! is taken as 1 (probability at most one).
 
+use crate::config::gas::collision::VibrationConfig;
 use crate::dsmc::species::{Species, BOLTZMANN};
 use crate::rng::Rng;
 use rand::Rng as _;
@@ -25,6 +26,16 @@ pub enum ZvModel {
     Constant { inv_zv: f64 },
     /// Bird (2010) per species and mode.
     Bird2010,
+}
+
+impl ZvModel {
+    /// The model of the configuration.
+    pub fn of(config: VibrationConfig) -> ZvModel {
+        match config {
+            VibrationConfig::Constant { z } => ZvModel::Constant { inv_zv: 1.0 / z },
+            VibrationConfig::Bird2010 => ZvModel::Bird2010,
+        }
+    }
 }
 
 /// Per species and mode constants of the Bird 2010 form.
@@ -67,8 +78,8 @@ pub struct Vibration {
 }
 
 impl Vibration {
-    /// Build for `species`; for Bird 2010 every species with modes must carry
-    /// `dissociationTemperature`, `Zref`, `TrefZv` (checked by the caller, which knows the file).
+    /// Build for `species`; for Bird 2010 every species with modes carries
+    /// `dissociationTemperature`, `Zref`, `TrefZv` (checked by the configuration).
     pub fn new(model: ZvModel, species: &[Species]) -> Self {
         let k_theta = species
             .iter()

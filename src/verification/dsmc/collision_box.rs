@@ -7,6 +7,7 @@
 //! centre (so the octant sub-cells are exercised), `F_N / V = n / ppc`. Each step collides every
 //! cell with the stream `(seed, step, GasCollide, cell)`, exactly as the engine does.
 
+use crate::config::gas::collision::CollisionConfig;
 use crate::dsmc::collision::{CellCollisionState, CellParticles, CollisionModel, Vec3};
 use crate::dsmc::species::{SpeciesTable, BOLTZMANN};
 use crate::foam::dict::Dict;
@@ -46,8 +47,8 @@ pub fn properties_text(species: &[&str], model: &str, coeffs: &str) -> String {
 /// Parse a properties text into a species table and a model.
 pub fn build(text: &str) -> RunResult<(SpeciesTable, CollisionModel)> {
     let d = Dict::parse_str(text, Path::new("<verify dsmcProperties>"))?;
-    let table = SpeciesTable::from_dict(&d)?;
-    let model = CollisionModel::from_dict(&d, &table)?;
+    let table = SpeciesTable::read(&d)?;
+    let model = CollisionModel::new(&CollisionConfig::read(&d, &table)?, &table);
     Ok((table, model))
 }
 

@@ -206,15 +206,21 @@ pub fn nozzle_flux_run(dir: &Path, n_eq: f64, dt: f64, steps: u64) -> RunResult<
             time: (step - 1) as f64 * dt,
             dt,
         };
+        let gas = inflow::InflowGas {
+            mesh: &mesh,
+            species: &g.props.species,
+            n_equivalent: g.props.n_equivalent,
+        };
+        let mut entering = inflow::Entering {
+            particles: &mut out,
+            fraction: &mut frac,
+        };
         inflow::inject(
-            &mesh,
-            &g.props.species,
-            g.props.n_equivalent,
+            &gas,
             &mut g.bdata.inflow,
             &mut g.inflow_acc,
             &ctx,
-            &mut out,
-            &mut frac,
+            &mut entering,
         )?;
         for i in 0..out.len() {
             let f = out.tet[i].face;
