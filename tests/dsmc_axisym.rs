@@ -5,7 +5,7 @@
 #[path = "common/dsmc.rs"]
 mod dsmc_common;
 use dsmc_common::cell_values;
-use rarefoam::dsmc::gas::erf;
+use rarefoam::math::erf;
 use rarefoam::verification::dsmc::axisym_case::*;
 use rarefoam::verification::dsmc::axisym_collision_rate::collision_rate;
 use rarefoam::verification::dsmc::axisym_uniform::{uniform, UniformRun};
