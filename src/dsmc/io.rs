@@ -14,7 +14,7 @@
 //!   `dsmcSigmaTcRMax` instead.
 
 use super::gas::{Accumulators, CellSum, Gas};
-use super::models::{CellCollisionState, KB};
+use super::models::{CellCollisionState, Species, KB};
 use super::particles::Particles;
 use crate::foam::case::{TimeWriter, WriteOptions};
 use crate::foam::cloud_io::{Cloud, CloudFieldData};
@@ -173,7 +173,8 @@ fn densities(g: &Gas, sums: &[CellSum], steps: f64) -> Densities {
     d
 }
 
-/// Write every field, the cloud and the restart state of the gas into `w`.
+/// Write every field, the cloud and the restart state of the gas into `w` (the `*Mean` fields
+/// and those derived from them with `means`).
 pub fn write(
     g: &Gas,
     w: &TimeWriter,
@@ -181,9 +182,24 @@ pub fn write(
     step_index: i64,
     means: bool,
 ) -> Result<()> {
+    let mut fields = instantaneous_fields(g);
+    if means {
+        fields.extend(mean_fields(g));
+    }
+    for f in &fields {
+        f.write(w, opts)?;
+    }
+    g.bdata.field_t.write(w, opts)?;
+    g.bdata.field_u.write(w, opts)?;
+    write_cloud(g, w, opts)?;
+    w.write_file(STATE_FILE, &state_bytes(g, step_index), false)?;
+    Ok(())
+}
+
+/// The fields of the last step, as dsmcFoam's calculateFields, and the wall fluxes.
+fn instantaneous_fields(g: &Gas) -> Vec<VolField> {
     let mesh = &*g.mesh;
     let n_cells = mesh.n_cells();
-    // Instantaneous fields (of the last step), as dsmcFoam's calculateFields.
     let inst = densities(g, &g.inst, 1.0);
     let mut fields = vec![
         scalar_field(mesh, "rhoN", D_NUMBER_DENSITY, inst.rho_n),
@@ -208,17 +224,14 @@ pub fn write(
     fd.boundary = boundary(mesh, FieldKind::Vector, Some(&wfd));
     fields.push(q);
     fields.push(fd);
-    if !means {
-        for f in &fields {
-            f.write(w, opts)?;
-        }
-        g.bdata.field_t.write(w, opts)?;
-        g.bdata.field_u.write(w, opts)?;
-        write_cloud(g, w, opts)?;
-        w.write_file(STATE_FILE, &state_bytes(g, step_index), false)?;
-        return Ok(());
-    }
-    // Means.
+    fields
+}
+
+/// The averaged fields (`*Mean`, the mean wall fluxes) and those derived from them
+/// (dsmcFields: velocity, temperatures, pressure, Mach number, the quality fields).
+fn mean_fields(g: &Gas) -> Vec<VolField> {
+    let mesh = &*g.mesh;
+    let n_cells = mesh.n_cells();
     let a = &g.acc;
     let steps = a.steps as f64;
     let m = densities(g, &a.cells, steps);
@@ -237,43 +250,108 @@ pub fn write(
         &vec![Vec3::zeros(); n_cells],
     );
     fd_mean.boundary = boundary(mesh, FieldKind::Vector, Some(&mfd));
-    // Derived (dsmcFields), per cell, zero where no particle was sampled.
-    let mut u_mean = vec![Vec3::zeros(); n_cells];
-    let mut t_tr = vec![0.0; n_cells];
-    let mut t_int = vec![0.0; n_cells];
-    let mut t_all = vec![0.0; n_cells];
-    let mut p = vec![0.0; n_cells];
-    let mut t_rot = vec![0.0; n_cells];
-    let mut ma = vec![0.0; n_cells];
-    let mut mfp = vec![0.0; n_cells];
-    let mut mfp_dx = vec![0.0; n_cells];
-    let mut tau_dt = vec![0.0; n_cells];
-    let species = &g.props.species.species;
-    let ns = species.len();
-    let has_vib = species.iter().any(|s| !s.vib_theta.is_empty());
-    let mut t_vib = vec![0.0; n_cells];
-    let dt = g.last_dt;
-    for c in 0..n_cells {
+    let d = Derived::of(g, &m);
+    let ppc: Vec<f64> = m.dsmc_rho_n.clone();
+    let mut fields = vec![
+        scalar_field(mesh, "rhoNMean", D_NUMBER_DENSITY, m.rho_n),
+        scalar_field(mesh, "rhoMMean", D_DENSITY, m.rho_m),
+        scalar_field(mesh, "dsmcRhoNMean", D_NUMBER_DENSITY, m.dsmc_rho_n),
+        scalar_field(mesh, "linearKEMean", D_ENERGY_DENSITY, m.lke),
+        scalar_field(mesh, "internalEMean", D_ENERGY_DENSITY, m.ie),
+        scalar_field(mesh, "iDofMean", D_NUMBER_DENSITY, m.idof),
+        vector_field(mesh, "momentumMean", D_MOMENTUM_DENSITY, &m.mom),
+        q_mean,
+        fd_mean,
+        vector_field(mesh, "UMean", D_VELOCITY, &d.u_mean),
+        scalar_field(mesh, "translationalT", D_TEMPERATURE, d.t_tr),
+        scalar_field(mesh, "internalT", D_TEMPERATURE, d.t_int),
+        scalar_field(mesh, "overallT", D_TEMPERATURE, d.t_all),
+        scalar_field(mesh, "p", D_ENERGY_DENSITY, d.p),
+        scalar_field(mesh, "rotationalT", D_TEMPERATURE, d.t_rot),
+        scalar_field(mesh, "Ma", D_NONE, d.ma),
+        scalar_field(mesh, "meanFreePath", D_LENGTH, d.mfp),
+        scalar_field(mesh, "dsmcMfpPerCellSize", D_NONE, d.mfp_dx),
+        scalar_field(mesh, "dsmcCollTimePerDeltaT", D_NONE, d.tau_dt),
+        scalar_field(mesh, "dsmcParticlesPerCell", D_NONE, ppc),
+    ];
+    if d.has_vib {
+        fields.push(scalar_field(mesh, "vibrationalT", D_TEMPERATURE, d.t_vib));
+    }
+    fields
+}
+
+/// The fields derived from the means, per cell, zero where no particle was sampled.
+struct Derived {
+    u_mean: Vec<Vec3>,
+    t_tr: Vec<f64>,
+    t_int: Vec<f64>,
+    t_all: Vec<f64>,
+    p: Vec<f64>,
+    t_rot: Vec<f64>,
+    ma: Vec<f64>,
+    mfp: Vec<f64>,
+    mfp_dx: Vec<f64>,
+    tau_dt: Vec<f64>,
+    /// Whether a species has vibrational modes (then `t_vib` is written).
+    has_vib: bool,
+    t_vib: Vec<f64>,
+}
+
+impl Derived {
+    fn of(g: &Gas, m: &Densities) -> Derived {
+        let n_cells = g.mesh.n_cells();
+        let species = &g.props.species.species;
+        let ns = species.len();
+        let zero = vec![0.0; n_cells];
+        let mut d = Derived {
+            u_mean: vec![Vec3::zeros(); n_cells],
+            t_tr: zero.clone(),
+            t_int: zero.clone(),
+            t_all: zero.clone(),
+            p: zero.clone(),
+            t_rot: zero.clone(),
+            ma: zero.clone(),
+            mfp: zero.clone(),
+            mfp_dx: zero.clone(),
+            tau_dt: zero.clone(),
+            has_vib: species.iter().any(|s| !s.vib_theta.is_empty()),
+            t_vib: zero,
+        };
+        for c in 0..n_cells {
+            let rn = m.rho_n[c];
+            if rn <= VSMALL || m.rho_m[c] <= VSMALL {
+                continue;
+            }
+            let u = m.mom[c] / m.rho_m[c];
+            d.u_mean[c] = u;
+            let thermal = m.lke[c] - 0.5 * m.rho_m[c] * u.norm_squared();
+            d.t_tr[c] = 2.0 / (3.0 * KB * rn) * thermal;
+            if m.idof[c] > VSMALL {
+                d.t_int[c] = 2.0 / KB * m.ie[c] / m.idof[c];
+                d.t_rot[c] = 2.0 / KB * m.erot[c] / m.idof[c];
+            }
+            d.t_all[c] = 2.0 / (KB * (3.0 * rn + m.idof[c])) * (thermal + m.ie[c]);
+            d.p[c] = rn * KB * d.t_tr[c];
+            // Mixture means by number for the estimates.
+            let counts = &g.acc.species[c * ns..(c + 1) * ns];
+            let tot: f64 = counts.iter().sum();
+            if tot <= 0.0 {
+                continue;
+            }
+            d.mixture_estimates(g, m, c, counts, u);
+            if d.has_vib && m.evib[c] > 0.0 {
+                d.t_vib[c] = vibrational_temperature(species, counts, rn, m.evib[c]);
+            }
+        }
+        d
+    }
+
+    /// The Mach number, the VHS mean free path and the mean collision time of cell `c` from the
+    /// mixture's means by number (`counts` of each species sampled there, `u` its velocity).
+    fn mixture_estimates(&mut self, g: &Gas, m: &Densities, c: usize, counts: &[f64], u: Vec3) {
+        let species = &g.props.species.species;
         let rn = m.rho_n[c];
-        if rn <= VSMALL || m.rho_m[c] <= VSMALL {
-            continue;
-        }
-        let u = m.mom[c] / m.rho_m[c];
-        u_mean[c] = u;
-        let thermal = m.lke[c] - 0.5 * m.rho_m[c] * u.norm_squared();
-        t_tr[c] = 2.0 / (3.0 * KB * rn) * thermal;
-        if m.idof[c] > VSMALL {
-            t_int[c] = 2.0 / KB * m.ie[c] / m.idof[c];
-            t_rot[c] = 2.0 / KB * m.erot[c] / m.idof[c];
-        }
-        t_all[c] = 2.0 / (KB * (3.0 * rn + m.idof[c])) * (thermal + m.ie[c]);
-        p[c] = rn * KB * t_tr[c];
-        // Mixture means by number for the estimates.
-        let counts = &a.species[c * ns..(c + 1) * ns];
         let tot: f64 = counts.iter().sum();
-        if tot <= 0.0 {
-            continue;
-        }
         let mut mbar = 0.0;
         let mut dbar = 0.0;
         let mut wbar = 0.0;
@@ -284,14 +362,15 @@ pub fn write(
         }
         let zeta = m.idof[c] / rn;
         let gamma = (5.0 + zeta) / (3.0 + zeta);
-        if t_tr[c] > 0.0 {
-            ma[c] = u.norm() / (gamma * KB * t_tr[c] / mbar).sqrt();
-            let tref = g.props.collision.t_ref.unwrap_or(t_tr[c]);
-            let ratio = t_tr[c] / tref;
+        let t_tr = self.t_tr[c];
+        if t_tr > 0.0 {
+            self.ma[c] = u.norm() / (gamma * KB * t_tr / mbar).sqrt();
+            let tref = g.props.collision.t_ref.unwrap_or(t_tr);
+            let ratio = t_tr / tref;
             let lambda = ratio.powf(wbar - 0.5)
                 / (std::f64::consts::SQRT_2 * std::f64::consts::PI * dbar * dbar * rn);
-            mfp[c] = lambda;
-            mfp_dx[c] = lambda / g.cell_size[c];
+            self.mfp[c] = lambda;
+            self.mfp_dx[c] = lambda / g.cell_size[c];
             // Equilibrium VHS collision frequency (Bird 1994 eq. 4.64 form, physics.md 6.1).
             let nu = 4.0
                 * dbar
@@ -299,72 +378,42 @@ pub fn write(
                 * rn
                 * (std::f64::consts::PI * KB * tref / mbar).sqrt()
                 * ratio.powf(1.0 - wbar);
+            let dt = g.last_dt;
             if nu > 0.0 && dt > 0.0 {
-                tau_dt[c] = 1.0 / nu / dt;
+                self.tau_dt[c] = 1.0 / nu / dt;
             }
         }
-        if has_vib && m.evib[c] > 0.0 {
-            // The temperature whose harmonic-oscillator equilibrium energy is the sampled one.
-            let per_cell = |t: f64| -> f64 {
-                species
-                    .iter()
-                    .zip(counts)
-                    .map(|(s, &k)| {
-                        k / tot
-                            * s.vib_theta
-                                .iter()
-                                .map(|th| KB * th / ((th / t).exp() - 1.0))
-                                .sum::<f64>()
-                    })
-                    .sum::<f64>()
-                    * rn
-            };
-            let (mut lo, mut hi) = (1e-3f64, 1e6f64);
-            for _ in 0..100 {
-                let mid = (lo * hi).sqrt();
-                if per_cell(mid) > m.evib[c] {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            t_vib[c] = (lo * hi).sqrt();
+    }
+}
+
+/// The temperature whose harmonic-oscillator equilibrium energy is the sampled vibrational
+/// energy density `evib` of a cell (number density `rn`, `counts` of each species), by bisection.
+fn vibrational_temperature(species: &[Species], counts: &[f64], rn: f64, evib: f64) -> f64 {
+    let tot: f64 = counts.iter().sum();
+    let per_cell = |t: f64| -> f64 {
+        species
+            .iter()
+            .zip(counts)
+            .map(|(s, &k)| {
+                k / tot
+                    * s.vib_theta
+                        .iter()
+                        .map(|th| KB * th / ((th / t).exp() - 1.0))
+                        .sum::<f64>()
+            })
+            .sum::<f64>()
+            * rn
+    };
+    let (mut lo, mut hi) = (1e-3f64, 1e6f64);
+    for _ in 0..100 {
+        let mid = (lo * hi).sqrt();
+        if per_cell(mid) > evib {
+            hi = mid;
+        } else {
+            lo = mid;
         }
     }
-    let ppc: Vec<f64> = m.dsmc_rho_n.clone();
-    fields.extend([
-        scalar_field(mesh, "rhoNMean", D_NUMBER_DENSITY, m.rho_n),
-        scalar_field(mesh, "rhoMMean", D_DENSITY, m.rho_m),
-        scalar_field(mesh, "dsmcRhoNMean", D_NUMBER_DENSITY, m.dsmc_rho_n),
-        scalar_field(mesh, "linearKEMean", D_ENERGY_DENSITY, m.lke),
-        scalar_field(mesh, "internalEMean", D_ENERGY_DENSITY, m.ie),
-        scalar_field(mesh, "iDofMean", D_NUMBER_DENSITY, m.idof),
-        vector_field(mesh, "momentumMean", D_MOMENTUM_DENSITY, &m.mom),
-        q_mean,
-        fd_mean,
-        vector_field(mesh, "UMean", D_VELOCITY, &u_mean),
-        scalar_field(mesh, "translationalT", D_TEMPERATURE, t_tr),
-        scalar_field(mesh, "internalT", D_TEMPERATURE, t_int),
-        scalar_field(mesh, "overallT", D_TEMPERATURE, t_all),
-        scalar_field(mesh, "p", D_ENERGY_DENSITY, p),
-        scalar_field(mesh, "rotationalT", D_TEMPERATURE, t_rot),
-        scalar_field(mesh, "Ma", D_NONE, ma),
-        scalar_field(mesh, "meanFreePath", D_LENGTH, mfp),
-        scalar_field(mesh, "dsmcMfpPerCellSize", D_NONE, mfp_dx),
-        scalar_field(mesh, "dsmcCollTimePerDeltaT", D_NONE, tau_dt),
-        scalar_field(mesh, "dsmcParticlesPerCell", D_NONE, ppc),
-    ]);
-    if has_vib {
-        fields.push(scalar_field(mesh, "vibrationalT", D_TEMPERATURE, t_vib));
-    }
-    for f in &fields {
-        f.write(w, opts)?;
-    }
-    g.bdata.field_t.write(w, opts)?;
-    g.bdata.field_u.write(w, opts)?;
-    write_cloud(g, w, opts)?;
-    w.write_file(STATE_FILE, &state_bytes(g, step_index), false)?;
-    Ok(())
+    (lo * hi).sqrt()
 }
 
 /// `lagrangian/dsmc` as dsmcFoam writes it.
@@ -596,153 +645,209 @@ pub fn read_state(
         at: MAGIC.len(),
         path: &path,
     };
-    let n = r.u64()? as usize;
-    let stride = r.u64()? as usize;
-    let n_cells = r.u64()? as usize;
-    let ns = r.u64()? as usize;
-    let nb = r.u64()? as usize;
-    let ni = r.u64()? as usize;
-    let _step = r.u64()?;
-    let acc_steps = r.u64()?;
-    let period_index = r.u64()?;
-    let restart_time_done = r.u64()? != 0;
-    let total_collisions = r.u64()?;
-    let nb_mesh = mesh.mesh.n_faces() - mesh.mesh.n_internal_faces();
-    let mismatch = |what: &str, file: usize, case: usize| {
-        FoamError::file(
-            &path,
-            format!(
-                "the restart state was written for {file} {what}, the case has {case}: it \
-                 belongs to another mesh or dsmcProperties; remove it to restart from \
-                 lagrangian/dsmc"
-            ),
-        )
+    let h = StateHeader::read(&mut r)?;
+    let case = StateHeader {
+        n_cells: mesh.n_cells(),
+        ns: n_species,
+        stride: vib_stride,
+        nb: mesh.mesh.n_faces() - mesh.mesh.n_internal_faces(),
+        ni: n_inflow,
+        ..h
     };
-    if n_cells != mesh.n_cells() {
-        return Err(mismatch("cells", n_cells, mesh.n_cells()));
-    }
-    if ns != n_species {
-        return Err(mismatch("species", ns, n_species));
-    }
-    if stride != vib_stride {
-        return Err(mismatch("vibrational modes", stride, vib_stride));
-    }
-    if nb != nb_mesh {
-        return Err(mismatch("boundary faces", nb, nb_mesh));
-    }
-    if ni != n_inflow {
-        return Err(mismatch("inflow accumulators", ni, n_inflow));
-    }
-    if bytes.len() < r.at + n * Particles::bytes_per_particle(stride) {
+    h.check(&case, &path)?;
+    if bytes.len() < r.at + h.n * Particles::bytes_per_particle(h.stride) {
         return Err(FoamError::file(&path, "the restart state is truncated"));
     }
     let acc_time = r.f64()?;
     let last_dt = r.f64()?;
-    let mut p = Particles::new(stride);
-    p.reserve(n);
-    for _ in 0..n {
-        p.position.push(r.v3()?);
-    }
-    for _ in 0..n {
-        p.velocity.push(r.v3()?);
-    }
-    for _ in 0..n {
-        let t = Tet {
-            cell: r.u32()?,
-            face: r.u32()?,
-            pt: r.u32()?,
-        };
-        // A fast-path cell records the cell only (`Tet::UNRESOLVED` face).
-        if t.cell as usize >= n_cells || (t.is_resolved() && t.face as usize >= mesh.mesh.n_faces())
-        {
-            return Err(FoamError::file(
-                &path,
-                "a particle's cell or face is out of range",
-            ));
-        }
-        p.tet.push(t);
-    }
-    for _ in 0..n {
-        let s = r.u16()?;
-        if s as usize >= ns {
-            return Err(FoamError::file(
-                &path,
-                "a particle's species is out of range",
-            ));
-        }
-        p.species.push(s);
-    }
-    for _ in 0..n {
-        p.erot.push(r.f64()?);
-    }
-    for _ in 0..n * stride {
-        p.vib.push(r.u16()?);
-    }
-    let mut coll = Vec::with_capacity(n_cells);
-    for _ in 0..n_cells {
+    let particles = r.particles(&h, mesh)?;
+    let mut coll = Vec::with_capacity(h.n_cells);
+    for _ in 0..h.n_cells {
         coll.push(CellCollisionState {
             sigma_tc_r_max: r.f64()?,
             remainder: r.f64()?,
         });
     }
-    let mut inflow_acc = Vec::with_capacity(ni);
-    for _ in 0..ni {
+    let mut inflow_acc = Vec::with_capacity(h.ni);
+    for _ in 0..h.ni {
         inflow_acc.push(r.f64()?);
     }
-    let mut acc = Accumulators::new(n_cells, ns, nb);
-    acc.steps = acc_steps;
+    let mut acc = r.accumulators(&h)?;
     acc.time = acc_time;
-    let read_sum = |r: &mut In| -> Result<CellSum> {
-        Ok(CellSum {
-            n: r.f64()?,
-            mass: r.f64()?,
-            mom: r.v3()?,
-            lke: r.f64()?,
-            erot: r.f64()?,
-            idof: r.f64()?,
-            evib: r.f64()?,
-        })
-    };
-    for s in acc.cells.iter_mut() {
-        *s = read_sum(&mut r)?;
-    }
-    for x in acc.species.iter_mut() {
-        *x = r.f64()?;
-    }
-    for x in acc.collisions.iter_mut() {
-        *x = r.f64()?;
-    }
-    for x in acc.q.iter_mut() {
-        *x = r.f64()?;
-    }
-    for x in acc.fd.iter_mut() {
-        *x = r.v3()?;
-    }
-    let mut inst = vec![CellSum::default(); n_cells];
+    let mut inst = vec![CellSum::default(); h.n_cells];
     for s in inst.iter_mut() {
-        *s = read_sum(&mut r)?;
+        *s = r.sum()?;
     }
-    let mut wall_q = vec![0.0; nb];
+    let mut wall_q = vec![0.0; h.nb];
     for x in wall_q.iter_mut() {
         *x = r.f64()?;
     }
-    let mut wall_fd = vec![Vec3::zeros(); nb];
+    let mut wall_fd = vec![Vec3::zeros(); h.nb];
     for x in wall_fd.iter_mut() {
         *x = r.v3()?;
     }
     Ok(Some(RestartState {
-        particles: p,
+        particles,
         coll,
         inflow_acc,
         acc,
         inst,
         wall_q,
         wall_fd,
-        period_index,
-        restart_time_done,
-        total_collisions,
+        period_index: h.period_index,
+        restart_time_done: h.restart_time_done,
+        total_collisions: h.total_collisions,
         last_dt,
     }))
+}
+
+/// The header of `uniform/dsmcState`: its sizes and counters.
+#[derive(Clone, Copy)]
+struct StateHeader {
+    /// Particles, vibrational levels per particle, cells, species, boundary faces, inflow
+    /// accumulators.
+    n: usize,
+    stride: usize,
+    n_cells: usize,
+    ns: usize,
+    nb: usize,
+    ni: usize,
+    acc_steps: u64,
+    period_index: u64,
+    restart_time_done: bool,
+    total_collisions: u64,
+}
+
+impl StateHeader {
+    fn read(r: &mut In) -> Result<StateHeader> {
+        let n = r.u64()? as usize;
+        let stride = r.u64()? as usize;
+        let n_cells = r.u64()? as usize;
+        let ns = r.u64()? as usize;
+        let nb = r.u64()? as usize;
+        let ni = r.u64()? as usize;
+        let _step = r.u64()?;
+        Ok(StateHeader {
+            n,
+            stride,
+            n_cells,
+            ns,
+            nb,
+            ni,
+            acc_steps: r.u64()?,
+            period_index: r.u64()?,
+            restart_time_done: r.u64()? != 0,
+            total_collisions: r.u64()?,
+        })
+    }
+
+    /// The sizes match those of the case (`case`).
+    fn check(&self, case: &StateHeader, path: &Path) -> Result<()> {
+        let sizes = [
+            ("cells", self.n_cells, case.n_cells),
+            ("species", self.ns, case.ns),
+            ("vibrational modes", self.stride, case.stride),
+            ("boundary faces", self.nb, case.nb),
+            ("inflow accumulators", self.ni, case.ni),
+        ];
+        for (what, file, case) in sizes {
+            if file != case {
+                return Err(FoamError::file(
+                    path,
+                    format!(
+                        "the restart state was written for {file} {what}, the case has {case}: \
+                         it belongs to another mesh or dsmcProperties; remove it to restart from \
+                         lagrangian/dsmc"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl In<'_> {
+    /// The particle columns of the state, their cells, faces and species checked.
+    fn particles(&mut self, h: &StateHeader, mesh: &TrackMesh) -> Result<Particles> {
+        let (n, stride) = (h.n, h.stride);
+        let mut p = Particles::new(stride);
+        p.reserve(n);
+        for _ in 0..n {
+            p.position.push(self.v3()?);
+        }
+        for _ in 0..n {
+            p.velocity.push(self.v3()?);
+        }
+        for _ in 0..n {
+            let t = Tet {
+                cell: self.u32()?,
+                face: self.u32()?,
+                pt: self.u32()?,
+            };
+            // A fast-path cell records the cell only (`Tet::UNRESOLVED` face).
+            if t.cell as usize >= h.n_cells
+                || (t.is_resolved() && t.face as usize >= mesh.mesh.n_faces())
+            {
+                return Err(FoamError::file(
+                    self.path,
+                    "a particle's cell or face is out of range",
+                ));
+            }
+            p.tet.push(t);
+        }
+        for _ in 0..n {
+            let s = self.u16()?;
+            if s as usize >= h.ns {
+                return Err(FoamError::file(
+                    self.path,
+                    "a particle's species is out of range",
+                ));
+            }
+            p.species.push(s);
+        }
+        for _ in 0..n {
+            p.erot.push(self.f64()?);
+        }
+        for _ in 0..n * stride {
+            p.vib.push(self.u16()?);
+        }
+        Ok(p)
+    }
+
+    /// One cell's sums.
+    fn sum(&mut self) -> Result<CellSum> {
+        Ok(CellSum {
+            n: self.f64()?,
+            mass: self.f64()?,
+            mom: self.v3()?,
+            lke: self.f64()?,
+            erot: self.f64()?,
+            idof: self.f64()?,
+            evib: self.f64()?,
+        })
+    }
+
+    /// The accumulators of the means (their time is read before the particles).
+    fn accumulators(&mut self, h: &StateHeader) -> Result<Accumulators> {
+        let mut acc = Accumulators::new(h.n_cells, h.ns, h.nb);
+        acc.steps = h.acc_steps;
+        for s in acc.cells.iter_mut() {
+            *s = self.sum()?;
+        }
+        for x in acc.species.iter_mut() {
+            *x = self.f64()?;
+        }
+        for x in acc.collisions.iter_mut() {
+            *x = self.f64()?;
+        }
+        for x in acc.q.iter_mut() {
+            *x = self.f64()?;
+        }
+        for x in acc.fd.iter_mut() {
+            *x = self.v3()?;
+        }
+        Ok(acc)
+    }
 }
 
 /// Read the particles of `lagrangian/dsmc` (dsmcFoam's or dsmcInitialise's): each is located
