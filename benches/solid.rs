@@ -11,7 +11,7 @@ use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::mesh::generate::hex_box;
 use rarefoam::mesh::track::TrackMesh;
 use rarefoam::scene::StepContext;
-use rarefoam::solid::config::CloudConfig;
+use rarefoam::config::cloud::CloudConfig;
 use rarefoam::solid::SolidCloud;
 use std::sync::Arc;
 use std::time::Instant;

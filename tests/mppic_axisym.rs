@@ -302,7 +302,16 @@ fn implicit_packing_conserves_the_grains_on_the_ring_cells() {
             eps: 1e-7,
         })
     };
-    let imp = Implicit::new(stress(), 1e-4, 1.0, false, false, &axi);
+    let imp = Implicit::new(
+        &rarefoam::config::cloud::mppic::ImplicitCoeffs {
+            stress: stress(),
+            alpha_min: 1e-4,
+            rho_min: 1.0,
+            apply_limiting: false,
+            apply_gravity: false,
+        },
+        &axi,
+    );
     let mut m = Mppic::new(
         Averaging::Basic(Basic::new(&axi)),
         Some(Packing::Implicit(Box::new(imp))),
@@ -339,7 +348,16 @@ fn implicit_packing_conserves_the_grains_on_the_ring_cells() {
 
     // Uniform bed, gravity along the axis.
     let b = bed(&axi);
-    let imp = Implicit::new(stress(), 1e-4, 1.0, false, true, &axi);
+    let imp = Implicit::new(
+        &rarefoam::config::cloud::mppic::ImplicitCoeffs {
+            stress: stress(),
+            alpha_min: 1e-4,
+            rho_min: 1.0,
+            apply_limiting: false,
+            apply_gravity: true,
+        },
+        &axi,
+    );
     let mut m = Mppic::new(
         Averaging::Basic(Basic::new(&axi)),
         Some(Packing::Implicit(Box::new(imp))),

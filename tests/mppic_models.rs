@@ -16,7 +16,7 @@ use rarefoam::solid::mppic::packing::explicit::{min_mod, Limiter};
 use rarefoam::solid::mppic::particle_stress::harris_crighton::HarrisCrighton;
 use rarefoam::solid::mppic::particle_stress::ParticleStress;
 use rarefoam::solid::mppic::time_scale::{
-    equilibrium::Equilibrium, isotropic::Isotropic, non_equilibrium::NonEquilibrium, Coeffs,
+    equilibrium::Equilibrium, isotropic::Isotropic, non_equilibrium::NonEquilibrium, TimeScaleCoeffs as Coeffs,
     TimeScale,
 };
 use rarefoam::solid::mppic::{parcel_volume, Mppic};
@@ -429,7 +429,7 @@ subModels
 
 fn err(text: &str) -> String {
     let mesh = boxmesh(2);
-    match Mppic::from_dict(&parse(text), &mesh) {
+    match mppic_of(&parse(text), &mesh) {
         Ok(_) => panic!("accepted:\n{text}"),
         Err(e) => e.to_string(),
     }
@@ -438,18 +438,18 @@ fn err(text: &str) -> String {
 #[test]
 fn reads_mppicfoam_keywords() {
     let mesh = boxmesh(2);
-    let m = Mppic::from_dict(&parse(GOOD), &mesh).unwrap().unwrap();
+    let m = mppic_of(&parse(GOOD), &mesh).unwrap().unwrap();
     assert_eq!(m.averaging.name(), "dual");
     assert!(m.packing.is_some() && m.isotropy.is_some() && m.damping.is_none());
     let none = GOOD
         .replace("packingModel explicit", "packingModel none")
         .replace("isotropyModel stochastic", "isotropyModel none");
-    assert!(Mppic::from_dict(&parse(&none), &mesh).unwrap().is_none());
+    assert!(mppic_of(&parse(&none), &mesh).unwrap().is_none());
     // The MPPICFoam column tutorial's file is read as it is.
     let col = "/usr/share/doc/openfoam-examples/examples/lagrangian/MPPICFoam/column/constant/kinematicCloudProperties";
     if Path::new(col).exists() {
         let d = Dict::read(Path::new(col)).unwrap();
-        let m = Mppic::from_dict(&d, &mesh).unwrap().unwrap();
+        let m = mppic_of(&d, &mesh).unwrap().unwrap();
         assert!(m.report()[1].contains("implicit"), "{:?}", m.report());
     } else if std::env::var("CI").is_ok() {
         panic!("{col} is missing (Debian's openfoam-examples)");
@@ -549,7 +549,16 @@ fn implicit_packing_of_a_uniform_bed_is_the_gravity_velocity() {
         alpha_packed: 0.6,
         eps: 1e-2,
     });
-    let imp = Implicit::new(stress, 1e-4, 1.0, false, true, &mesh);
+    let imp = Implicit::new(
+        &rarefoam::config::cloud::mppic::ImplicitCoeffs {
+            stress,
+            alpha_min: 1e-4,
+            rho_min: 1.0,
+            apply_limiting: false,
+            apply_gravity: true,
+        },
+        &mesh,
+    );
     let mut m = Mppic::new(
         Averaging::Basic(rarefoam::solid::mppic::averaging::basic::Basic::new(&mesh)),
         Some(Packing::Implicit(Box::new(imp))),
@@ -618,4 +627,13 @@ fn an_update_of_unchanged_parcels_is_skipped_and_a_changed_one_is_not() {
     m.update_averages(&mesh, &c.view());
     assert_eq!(m.avg.skipped, 1);
     assert_ne!(m.avg.au, first);
+}
+
+/// The MPPIC models of a parsed kinematicCloudProperties (read by the configuration layer, then
+/// built on the mesh).
+fn mppic_of(
+    d: &rarefoam::foam::dict::Dict,
+    mesh: &rarefoam::mesh::track::TrackMesh,
+) -> rarefoam::foam::error::Result<Option<Mppic>> {
+    Ok(rarefoam::config::cloud::MppicConfig::read(d)?.map(|c| Mppic::from_config(&c, mesh)))
 }

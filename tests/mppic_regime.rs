@@ -212,7 +212,7 @@ fn copy_dir(a: &Path, b: &Path) {
 fn err(text: &str) -> String {
     let mesh = wall_box([2, 2, 2], Vec3::zeros(), Vec3::new(0.01, 0.01, 0.01));
     let d = Dict::parse_str(text, Path::new("constant/kinematicCloudProperties")).unwrap();
-    match Mppic::from_dict(&d, &mesh) {
+    match mppic_of(&d, &mesh) {
         Ok(_) => panic!("accepted"),
         Err(e) => e.to_string(),
     }
@@ -294,4 +294,13 @@ fn the_switched_column_is_the_same_for_any_thread_count() {
     assert_eq!(out[0].parcels.position, out[1].parcels.position);
     assert_eq!(out[0].parcels.velocity, out[1].parcels.velocity);
     assert_eq!(out[0].parcels.temperature, out[1].parcels.temperature);
+}
+
+/// The MPPIC models of a parsed kinematicCloudProperties (read by the configuration layer, then
+/// built on the mesh).
+fn mppic_of(
+    d: &rarefoam::foam::dict::Dict,
+    mesh: &rarefoam::mesh::track::TrackMesh,
+) -> rarefoam::foam::error::Result<Option<Mppic>> {
+    Ok(rarefoam::config::cloud::MppicConfig::read(d)?.map(|c| Mppic::from_config(&c, mesh)))
 }

@@ -38,7 +38,7 @@ fn column(
         Vec3::new(0.5 * l, 0.5 * l, 0.3),
     );
     let (d, e_wall) = cloud_dict(text, None).unwrap();
-    let m = Mppic::from_dict(&d, &mesh).unwrap();
+    let m = mppic_of(&d, &mesh).unwrap();
     let c = Column::new(
         &mesh,
         positions,
@@ -183,7 +183,7 @@ fn an_empty_domain_does_nothing() {
     assert_eq!(m.max_alpha(), 0.0);
     assert!(m.alpha().iter().all(|a| *a == 0.0));
     let d = Dict::parse_str(TUTORIAL_CLOUD, Path::new("k")).unwrap();
-    assert!(Mppic::from_dict(&d, &mesh).unwrap().is_some());
+    assert!(mppic_of(&d, &mesh).unwrap().is_some());
 }
 
 #[test]
@@ -213,4 +213,13 @@ fn the_column_is_the_same_for_any_thread_count() {
     let a = run(1);
     let b = run(3);
     assert!(a == b, "results differ between 1 and 3 threads");
+}
+
+/// The MPPIC models of a parsed kinematicCloudProperties (read by the configuration layer, then
+/// built on the mesh).
+fn mppic_of(
+    d: &rarefoam::foam::dict::Dict,
+    mesh: &rarefoam::mesh::track::TrackMesh,
+) -> rarefoam::foam::error::Result<Option<Mppic>> {
+    Ok(rarefoam::config::cloud::MppicConfig::read(d)?.map(|c| Mppic::from_config(&c, mesh)))
 }

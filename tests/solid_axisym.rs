@@ -755,7 +755,7 @@ fn settle_axisymmetric_bed(c: &std::path::Path, dt: f64) {
     let case = rarefoam::foam::case::Case::open(&c).unwrap();
     let mesh = Arc::new(rarefoam::scene::read_mesh(&case).unwrap());
     let config =
-        rarefoam::solid::config::CloudConfig::read(&case.constant_dir(), "kinematicCloud", &mesh)
+        rarefoam::config::cloud::CloudConfig::read(&case.constant_dir(), "kinematicCloud", &mesh)
             .unwrap();
     let mut cloud = SolidCloud::new(config, mesh.clone()).unwrap();
     let v = mesh.axi.as_ref().unwrap().cell_volumes.clone();

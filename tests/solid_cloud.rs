@@ -388,7 +388,7 @@ fn reads_the_mppicfoam_column_tutorial_keywords() {
     assert_eq!(cfg.rho0, 2526.0);
     assert_eq!(cfg.injections.len(), 1);
     match &cfg.injections[0].kind {
-        rarefoam::solid::config::InjectionKind::Manual { positions, .. } => {
+        rarefoam::config::cloud::InjectionKind::Manual { positions, .. } => {
             assert!(positions.len() > 1000)
         }
         _ => panic!("manual"),

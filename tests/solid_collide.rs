@@ -5,7 +5,7 @@ use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::rng::{seeded, stream, Purpose};
-use rarefoam::solid::collide::{collide_cell, granular_temperature, CellParcels};
+use rarefoam::solid::collide::{collide_cell, granular_temperature, CellParcels, Collision};
 use rarefoam::verification::solid::elastic_collision_rate::{elastic_collisions, ElasticCell};
 use rarefoam::verification::solid::haff::{haff_model_departure, haff_run, theta_rel_sigma};
 
@@ -49,10 +49,12 @@ fn kinetic_plus_thermal_energy_and_momentum_are_conserved_exactly() {
                 rho: &rho,
                 cp: &cp,
             },
-            5.0,
+            &Collision {
+                weight: 5.0,
+                dt: 1e-3,
+                e: 0.6,
+            },
             1e-7,
-            1e-3,
-            0.6,
             &mut smax,
             &mut rng,
         );

@@ -16,7 +16,7 @@ use crate::foam::error::Result;
 
 /// Every section of every case file the configuration reads, in the reference's order.
 pub fn sections() -> Vec<&'static Section> {
-    [axisym::SECTIONS].iter().flat_map(|s| s.iter()).collect()
+    axisym::SECTIONS.iter().chain(cloud::sections()).collect()
 }
 
 /// The keyword reference, `docs/keywords.md` (`rarefoam keywords` prints it; a test fails when

@@ -16,12 +16,12 @@ pub mod one_way;
 pub mod two_way_direct;
 pub mod two_way_indirect;
 
+use crate::config::cloud::CloudConfig;
 use crate::config::cloud::{CouplingScheme, HeatTransfer, TransitionCorrection};
 use crate::context::{RunError, RunResult, StepContext};
 use crate::dsmc::gas::Gas;
 use crate::dsmc::species::Species;
 use crate::foam::mesh_io::Vec3;
-use crate::solid::config::CloudConfig;
 use crate::solid::gallis::Surface;
 use crate::solid::SolidCloud;
 

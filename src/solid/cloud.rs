@@ -16,10 +16,10 @@
 //! (`crate::coupling`) between the injection and the move.
 #![allow(clippy::needless_range_loop)]
 
-use super::collide::CollideCounts;
-use super::config::{CloudConfig, FillAmount, InjectionKind, WallAction};
+use super::collide::{CellParcels, CollideCounts, Collision, SortedCells};
 use super::mppic::{Mppic, ParcelsView};
 use super::parcels::{Parcel, Parcels, Scratch};
+use crate::config::cloud::{CloudConfig, FillAmount, Injection, InjectionKind, Region, WallAction};
 use crate::context::{RunError, RunResult, StepContext, WriteContext};
 use crate::foam::case::{Case, RunTime};
 use crate::foam::mesh_io::Vec3;
@@ -108,72 +108,15 @@ pub fn build(
 impl SolidCloud {
     /// A cloud with no parcels yet (they come with the injectors' SOI).
     pub fn new(config: CloudConfig, mesh: Arc<TrackMesh>) -> RunResult<SolidCloud> {
-        // A kinematic cloud without any MPPIC keyword has no MPPIC models (MPPICFoam's clouds
-        // name all three; the MPPIC reader then requires them).
-        let sm = config.dict.sub_dict("subModels")?;
-        let mut mppic = if ["packingModel", "dampingModel", "isotropyModel"]
-            .iter()
-            .any(|k| sm.contains(k))
-        {
-            Mppic::from_dict(&config.dict, &mesh)?
-        } else {
-            None
-        };
-        // The implicit packing model's `applyGravity` makes its correction carry gravity, the
-        // cloud's `g` (constant/g, as OpenFOAM's `cloud.g()`), whether or not the particle forces
-        // list gravity: MPPICFoam's `column` tutorial leaves it out of them. With both, gravity
-        // would act twice: refused. The carrier density in the buoyancy factor (1 - rho_c / rho_p)
-        // is 0: exact in vacuum, and a gas rarefied enough for DSMC (well below 1 kg/m3) is under
-        // 1e-3 of a grain's density.
-        if let Some(m) = mppic.as_mut() {
-            if m.packing_applies_gravity() {
-                let sm = config.dict.sub_dict("subModels")?;
-                let key = &sm.sub_dict("implicitCoeffs")?.value("applyGravity")?.loc;
-                if config.gravity.is_some() {
-                    return Err(FoamError::at_key(
-                        key,
-                        "applyGravity",
-                        "the implicit packing model's correction carries gravity (applyGravity \
-                         true) and particleForces has 'gravity' too: gravity would act twice. \
-                         Remove 'gravity' from particleForces (as MPPICFoam's column tutorial \
-                         does), or set applyGravity false",
-                    )
-                    .into());
-                }
-                let constant = config.path.parent().unwrap_or(std::path::Path::new("."));
-                let g = crate::solid::config::read_g_for(
-                    constant,
-                    "the implicit packing model has applyGravity true, which needs the cloud's \
-                     gravity from constant/g (value (gx gy gz);), and there is none: write \
-                     constant/g or set applyGravity false",
-                )?;
-                crate::solid::config::check_axial_gravity(&mesh, &g, constant, None)?;
-                m.set_gravity(g, 0.0);
-            }
-        }
-        // [mppic hook] with `regimeSwitch` both act, each in its own cells (mppic/regime.rs).
-        if mppic.as_ref().is_some_and(|m| m.regime.is_none()) && config.collisions.is_some() {
-            let sm = config.dict.sub_dict("subModels")?;
-            return Err(FoamError::at_key(
-                &sm.value("stochasticCollisionModel")?.loc,
-                "stochasticCollisionModel",
-                "stochastic collisions and the MPPIC models both act on every cell: choose one \
-                 (the per-cell regime switch belongs to the MPPIC models)",
-            )
-            .into());
-        }
+        let mppic = config.mppic.as_ref().map(|m| Mppic::from_config(m, &mesh));
+        // (sigma c_r)max starts from the largest cross-section any injector can make.
         let s0 = config
             .collisions
             .map(|c| {
-                // (sigma c_r)max starts from the largest cross-section any injector can make.
                 let dmax = config
                     .injections
                     .iter()
-                    .map(|i| match i.size {
-                        super::distribution::SizeDistribution::Fixed(d) => d,
-                        super::distribution::SizeDistribution::Normal { max, .. } => max,
-                        super::distribution::SizeDistribution::RosinRammler { max, .. } => max,
-                    })
+                    .map(|i| i.size.max_diameter())
                     .fold(0.0, f64::max);
                 std::f64::consts::PI * dmax * dmax * c.initial_relative_speed
             })
@@ -213,7 +156,7 @@ impl SolidCloud {
         let majorants = super::io::restart(self, time_dir, time)?;
         // [mppic hook] the regime switch's per-cell state (mppic/regime.rs).
         if let Some(m) = self.mppic.as_mut() {
-            super::mppic::restart_state(m, time_dir)?;
+            super::io::restart_mppic(m, time_dir)?;
         }
         Ok(majorants)
     }
@@ -229,139 +172,23 @@ impl SolidCloud {
     pub fn inject(&mut self, k: usize, seed: u64) -> RunResult<usize> {
         let inj = self.config.injections[k].clone();
         let mut rng = stream(seed, 0, Purpose::SolidInject, k as u64);
-        let mesh = self.mesh.clone();
-        let mut points: Vec<(Vec3, Tet)> = Vec::new();
+        let start = self.parcels.len();
         match &inj.kind {
-            InjectionKind::Manual {
-                file,
-                positions,
-                ignore_out_of_bounds,
-                list_line,
-            } => {
-                let located: Vec<Option<Tet>> =
-                    positions.par_iter().map(|x| mesh.locate(x).ok()).collect();
-                let outside: Vec<usize> = (0..positions.len())
-                    .filter(|&i| located[i].is_none())
-                    .collect();
-                if !outside.is_empty() {
-                    let list: Vec<String> = outside
-                        .iter()
-                        .take(5)
-                        .map(|&i| {
-                            let p = positions[i];
-                            format!("point {i} ({} {} {})", p.x, p.y, p.z)
-                        })
-                        .collect();
-                    let msg = format!(
-                        "{} of {} points (the list at line {list_line}, points counted from 0) \
-                         are outside the mesh: {}{}",
-                        outside.len(),
-                        positions.len(),
-                        list.join(", "),
-                        if outside.len() > 5 { ", ..." } else { "" }
-                    );
-                    if !ignore_out_of_bounds {
-                        return Err(FoamError::file(
-                            file,
-                            format!(
-                                "{msg} (injector '{}'; set 'ignoreOutOfBounds true' to drop them)",
-                                inj.name
-                            ),
-                        )
-                        .into());
-                    }
-                    self.warnings.push(format!(
-                        "{}: {msg}: dropped (ignoreOutOfBounds)",
-                        file.display()
-                    ));
-                }
-                for (x, t) in positions.iter().zip(located) {
-                    if let Some(t) = t {
-                        points.push((*x, t));
-                    }
+            InjectionKind::Manual { .. } => {
+                for (x, t) in self.manual_points(&inj)? {
+                    let d = inj.size.sample(&mut rng);
+                    self.push_parcel(k, x, t, d, &inj);
                 }
             }
             InjectionKind::Region { region, amount } => {
-                let w = inj.n_particle;
-                let pi = std::f64::consts::PI;
-                // Target: grains (number density) or grain volume (volume fraction).
-                let emit = |x: Vec3, cell_hint: Option<usize>| {
-                    let t = match cell_hint {
-                        Some(c) if mesh.is_in_cell(c, &x) => mesh.locate(&x).ok(),
-                        Some(_) => None,
-                        None => mesh.locate(&x).ok(),
-                    };
-                    t.map(|t| (x, t))
-                };
-                let mut diam = Vec::new();
+                let mut fill = Fill::default();
                 match region {
-                    super::region::Region::CellZone { mask, .. } => {
-                        for c in 0..mesh.n_cells() {
-                            if !mask[c] {
-                                continue;
-                            }
-                            // Axisymmetric mode: the volume of revolution, and parcels of
-                            // nParticle w_c grains (`wc * 1.0`, `vol`: 3-D bits kept).
-                            let vol = crate::dsmc::axisym::cell_volumes(&mesh)[c];
-                            let wc = w * mesh.radial_weight(c);
-                            let (lo, hi) = cell_bounds(&mesh, c);
-                            let mut done = 0.0;
-                            let target = match amount {
-                                FillAmount::NumberDensity(n) => n * vol / wc,
-                                FillAmount::VolumeFraction(a) => a * vol,
-                            };
-                            let n_target = match amount {
-                                FillAmount::NumberDensity(_) => (target + rng.gen::<f64>()).floor(),
-                                FillAmount::VolumeFraction(_) => f64::INFINITY,
-                            };
-                            let mut count = 0.0;
-                            while count < n_target {
-                                let d = inj.size.sample(&mut rng);
-                                if let FillAmount::VolumeFraction(_) = amount {
-                                    if done >= target {
-                                        break;
-                                    }
-                                    done += wc * pi * d.powi(3) / 6.0;
-                                }
-                                // Uniform in the cell by rejection from its bounding box (per
-                                // volume of revolution in the axisymmetric mode: accepted with
-                                // probability r / r_hi, the point density proportional to r).
-                                let mut tries = 0;
-                                loop {
-                                    let x = Vec3::new(
-                                        lo.x + (hi.x - lo.x) * rng.gen::<f64>(),
-                                        lo.y + (hi.y - lo.y) * rng.gen::<f64>(),
-                                        lo.z + (hi.z - lo.z) * rng.gen::<f64>(),
-                                    );
-                                    let radial_ok =
-                                        mesh.axi.is_none() || rng.gen::<f64>() * hi.y <= x.y;
-                                    if let Some(p) = emit(x, Some(c)).filter(|_| radial_ok) {
-                                        points.push(p);
-                                        diam.push(d);
-                                        break;
-                                    }
-                                    tries += 1;
-                                    if tries > 10_000 {
-                                        return Err(RunError::Other(format!(
-                                            "injector '{}': could not place a point inside \
-                                             cell {c} by rejection from its bounding box",
-                                            inj.name
-                                        )));
-                                    }
-                                }
-                                count += 1.0;
-                            }
-                        }
+                    Region::CellZone { mask, .. } => {
+                        self.fill_cell_zone(mask, amount, &inj, &mut rng, &mut fill)?
                     }
-                    _ if mesh.axi.is_some() => {
-                        let outside = self.fill_meridional(
-                            region,
-                            amount,
-                            &inj,
-                            &mut rng,
-                            &mut points,
-                            &mut diam,
-                        );
+                    _ if self.mesh.axi.is_some() => {
+                        let outside =
+                            self.fill_meridional(region, amount, &inj, &mut rng, &mut fill);
                         if outside > 0 {
                             self.warnings.push(format!(
                                 "injector '{}': the {} extends outside the mesh: {outside} \
@@ -372,55 +199,172 @@ impl SolidCloud {
                             ));
                         }
                     }
-                    _ => {
-                        let vol = region.volume(&mesh);
-                        let (n_target, vol_target) = match amount {
-                            FillAmount::NumberDensity(n) => {
-                                ((n * vol / w + rng.gen::<f64>()).floor(), f64::INFINITY)
-                            }
-                            FillAmount::VolumeFraction(a) => (f64::INFINITY, a * vol),
-                        };
-                        let (mut count, mut done, mut outside) = (0.0, 0.0, 0usize);
-                        while count < n_target && done < vol_target {
-                            let d = inj.size.sample(&mut rng);
-                            done += w * pi * d.powi(3) / 6.0;
-                            count += 1.0;
-                            let x = region.sample(&mut rng);
-                            match emit(x, None) {
-                                Some(p) => {
-                                    points.push(p);
-                                    diam.push(d);
-                                }
-                                None => outside += 1,
-                            }
-                        }
-                        if outside > 0 {
-                            self.warnings.push(format!(
-                                "injector '{}': the {} extends outside the mesh: {outside} of \
-                                 {count} parcels fell outside and were dropped (the density \
-                                 inside is as given)",
-                                inj.name,
-                                region.describe()
-                            ));
-                        }
-                    }
+                    _ => self.fill_shape(region, amount, &inj, &mut rng, &mut fill),
                 }
                 // Diameters drawn with the positions (volume-fraction fills need them first).
-                let start = self.parcels.len();
-                for ((x, t), d) in points.iter().zip(diam) {
+                for ((x, t), d) in fill.points.iter().zip(fill.diam) {
                     self.push_parcel(k, *x, *t, d, &inj);
                 }
-                self.stats.injected += (self.parcels.len() - start) as u64;
-                return Ok(self.parcels.len() - start);
             }
-        }
-        let start = self.parcels.len();
-        for (x, t) in points {
-            let d = inj.size.sample(&mut rng);
-            self.push_parcel(k, x, t, d, &inj);
         }
         self.stats.injected += (self.parcels.len() - start) as u64;
         Ok(self.parcels.len() - start)
+    }
+
+    /// The points of a manual injector that lie in the mesh, located; points outside are an
+    /// error, or dropped with a warning under `ignoreOutOfBounds`.
+    fn manual_points(&mut self, inj: &Injection) -> RunResult<Vec<(Vec3, Tet)>> {
+        let InjectionKind::Manual {
+            file,
+            positions,
+            ignore_out_of_bounds,
+            list_line,
+        } = &inj.kind
+        else {
+            return Ok(Vec::new());
+        };
+        let mesh = &self.mesh;
+        let located: Vec<Option<Tet>> = positions.par_iter().map(|x| mesh.locate(x).ok()).collect();
+        let outside: Vec<usize> = (0..positions.len())
+            .filter(|&i| located[i].is_none())
+            .collect();
+        if !outside.is_empty() {
+            let list: Vec<String> = outside
+                .iter()
+                .take(5)
+                .map(|&i| {
+                    let p = positions[i];
+                    format!("point {i} ({} {} {})", p.x, p.y, p.z)
+                })
+                .collect();
+            let msg = format!(
+                "{} of {} points (the list at line {list_line}, points counted from 0) \
+                 are outside the mesh: {}{}",
+                outside.len(),
+                positions.len(),
+                list.join(", "),
+                if outside.len() > 5 { ", ..." } else { "" }
+            );
+            if !ignore_out_of_bounds {
+                return Err(FoamError::file(
+                    file,
+                    format!(
+                        "{msg} (injector '{}'; set 'ignoreOutOfBounds true' to drop them)",
+                        inj.name
+                    ),
+                )
+                .into());
+            }
+            self.warnings.push(format!(
+                "{}: {msg}: dropped (ignoreOutOfBounds)",
+                file.display()
+            ));
+        }
+        Ok(positions
+            .iter()
+            .zip(located)
+            .filter_map(|(x, t)| t.map(|t| (*x, t)))
+            .collect())
+    }
+
+    /// Fill the cells of a cellZone (`mask`) cell by cell: per cell the grains of the number
+    /// density, or grains until the cell's volume fraction is reached.
+    fn fill_cell_zone(
+        &self,
+        mask: &[bool],
+        amount: &FillAmount,
+        inj: &Injection,
+        rng: &mut crate::rng::Rng,
+        fill: &mut Fill,
+    ) -> RunResult<()> {
+        let mesh = &*self.mesh;
+        let w = inj.n_particle;
+        let pi = std::f64::consts::PI;
+        for c in 0..mesh.n_cells() {
+            if !mask[c] {
+                continue;
+            }
+            // Axisymmetric mode: the volume of revolution, and parcels of nParticle w_c grains
+            // (`wc * 1.0`, `vol`: 3-D bits kept).
+            let vol = crate::dsmc::axisym::cell_volumes(mesh)[c];
+            let wc = w * mesh.radial_weight(c);
+            let (lo, hi) = cell_bounds(mesh, c);
+            let mut done = 0.0;
+            let target = match amount {
+                FillAmount::NumberDensity(n) => n * vol / wc,
+                FillAmount::VolumeFraction(a) => a * vol,
+            };
+            let n_target = match amount {
+                FillAmount::NumberDensity(_) => (target + rng.gen::<f64>()).floor(),
+                FillAmount::VolumeFraction(_) => f64::INFINITY,
+            };
+            let mut count = 0.0;
+            while count < n_target {
+                let d = inj.size.sample(rng);
+                if let FillAmount::VolumeFraction(_) = amount {
+                    if done >= target {
+                        break;
+                    }
+                    done += wc * pi * d.powi(3) / 6.0;
+                }
+                let p = place_in_cell(mesh, c, (lo, hi), rng).ok_or_else(|| {
+                    RunError::Other(format!(
+                        "injector '{}': could not place a point inside cell {c} by rejection \
+                         from its bounding box",
+                        inj.name
+                    ))
+                })?;
+                fill.points.push(p);
+                fill.diam.push(d);
+                count += 1.0;
+            }
+        }
+        Ok(())
+    }
+
+    /// Fill a box or cylinder (3-D): uniform points in the shape until the number of grains or
+    /// their volume is reached; points outside the mesh count and are dropped (with a warning).
+    fn fill_shape(
+        &mut self,
+        region: &Region,
+        amount: &FillAmount,
+        inj: &Injection,
+        rng: &mut crate::rng::Rng,
+        fill: &mut Fill,
+    ) {
+        let mesh = &*self.mesh;
+        let w = inj.n_particle;
+        let pi = std::f64::consts::PI;
+        let vol = region.volume(mesh);
+        let (n_target, vol_target) = match amount {
+            FillAmount::NumberDensity(n) => {
+                ((n * vol / w + rng.gen::<f64>()).floor(), f64::INFINITY)
+            }
+            FillAmount::VolumeFraction(a) => (f64::INFINITY, a * vol),
+        };
+        let (mut count, mut done, mut outside) = (0.0, 0.0, 0usize);
+        while count < n_target && done < vol_target {
+            let d = inj.size.sample(rng);
+            done += w * pi * d.powi(3) / 6.0;
+            count += 1.0;
+            let x = region.sample(rng);
+            match mesh.locate(&x).ok() {
+                Some(t) => {
+                    fill.points.push((x, t));
+                    fill.diam.push(d);
+                }
+                None => outside += 1,
+            }
+        }
+        if outside > 0 {
+            self.warnings.push(format!(
+                "injector '{}': the {} extends outside the mesh: {outside} of \
+                 {count} parcels fell outside and were dropped (the density \
+                 inside is as given)",
+                inj.name,
+                region.describe()
+            ));
+        }
     }
 
     /// Fill a box or cylinder region in the 2-D axisymmetric mode (docs/solid.md "Axisymmetric
@@ -438,14 +382,12 @@ impl SolidCloud {
     /// outside the mesh count towards the target and are dropped. Returns how many were dropped.
     fn fill_meridional(
         &self,
-        region: &super::region::Region,
+        region: &Region,
         amount: &FillAmount,
-        inj: &super::config::Injection,
+        inj: &Injection,
         rng: &mut crate::rng::Rng,
-        points: &mut Vec<(Vec3, Tet)>,
-        diam: &mut Vec<f64>,
+        fill: &mut Fill,
     ) -> usize {
-        use super::region::Region;
         let mesh = &*self.mesh;
         let (mlo, mhi) = mesh_bounds(mesh);
         let (lo, hi) = match region {
@@ -519,8 +461,8 @@ impl SolidCloud {
             done += inj.n_particle * w * pi6 * d.powi(3);
             match t {
                 Some(t) => {
-                    points.push((x, t));
-                    diam.push(d);
+                    fill.points.push((x, t));
+                    fill.diam.push(d);
                 }
                 None => outside += 1,
             }
@@ -528,7 +470,7 @@ impl SolidCloud {
         outside
     }
 
-    fn push_parcel(&mut self, k: usize, x: Vec3, t: Tet, d: f64, inj: &super::config::Injection) {
+    fn push_parcel(&mut self, k: usize, x: Vec3, t: Tet, d: f64, inj: &Injection) {
         let p = Parcel {
             position: x,
             velocity: inj.u0,
@@ -929,19 +871,27 @@ impl SolidCloud {
         let p = &mut self.parcels;
         // [mppic hook] with the regime switch, only cells in the stochastic regime collide.
         let dense = self.mppic.as_ref().and_then(|m| m.regime.as_ref());
+        let cells = SortedCells {
+            parcels: CellParcels {
+                u: &mut p.velocity,
+                temperature: &mut p.temperature,
+                d: &p.d,
+                rho: &p.rho,
+                cp: &p.cp,
+            },
+            cell_start: &self.scratch.cell_start,
+            volumes: &self.collide_volume,
+            sigma_cr_max: &mut self.sigma_cr_max,
+        };
+        let pass = Collision {
+            weight: w,
+            dt: ctx.dt,
+            e: c.e,
+        };
         let counts = super::mppic::regime::collide_cells(
             dense.map(|r| r.mppic.as_slice()),
-            &mut p.velocity,
-            &mut p.temperature,
-            &p.d,
-            &p.rho,
-            &p.cp,
-            &self.scratch.cell_start,
-            &self.collide_volume,
-            &mut self.sigma_cr_max,
-            w,
-            ctx.dt,
-            c.e,
+            cells,
+            &pass,
             ctx.seed,
             ctx.step,
         );
@@ -980,6 +930,41 @@ impl SolidCloud {
                 .into(),
         }
     }
+}
+
+/// The located points of a region fill and their diameters.
+#[derive(Default)]
+struct Fill {
+    points: Vec<(Vec3, Tet)>,
+    diam: Vec<f64>,
+}
+
+/// A point uniform in cell `c` by rejection from its bounding box `(lo, hi)` (per volume of
+/// revolution in the axisymmetric mode: accepted with probability r / r_hi, the point density
+/// proportional to r), located; `None` after 10 001 rejected tries.
+fn place_in_cell(
+    mesh: &TrackMesh,
+    c: usize,
+    (lo, hi): (Vec3, Vec3),
+    rng: &mut crate::rng::Rng,
+) -> Option<(Vec3, Tet)> {
+    for _ in 0..=10_000 {
+        let x = Vec3::new(
+            lo.x + (hi.x - lo.x) * rng.gen::<f64>(),
+            lo.y + (hi.y - lo.y) * rng.gen::<f64>(),
+            lo.z + (hi.z - lo.z) * rng.gen::<f64>(),
+        );
+        let radial_ok = mesh.axi.is_none() || rng.gen::<f64>() * hi.y <= x.y;
+        let located = if mesh.is_in_cell(c, &x) {
+            mesh.locate(&x).ok()
+        } else {
+            None
+        };
+        if let Some(t) = located.filter(|_| radial_ok) {
+            return Some((x, t));
+        }
+    }
+    None
 }
 
 fn mesh_bounds(mesh: &TrackMesh) -> (Vec3, Vec3) {

@@ -91,18 +91,27 @@ pub struct CellParcels<'a> {
     pub cp: &'a [f64],
 }
 
-/// NTC collisions in one cell for one step. `weight`: grains per parcel; `volume`: cell volume
-/// (times the radial weight in axisymmetric runs).
-#[allow(clippy::too_many_arguments)]
+/// What a collision pass shares across the cells.
+#[derive(Clone, Copy, Debug)]
+pub struct Collision {
+    /// Grains per parcel (one weight for the whole cloud).
+    pub weight: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Restitution coefficient of the relative speed.
+    pub e: f64,
+}
+
+/// NTC collisions in one cell for one step. `volume`: cell volume (times the radial weight in
+/// axisymmetric runs); `sigma_cr_max` the cell's (sigma c_r)max, raised when exceeded.
 pub fn collide_cell(
     p: CellParcels,
-    weight: f64,
+    c: &Collision,
     volume: f64,
-    dt: f64,
-    e: f64,
     sigma_cr_max: &mut f64,
     rng: &mut Rng,
 ) -> CollideCounts {
+    let Collision { weight, dt, e } = *c;
     let n = p.u.len();
     let mut counts = CollideCounts::default();
     if n < 2 {
@@ -163,67 +172,89 @@ pub fn collide_cell(
     counts
 }
 
-/// Collisions in every cell (parcels sorted by cell, `cell_start` their offsets), in parallel
-/// over cells; each cell draws from its own stream (seed, step, SolidCollide, cell), so the result
-/// is the same for any thread count.
-#[allow(clippy::too_many_arguments)]
-pub fn collide_all(
-    u: &mut [Vec3],
-    temperature: &mut [f64],
-    d: &[f64],
-    rho: &[f64],
-    cp: &[f64],
-    cell_start: &[usize],
-    volumes: &[f64],
-    sigma_cr_max: &mut [f64],
-    weight: f64,
-    dt: f64,
-    e: f64,
-    seed: u64,
-    step: u64,
-) -> CollideCounts {
-    let n_cells = cell_start.len() - 1;
-    let mut jobs: Vec<(usize, &mut [Vec3], &mut [f64], &mut f64)> = Vec::new();
-    let (mut ru, mut rt) = (u, temperature);
-    let mut rs: &mut [f64] = sigma_cr_max;
-    for c in 0..n_cells {
-        let len = cell_start[c + 1] - cell_start[c];
-        let (cu, tu) = std::mem::take(&mut ru).split_at_mut(len);
-        let (ct, tt) = std::mem::take(&mut rt).split_at_mut(len);
-        let (cs, ts) = std::mem::take(&mut rs).split_at_mut(1);
-        ru = tu;
-        rt = tt;
-        rs = ts;
-        if len >= 2 {
-            jobs.push((c, cu, ct, &mut cs[0]));
-        }
-    }
-    jobs.into_par_iter()
-        .map(|(c, cu, ct, smax)| {
-            let r = cell_start[c]..cell_start[c + 1];
-            let mut rng = stream(seed, step, Purpose::SolidCollide, c as u64);
-            let mut k = collide_cell(
-                CellParcels {
+/// The parcels sorted by cell with the cells' data: what a collision pass over the mesh works on.
+pub struct SortedCells<'a> {
+    /// Every parcel, sorted by cell.
+    pub parcels: CellParcels<'a>,
+    /// Cell c holds the parcels `cell_start[c]..cell_start[c + 1]`.
+    pub cell_start: &'a [usize],
+    /// Per cell: the volume the pair count divides by (see [`collide_cell`]).
+    pub volumes: &'a [f64],
+    /// Per cell: (sigma c_r)max, m3/s.
+    pub sigma_cr_max: &'a mut [f64],
+}
+
+impl<'a> SortedCells<'a> {
+    /// The cells of two parcels or more for which `keep(cell)`: (cell, its parcels, its (sigma
+    /// c_r)max).
+    fn split(self, keep: impl Fn(usize) -> bool) -> Vec<(usize, CellParcels<'a>, &'a mut f64)> {
+        let SortedCells {
+            parcels,
+            cell_start,
+            sigma_cr_max,
+            ..
+        } = self;
+        let CellParcels {
+            u: mut ru,
+            temperature: mut rt,
+            d,
+            rho,
+            cp,
+        } = parcels;
+        let mut rs = sigma_cr_max;
+        let mut jobs = Vec::new();
+        for c in 0..cell_start.len() - 1 {
+            let len = cell_start[c + 1] - cell_start[c];
+            let (cu, tu) = std::mem::take(&mut ru).split_at_mut(len);
+            let (ct, tt) = std::mem::take(&mut rt).split_at_mut(len);
+            let (cs, ts) = std::mem::take(&mut rs).split_at_mut(1);
+            ru = tu;
+            rt = tt;
+            rs = ts;
+            if len >= 2 && keep(c) {
+                let r = cell_start[c]..cell_start[c + 1];
+                let p = CellParcels {
                     u: cu,
                     temperature: ct,
                     d: &d[r.clone()],
                     rho: &rho[r.clone()],
                     cp: &cp[r],
-                },
-                weight,
-                volumes[c],
-                dt,
-                e,
-                smax,
-                &mut rng,
-            );
-            if let Some(x) = &mut k.exploded {
-                x.cell = c;
-                x.parcel += cell_start[c];
+                };
+                jobs.push((c, p, &mut cs[0]));
             }
-            k
-        })
-        .reduce(CollideCounts::default, |a, b| a + b)
+        }
+        jobs
+    }
+
+    /// Collisions in the cells for which `keep(cell)`, in parallel over cells; each cell draws
+    /// from its own stream (seed, step, SolidCollide, cell), so the result is the same for any
+    /// thread count and does not depend on which other cells collide.
+    pub fn collide(
+        self,
+        keep: impl Fn(usize) -> bool,
+        c: &Collision,
+        seed: u64,
+        step: u64,
+    ) -> CollideCounts {
+        let (volumes, cell_start) = (self.volumes, self.cell_start);
+        self.split(keep)
+            .into_par_iter()
+            .map(|(k, p, smax)| {
+                let mut rng = stream(seed, step, Purpose::SolidCollide, k as u64);
+                let mut n = collide_cell(p, c, volumes[k], smax, &mut rng);
+                if let Some(x) = &mut n.exploded {
+                    x.cell = k;
+                    x.parcel += cell_start[k];
+                }
+                n
+            })
+            .reduce(CollideCounts::default, |a, b| a + b)
+    }
+}
+
+/// Collisions in every cell (see [`SortedCells::collide`]).
+pub fn collide_all(cells: SortedCells, c: &Collision, seed: u64, step: u64) -> CollideCounts {
+    cells.collide(|_| true, c, seed, step)
 }
 
 /// Haff's law for this model (physics.md 8 #8): theta(t) = theta0 / (1 + t/tau)^2 with

@@ -1,5 +1,5 @@
-//! Parcel size distributions, with OpenFOAM v1912's keywords (`sizeDistribution { type ...;
-//! <type>Distribution { ... } }`):
+//! Sampling the parcel size distributions (`config::cloud::SizeDistribution`, OpenFOAM v1912's
+//! `sizeDistribution { type ...; <type>Distribution { ... } }`):
 //!
 //! * `fixedValue { value d; }`
 //! * `normal { expectation; variance; minValue; maxValue; }`: a normal distribution truncated
@@ -8,53 +8,10 @@
 //! * `RosinRammler { minValue; maxValue; d; n; }`: OpenFOAM's truncated Rosin-Rammler,
 //!   `x = minValue + d (-ln(1 - u K))^(1/n)`, `K = 1 - exp(-((maxValue - minValue)/d)^n)`.
 
-use crate::foam::{Dict, FoamError, Result};
+use crate::config::cloud::SizeDistribution;
 use rand::Rng;
 
-#[derive(Clone, Debug, PartialEq)]
-pub enum SizeDistribution {
-    Fixed(f64),
-    Normal {
-        mean: f64,
-        sd: f64,
-        min: f64,
-        max: f64,
-    },
-    RosinRammler {
-        min: f64,
-        max: f64,
-        d: f64,
-        n: f64,
-    },
-}
-
-pub const DISTRIBUTIONS: &[&str] = &["fixedValue", "normal", "RosinRammler"];
-
-fn positive(d: &Dict, key: &str, what: &str) -> Result<f64> {
-    d.lookup_positive(key, what)
-}
-
 impl SizeDistribution {
-    pub fn from_dict(d: &Dict) -> Result<SizeDistribution> {
-        let kind = d.lookup_choice("type", DISTRIBUTIONS)?;
-        let c = d.sub_dict(&format!("{kind}Distribution"))?;
-        Ok(match kind {
-            "fixedValue" => SizeDistribution::Fixed(positive(c, "value", "the diameter")?),
-            "normal" => {
-                let mean = positive(c, "expectation", "the mean diameter")?;
-                let sd = positive(c, "variance", "the spread (OpenFOAM's 'variance')")?;
-                let (min, max) = bounds(c)?;
-                SizeDistribution::Normal { mean, sd, min, max }
-            }
-            _ => {
-                let (min, max) = bounds(c)?;
-                let d0 = positive(c, "d", "the Rosin-Rammler size d")?;
-                let n = positive(c, "n", "the Rosin-Rammler exponent n")?;
-                SizeDistribution::RosinRammler { min, max, d: d0, n }
-            }
-        })
-    }
-
     /// One diameter.
     pub fn sample<R: Rng>(&self, rng: &mut R) -> f64 {
         match *self {
@@ -85,26 +42,6 @@ impl SizeDistribution {
             }
         }
     }
-}
-
-fn bounds(c: &Dict) -> Result<(f64, f64)> {
-    let min: f64 = c.lookup("minValue")?;
-    let max: f64 = c.lookup("maxValue")?;
-    if min.is_nan() || min < 0.0 {
-        return Err(FoamError::at_key(
-            &c.value("minValue")?.loc,
-            "minValue",
-            format!("a diameter cannot be negative, found {min}"),
-        ));
-    }
-    if max.is_nan() || max <= min {
-        return Err(FoamError::at_key(
-            &c.value("maxValue")?.loc,
-            "maxValue",
-            format!("maxValue must exceed minValue ({min}), found {max}"),
-        ));
-    }
-    Ok((min, max))
 }
 
 /// The error function to double precision: the Kummer-type series

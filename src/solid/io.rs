@@ -18,6 +18,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::cloud::SolidCloud;
+use super::mppic::Mppic;
 use super::parcels::Parcel;
 use crate::context::{RunResult, WriteContext};
 use crate::foam::cloud_io::{Cloud, CloudFieldData};
@@ -451,4 +452,34 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<Optio
         }
     }
     Ok(None)
+}
+
+/// Read `uniform/mppicState` (the MPPIC regime switch's per-cell state, `mppic::write_state`) of
+/// the start time directory when it exists (a start without it, or a restart of a run without
+/// the switch, begins with every cell stochastic).
+pub fn restart_mppic(m: &mut Mppic, time_dir: &Path) -> RunResult<()> {
+    let Some(r) = m.regime.as_mut() else {
+        return Ok(());
+    };
+    let f = time_dir.join(super::mppic::STATE_FILE);
+    if !f.is_file() && !f.with_extension("gz").is_file() {
+        return Ok(());
+    }
+    let d = Dict::read(&f)?;
+    let n = r.dense.len();
+    let read = |key: &str| -> crate::foam::Result<Vec<i64>> {
+        let v = d.value(key)?;
+        let l = v.as_label_list()?;
+        if l.len() != n {
+            return Err(FoamError::at_key(
+                &v.loc,
+                key,
+                format!("{} values for {n} cells", l.len()),
+            ));
+        }
+        Ok(l)
+    };
+    let (regime, switches) = (read("regime")?, read("regimeSwitches")?);
+    r.restore(&regime, &switches);
+    Ok(())
 }

@@ -1,18 +1,18 @@
 //! The solid phase: Lagrangian regolith parcels (`docs/solid.md`).
 //!
-//! * `config`: `constant/kinematicCloudProperties` in MPPICFoam's schema;
-//! * `parcels`: the parcels, column-wise; `distribution`: size distributions; `region`: boxes,
-//!   cylinders and cellZones;
+//! * the configuration (`constant/kinematicCloudProperties`) is `crate::config::cloud` and
+//!   `crate::config::mppic`;
+//! * `parcels`: the parcels, column-wise; `distribution`: sampling the size distributions;
+//!   `region`: the volume and sampling of boxes, cylinders and cellZones;
 //! * `cloud`: the phase (injection, forces, move with walls, MPPIC, collisions); `io`: output and
 //!   restart;
 //! * `collide`: stochastic NTC collisions (Morris et al. 2015 hard-sphere model);
 //! * `gallis`: free-molecular force and heat (Gallis et al. 2001), Loth et al. 2021 drag, the
 //!   stiff integrators;
-//! * `mppic`: the MPPIC models (owned by the mppic helper).
+//! * `mppic`: the MPPIC models.
 
 pub mod cloud;
 pub mod collide;
-pub mod config;
 pub mod distribution;
 pub mod gallis;
 pub mod io;

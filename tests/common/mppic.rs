@@ -114,7 +114,7 @@ pub fn engine(c: &Path) -> (Arc<TrackMesh>, SolidCloud) {
     let case = Case::open(c).expect("case");
     let mesh = Arc::new(rarefoam::scene::read_mesh(&case).expect("mesh"));
     let config =
-        rarefoam::solid::config::CloudConfig::read(&case.constant_dir(), "kinematicCloud", &mesh)
+        rarefoam::config::cloud::CloudConfig::read(&case.constant_dir(), "kinematicCloud", &mesh)
             .expect("config");
     let cloud = SolidCloud::new(config, mesh.clone()).expect("cloud");
     (mesh, cloud)

@@ -17,10 +17,9 @@
 //! `u_corr` to its velocity), [`Mppic::update_averages`] then [`Mppic::packing_correction`] (same),
 //! [`Mppic::update_averages`] then [`Mppic::isotropy`] (velocities replaced, no move).
 //!
-//! Every family is a closed enum with one `from_dict` that holds the only string match; an unknown
-//! keyword lists the valid ones; a model selected without its coefficients dictionary is an error
-//! at the model keyword naming the missing dictionary. Physical parameters have no defaults.
-//! See `docs/mppic.md`.
+//! The keywords are parsed once, into `config::cloud::mppic::MppicConfig` (closed enums, no string
+//! match here); [`Mppic::from_config`] builds the models' working state from it. See
+//! `docs/mppic.md`.
 
 // Index loops over parallel column arrays (parcels, slots, faces) read clearer than zipped iterators.
 #![allow(clippy::needless_range_loop)]
@@ -34,8 +33,7 @@ pub mod particle_stress;
 pub mod regime;
 pub mod time_scale;
 
-use crate::foam::dict::{Dict, EntryKind};
-use crate::foam::error::{FoamError, Result};
+use crate::config::cloud::mppic::MppicConfig;
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::locate::Tet;
 use crate::mesh::track::TrackMesh;
@@ -165,92 +163,35 @@ pub struct Mppic {
     time: [Duration; 4],
 }
 
-/// `packingModel`, `dampingModel`, `isotropyModel` keywords.
-pub const PACKING: &[&str] = &["none", "explicit", "implicit"];
-pub const DAMPING: &[&str] = &["none", "relaxation"];
-pub const ISOTROPY: &[&str] = &["none", "stochastic"];
-
-/// The coefficients dictionary `<model>Coeffs` of the model selected by `key` in `sub_models`;
-/// an error at the model keyword naming the missing dictionary when it is absent.
-pub fn coeffs<'a>(sub_models: &'a Dict, key: &str, model: &str) -> Result<&'a Dict> {
-    let name = format!("{model}Coeffs");
-    match sub_models.get(&name) {
-        Some(e) => match &e.kind {
-            EntryKind::Dict(d) => Ok(d),
-            EntryKind::Value(_) => Err(FoamError::at_key(
-                &e.key_loc,
-                &name,
-                format!("expected a sub-dictionary {name} {{ ... }}, found a value"),
-            )),
-        },
-        None => {
-            let loc = sub_models.value(key)?.loc.clone();
-            Err(FoamError::at_key(
-                &loc,
-                key,
-                format!(
-                    "{key} {model} needs its coefficients dictionary '{name} {{ ... }}' in \
-                     subModels; it is missing"
-                ),
-            ))
-        }
-    }
-}
-
-/// A required number > 0 (and finite).
-pub fn read_positive(d: &Dict, key: &str) -> Result<f64> {
-    d.lookup_positive(key, key)
-}
-
-/// A required volume fraction strictly between 0 and 1.
-pub fn read_fraction(d: &Dict, key: &str) -> Result<f64> {
-    d.lookup_open(key, 0.0, 1.0, "a volume fraction")
-}
-
-/// A required coefficient of restitution in [0, 1].
-pub fn read_restitution(d: &Dict, key: &str) -> Result<f64> {
-    d.lookup_closed(key, 0.0, 1.0, "a coefficient of restitution")
+/// What every correction reads: the averaging method, its averages, the mesh and the parcels.
+#[derive(Clone, Copy)]
+pub struct Inputs<'a> {
+    pub method: &'a Averaging,
+    pub avg: &'a Averages,
+    pub mesh: &'a TrackMesh,
+    pub p: &'a ParcelsView<'a>,
 }
 
 impl Mppic {
-    /// The MPPIC models of `constant/kinematicCloudProperties` (its root dictionary); `None` when
-    /// packing, damping and isotropy are all `none`.
-    pub fn from_dict(cloud_properties: &Dict, mesh: &TrackMesh) -> Result<Option<Mppic>> {
-        let sub = cloud_properties.sub_dict("subModels")?;
-        let packing = match sub.lookup_choice("packingModel", PACKING)? {
-            "none" => None,
-            m => Some(Packing::from_dict(
-                m,
-                coeffs(sub, "packingModel", m)?,
-                mesh,
-            )?),
-        };
-        let damping = match sub.lookup_choice("dampingModel", DAMPING)? {
-            "none" => None,
-            m => Some(Damping::from_dict(m, coeffs(sub, "dampingModel", m)?)?),
-        };
-        let isotropy = match sub.lookup_choice("isotropyModel", ISOTROPY)? {
-            "none" => None,
-            m => Some(Isotropy::from_dict(m, coeffs(sub, "isotropyModel", m)?)?),
-        };
-        if packing.is_none() && damping.is_none() && isotropy.is_none() {
-            if let Some(e) = sub.get(regime::KEY) {
-                return Err(FoamError::at_key(
-                    &e.key_loc,
-                    regime::KEY,
-                    "regimeSwitch switches dense cells to MPPIC, but packingModel, dampingModel \
-                     and isotropyModel are all none: select an MPPIC model (valid choices: \
-                     packingModel explicit | implicit, dampingModel relaxation, isotropyModel \
-                     stochastic) or remove regimeSwitch",
-                ));
-            }
-            return Ok(None);
+    /// The models of the parsed configuration, their working state on `mesh`. The implicit
+    /// packing model's `applyGravity` carries the configuration's gravity with a carrier density
+    /// of 0 in the buoyancy factor (1 - rho_c / rho_p): exact in vacuum, and a gas rarefied
+    /// enough for DSMC (well below 1 kg/m3) is under 1e-3 of a grain's density.
+    pub fn from_config(c: &MppicConfig, mesh: &TrackMesh) -> Mppic {
+        let mut m = Mppic::new(
+            Averaging::new(c.averaging, mesh),
+            c.packing.as_ref().map(|p| Packing::new(p, mesh)),
+            c.damping.as_ref().map(Damping::new),
+            c.isotropy.as_ref().map(Isotropy::new),
+        );
+        m.regime = c
+            .regime
+            .as_ref()
+            .map(|r| RegimeSwitch::from_config(r, mesh));
+        if let Some(g) = c.gravity {
+            m.set_gravity(g, 0.0);
         }
-        let solution = cloud_properties.sub_dict("solution")?;
-        let averaging = Averaging::from_dict(solution, mesh)?;
-        let mut m = Mppic::new(averaging, packing, damping, isotropy);
-        m.regime = RegimeSwitch::from_dict(sub, mesh)?;
-        Ok(Some(m))
+        m
     }
 
     /// Assemble from models built in code.
@@ -305,7 +246,7 @@ impl Mppic {
 
     /// Whether the packing model's correction carries gravity (`implicit` with `applyGravity`).
     pub fn packing_applies_gravity(&self) -> bool {
-        matches!(&self.packing, Some(packing::Packing::Implicit(p)) if p.apply_gravity)
+        matches!(&self.packing, Some(packing::Packing::Implicit(p)) if p.coeffs.apply_gravity)
     }
 
     /// Gravity and carrier density for the implicit model's `applyGravity` (the solid engine sets
@@ -376,14 +317,6 @@ impl Mppic {
     /// The regime switch's part of the restart state (`uniform/mppicState`), if there is a switch.
     pub fn state_text(&self) -> Option<String> {
         self.regime.as_ref().map(|r| r.state_text())
-    }
-
-    /// Restore the regime state from a `uniform/mppicState` dictionary.
-    pub fn read_state(&mut self, d: &Dict) -> Result<()> {
-        match &mut self.regime {
-            Some(r) => r.read_state(d),
-            None => Ok(()),
-        }
     }
 
     /// The parcels were reordered (the sort by cell): parcel `k` is the former parcel `order[k]`.
@@ -487,7 +420,13 @@ impl Mppic {
             return false;
         };
         let t0 = Instant::now();
-        d.correct(&self.averaging, &self.avg, mesh, p, dt, out);
+        let x = Inputs {
+            method: &self.averaging,
+            avg: &self.avg,
+            mesh,
+            p,
+        };
+        d.correct(&x, dt, out);
         self.mask_corrections(p, out);
         self.time[2] += t0.elapsed();
         true
@@ -508,7 +447,13 @@ impl Mppic {
             return false;
         };
         let t0 = Instant::now();
-        pk.correct(&self.averaging, &self.avg, mesh, p, dt, self.gravity, out);
+        let x = Inputs {
+            method: &self.averaging,
+            avg: &self.avg,
+            mesh,
+            p,
+        };
+        pk.correct(&x, dt, self.gravity, out);
         self.mask_corrections(p, out);
         self.time[1] += t0.elapsed();
         true
@@ -516,7 +461,6 @@ impl Mppic {
 
     /// New velocities of every parcel after the return to isotropy into `velocity_out`; false (and
     /// `velocity_out` untouched) when there is no isotropy model.
-    #[allow(clippy::too_many_arguments)]
     pub fn isotropy(
         &mut self,
         mesh: &TrackMesh,
@@ -533,16 +477,13 @@ impl Mppic {
             return false;
         };
         let t0 = Instant::now();
-        iso.apply(
-            &self.averaging,
-            &self.avg,
+        let x = Inputs {
+            method: &self.averaging,
+            avg: &self.avg,
             mesh,
             p,
-            velocity_out,
-            dt,
-            seed,
-            step,
-        );
+        };
+        iso.apply(&x, velocity_out, dt, seed, step);
         if let Some(r) = &self.regime {
             // Parcels of stochastic cells keep their velocity.
             velocity_out[..p.len()]
@@ -969,19 +910,5 @@ pub fn write_state(m: &Mppic, ctx: &crate::context::WriteContext) -> crate::cont
     s.push_str(&body);
     s.push_str(crate::foam::format::FOOTER);
     w.write_file(STATE_FILE, s.as_bytes(), ctx.options.compress)?;
-    Ok(())
-}
-
-/// Read `uniform/mppicState` of the start time directory when it exists (a start without it, or a
-/// restart of a run without the switch, begins with every cell stochastic).
-pub fn restart_state(m: &mut Mppic, time_dir: &std::path::Path) -> crate::context::RunResult<()> {
-    if m.regime.is_none() {
-        return Ok(());
-    }
-    let f = time_dir.join(STATE_FILE);
-    if f.is_file() || f.with_extension("gz").is_file() {
-        let d = Dict::read(&f)?;
-        m.read_state(&d)?;
-    }
     Ok(())
 }

@@ -41,17 +41,10 @@
 //! none of the per-parcel or per-slot MPPIC arrays is allocated; the switch costs one pass over the
 //! parcels per step (the cell volume fractions).
 
-use crate::foam::dict::{Dict, EntryKind};
-use crate::foam::error::{FoamError, Result};
-use crate::foam::mesh_io::Vec3;
+use crate::config::cloud::mppic::RegimeSwitchCoeffs;
 use crate::mesh::track::TrackMesh;
-use crate::rng::{stream, Purpose};
-use crate::solid::collide::{collide_all, collide_cell, CellParcels, CollideCounts};
+use crate::solid::collide::{collide_all, CollideCounts, Collision, SortedCells};
 use crate::solid::mppic::{parcel_volume, ParcelsView};
-use rayon::prelude::*;
-
-/// The keyword of the regime switch dictionary in `subModels`.
-pub const KEY: &str = "regimeSwitch";
 
 #[derive(Clone, Debug)]
 pub struct RegimeSwitch {
@@ -78,6 +71,11 @@ pub struct RegimeSwitch {
 }
 
 impl RegimeSwitch {
+    /// The switch of the parsed `regimeSwitch` on the mesh, every cell stochastic.
+    pub fn from_config(c: &RegimeSwitchCoeffs, mesh: &TrackMesh) -> RegimeSwitch {
+        RegimeSwitch::new(c.alpha_mppic, c.alpha_stochastic, mesh)
+    }
+
     pub fn new(alpha_mppic: f64, alpha_stochastic: f64, mesh: &TrackMesh) -> RegimeSwitch {
         let n = mesh.n_cells();
         let vols = mesh
@@ -124,52 +122,6 @@ impl RegimeSwitch {
             alpha: vec![0.0; n],
             inv_volume: vols.iter().map(|v| 1.0 / v).collect(),
         }
-    }
-
-    /// `subModels { regimeSwitch { alphaMppic A; alphaStochastic B; } }`; `None` without the
-    /// entry. Errors: a value instead of a dictionary, a threshold outside (0, 1),
-    /// `alphaStochastic >= alphaMppic` (no hysteresis), no stochastic collision model.
-    pub fn from_dict(sub_models: &Dict, mesh: &TrackMesh) -> Result<Option<RegimeSwitch>> {
-        let Some(e) = sub_models.get(KEY) else {
-            return Ok(None);
-        };
-        let d = match &e.kind {
-            EntryKind::Dict(d) => d,
-            EntryKind::Value(_) => {
-                return Err(FoamError::at_key(
-                    &e.key_loc,
-                    KEY,
-                    "expected a dictionary 'regimeSwitch { alphaMppic A; alphaStochastic B; }'",
-                ))
-            }
-        };
-        let on = d.lookup_open("alphaMppic", 0.0, 1.0, "a volume fraction")?;
-        let off = d.lookup_open("alphaStochastic", 0.0, 1.0, "a volume fraction")?;
-        if off >= on {
-            return Err(FoamError::at_key(
-                &d.value("alphaStochastic")?.loc,
-                "alphaStochastic",
-                format!(
-                    "alphaStochastic {off} must be below alphaMppic {on}: a cell switches to MPPIC \
-                     above alphaMppic and back to stochastic collisions below alphaStochastic \
-                     (the gap is the hysteresis that keeps a cell from flickering)"
-                ),
-            ));
-        }
-        let collisions = match sub_models.get("stochasticCollisionModel") {
-            Some(_) => sub_models.value("stochasticCollisionModel")?.as_text()? != "none",
-            None => false,
-        };
-        if !collisions {
-            return Err(FoamError::at_key(
-                &e.key_loc,
-                KEY,
-                "regimeSwitch needs a stochastic collision model for the dilute cells: set \
-                 'stochasticCollisionModel stochasticHardSphere;' with its \
-                 stochasticHardSphereCoeffs (valid choices of the model: stochasticHardSphere)",
-            ));
-        }
-        Ok(Some(RegimeSwitch::new(on, off, mesh)))
     }
 
     /// Each cell's volume fraction from the parcels and the hysteresis update of its regime;
@@ -236,105 +188,31 @@ impl RegimeSwitch {
         s
     }
 
-    /// Restore the state written by [`RegimeSwitch::state_text`].
-    pub fn read_state(&mut self, d: &Dict) -> Result<()> {
-        let n = self.dense.len();
-        let read = |key: &str| -> Result<Vec<i64>> {
-            let v = d.value(key)?;
-            let l = v.as_label_list()?;
-            if l.len() != n {
-                return Err(FoamError::at_key(
-                    &v.loc,
-                    key,
-                    format!("{} values for {n} cells", l.len()),
-                ));
-            }
-            Ok(l)
-        };
-        let r = read("regime")?;
-        let s = read("regimeSwitches")?;
-        self.dense = r.iter().map(|x| *x != 0).collect();
-        self.switches = s.iter().map(|x| *x as u32).collect();
+    /// Restore the state written by [`RegimeSwitch::state_text`]: per cell its regime (0
+    /// stochastic, else dense) and its number of switches (one value per cell: the restart
+    /// reader, `solid/io.rs`, checks the lengths).
+    pub fn restore(&mut self, regime: &[i64], switches: &[i64]) {
+        self.dense = regime.iter().map(|x| *x != 0).collect();
+        self.switches = switches.iter().map(|x| *x as u32).collect();
         self.n_dense = self.dense.iter().filter(|d| **d).count();
         self.spread();
-        Ok(())
     }
 }
 
-/// Stochastic collisions of the solid engine (`collide_all`'s arguments) restricted to the cells
-/// not treated by MPPIC (`mppic[c]` false); `mppic` None: every cell (exactly `collide_all`).
-/// Each cell draws from the same stream as in `collide_all` (seed, step, SolidCollide, cell), so
-/// the result does not depend on the thread count and a cell that is stochastic collides exactly
-/// as it would without the switch.
-#[allow(clippy::too_many_arguments)]
+/// Stochastic collisions of the solid engine restricted to the cells not treated by MPPIC
+/// (`mppic[c]` false); `mppic` None: every cell (exactly `collide_all`). Each cell draws from the
+/// same stream as in `collide_all` (seed, step, SolidCollide, cell), so the result does not
+/// depend on the thread count and a cell that is stochastic collides exactly as it would without
+/// the switch.
 pub fn collide_cells(
     mppic: Option<&[bool]>,
-    u: &mut [Vec3],
-    temperature: &mut [f64],
-    d: &[f64],
-    rho: &[f64],
-    cp: &[f64],
-    cell_start: &[usize],
-    volumes: &[f64],
-    sigma_cr_max: &mut [f64],
-    weight: f64,
-    dt: f64,
-    e: f64,
+    cells: SortedCells,
+    c: &Collision,
     seed: u64,
     step: u64,
 ) -> CollideCounts {
-    let Some(mppic) = mppic else {
-        return collide_all(
-            u,
-            temperature,
-            d,
-            rho,
-            cp,
-            cell_start,
-            volumes,
-            sigma_cr_max,
-            weight,
-            dt,
-            e,
-            seed,
-            step,
-        );
-    };
-    let n_cells = cell_start.len() - 1;
-    let mut jobs: Vec<(usize, &mut [Vec3], &mut [f64], &mut f64)> = Vec::new();
-    let (mut ru, mut rt) = (u, temperature);
-    let mut rs: &mut [f64] = sigma_cr_max;
-    for c in 0..n_cells {
-        let len = cell_start[c + 1] - cell_start[c];
-        let (cu, tu) = std::mem::take(&mut ru).split_at_mut(len);
-        let (ct, tt) = std::mem::take(&mut rt).split_at_mut(len);
-        let (cs, ts) = std::mem::take(&mut rs).split_at_mut(1);
-        ru = tu;
-        rt = tt;
-        rs = ts;
-        if len >= 2 && !mppic[c] {
-            jobs.push((c, cu, ct, &mut cs[0]));
-        }
+    match mppic {
+        Some(mppic) => cells.collide(|k| !mppic[k], c, seed, step),
+        None => collide_all(cells, c, seed, step),
     }
-    jobs.into_par_iter()
-        .map(|(c, cu, ct, smax)| {
-            let r = cell_start[c]..cell_start[c + 1];
-            let mut rng = stream(seed, step, Purpose::SolidCollide, c as u64);
-            collide_cell(
-                CellParcels {
-                    u: cu,
-                    temperature: ct,
-                    d: &d[r.clone()],
-                    rho: &rho[r.clone()],
-                    cp: &cp[r],
-                },
-                weight,
-                volumes[c],
-                dt,
-                e,
-                smax,
-                &mut rng,
-            )
-        })
-        .reduce(CollideCounts::default, |a, b| a + b)
 }

@@ -5,6 +5,7 @@
 use super::sedimentation::{cloud_dict, column_alpha0, column_box, column_parcels};
 use super::sedimentation::{Recorder, ALPHA_CP, H};
 use super::sedimentation::{SedimentationRun, D, DT, G, NZ, N_PARTICLE, RHO, TUTORIAL_CLOUD};
+use crate::config::cloud::MppicConfig;
 use crate::foam::mesh_io::Vec3;
 use crate::scene::{RunError, RunResult};
 use crate::solid::mppic::column::{front_from_top, uniform_positions, wall_box, Column};
@@ -58,7 +59,7 @@ fn run_impl(
     let (dict, e_wall) = cloud_dict(text, e)?;
     let (lo, hi) = column_box(nxy);
     let mesh = wall_box([nxy, nxy, NZ], lo, hi);
-    let mppic = Mppic::from_dict(&dict, &mesh)?;
+    let mppic = MppicConfig::read(&dict)?.map(|c| Mppic::from_config(&c, &mesh));
     let parcels = column_parcels(nxy);
     let pos = uniform_positions(parcels, lo, hi, seed);
     let mut col = Column::new(

@@ -104,7 +104,7 @@ pub fn cloud_dict(text: &str, e: Option<f64>) -> RunResult<(Dict, f64)> {
     let lic = sub.sub_dict("localInteractionCoeffs")?;
     let patches = lic.value("patches")?.as_named_dicts()?;
     let e_wall = match patches.first() {
-        Some((_, pd)) => crate::solid::mppic::read_restitution(pd, "e")?,
+        Some((_, pd)) => pd.lookup_closed("e", 0.0, 1.0, "a coefficient of restitution")?,
         None => {
             return Err(RunError::Other(
                 "localInteractionCoeffs: no patch entries".to_string(),

@@ -5,7 +5,7 @@
 use crate::foam::mesh_io::Vec3;
 use crate::rng::{stream, Purpose};
 use crate::scene::RunResult;
-use crate::solid::collide::{collide_cell, granular_temperature, CellParcels};
+use crate::solid::collide::{collide_cell, granular_temperature, CellParcels, Collision};
 use crate::verification::report::{all_within, CaseReport, Rung};
 use rand_distr::{Distribution, StandardNormal};
 use std::time::Instant;
@@ -56,10 +56,12 @@ pub fn elastic_collisions(
                 rho: &rho,
                 cp: &cp,
             },
-            w,
+            &Collision {
+                weight: w,
+                dt,
+                e: 1.0,
+            },
             vol,
-            dt,
-            1.0,
             &mut smax,
             &mut r,
         )

@@ -7,7 +7,7 @@ use crate::foam::mesh_io::Vec3;
 use crate::rng::{stream, Purpose};
 use crate::scene::RunResult;
 use crate::solid::collide::{
-    collide_cell, granular_temperature, haff_tau, CellParcels, CollideCounts,
+    collide_cell, granular_temperature, haff_tau, CellParcels, CollideCounts, Collision,
 };
 use crate::verification::report::{CaseReport, Rung};
 use rand_distr::{Distribution, StandardNormal};
@@ -72,10 +72,8 @@ pub fn haff_run(n: usize, e: f64, t_over_tau: &[f64], seed: u64) -> HaffRun {
                         rho: &rho,
                         cp: &cp,
                     },
-                    1.0,
+                    &Collision { weight: 1.0, dt, e },
                     volume,
-                    dt,
-                    e,
                     &mut smax,
                     &mut r,
                 );

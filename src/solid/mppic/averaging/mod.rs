@@ -14,17 +14,14 @@
 pub mod basic;
 pub mod dual;
 
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
+use crate::config::cloud::mppic::AveragingMethod;
+use crate::config::Keyword as _;
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::locate::Tet;
 use crate::mesh::track::TrackMesh;
 
 /// OpenFOAM's `SMALL` (double precision).
 pub const SMALL: f64 = 1.0e-15;
-
-/// The keywords of `averagingMethod`.
-pub const METHODS: &[&str] = &["basic", "dual"];
 
 /// Where a parcel's deposit goes and with which weights (barycentric in its tet for `dual`):
 /// 64 bytes, one cache line (the passes over the parcels stream the stencils).
@@ -65,19 +62,23 @@ pub enum Averaging {
 }
 
 impl Averaging {
-    /// `averagingMethod` from the cloud's `solution` dictionary (the only string match).
-    pub fn from_dict(solution: &Dict, mesh: &TrackMesh) -> Result<Averaging> {
-        Ok(match solution.lookup_choice("averagingMethod", METHODS)? {
-            "basic" => Averaging::Basic(basic::Basic::new(mesh)),
-            _ => Averaging::Dual(dual::Dual::new(mesh)),
-        })
+    /// The method's tables on the mesh.
+    pub fn new(method: AveragingMethod, mesh: &TrackMesh) -> Averaging {
+        match method {
+            AveragingMethod::Basic => Averaging::Basic(basic::Basic::new(mesh)),
+            AveragingMethod::Dual => Averaging::Dual(dual::Dual::new(mesh)),
+        }
+    }
+
+    pub fn method(&self) -> AveragingMethod {
+        match self {
+            Averaging::Basic(_) => AveragingMethod::Basic,
+            Averaging::Dual(_) => AveragingMethod::Dual,
+        }
     }
 
     pub fn name(&self) -> &'static str {
-        match self {
-            Averaging::Basic(_) => "basic",
-            Averaging::Dual(_) => "dual",
-        }
+        self.method().keyword()
     }
 
     /// Number of slots of a field.

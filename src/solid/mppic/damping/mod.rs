@@ -2,13 +2,10 @@
 
 pub mod relaxation;
 
-use super::averaging::Averaging;
 use super::time_scale::TimeScale;
-use super::{Averages, ParcelsView};
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
+use super::Inputs;
+use crate::config::cloud::mppic::DampingCoeffs;
 use crate::foam::mesh_io::Vec3;
-use crate::mesh::track::TrackMesh;
 
 #[derive(Clone, Debug)]
 pub enum Damping {
@@ -16,9 +13,13 @@ pub enum Damping {
 }
 
 impl Damping {
-    /// `model` is the checked `dampingModel` keyword, `d` its coefficients dictionary.
-    pub fn from_dict(_model: &str, d: &Dict) -> Result<Damping> {
-        Ok(Damping::Relaxation(relaxation::Relaxation::from_dict(d)?))
+    /// The model of the parsed `dampingModel` and its coefficients.
+    pub fn new(c: &DampingCoeffs) -> Damping {
+        match c {
+            DampingCoeffs::Relaxation(r) => {
+                Damping::Relaxation(relaxation::Relaxation::new(r.time_scale.clone()))
+            }
+        }
     }
 
     pub fn time_scale(&self) -> &TimeScale {
@@ -27,17 +28,9 @@ impl Damping {
         }
     }
 
-    pub fn correct(
-        &mut self,
-        method: &Averaging,
-        a: &Averages,
-        mesh: &TrackMesh,
-        p: &ParcelsView,
-        dt: f64,
-        out: &mut [Vec3],
-    ) {
+    pub fn correct(&mut self, x: &Inputs, dt: f64, out: &mut [Vec3]) {
         match self {
-            Damping::Relaxation(r) => r.correct(method, a, mesh, p, dt, out),
+            Damping::Relaxation(r) => r.correct(x, dt, out),
         }
     }
 }

@@ -4,13 +4,9 @@
 //!
 //! Keywords: `relaxationCoeffs { timeScaleModel { type ...; alphaPacked ...; e ...; } }`.
 
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
 use crate::foam::mesh_io::Vec3;
-use crate::mesh::track::TrackMesh;
-use crate::solid::mppic::averaging::Averaging;
 use crate::solid::mppic::time_scale::TimeScale;
-use crate::solid::mppic::{Averages, ParcelsView, MIN_LEN};
+use crate::solid::mppic::{Averages, Inputs, MIN_LEN};
 use rayon::prelude::*;
 
 #[derive(Clone, Debug)]
@@ -33,21 +29,13 @@ impl Relaxation {
         }
     }
 
-    pub fn from_dict(d: &Dict) -> Result<Relaxation> {
-        Ok(Relaxation::new(TimeScale::from_dict(
-            d.sub_dict("timeScaleModel")?,
-        )?))
-    }
-
-    pub fn correct(
-        &mut self,
-        method: &Averaging,
-        a: &Averages,
-        mesh: &TrackMesh,
-        p: &ParcelsView,
-        dt: f64,
-        out: &mut [Vec3],
-    ) {
+    pub fn correct(&mut self, x: &Inputs, dt: f64, out: &mut [Vec3]) {
+        let Inputs {
+            method,
+            avg: a,
+            mesh,
+            p,
+        } = *x;
         fill_one_by_tau(&self.time_scale, a, &mut self.one_by_tau);
         let obt = &self.one_by_tau;
         out[..p.len()]

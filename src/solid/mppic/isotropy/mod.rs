@@ -2,13 +2,10 @@
 
 pub mod stochastic;
 
-use super::averaging::Averaging;
 use super::time_scale::TimeScale;
-use super::{Averages, ParcelsView};
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
+use super::Inputs;
+use crate::config::cloud::mppic::IsotropyCoeffs;
 use crate::foam::mesh_io::Vec3;
-use crate::mesh::track::TrackMesh;
 
 #[derive(Clone, Debug)]
 pub enum Isotropy {
@@ -16,9 +13,13 @@ pub enum Isotropy {
 }
 
 impl Isotropy {
-    /// `model` is the checked `isotropyModel` keyword, `d` its coefficients dictionary.
-    pub fn from_dict(_model: &str, d: &Dict) -> Result<Isotropy> {
-        Ok(Isotropy::Stochastic(stochastic::Stochastic::from_dict(d)?))
+    /// The model of the parsed `isotropyModel` and its coefficients.
+    pub fn new(c: &IsotropyCoeffs) -> Isotropy {
+        match c {
+            IsotropyCoeffs::Stochastic(s) => {
+                Isotropy::Stochastic(stochastic::Stochastic::new(s.time_scale.clone()))
+            }
+        }
     }
 
     pub fn time_scale(&self) -> &TimeScale {
@@ -27,20 +28,10 @@ impl Isotropy {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub fn apply(
-        &mut self,
-        method: &Averaging,
-        a: &Averages,
-        mesh: &TrackMesh,
-        p: &ParcelsView,
-        out: &mut [Vec3],
-        dt: f64,
-        seed: u64,
-        step: u64,
-    ) {
+    /// New velocities into `out`; the random numbers from (seed, step) streams.
+    pub fn apply(&mut self, x: &Inputs, out: &mut [Vec3], dt: f64, seed: u64, step: u64) {
         match self {
-            Isotropy::Stochastic(s) => s.apply(method, a, mesh, p, out, dt, seed, step),
+            Isotropy::Stochastic(s) => s.apply(x, out, dt, seed, step),
         }
     }
 }

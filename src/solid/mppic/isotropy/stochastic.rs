@@ -14,15 +14,12 @@
 //!
 //! Keywords: `stochasticCoeffs { timeScaleModel { type ...; alphaPacked ...; e ...; } }`.
 
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
 use crate::foam::mesh_io::Vec3;
-use crate::mesh::track::TrackMesh;
 use crate::rng::{stream, Purpose};
-use crate::solid::mppic::averaging::{reset, Averaging, SMALL};
+use crate::solid::mppic::averaging::{reset, SMALL};
 use crate::solid::mppic::damping::relaxation::fill_one_by_tau;
 use crate::solid::mppic::time_scale::TimeScale;
-use crate::solid::mppic::{velocity_average, Averages, ParcelsView, SyncPtr, MIN_LEN};
+use crate::solid::mppic::{velocity_average, Inputs, SyncPtr, MIN_LEN};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
@@ -67,24 +64,13 @@ impl Stochastic {
         }
     }
 
-    pub fn from_dict(d: &Dict) -> Result<Stochastic> {
-        Ok(Stochastic::new(TimeScale::from_dict(
-            d.sub_dict("timeScaleModel")?,
-        )?))
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    pub fn apply(
-        &mut self,
-        method: &Averaging,
-        a: &Averages,
-        mesh: &TrackMesh,
-        p: &ParcelsView,
-        out: &mut [Vec3],
-        dt: f64,
-        seed: u64,
-        step: u64,
-    ) {
+    pub fn apply(&mut self, x: &Inputs, out: &mut [Vec3], dt: f64, seed: u64, step: u64) {
+        let Inputs {
+            method,
+            avg: a,
+            mesh,
+            p,
+        } = *x;
         let n = p.len();
         fill_one_by_tau(&self.time_scale, a, &mut self.x);
         for x in self.x.iter_mut() {

@@ -13,46 +13,14 @@
 //! with OpenFOAM's `minMod(a, b)`: component by component, whichever has the smaller magnitude (no
 //! sign test).
 
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
+use crate::config::cloud::mppic::ExplicitCoeffs;
+pub use crate::config::cloud::mppic::Limiter;
 use crate::foam::mesh_io::Vec3;
-use crate::mesh::track::TrackMesh;
 use crate::solid::mppic::averaging::{Averaging, SMALL};
-use crate::solid::mppic::particle_stress::ParticleStress;
-use crate::solid::mppic::{Averages, ParcelsView, MIN_LEN, PREFETCH_AHEAD};
+use crate::solid::mppic::{Inputs, MIN_LEN, PREFETCH_AHEAD};
 use rayon::prelude::*;
 
-/// The keywords of `correctionLimitingMethod { type ...; }`.
-pub const LIMITERS: &[&str] = &["noCorrectionLimiting", "absolute", "relative"];
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Limiter {
-    None,
-    Absolute { e: f64 },
-    Relative { e: f64 },
-}
-
 impl Limiter {
-    pub fn from_dict(d: &Dict) -> Result<Limiter> {
-        Ok(match d.lookup_choice("type", LIMITERS)? {
-            "noCorrectionLimiting" => Limiter::None,
-            "absolute" => Limiter::Absolute {
-                e: crate::solid::mppic::read_restitution(d, "e")?,
-            },
-            _ => Limiter::Relative {
-                e: crate::solid::mppic::read_restitution(d, "e")?,
-            },
-        })
-    }
-
-    pub fn name(&self) -> &'static str {
-        match self {
-            Limiter::None => "noCorrectionLimiting",
-            Limiter::Absolute { .. } => "absolute",
-            Limiter::Relative { .. } => "relative",
-        }
-    }
-
     /// The limited correction for parcel velocity `u_p`, raw correction `du`, mean `u_mean`.
     #[inline]
     pub fn limit(&self, u_p: Vec3, du: Vec3, u_mean: Vec3) -> Vec3 {
@@ -78,8 +46,7 @@ pub fn min_mod(a: Vec3, b: Vec3) -> Vec3 {
 
 #[derive(Clone, Debug)]
 pub struct Explicit {
-    pub stress: ParticleStress,
-    pub limiter: Limiter,
+    pub coeffs: ExplicitCoeffs,
     tau: Vec<[f64; 1]>,
     /// Per slot (alpha, u_x, u_y, u_z, tau): the dual averaging reads the mean, alpha, and both
     /// gradients from the slots of the parcel's tet once.
@@ -89,10 +56,9 @@ pub struct Explicit {
 }
 
 impl Explicit {
-    pub fn new(stress: ParticleStress, limiter: Limiter) -> Explicit {
+    pub fn new(coeffs: &ExplicitCoeffs) -> Explicit {
         Explicit {
-            stress,
-            limiter,
+            coeffs: coeffs.clone(),
             tau: Vec::new(),
             au_tau: Vec::new(),
             grad_alpha: Vec::new(),
@@ -100,26 +66,16 @@ impl Explicit {
         }
     }
 
-    /// `explicitCoeffs { particleStressModel { ... } correctionLimitingMethod { ... } }`.
-    pub fn from_dict(d: &Dict) -> Result<Explicit> {
-        Ok(Explicit::new(
-            ParticleStress::from_dict(d.sub_dict("particleStressModel")?)?,
-            Limiter::from_dict(d.sub_dict("correctionLimitingMethod")?)?,
-        ))
-    }
-
-    pub fn correct(
-        &mut self,
-        method: &Averaging,
-        a: &Averages,
-        mesh: &TrackMesh,
-        p: &ParcelsView,
-        dt: f64,
-        out: &mut [Vec3],
-    ) {
+    pub fn correct(&mut self, x: &Inputs, dt: f64, out: &mut [Vec3]) {
+        let Inputs {
+            method,
+            avg: a,
+            mesh,
+            p,
+        } = *x;
         let ns = method.n_slots();
         self.tau.resize(ns, [0.0]);
-        let st = &self.stress;
+        let st = &self.coeffs.stress;
         self.tau
             .par_iter_mut()
             .enumerate()
@@ -131,7 +87,12 @@ impl Explicit {
         for ((x, u), t) in self.au_tau.iter_mut().zip(&a.au).zip(&self.tau) {
             *x = [u[0], u[1], u[2], u[3], t[0]];
         }
-        let (tau, ga, gt, lim) = (&self.tau, &self.grad_alpha, &self.grad_tau, self.limiter);
+        let (tau, ga, gt, lim) = (
+            &self.tau,
+            &self.grad_alpha,
+            &self.grad_tau,
+            self.coeffs.limiter,
+        );
         let au_tau = &self.au_tau;
         out[..p.len()]
             .par_iter_mut()

@@ -31,24 +31,18 @@
 //! velocity `phi_c / A_f` feeds the reconstruct and step 7 as in 3-D; a parcel whose tet lies on
 //! an empty face (or the axis) gets the cell velocity `U_c`. In 3-D every factor is 1 (same bits).
 
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
+use crate::config::cloud::mppic::ImplicitCoeffs;
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::geometry::dot;
 use crate::mesh::track::TrackMesh;
 use crate::solid::mppic::averaging::Averaging;
-use crate::solid::mppic::particle_stress::ParticleStress;
-use crate::solid::mppic::{Averages, ParcelsView, MIN_LEN};
+use crate::solid::mppic::{Inputs, MIN_LEN};
 use nalgebra::Matrix3;
 use rayon::prelude::*;
 
 #[derive(Clone, Debug)]
 pub struct Implicit {
-    pub stress: ParticleStress,
-    pub alpha_min: f64,
-    pub rho_min: f64,
-    pub apply_limiting: bool,
-    pub apply_gravity: bool,
+    pub coeffs: ImplicitCoeffs,
     /// Linear interpolation weight of the owner, |S|/|d.n| per internal face.
     weight: Vec<f64>,
     delta: Vec<f64>,
@@ -72,30 +66,8 @@ pub struct Implicit {
 }
 
 impl Implicit {
-    pub fn from_dict(d: &Dict, mesh: &TrackMesh) -> Result<Implicit> {
-        let stress = ParticleStress::from_dict(d.sub_dict("particleStressModel")?)?;
-        let alpha_min = crate::solid::mppic::read_fraction(d, "alphaMin")?;
-        let rho_min = crate::solid::mppic::read_positive(d, "rhoMin")?;
-        let apply_limiting: bool = d.lookup("applyLimiting")?;
-        let apply_gravity: bool = d.lookup("applyGravity")?;
-        Ok(Implicit::new(
-            stress,
-            alpha_min,
-            rho_min,
-            apply_limiting,
-            apply_gravity,
-            mesh,
-        ))
-    }
-
-    pub fn new(
-        stress: ParticleStress,
-        alpha_min: f64,
-        rho_min: f64,
-        apply_limiting: bool,
-        apply_gravity: bool,
-        mesh: &TrackMesh,
-    ) -> Implicit {
+    /// The model's tables on the mesh (face weights, reconstruction, areas of revolution).
+    pub fn new(coeffs: &ImplicitCoeffs, mesh: &TrackMesh) -> Implicit {
         let g = &mesh.geom;
         let m = &mesh.mesh;
         let nif = m.n_internal_faces();
@@ -147,11 +119,7 @@ impl Implicit {
             .map(|t| t.try_inverse().unwrap_or_else(Matrix3::zeros))
             .collect();
         Implicit {
-            stress,
-            alpha_min,
-            rho_min,
-            apply_limiting,
-            apply_gravity,
+            coeffs: coeffs.clone(),
             weight,
             delta,
             recon,
@@ -166,33 +134,40 @@ impl Implicit {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub fn correct(
-        &mut self,
-        method: &Averaging,
-        a: &Averages,
-        mesh: &TrackMesh,
-        p: &ParcelsView,
-        dt: f64,
-        gravity: Option<(Vec3, f64)>,
-        out: &mut [Vec3],
-    ) {
+    pub fn correct(&mut self, x: &Inputs, dt: f64, gravity: Option<(Vec3, f64)>, out: &mut [Vec3]) {
+        let Inputs {
+            method,
+            avg: a,
+            mesh,
+            p,
+        } = *x;
         let m = &mesh.mesh;
         let g = &mesh.geom;
         let nc = mesh.n_cells();
         let nif = m.n_internal_faces();
         let nf = m.n_faces();
         // Cell values: the first n_cells slots are the cell data for both averaging methods.
-        let alpha0: Vec<f64> = a.cell_alpha.iter().map(|x| x.max(self.alpha_min)).collect();
-        let rho: Vec<f64> = (0..nc).map(|c| a.rho[c][0].max(self.rho_min)).collect();
+        let alpha0: Vec<f64> = a
+            .cell_alpha
+            .iter()
+            .map(|x| x.max(self.coeffs.alpha_min))
+            .collect();
+        let rho: Vec<f64> = (0..nc)
+            .map(|c| a.rho[c][0].max(self.coeffs.rho_min))
+            .collect();
         let gamma_c: Vec<f64> = (0..nc)
             // dtau/dalpha < 0 only past alpha = 1 (Harris-Crighton's eps (1 - alpha) branch): no
             // negative diffusion.
             .map(|c| {
-                (dt * self.stress.dtau_dalpha(alpha0[c], rho[c], a.u_sqr[c][0]) / rho[c]).max(0.0)
+                (dt * self
+                    .coeffs
+                    .stress
+                    .dtau_dalpha(alpha0[c], rho[c], a.u_sqr[c][0])
+                    / rho[c])
+                    .max(0.0)
             })
             .collect();
-        let (gvec, rho_c) = match (self.apply_gravity, gravity) {
+        let (gvec, rho_c) = match (self.coeffs.apply_gravity, gravity) {
             (true, Some(gr)) => gr,
             (true, None) => {
                 if !self.warned_gravity {
@@ -297,7 +272,7 @@ impl Implicit {
             };
             self.phi_c[f] = flux / af.max(1e-300);
         }
-        if self.apply_limiting {
+        if self.coeffs.apply_limiting {
             for f in 0..nf {
                 let phi = if f < nif {
                     let (o, n) = (m.owner[f] as usize, m.neighbour[f] as usize);

@@ -4,10 +4,8 @@
 pub mod explicit;
 pub mod implicit;
 
-use super::averaging::Averaging;
-use super::{Averages, ParcelsView};
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
+use super::Inputs;
+use crate::config::cloud::mppic::PackingCoeffs;
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::track::TrackMesh;
 
@@ -18,37 +16,39 @@ pub enum Packing {
 }
 
 impl Packing {
-    /// `model` is the (already checked) `packingModel` keyword, `d` its coefficients dictionary.
-    pub fn from_dict(model: &str, d: &Dict, mesh: &TrackMesh) -> Result<Packing> {
-        Ok(match model {
-            "explicit" => Packing::Explicit(explicit::Explicit::from_dict(d)?),
-            _ => Packing::Implicit(Box::new(implicit::Implicit::from_dict(d, mesh)?)),
-        })
+    /// The model's working state on the mesh.
+    pub fn new(c: &PackingCoeffs, mesh: &TrackMesh) -> Packing {
+        match c {
+            PackingCoeffs::Explicit(c) => Packing::Explicit(explicit::Explicit::new(c)),
+            PackingCoeffs::Implicit(c) => {
+                Packing::Implicit(Box::new(implicit::Implicit::new(c, mesh)))
+            }
+        }
     }
 
     pub fn describe(&self) -> String {
         match self {
             Packing::Explicit(e) => format!(
                 "explicit ({}, correctionLimitingMethod {})",
-                e.stress.name(),
-                e.limiter.name()
+                e.coeffs.stress.name(),
+                e.coeffs.limiter.name()
             ),
-            Packing::Implicit(i) => format!("implicit ({})", i.stress.name()),
+            Packing::Implicit(i) => format!("implicit ({})", i.coeffs.stress.name()),
         }
     }
 
     /// Close packing of the particle stress model.
     pub fn alpha_packed(&self) -> f64 {
         match self {
-            Packing::Explicit(e) => e.stress.alpha_packed(),
-            Packing::Implicit(i) => i.stress.alpha_packed(),
+            Packing::Explicit(e) => e.coeffs.stress.alpha_packed(),
+            Packing::Implicit(i) => i.coeffs.stress.alpha_packed(),
         }
     }
 
     pub fn needs_usqr(&self) -> bool {
         match self {
-            Packing::Explicit(e) => e.stress.needs_usqr(),
-            Packing::Implicit(i) => i.stress.needs_usqr(),
+            Packing::Explicit(e) => e.coeffs.stress.needs_usqr(),
+            Packing::Implicit(i) => i.coeffs.stress.needs_usqr(),
         }
     }
 
@@ -56,25 +56,17 @@ impl Packing {
     /// explicit one through the particle stress).
     pub fn needs_rho(&self) -> bool {
         match self {
-            Packing::Explicit(e) => e.stress.needs_rho(),
+            Packing::Explicit(e) => e.coeffs.stress.needs_rho(),
             Packing::Implicit(_) => true,
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub fn correct(
-        &mut self,
-        method: &Averaging,
-        avg: &Averages,
-        mesh: &TrackMesh,
-        p: &ParcelsView,
-        dt: f64,
-        gravity: Option<(Vec3, f64)>,
-        out: &mut [Vec3],
-    ) {
+    /// The correction velocities into `out`; `gravity` (m/s2, carrier density kg/m3) for the
+    /// implicit model's `applyGravity`.
+    pub fn correct(&mut self, x: &Inputs, dt: f64, gravity: Option<(Vec3, f64)>, out: &mut [Vec3]) {
         match self {
-            Packing::Explicit(e) => e.correct(method, avg, mesh, p, dt, out),
-            Packing::Implicit(i) => i.correct(method, avg, mesh, p, dt, gravity, out),
+            Packing::Explicit(e) => e.correct(x, dt, out),
+            Packing::Implicit(i) => i.correct(x, dt, gravity, out),
         }
     }
 }

@@ -6,28 +6,10 @@
 //!
 //! Keywords: `pSolid` (P_s, Pa), `beta`, `alphaPacked`, `eps`.
 
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
+pub use crate::config::cloud::mppic::HarrisCrighton;
 use crate::solid::mppic::averaging::SMALL;
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct HarrisCrighton {
-    pub p_solid: f64,
-    pub beta: f64,
-    pub alpha_packed: f64,
-    pub eps: f64,
-}
-
 impl HarrisCrighton {
-    pub fn from_dict(d: &Dict, alpha_packed: f64) -> Result<Self> {
-        Ok(HarrisCrighton {
-            p_solid: crate::solid::mppic::read_positive(d, "pSolid")?,
-            beta: crate::solid::mppic::read_positive(d, "beta")?,
-            alpha_packed,
-            eps: crate::solid::mppic::read_positive(d, "eps")?,
-        })
-    }
-
     #[inline]
     fn denominator(&self, alpha: f64) -> f64 {
         (self.alpha_packed - alpha).max((self.eps * (1.0 - alpha)).max(SMALL))

@@ -9,25 +9,9 @@
 //!
 //! Keywords: `alphaPacked`, `e` (restitution), `eps`.
 
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Lun {
-    pub alpha_packed: f64,
-    pub e: f64,
-    pub eps: f64,
-}
+pub use crate::config::cloud::mppic::Lun;
 
 impl Lun {
-    pub fn from_dict(d: &Dict, alpha_packed: f64) -> Result<Self> {
-        Ok(Lun {
-            alpha_packed,
-            e: crate::solid::mppic::read_restitution(d, "e")?,
-            eps: crate::solid::mppic::read_positive(d, "eps")?,
-        })
-    }
-
     #[inline]
     fn g0(&self, alpha: f64) -> (f64, f64) {
         let r = (alpha.max(0.0) / self.alpha_packed).cbrt();

@@ -1,54 +1,15 @@
 //! Particle stress models (`particleStressModel { type ...; }`, OpenFOAM `ParticleStressModels`):
 //! the isotropic inter-particle stress tau(alpha) (Pa) that the packing models push parcels with,
-//! and its derivative d tau / d alpha (used by the implicit model).
+//! and its derivative d tau / d alpha (used by the implicit model). The models' parameters are
+//! `config::cloud::mppic::{ParticleStress, HarrisCrighton, Lun, Exponential}`.
 
 pub mod exponential;
 pub mod harris_crighton;
 pub mod lun;
 
-use crate::foam::dict::Dict;
-use crate::foam::error::Result;
-
-/// The keywords of `particleStressModel { type ...; }`.
-pub const TYPES: &[&str] = &["HarrisCrighton", "Lun", "exponential"];
-
-/// A particle stress model (a closed set).
-#[derive(Clone, Debug, PartialEq)]
-pub enum ParticleStress {
-    HarrisCrighton(harris_crighton::HarrisCrighton),
-    Lun(lun::Lun),
-    Exponential(exponential::Exponential),
-}
+pub use crate::config::cloud::mppic::ParticleStress;
 
 impl ParticleStress {
-    /// From a `particleStressModel { type ...; alphaPacked ...; ... }` dictionary.
-    pub fn from_dict(d: &Dict) -> Result<ParticleStress> {
-        let alpha_packed = super::read_fraction(d, "alphaPacked")?;
-        Ok(match d.lookup_choice("type", TYPES)? {
-            "HarrisCrighton" => ParticleStress::HarrisCrighton(
-                harris_crighton::HarrisCrighton::from_dict(d, alpha_packed)?,
-            ),
-            "Lun" => ParticleStress::Lun(lun::Lun::from_dict(d, alpha_packed)?),
-            _ => ParticleStress::Exponential(exponential::Exponential::from_dict(d, alpha_packed)?),
-        })
-    }
-
-    pub fn name(&self) -> &'static str {
-        match self {
-            ParticleStress::HarrisCrighton(_) => "HarrisCrighton",
-            ParticleStress::Lun(_) => "Lun",
-            ParticleStress::Exponential(_) => "exponential",
-        }
-    }
-
-    pub fn alpha_packed(&self) -> f64 {
-        match self {
-            ParticleStress::HarrisCrighton(m) => m.alpha_packed,
-            ParticleStress::Lun(m) => m.alpha_packed,
-            ParticleStress::Exponential(m) => m.alpha_packed,
-        }
-    }
-
     /// Whether tau depends on the granular fluctuation (then `uSqr` must be averaged).
     pub fn needs_usqr(&self) -> bool {
         matches!(self, ParticleStress::Lun(_))
