@@ -193,7 +193,7 @@ fn knudsen_field(c: &mut Coupling, gas: &Gas, cloud: &SolidCloud) -> u64 {
     let n_cells = mesh.n_cells();
     let sp = &gas.species().species;
     let weight = gas.props.n_equivalent;
-    let vols = crate::dsmc::axisym::cell_volumes(mesh);
+    let vols = mesh.density_volumes();
     let cs = &gas.cell_start;
     c.kn_cell.clear();
     c.kn_cell.resize(n_cells, 0.0);

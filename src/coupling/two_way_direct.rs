@@ -48,7 +48,7 @@ fn deflect_gas(c: &mut Coupling, gas: &mut Gas, cloud: &mut SolidCloud, ctx: &St
     let (surface, heat) = (c.surface, c.heat);
     let (mass, zeta) = species_mass_zeta(&gas.props.species.species);
     let w_g = gas.props.n_equivalent;
-    let vols = crate::dsmc::axisym::cell_volumes(mesh);
+    let vols = mesh.density_volumes();
     // Each parcel's share is added to the run totals in turn (the totals' rounding is that of a
     // running sum).
     let mut stats = c.stats;

@@ -46,7 +46,7 @@ fn deflect_gas(c: &mut Coupling, gas: &mut Gas, cloud: &SolidCloud, ctx: &StepCo
     let n_cells = mesh.n_cells();
     let surface = c.surface;
     let (mass, zeta) = species_mass_zeta(&gas.props.species.species);
-    let vols = crate::dsmc::axisym::cell_volumes(mesh);
+    let vols = mesh.density_volumes();
     let majorants = c.deflection_majorants(n_cells);
     let cs = &gas.cell_start;
     let p = &cloud.parcels;
