@@ -7,11 +7,11 @@
 //! (default 20), `SOLID_BENCH_THREADS` (default "1,2"), `SOLID_BENCH_HAFF` (1 runs the full Haff
 //! ladder, default 0).
 
+use rarefoam::config::cloud::CloudConfig;
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::mesh::generate::hex_box;
 use rarefoam::mesh::track::TrackMesh;
 use rarefoam::scene::StepContext;
-use rarefoam::config::cloud::CloudConfig;
 use rarefoam::solid::SolidCloud;
 use std::sync::Arc;
 use std::time::Instant;

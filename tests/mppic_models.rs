@@ -16,8 +16,8 @@ use rarefoam::solid::mppic::packing::explicit::{min_mod, Limiter};
 use rarefoam::solid::mppic::particle_stress::harris_crighton::HarrisCrighton;
 use rarefoam::solid::mppic::particle_stress::ParticleStress;
 use rarefoam::solid::mppic::time_scale::{
-    equilibrium::Equilibrium, isotropic::Isotropic, non_equilibrium::NonEquilibrium, TimeScaleCoeffs as Coeffs,
-    TimeScale,
+    equilibrium::Equilibrium, isotropic::Isotropic, non_equilibrium::NonEquilibrium, TimeScale,
+    TimeScaleCoeffs as Coeffs,
 };
 use rarefoam::solid::mppic::{parcel_volume, Mppic};
 use std::f64::consts::{PI, SQRT_2};

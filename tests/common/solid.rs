@@ -1,11 +1,11 @@
 //! Shared helpers for the solid-phase tests: box meshes, cloud cases in a temporary directory.
 #![allow(dead_code)]
 
+use rarefoam::config::cloud::CloudConfig;
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::mesh::generate::hex_box;
 use rarefoam::mesh::track::TrackMesh;
 use rarefoam::scene::StepContext;
-use rarefoam::config::cloud::CloudConfig;
 use rarefoam::solid::SolidCloud;
 use std::fs;
 use std::path::Path;
