@@ -278,99 +278,124 @@ fn check_len(d: &Dict, key: &str, got: usize, n: usize) -> crate::foam::Result<(
 pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<Option<Vec<f64>>> {
     let state = dir.join(STATE);
     if state.is_file() || state.with_extension("gz").is_file() {
-        let d = Dict::read(&state)?;
-        let n: usize = d.lookup("parcels")?;
-        cloud.next_id = d.lookup("nextId")?;
-        let injected = d.value("injected")?.as_list()?;
-        for v in injected.iter() {
-            let name = v.as_text()?;
-            match cloud.config.injections.iter().position(|i| i.name == name) {
-                Some(k) => cloud.injected[k] = true,
-                None => {
-                    return Err(FoamError::at_key(
-                        &v.loc,
-                        "injected",
-                        format!("no injector '{name}' in kinematicCloudProperties"),
-                    )
-                    .into())
-                }
-            }
-        }
-        let c = labels(&d, "counters", 6)?;
-        cloud.stats.injected = c[0] as u64;
-        cloud.stats.escaped = c[1] as u64;
-        cloud.stats.stuck = c[2] as u64;
-        cloud.stats.bounces = c[3] as u64;
-        cloud.stats.collide.candidates = c[4] as u64;
-        cloud.stats.collide.collisions = c[5] as u64;
-        cloud.sigma_cr_max = scalars(&d, "sigmaCrMax", cloud.mesh.n_cells())?;
-        let gas_sigma_cr_max = if d.contains("gasSigmaCrMax") {
-            Some(scalars(&d, "gasSigmaCrMax", cloud.mesh.n_cells())?)
-        } else {
-            None
-        };
-        let position = vectors(&d, "position", n)?;
-        let u = vectors(&d, "U", n)?;
-        let tets = d.value("tet")?.as_list()?;
-        check_len(&d, "tet", tets.len(), n)?;
-        let ds = scalars(&d, "d", n)?;
-        let rho = scalars(&d, "rho", n)?;
-        let t = scalars(&d, "T", n)?;
-        let cp = scalars(&d, "Cp", n)?;
-        let np = scalars(&d, "nParticle", n)?;
-        let age = scalars(&d, "age", n)?;
-        let active = labels(&d, "active", n)?;
-        let orig = labels(&d, "origId", n)?;
-        let type_id = labels(&d, "typeId", n)?;
-        let n_cells = cloud.mesh.n_cells() as i64;
-        for i in 0..n {
-            let tl = tets[i].as_label_list()?;
-            if tl.len() != 3 || tl[0] < 0 || tl[0] >= n_cells || tl[1] < 0 || tl[2] < 0 {
+        return restart_exact(cloud, &state);
+    }
+    restart_from_cloud(cloud, dir, time)?;
+    Ok(None)
+}
+
+/// The bit-exact restart from `uniform/solidState`; returns the gas majorants if written.
+fn restart_exact(cloud: &mut SolidCloud, state: &Path) -> RunResult<Option<Vec<f64>>> {
+    let d = Dict::read(state)?;
+    let n: usize = d.lookup("parcels")?;
+    cloud.next_id = d.lookup("nextId")?;
+    mark_injected(cloud, &d)?;
+    let c = labels(&d, "counters", 6)?;
+    cloud.stats.injected = c[0] as u64;
+    cloud.stats.escaped = c[1] as u64;
+    cloud.stats.stuck = c[2] as u64;
+    cloud.stats.bounces = c[3] as u64;
+    cloud.stats.collide.candidates = c[4] as u64;
+    cloud.stats.collide.collisions = c[5] as u64;
+    cloud.sigma_cr_max = scalars(&d, "sigmaCrMax", cloud.mesh.n_cells())?;
+    let gas_sigma_cr_max = if d.contains("gasSigmaCrMax") {
+        Some(scalars(&d, "gasSigmaCrMax", cloud.mesh.n_cells())?)
+    } else {
+        None
+    };
+    push_state_parcels(cloud, &d, n)?;
+    Ok(gas_sigma_cr_max)
+}
+
+/// The state's `injected` list: those injectors do not inject again.
+fn mark_injected(cloud: &mut SolidCloud, d: &Dict) -> RunResult<()> {
+    let injected = d.value("injected")?.as_list()?;
+    for v in injected.iter() {
+        let name = v.as_text()?;
+        match cloud.config.injections.iter().position(|i| i.name == name) {
+            Some(k) => cloud.injected[k] = true,
+            None => {
                 return Err(FoamError::at_key(
-                    &tets[i].loc,
-                    "tet",
-                    "expected (cell face point) of a cell of this mesh",
+                    &v.loc,
+                    "injected",
+                    format!("no injector '{name}' in kinematicCloudProperties"),
                 )
-                .into());
+                .into())
             }
-            cloud.parcels.push(Parcel {
-                position: position[i],
-                velocity: u[i],
-                tet: Tet {
-                    cell: tl[0] as u32,
-                    face: tl[1] as u32,
-                    pt: tl[2] as u32,
-                },
-                d: ds[i],
-                rho: rho[i],
-                temperature: t[i],
-                cp: cp[i],
-                n_particle: np[i],
-                age: age[i],
-                active: active[i] != 0,
-                orig_id: orig[i],
-                type_id: type_id[i],
-            });
         }
-        return Ok(gas_sigma_cr_max);
     }
-    // A cloud without our state (e.g. from MPPICFoam): read and locate.
-    let name = cloud.config.name.clone();
-    let props = dir
-        .join("uniform/lagrangian")
-        .join(&name)
-        .join("cloudProperties");
-    let pos = dir.join("lagrangian").join(&name).join("positions");
-    if !props.is_file() && !pos.is_file() && !pos.with_extension("gz").is_file() {
-        return Ok(None);
+    Ok(())
+}
+
+/// The `n` parcels of the state, exactly as written (tets included).
+fn push_state_parcels(cloud: &mut SolidCloud, d: &Dict, n: usize) -> RunResult<()> {
+    let position = vectors(d, "position", n)?;
+    let u = vectors(d, "U", n)?;
+    let tets = d.value("tet")?.as_list()?;
+    check_len(d, "tet", tets.len(), n)?;
+    let ds = scalars(d, "d", n)?;
+    let rho = scalars(d, "rho", n)?;
+    let t = scalars(d, "T", n)?;
+    let cp = scalars(d, "Cp", n)?;
+    let np = scalars(d, "nParticle", n)?;
+    let age = scalars(d, "age", n)?;
+    let active = labels(d, "active", n)?;
+    let orig = labels(d, "origId", n)?;
+    let type_id = labels(d, "typeId", n)?;
+    let n_cells = cloud.mesh.n_cells() as i64;
+    for i in 0..n {
+        let tl = tets[i].as_label_list()?;
+        if tl.len() != 3 || tl[0] < 0 || tl[0] >= n_cells || tl[1] < 0 || tl[2] < 0 {
+            return Err(FoamError::at_key(
+                &tets[i].loc,
+                "tet",
+                "expected (cell face point) of a cell of this mesh",
+            )
+            .into());
+        }
+        cloud.parcels.push(Parcel {
+            position: position[i],
+            velocity: u[i],
+            tet: Tet {
+                cell: tl[0] as u32,
+                face: tl[1] as u32,
+                pt: tl[2] as u32,
+            },
+            d: ds[i],
+            rho: rho[i],
+            temperature: t[i],
+            cp: cp[i],
+            n_particle: np[i],
+            age: age[i],
+            active: active[i] != 0,
+            orig_id: orig[i],
+            type_id: type_id[i],
+        });
     }
-    let mesh = cloud.mesh.clone();
-    let c = Cloud::read(dir, &name, Some((&mesh.mesh, &mesh.geom.cell_centres)))?;
+    Ok(())
+}
+
+/// The parcel columns of a cloud written without the state (by MPPICFoam, say); the missing
+/// ones from the cloud's constant properties.
+struct Columns {
+    d: Vec<f64>,
+    np: Vec<f64>,
+    rho: Vec<f64>,
+    temp: Vec<f64>,
+    cp: Vec<f64>,
+    age: Vec<f64>,
+    u: Vec<Vec3>,
+    orig: Vec<i64>,
+    active: Vec<i64>,
+    type_id: Vec<i64>,
+}
+
+/// Read the columns of `c` (in `here`); a diameter that is not positive is an error.
+fn read_columns(cloud: &SolidCloud, c: &Cloud, here: &Path) -> RunResult<Columns> {
     let n = c.len();
-    let here = dir.join("lagrangian").join(&name);
-    let sf = |key: &str| c.scalars(&here, key, false);
+    let sf = |key: &str| c.scalars(here, key, false);
     let need = |key: &str| -> crate::foam::Result<Vec<f64>> {
-        Ok(c.scalars(&here, key, true)?.unwrap_or_default())
+        Ok(c.scalars(here, key, true)?.unwrap_or_default())
     };
     let d = need("d")?;
     let np = need("nParticle")?;
@@ -383,12 +408,12 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<Optio
     let cp = sf("Cp")?.unwrap_or_else(|| vec![cloud.config.cp0.unwrap_or(0.0); n]);
     let age = sf("age")?.unwrap_or_else(|| vec![0.0; n]);
     let u: Vec<Vec3> = c
-        .vectors(&here, "U", true)?
+        .vectors(here, "U", true)?
         .unwrap_or_default()
         .iter()
         .map(|p| Vec3::new(p[0], p[1], p[2]))
         .collect();
-    let lab = |key: &str| c.labels(&here, key, false);
+    let lab = |key: &str| c.labels(here, key, false);
     let orig = lab("origId")?.unwrap_or_else(|| (0..n as i64).collect());
     let active = lab("active")?.unwrap_or_else(|| vec![1; n]);
     let type_id = lab("typeId")?.unwrap_or_else(|| vec![0; n]);
@@ -401,6 +426,36 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<Optio
             .into());
         }
     }
+    Ok(Columns {
+        d,
+        np,
+        rho,
+        temp,
+        cp,
+        age,
+        u,
+        orig,
+        active,
+        type_id,
+    })
+}
+
+/// A cloud without our state (e.g. from MPPICFoam): read, and every parcel located.
+fn restart_from_cloud(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<()> {
+    let name = cloud.config.name.clone();
+    let props = dir
+        .join("uniform/lagrangian")
+        .join(&name)
+        .join("cloudProperties");
+    let pos = dir.join("lagrangian").join(&name).join("positions");
+    if !props.is_file() && !pos.is_file() && !pos.with_extension("gz").is_file() {
+        return Ok(());
+    }
+    let mesh = cloud.mesh.clone();
+    let c = Cloud::read(dir, &name, Some((&mesh.mesh, &mesh.geom.cell_centres)))?;
+    let n = c.len();
+    let here = dir.join("lagrangian").join(&name);
+    let col = read_columns(cloud, &c, &here)?;
     let mut bad = Vec::new();
     for i in 0..n {
         let x = c.positions[i];
@@ -413,17 +468,17 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<Optio
         };
         cloud.parcels.push(Parcel {
             position: x,
-            velocity: u[i],
+            velocity: col.u[i],
             tet,
-            d: d[i],
-            rho: rho[i],
-            temperature: temp[i],
-            cp: cp[i],
-            n_particle: np[i],
-            age: age[i],
-            active: active[i] != 0,
-            orig_id: orig[i],
-            type_id: type_id[i],
+            d: col.d[i],
+            rho: col.rho[i],
+            temperature: col.temp[i],
+            cp: col.cp[i],
+            n_particle: col.np[i],
+            age: col.age[i],
+            active: col.active[i] != 0,
+            orig_id: col.orig[i],
+            type_id: col.type_id[i],
         });
     }
     if !bad.is_empty() {
@@ -444,14 +499,14 @@ pub fn restart(cloud: &mut SolidCloud, dir: &Path, time: f64) -> RunResult<Optio
     cloud.next_id = c
         .particle_count
         .unwrap_or(n as i64)
-        .max(orig.iter().max().map_or(0, |m| m + 1));
+        .max(col.orig.iter().max().map_or(0, |m| m + 1));
     // Injectors whose SOI is before the restart time have injected.
     for (k, inj) in cloud.config.injections.iter().enumerate() {
         if inj.soi < time {
             cloud.injected[k] = true;
         }
     }
-    Ok(None)
+    Ok(())
 }
 
 /// Read `uniform/mppicState` (the MPPIC regime switch's per-cell state, `mppic::write_state`) of

@@ -601,7 +601,22 @@ pub(crate) const PREFETCH_AHEAD: usize = 4;
 /// Minimum parcels per rayon task.
 pub(crate) const MIN_LEN: usize = 2048;
 
+/// Every average of `needs` from the parcels: the volume, mass, momentum (and density and
+/// radius) deposit, then the fluctuation and collision-frequency deposit.
 fn update_averages(
+    method: &Averaging,
+    needs: Needs,
+    mesh: &TrackMesh,
+    p: &ParcelsView,
+    a: &mut Averages,
+) {
+    deposit_means(method, needs, mesh, p, a);
+    deposit_fluctuations(method, needs, mesh, p, a);
+}
+
+/// The stencils, the volume fraction, mass, mean velocity (and with `needs.rho` or
+/// `needs.radius` the density and radius averages), and the cell volume fractions.
+fn deposit_means(
     method: &Averaging,
     needs: Needs,
     mesh: &TrackMesh,
@@ -678,7 +693,19 @@ fn update_averages(
         max_alpha = max_alpha.max(*x);
     }
     a.max_alpha = max_alpha;
+}
 
+/// The mean-square fluctuation (`needs.u_sqr`) and the collision frequency (`needs.frequency`)
+/// about the mean velocity of [`deposit_means`]; zero when not needed.
+fn deposit_fluctuations(
+    method: &Averaging,
+    needs: Needs,
+    mesh: &TrackMesh,
+    p: &ParcelsView,
+    a: &mut Averages,
+) {
+    let n = p.len();
+    let ns = method.n_slots();
     if needs.frequency {
         // One pass for both: the mean velocity and radius read once per parcel (one gather of
         // (alpha, u, r): each component is the same weighted sum as a gather of its own field),

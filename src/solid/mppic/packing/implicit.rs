@@ -40,6 +40,14 @@ use crate::solid::mppic::{Inputs, MIN_LEN};
 use nalgebra::Matrix3;
 use rayon::prelude::*;
 
+/// Per step, from the averages: alpha* per cell, the diffusion coefficient (dt tau' / rho)_f per
+/// internal face and the gravity flux per unit alpha per face.
+struct Coefficients {
+    alpha0: Vec<f64>,
+    gamma_f: Vec<f64>,
+    phi_g: Vec<f64>,
+}
+
 #[derive(Clone, Debug)]
 pub struct Implicit {
     pub coeffs: ImplicitCoeffs,
@@ -134,13 +142,28 @@ impl Implicit {
         }
     }
 
+    /// The correction velocities of the parcels into `out`: the volume-fraction equation solved
+    /// (steps 1-3), its flux limited (4-5), the cell velocity reconstructed (6), interpolated to
+    /// the parcels (7). `gravity`: (m/s2, carrier density kg/m3) for `applyGravity`.
     pub fn correct(&mut self, x: &Inputs, dt: f64, gravity: Option<(Vec3, f64)>, out: &mut [Vec3]) {
-        let Inputs {
-            method,
-            avg: a,
-            mesh,
-            p,
-        } = *x;
+        let f = self.face_coefficients(x, dt, gravity);
+        let (alpha, gravity_only) = self.solve(x.mesh, dt, &f);
+        self.correction_flux(x, &f, &alpha, gravity_only);
+        self.alpha.clear();
+        self.alpha.extend_from_slice(&alpha);
+        self.reconstruct(x.mesh);
+        self.parcel_corrections(x, out);
+    }
+
+    /// Step 1-2: alpha* per cell, the diffusion coefficient per internal face and the gravity
+    /// flux per face.
+    fn face_coefficients(
+        &mut self,
+        x: &Inputs,
+        dt: f64,
+        gravity: Option<(Vec3, f64)>,
+    ) -> Coefficients {
+        let (a, mesh) = (x.avg, x.mesh);
         let m = &mesh.mesh;
         let g = &mesh.geom;
         let nc = mesh.n_cells();
@@ -194,7 +217,21 @@ impl Implicit {
             .map(|f| dt * dot(&gvec, &g.face_areas[f]) * self.area_factor[f] * lin(f, &buoy))
             .collect();
         let gamma_f: Vec<f64> = (0..nif).map(|f| lin(f, &|c| gamma_c[c])).collect();
+        Coefficients {
+            alpha0,
+            gamma_f,
+            phi_g,
+        }
+    }
 
+    /// Step 3: the volume-fraction equation; (alpha, true) where the solver did not converge
+    /// (alpha* kept, the correction the gravity flux only).
+    fn solve(&mut self, mesh: &TrackMesh, dt: f64, f: &Coefficients) -> (Vec<f64>, bool) {
+        let m = &mesh.mesh;
+        let nc = mesh.n_cells();
+        let nif = m.n_internal_faces();
+        let nf = m.n_faces();
+        let (alpha0, gamma_f, phi_g) = (&f.alpha0, &f.gamma_f, &f.phi_g);
         // Matrix A alpha = b, A = diag + off-diagonal by faces (owner row: upper, neighbour row:
         // lower), divided through by the cell volume.
         let mut diag: Vec<f64> = (0..nc).map(|c| self.volume[c] / dt).collect();
@@ -247,14 +284,25 @@ impl Implicit {
                 );
                 self.warned_solver = true;
             }
-            alpha.copy_from_slice(&alpha0);
+            alpha.copy_from_slice(alpha0);
         }
+        (alpha, gravity_only)
+    }
 
+    /// Steps 4-5: the correction flux of the solved operator per face, limited with
+    /// `applyLimiting`.
+    fn correction_flux(&mut self, x: &Inputs, f: &Coefficients, alpha: &[f64], gravity_only: bool) {
+        let (a, mesh) = (x.avg, x.mesh);
+        let m = &mesh.mesh;
+        let g = &mesh.geom;
+        let nif = m.n_internal_faces();
+        let nf = m.n_faces();
+        let (gamma_f, phi_g) = (&f.gamma_f, &f.phi_g);
         // Face flux of the operator and the correction flux.
         self.phi_c.clear();
         self.phi_c.resize(nf, 0.0);
         if gravity_only {
-            self.phi_c.copy_from_slice(&phi_g);
+            self.phi_c.copy_from_slice(phi_g);
         }
         // The flux of the solved operator (none in a gravity-only step).
         for f in (0..nf).filter(|_| !gravity_only) {
@@ -286,8 +334,15 @@ impl Implicit {
                 self.phi_c[f] = limit(self.phi_c[f] - phi_g[f], phi) + phi_g[f];
             }
         }
-        self.alpha.clear();
-        self.alpha.extend_from_slice(&alpha);
+    }
+
+    /// Step 6: the cell correction velocity from the face fluxes.
+    fn reconstruct(&mut self, mesh: &TrackMesh) {
+        let m = &mesh.mesh;
+        let g = &mesh.geom;
+        let nc = mesh.n_cells();
+        let nif = m.n_internal_faces();
+        let nf = m.n_faces();
         // Reconstruct the cell velocity.
         let mut sum = vec![Vec3::zeros(); nc];
         for f in 0..nf {
@@ -307,7 +362,17 @@ impl Implicit {
         }
         self.u_c.clear();
         self.u_c.extend((0..nc).map(|c| self.recon[c] * sum[c]));
+    }
 
+    /// Step 7: each parcel's correction from its cell's velocity and its tet face's flux.
+    fn parcel_corrections(&self, x: &Inputs, out: &mut [Vec3]) {
+        let Inputs {
+            method,
+            avg: a,
+            mesh,
+            p,
+        } = *x;
+        let g = &mesh.geom;
         // Per parcel.
         let (u_c, phi_c, k) = (&self.u_c, &self.phi_c, &self.area_factor);
         out[..p.len()]
