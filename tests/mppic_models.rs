@@ -7,7 +7,7 @@ use rarefoam::foam::dict::Dict;
 use rarefoam::foam::mesh_io::Vec3;
 use rarefoam::rng::{stream, Purpose};
 use rarefoam::solid::mppic::averaging::{Averaging, SMALL};
-use rarefoam::solid::mppic::column::{uniform_positions, wall_box, Column};
+use rarefoam::solid::mppic::column::{uniform_positions, wall_box, Column, Grains};
 use rarefoam::solid::mppic::damping::relaxation::{increment, Relaxation};
 use rarefoam::solid::mppic::damping::Damping;
 use rarefoam::solid::mppic::isotropy::stochastic::Stochastic;
@@ -30,9 +30,11 @@ fn cloud(mesh: &rarefoam::mesh::track::TrackMesh, n: usize, seed: u64) -> Column
     let mut c = Column::new(
         mesh,
         &pos,
-        3e-4,
-        2500.0,
-        749.0,
+        Grains {
+            d: 3e-4,
+            rho: 2500.0,
+            n_particle: 749.0,
+        },
         Vec3::zeros(),
         1.0,
         1e-3,
@@ -288,9 +290,11 @@ fn relaxation_damping_formula() {
     let mut c = Column::new(
         &mesh,
         &pos,
-        3e-4,
-        2500.0,
-        1e4,
+        Grains {
+            d: 3e-4,
+            rho: 2500.0,
+            n_particle: 1e4,
+        },
         Vec3::zeros(),
         1.0,
         1e-3,
@@ -534,9 +538,11 @@ fn implicit_packing_of_a_uniform_bed_is_the_gravity_velocity() {
     let c = Column::new(
         &mesh,
         &pos,
-        3e-4,
-        2500.0,
-        1.0e3,
+        Grains {
+            d: 3e-4,
+            rho: 2500.0,
+            n_particle: 1.0e3,
+        },
         Vec3::zeros(),
         1.0,
         1e-3,

@@ -2,7 +2,7 @@
 
 use rarefoam::foam::dict::Dict;
 use rarefoam::foam::mesh_io::Vec3;
-use rarefoam::solid::mppic::column::{front_from_top, uniform_positions, wall_box, Column};
+use rarefoam::solid::mppic::column::{front_from_top, uniform_positions, wall_box, Column, Grains};
 use rarefoam::solid::mppic::{parcel_volume, Mppic};
 use rarefoam::verification::mppic::column_run;
 use rarefoam::verification::mppic::sedimentation::{self, cloud_dict, TUTORIAL_CLOUD};
@@ -42,9 +42,11 @@ fn column(
     let c = Column::new(
         &mesh,
         positions,
-        sedimentation::D,
-        sedimentation::RHO,
-        sedimentation::N_PARTICLE,
+        Grains {
+            d: sedimentation::D,
+            rho: sedimentation::RHO,
+            n_particle: sedimentation::N_PARTICLE,
+        },
         Vec3::new(0.0, 0.0, -sedimentation::G),
         e_wall,
         dt,

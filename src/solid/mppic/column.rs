@@ -75,15 +75,20 @@ pub fn uniform_positions(n: usize, lo: Vec3, hi: Vec3, seed: u64) -> Vec<Vec3> {
         .collect()
 }
 
+/// What every parcel of a column is: diameter (m), density (kg/m3) and grains per parcel.
+#[derive(Clone, Copy, Debug)]
+pub struct Grains {
+    pub d: f64,
+    pub rho: f64,
+    pub n_particle: f64,
+}
+
 impl Column {
-    /// Parcels at `positions`, at rest, all with diameter `d`, density `rho`, `n_particle` grains.
-    #[allow(clippy::too_many_arguments)]
+    /// Parcels at `positions`, at rest, all of the same `grains`.
     pub fn new(
         mesh: &TrackMesh,
         positions: &[Vec3],
-        d: f64,
-        rho: f64,
-        n_particle: f64,
+        grains: Grains,
         g: Vec3,
         e_wall: f64,
         dt: f64,
@@ -93,6 +98,7 @@ impl Column {
         let zeros = vec![Vec3::zeros(); positions.len()];
         mesh.place(&mut parts, positions, &zeros)?;
         let n = positions.len();
+        let Grains { d, rho, n_particle } = grains;
         Ok(Column {
             position: parts.position,
             velocity: parts.velocity,

@@ -8,7 +8,7 @@ use super::sedimentation::{SedimentationRun, D, DT, G, NZ, N_PARTICLE, RHO, TUTO
 use crate::config::cloud::MppicConfig;
 use crate::foam::mesh_io::Vec3;
 use crate::scene::{RunError, RunResult};
-use crate::solid::mppic::column::{front_from_top, uniform_positions, wall_box, Column};
+use crate::solid::mppic::column::{front_from_top, uniform_positions, wall_box, Column, Grains};
 use crate::solid::mppic::Mppic;
 use std::time::Instant;
 
@@ -65,9 +65,11 @@ fn run_impl(
     let mut col = Column::new(
         &mesh,
         &pos,
-        D,
-        RHO,
-        N_PARTICLE,
+        Grains {
+            d: D,
+            rho: RHO,
+            n_particle: N_PARTICLE,
+        },
         Vec3::new(0.0, 0.0, -G),
         e_wall,
         DT,
