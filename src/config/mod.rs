@@ -33,6 +33,7 @@ pub fn sections() -> Vec<&'static Section> {
     ]
     .iter()
     .flat_map(|s| s.iter())
+    .chain(cloud::sections())
     .collect()
 }
 
