@@ -19,10 +19,11 @@ pub mod two_way_indirect;
 use crate::config::cloud::{CouplingScheme, HeatTransfer, TransitionCorrection};
 use crate::context::{RunError, RunResult, StepContext};
 use crate::dsmc::gas::Gas;
+use crate::dsmc::models::KB;
 use crate::dsmc::species::Species;
 use crate::foam::mesh_io::Vec3;
 use crate::solid::config::CloudConfig;
-use crate::solid::gallis::Surface;
+use crate::solid::gallis::{GasCell, Surface};
 use crate::solid::SolidCloud;
 
 /// Totals since the start of the run (not part of the restart state).
@@ -174,19 +175,36 @@ fn start_sigma_cr_max(smax: &mut f64, gas_velocity: &[Vec3], vp: &Vec3, sigma: f
     }
 }
 
-/// Hard-sphere mean free path of the `n` simulators `species` (each `weight` real molecules)
-/// in `volume`: `1/(sqrt 2 n_real sigma)` with the number-weighted mean cross-section.
-fn mean_free_path(species: &[u16], sp: &[Species], weight: f64, volume: f64) -> f64 {
-    let n_real = species.len() as f64 * weight / volume;
-    let sigma: f64 = species
-        .iter()
-        .map(|&s| sp[s as usize].sigma_t())
-        .sum::<f64>()
-        / species.len() as f64;
-    1.0 / (std::f64::consts::SQRT_2 * n_real * sigma)
+/// The equilibrium VHS mean free path of a cell's gas (Bird 1994 eq. 4.65, physics.md 1.4):
+/// `lambda = (T/T_ref)^(omega - 1/2) / (sqrt 2 pi d_ref^2 n)`, with the number-weighted mean
+/// d_ref and omega of the cell's simulators (each `weight` real molecules in `volume`) and T
+/// their translational temperature, as the written `meanFreePath` has it. `t_ref` is the
+/// collision model's `Tref`; without one, or where the cell has no temperature (one simulator,
+/// or all at one velocity), the ratio is 1: the hard-sphere path of the reference diameter.
+fn mean_free_path(gas: &GasCell, sp: &[Species], t_ref: Option<f64>) -> f64 {
+    let n = gas.species.len() as f64;
+    let n_real = n * gas.weight / gas.volume;
+    let (mut dbar, mut wbar, mut mass, mut mom, mut mc2) = (0.0, 0.0, 0.0, Vec3::zeros(), 0.0);
+    for (&s, c) in gas.species.iter().zip(gas.velocity) {
+        let sp = &sp[s as usize];
+        dbar += sp.d_ref;
+        wbar += sp.omega;
+        mass += sp.mass;
+        mom += c * sp.mass;
+        mc2 += sp.mass * c.norm_squared();
+    }
+    let (dbar, wbar) = (dbar / n, wbar / n);
+    // 3 k T N = sum m c^2 - |sum m c|^2 / sum m
+    let t = (mc2 - mom.norm_squared() / mass) / (3.0 * KB * n);
+    let ratio = match t_ref {
+        Some(tr) if t > 0.0 => t / tr,
+        _ => 1.0,
+    };
+    ratio.powf(wbar - 0.5)
+        / (std::f64::consts::SQRT_2 * std::f64::consts::PI * dbar * dbar * n_real)
 }
 
-/// The particle Knudsen number per cell for the output (`kn_cell`: the cell's hard-sphere mean
+/// The particle Knudsen number per cell for the output (`kn_cell`: the cell's VHS mean
 /// free path over its parcels' mean diameter); returns the parcels at Kn_p < 10.
 fn knudsen_field(c: &mut Coupling, gas: &Gas, cloud: &SolidCloud) -> u64 {
     let mesh = &*cloud.mesh;
@@ -210,12 +228,16 @@ fn knudsen_field(c: &mut Coupling, gas: &Gas, cloud: &SolidCloud) -> u64 {
             continue;
         }
         // Fn w_c / V_c (the gas's `real_per_volume`), in the 3-D order of operations.
-        lambda[cell] = mean_free_path(
-            &gas.p.species[r],
-            sp,
-            weight * gas.axi.weight[cell],
-            vols[cell],
-        );
+        let cell_gas = GasCell {
+            velocity: &gas.p.velocity[r.clone()],
+            species: &gas.p.species[r.clone()],
+            e_rot: &gas.p.erot[r],
+            species_mass: &[],
+            species_zeta: &[],
+            weight: weight * gas.axi.weight[cell],
+            volume: vols[cell],
+        };
+        lambda[cell] = mean_free_path(&cell_gas, sp, gas.props.t_ref);
         c.kn_cell[cell] = lambda[cell] / (dsum[cell] / cnt[cell]);
     }
     cloud

@@ -73,7 +73,7 @@ pub(super) fn push_parcels(c: &mut Coupling, gas: &Gas, cloud: &mut SolidCloud, 
             let mut x = cell_sum(&cell, v, d, *t, surf);
             let mp = rho * std::f64::consts::PI * d * d * d / 6.0;
             let v0 = *v;
-            let lambda = mean_free_path(cell.species, sp, cell.weight, cell.volume);
+            let lambda = mean_free_path(&cell, sp, gas.props.t_ref);
             if loth {
                 let k = loth_ratio(&cell, v, *t, lambda / d);
                 x.force *= k;
