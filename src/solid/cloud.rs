@@ -544,6 +544,12 @@ impl SolidCloud {
         } else {
             (&mut p.velocity, &mut [])
         };
+        let walk = WallWalk {
+            mesh,
+            walls,
+            dt,
+            record_hits: !correction,
+        };
         type Moved = (u64, u64, u64, Vec<Hit>);
         let res: Result<Moved, TrackError> = p
             .position
@@ -569,80 +575,15 @@ impl SolidCloud {
                 if let Some(k) = kick {
                     *u += k;
                 }
-                let mut f = frac;
-                let mut bounces = 0u64;
-                let (mut escaped, mut stuck) = (0u64, 0u64);
-                let mut hits = Vec::new();
-                // The parcel stands for its grains at the weight of the cell it starts from
-                // (a change of weight is settled after the move, by `reweigh`).
-                let start_cell = t.cell;
-                let hit = |patch: usize, before: Vec3, after: Vec3| Hit {
-                    parcel: i as u32,
-                    cell: start_cell,
-                    patch: patch as u32,
-                    before,
-                    after,
-                };
                 // A correction move bounces off walls like any move, but the velocity gains the
                 // correction as computed, not as reflected (MPPICParcel's tpCorrectTrack:
                 // U = U0 + UCorrect after the track); reflecting it too double-counts the wall.
                 let orig = *u;
-                loop {
-                    let (out, _) = mesh.track(x, u, t, dt, f, i)?;
-                    let (patch, face, left) = match out {
-                        Outcome::Done => break,
-                        Outcome::Wall {
-                            patch,
-                            face,
-                            fraction,
-                        }
-                        | Outcome::Left {
-                            patch,
-                            face,
-                            fraction,
-                        } => (patch as usize, face as usize, fraction),
-                    };
-                    match walls[patch] {
-                        Some(WallAction::Rebound { e, mu }) => {
-                            let a = mesh.geom.face_areas[face];
-                            let nw = a / a.norm();
-                            let un = u.dot(&nw);
-                            let ut = *u - nw * un;
-                            let before = *u;
-                            if un > 0.0 {
-                                *u -= nw * ((1.0 + e) * un);
-                            }
-                            *u -= ut * mu;
-                            if !correction {
-                                hits.push(hit(patch, before, *u));
-                            }
-                            f = left;
-                            bounces += 1;
-                            if bounces as usize > MAX_BOUNCES {
-                                return Err(TrackError::TooManyCrossings {
-                                    particle: i,
-                                    cell: t.cell as usize,
-                                    crossings: bounces as usize,
-                                    limit: MAX_BOUNCES,
-                                    position: *x,
-                                });
-                            }
-                        }
-                        Some(WallAction::Stick) => {
-                            if !correction {
-                                hits.push(hit(patch, *u, Vec3::zeros()));
-                            }
-                            *u = Vec3::zeros();
-                            *act = false;
-                            stuck = 1;
-                            break;
-                        }
-                        Some(WallAction::Escape) | None => {
-                            *keep = false;
-                            escaped = 1;
-                            break;
-                        }
-                    }
+                let m = walk.parcel(i, x, u, t, frac)?;
+                match m.end {
+                    WallEnd::Stuck => *act = false,
+                    WallEnd::Left => *keep = false,
+                    WallEnd::Inside => {}
                 }
                 if *act && *keep {
                     if let Some(k) = kick {
@@ -652,7 +593,12 @@ impl SolidCloud {
                 if correction && *act {
                     *u = orig;
                 }
-                Ok((escaped, stuck, bounces, hits))
+                Ok((
+                    (m.end == WallEnd::Left) as u64,
+                    (m.end == WallEnd::Stuck) as u64,
+                    m.bounces,
+                    m.hits,
+                ))
             })
             // In parcel order (rayon's reduce keeps it), so the loads are summed in the same
             // order for any number of threads.
@@ -1123,5 +1069,118 @@ impl SolidCloud {
         out.extend(c.notes.iter().map(|n| format!("  note: {n}")));
         out.extend(self.warnings.iter().map(|n| format!("  warning: {n}")));
         out
+    }
+}
+
+/// How a parcel's move ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum WallEnd {
+    /// In the domain (after any rebounds).
+    Inside,
+    /// Stuck to a wall (`stick`): deactivated, velocity zero.
+    Stuck,
+    /// Out through a patch without a wall model (`escape`, or an open patch).
+    Left,
+}
+
+/// One parcel's move: how it ended, its rebounds and (for the walls' loads) its hits.
+struct WallMoved {
+    end: WallEnd,
+    bounces: u64,
+    hits: Vec<Hit>,
+}
+
+/// The move of parcels through the mesh with the patches' wall models.
+struct WallWalk<'a> {
+    mesh: &'a TrackMesh,
+    walls: &'a [Option<WallAction>],
+    dt: f64,
+    /// Record the wall hits (a real move; an MPPIC correction move gives the walls nothing).
+    record_hits: bool,
+}
+
+impl WallWalk<'_> {
+    /// Move parcel `i` over the fraction `frac` of the step, rebounding, sticking or leaving
+    /// at the patches it reaches.
+    fn parcel(
+        &self,
+        i: usize,
+        x: &mut Vec3,
+        u: &mut Vec3,
+        t: &mut Tet,
+        frac: f64,
+    ) -> Result<WallMoved, TrackError> {
+        let mesh = self.mesh;
+        let mut m = WallMoved {
+            end: WallEnd::Inside,
+            bounces: 0,
+            hits: Vec::new(),
+        };
+        // The parcel stands for its grains at the weight of the cell it starts from (a change
+        // of weight is settled after the move, by `reweigh`).
+        let start_cell = t.cell;
+        let hit = |patch: usize, before: Vec3, after: Vec3| Hit {
+            parcel: i as u32,
+            cell: start_cell,
+            patch: patch as u32,
+            before,
+            after,
+        };
+        let mut f = frac;
+        loop {
+            let (out, _) = mesh.track(x, u, t, self.dt, f, i)?;
+            let (patch, face, left) = match out {
+                Outcome::Done => return Ok(m),
+                Outcome::Wall {
+                    patch,
+                    face,
+                    fraction,
+                }
+                | Outcome::Left {
+                    patch,
+                    face,
+                    fraction,
+                } => (patch as usize, face as usize, fraction),
+            };
+            match self.walls[patch] {
+                Some(WallAction::Rebound { e, mu }) => {
+                    let a = mesh.geom.face_areas[face];
+                    let nw = a / a.norm();
+                    let un = u.dot(&nw);
+                    let ut = *u - nw * un;
+                    let before = *u;
+                    if un > 0.0 {
+                        *u -= nw * ((1.0 + e) * un);
+                    }
+                    *u -= ut * mu;
+                    if self.record_hits {
+                        m.hits.push(hit(patch, before, *u));
+                    }
+                    f = left;
+                    m.bounces += 1;
+                    if m.bounces as usize > MAX_BOUNCES {
+                        return Err(TrackError::TooManyCrossings {
+                            particle: i,
+                            cell: t.cell as usize,
+                            crossings: m.bounces as usize,
+                            limit: MAX_BOUNCES,
+                            position: *x,
+                        });
+                    }
+                }
+                Some(WallAction::Stick) => {
+                    if self.record_hits {
+                        m.hits.push(hit(patch, *u, Vec3::zeros()));
+                    }
+                    *u = Vec3::zeros();
+                    m.end = WallEnd::Stuck;
+                    return Ok(m);
+                }
+                Some(WallAction::Escape) | None => {
+                    m.end = WallEnd::Left;
+                    return Ok(m);
+                }
+            }
+        }
     }
 }
