@@ -9,6 +9,7 @@ pub mod dsmc;
 pub mod foam;
 pub mod function_objects;
 pub mod math;
+pub mod memory;
 pub mod mesh;
 pub mod rng;
 pub mod run;

@@ -32,18 +32,10 @@ use std::sync::Arc;
 /// sort scratch (28 B) and the transient copies made while the cloud is written (about 150 B).
 pub const PEAK_BYTES_PER_PARTICLE: usize = 256;
 
-/// Bytes of memory available (`MemAvailable` of /proc/meminfo), if it can be read.
-pub fn mem_available() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = s.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
-
 /// Refuse a run that would need more memory than the machine has.
 pub fn check_memory(n_particles: f64, mesh: &TrackMesh, what: &std::path::Path) -> Result<()> {
     let need = n_particles * PEAK_BYTES_PER_PARTICLE as f64 + mesh.n_cells() as f64 * 400.0;
-    if let Some(avail) = mem_available() {
+    if let Some(avail) = crate::memory::mem_available() {
         if need > avail as f64 {
             return Err(FoamError::file(
                 what,

@@ -17,6 +17,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::collide::{CellParcels, CollideCounts, Collision, SortedCells};
+use super::estimate::PEAK_BYTES_PER_PARCEL;
 use super::mppic::{Mppic, ParcelsView};
 use super::parcels::{Parcel, Parcels, Scratch};
 use super::wall_load::{Grains, Hit, WallLoads};
@@ -66,6 +67,8 @@ pub struct SolidCloud {
     pub stats: Stats,
     /// What the grains gave each patch in the last move (not part of the restart state).
     pub wall_loads: WallLoads,
+    /// The parcels each injector will make (`solid::estimate`), for the report.
+    pub expected_parcels: Vec<f64>,
     /// Warnings for the log (points dropped, ...).
     pub warnings: Vec<String>,
     scratch: Scratch,
@@ -111,6 +114,7 @@ pub fn build(
 impl SolidCloud {
     /// A cloud with no parcels yet (they come with the injectors' SOI).
     pub fn new(config: CloudConfig, mesh: Arc<TrackMesh>) -> RunResult<SolidCloud> {
+        let expected_parcels = check_memory(&config, &mesh)?;
         let mppic = config.mppic.as_ref().map(|m| Mppic::from_config(m, &mesh));
         // (sigma c_r)max starts from the largest cross-section any injector can make.
         let s0 = config
@@ -141,6 +145,7 @@ impl SolidCloud {
             next_id: 0,
             stats: Stats::default(),
             wall_loads: WallLoads::default(),
+            expected_parcels,
             warnings: Vec::new(),
             scratch: Scratch::default(),
             keep: Vec::new(),
@@ -1022,9 +1027,10 @@ impl SolidCloud {
             c.rho0,
             c.patch_interaction
         )];
-        for i in &c.injections {
+        for (i, n) in c.injections.iter().zip(&self.expected_parcels) {
             out.push(format!(
-                "  injector '{}': {} at SOI {} s, nParticle {}, size {}",
+                "  injector '{}': {} at SOI {} s, nParticle {}, size {}; about {:.0} parcels \
+                 ({:.1} MiB)",
                 i.name,
                 match &i.kind {
                     InjectionKind::Manual { positions, .. } =>
@@ -1034,7 +1040,9 @@ impl SolidCloud {
                 },
                 i.soi,
                 i.n_particle,
-                i.size.describe()
+                i.size.describe(),
+                n,
+                n * PEAK_BYTES_PER_PARCEL as f64 / 1048576.0
             ));
         }
         if let Some(g) = &c.gravity {
@@ -1183,4 +1191,46 @@ impl WallWalk<'_> {
             }
         }
     }
+}
+
+/// The parcels every injector will make; an error naming the injectors when they cannot fit in
+/// the memory the machine has (before a single parcel is made).
+fn check_memory(config: &CloudConfig, mesh: &TrackMesh) -> RunResult<Vec<f64>> {
+    let n: Vec<f64> = config
+        .injections
+        .iter()
+        .map(|i| super::estimate::parcels(i, mesh))
+        .collect();
+    let total: f64 = n.iter().sum();
+    let need = total * PEAK_BYTES_PER_PARCEL as f64;
+    let Some(avail) = crate::memory::mem_available() else {
+        return Ok(n);
+    };
+    if need <= avail as f64 {
+        return Ok(n);
+    }
+    let list: Vec<String> = config
+        .injections
+        .iter()
+        .zip(&n)
+        .map(|(i, k)| {
+            format!(
+                "'{}' about {k:.3e} parcels of nParticle {}",
+                i.name, i.n_particle
+            )
+        })
+        .collect();
+    Err(FoamError::file(
+        &config.path,
+        format!(
+            "the injectors would make about {total:.3e} parcels ({}), {:.1} GiB at {} bytes each \
+             at peak, but only {:.1} GiB of memory is available: raise nParticle (grains per \
+             parcel) or fill a smaller region",
+            list.join(", "),
+            need / 1073741824.0,
+            PEAK_BYTES_PER_PARCEL,
+            avail as f64 / 1073741824.0
+        ),
+    )
+    .into())
 }

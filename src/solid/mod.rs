@@ -14,6 +14,7 @@
 pub mod cloud;
 pub mod collide;
 pub mod distribution;
+pub mod estimate;
 pub mod gallis;
 pub mod io;
 pub mod mppic;
