@@ -619,6 +619,7 @@ fn axisymmetric_nozzle_faces_inject_through_their_surface_of_revolution() {
         let mut entering = inflow::Entering {
             particles: &mut out,
             fraction: &mut frac,
+            limit: usize::MAX,
         };
         inflow::inject(&gas, &mut inf, &mut acc, &ctx, &mut entering).unwrap();
         for i in 0..out.len() {

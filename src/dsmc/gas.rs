@@ -159,6 +159,8 @@ pub struct Gas {
     /// Fraction of the step each inserted particle moves in its first step (a uniform random
     /// entry time within the step), and the index of the first inserted particle.
     inserted_fraction: Vec<f64>,
+    /// The most simulators the run can hold (`dsmc::particle_budget`, set at the first inflow).
+    particle_budget: Option<usize>,
     first_inserted: usize,
     /// What the collision pass sampled this step, for [`Gas::sample`] (see `collide_cells`).
     sampled: Option<Option<usize>>,
@@ -223,6 +225,7 @@ impl Gas {
             sort: SortScratch::default(),
             inserted: Particles::new(stride),
             inserted_fraction: Vec::new(),
+            particle_budget: None,
             first_inserted: usize::MAX,
             step_collisions: Vec::new(),
             props,
@@ -274,9 +277,13 @@ impl Gas {
             species: &self.props.species,
             n_equivalent: self.props.n_equivalent,
         };
+        let budget = *self
+            .particle_budget
+            .get_or_insert_with(|| super::particle_budget(self.p.len()));
         let mut out = super::inflow::Entering {
             particles: &mut self.inserted,
             fraction: &mut self.inserted_fraction,
+            limit: budget.saturating_sub(self.p.len()),
         };
         super::inflow::inject(
             &gas,

@@ -650,6 +650,9 @@ pub struct InflowGas<'a> {
 pub struct Entering<'a> {
     pub particles: &'a mut Particles,
     pub fraction: &'a mut Vec<f64>,
+    /// The most particles this step may add (the memory left, `Gas::inflow`); past it the
+    /// inflow stops with an error before it allocates.
+    pub limit: usize,
 }
 
 /// Insert this step's entering molecules of every inflow face into `out`. `acc[face *
@@ -686,6 +689,13 @@ pub fn inject(
                 ni += 1.0;
             }
             *a -= ni;
+            if out.particles.len() as f64 + ni > out.limit as f64 {
+                return Err(RunError::Other(format!(
+                    "the inflow would add more than {} simulators in this step (face {f} alone \
+                     {ni:e}): past the memory available; raise nEquivalentParticles (now {:e})",
+                    out.limit, gas.n_equivalent
+                )));
+            }
             for _ in 0..ni as u64 {
                 face.emit(&beam, &mut rng, out);
             }

@@ -54,6 +54,16 @@ pub fn check_memory(n_particles: f64, mesh: &TrackMesh, what: &std::path::Path) 
     Ok(())
 }
 
+/// The most simulators the run can hold: the memory available now (at the first inflow) plus
+/// what the `current` simulators already use, at the peak bytes per simulator; unlimited where
+/// /proc/meminfo cannot be read.
+pub fn particle_budget(current: usize) -> usize {
+    match crate::memory::mem_available() {
+        Some(avail) => (avail as usize / PEAK_BYTES_PER_PARTICLE).saturating_add(current),
+        None => usize::MAX,
+    }
+}
+
 /// The memory check of dsmcInitialise: the number of particles it would create.
 pub fn check_memory_for(
     props: &DsmcProperties,

@@ -214,6 +214,7 @@ pub fn nozzle_flux_run(dir: &Path, n_eq: f64, dt: f64, steps: u64) -> RunResult<
         let mut entering = inflow::Entering {
             particles: &mut out,
             fraction: &mut frac,
+            limit: usize::MAX,
         };
         inflow::inject(
             &gas,
