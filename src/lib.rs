@@ -10,6 +10,7 @@ pub mod foam;
 pub mod function_objects;
 pub mod math;
 pub mod mesh;
+pub mod particles;
 pub mod rng;
 pub mod run;
 pub mod scene;

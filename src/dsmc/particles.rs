@@ -7,6 +7,7 @@
 
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::locate::Tet;
+use crate::particles::sync::DisjointWrites;
 use rayon::prelude::*;
 
 /// Marks a particle that left the domain (its `tet.cell`).
@@ -152,7 +153,7 @@ impl Particles {
             s.order.resize(kept, 0);
         }
         let order = &mut s.order[..kept];
-        let dst = SyncPtr(order.as_mut_ptr());
+        let dst = DisjointWrites::new(order);
         let scatter = |(k, slot): (usize, &mut [u32])| -> bool {
             let dst = &dst;
             let i0 = (k * chunk).min(n);
@@ -162,10 +163,11 @@ impl Particles {
                 if t.cell != GONE {
                     let j = &mut slot[t.cell as usize];
                     identity &= *j as usize == i0 + i;
-                    // SAFETY: the slots of all chunks are disjoint and below `kept` (each is
-                    // the destination of exactly one kept particle: a counting sort), so no
-                    // two writes alias and every write is inside `order`.
-                    unsafe { *dst.0.add(*j as usize) = (i0 + i) as u32 };
+                    // SAFETY (DisjointWrites' contract): the slots of all chunks are disjoint
+                    // and below `kept` (each is the destination of exactly one kept particle: a
+                    // counting sort), `order` is not touched otherwise during the pass, and no
+                    // slot is read.
+                    unsafe { *dst.get().add(*j as usize) = (i0 + i) as u32 };
                     *j += 1;
                 } else {
                     identity = false;
@@ -340,25 +342,20 @@ fn prefix_parallel(
         firsts.push(next);
         next += t;
     }
-    let cp = SyncPtr(counts.as_mut_ptr());
+    let cp = DisjointWrites::new(counts);
     cell_start[..n_cells]
         .par_chunks_mut(PREFIX_BLOCK)
         .zip(firsts.par_iter())
         .enumerate()
         .for_each(|(b, (starts, &first))| {
             let cp = &cp;
-            // SAFETY: block b touches only the counts of its own cells (`k * n_cells + c` for
-            // c in its range), disjoint from every other block's.
-            unsafe { prefix_cells(cp.0, k_chunks, n_cells, b * PREFIX_BLOCK, starts, first) };
+            // SAFETY (DisjointWrites' contract, and prefix_cells'): block b reads and writes
+            // only the counts of its own cells (`k * n_cells + c` for c in its range), disjoint
+            // from every other block's; `counts` is borrowed by nothing else during the pass.
+            unsafe { prefix_cells(cp.get(), k_chunks, n_cells, b * PREFIX_BLOCK, starts, first) };
         });
     next
 }
-
-/// The destination array of the sort's scatter pass, shared by its chunks (which write
-/// disjoint slots).
-struct SyncPtr(*mut u32);
-// SAFETY: only used for the disjoint writes of `sort_by_cell`'s scatter pass.
-unsafe impl Sync for SyncPtr {}
 
 /// Gather a 24 B column through the pool: `col[k] = old col[order[k]]`, the pool keeping the
 /// old column.

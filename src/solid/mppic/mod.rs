@@ -899,19 +899,6 @@ pub(crate) fn velocity_average(
     out.extend(sums3.iter().map(|s| [0.0, s[0], s[1], s[2]]));
 }
 
-/// A pointer that may be shared between rayon tasks writing disjoint elements.
-#[derive(Clone, Copy)]
-pub(crate) struct SyncPtr<T>(pub *mut T);
-unsafe impl<T> Send for SyncPtr<T> {}
-unsafe impl<T> Sync for SyncPtr<T> {}
-
-impl<T> SyncPtr<T> {
-    /// The raw pointer (a method, so closures capture the whole wrapper).
-    pub fn get(&self) -> *mut T {
-        self.0
-    }
-}
-
 /// The restart file of the regime switch, in the time directory.
 pub const STATE_FILE: &str = "uniform/mppicState";
 

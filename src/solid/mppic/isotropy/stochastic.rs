@@ -15,11 +15,12 @@
 //! Keywords: `stochasticCoeffs { timeScaleModel { type ...; alphaPacked ...; e ...; } }`.
 
 use crate::foam::mesh_io::Vec3;
+use crate::particles::sync::DisjointWrites;
 use crate::rng::{stream, Purpose};
 use crate::solid::mppic::averaging::{reset, SMALL};
 use crate::solid::mppic::damping::relaxation::fill_one_by_tau;
 use crate::solid::mppic::time_scale::TimeScale;
-use crate::solid::mppic::{velocity_average, Inputs, SyncPtr, MIN_LEN};
+use crate::solid::mppic::{velocity_average, Inputs, MIN_LEN};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
@@ -103,8 +104,8 @@ impl Stochastic {
             *o = [x[0], u[1], u[2], u[3], q[0]];
         }
         self.mean.resize(n, [0.0; 4]);
-        let ptr = SyncPtr(out.as_mut_ptr());
-        let mptr = SyncPtr(self.mean.as_mut_ptr());
+        let ptr = DisjointWrites::new(out);
+        let mptr = DisjointWrites::new(&mut self.mean);
         let (order, start, xs) = (&self.order, &self.start, &self.x_u);
         let resampled: usize = (0..nc)
             .into_par_iter()
@@ -126,7 +127,7 @@ impl Stochastic {
                     let x = g[0];
                     let u01: f64 = rng.gen();
                     let u_rms = g[4].max(0.0).sqrt();
-                    // SAFETY: as for `out` below (one writer per parcel index).
+                    // SAFETY (DisjointWrites' contract): as for `out` below.
                     unsafe { *mptr.get().add(i) = [g[1], g[2], g[3], u_rms] };
                     let v = if x < u01 {
                         count += 1;
@@ -139,8 +140,10 @@ impl Stochastic {
                     } else {
                         p.velocity[i]
                     };
-                    // SAFETY: every parcel index appears once in `order`, so each element of `out`
-                    // is written by one task only, and `out` outlives the parallel loop.
+                    // SAFETY (DisjointWrites' contract): every parcel index appears once in
+                    // `order`, so each element of `out` is written by one task only (each cell
+                    // is one task); `out` and `mean` outlive the loop, nothing else borrows
+                    // them during it, and no task reads them.
                     unsafe { *ptr.get().add(i) = v };
                 }
                 count
