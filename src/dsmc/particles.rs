@@ -1,17 +1,16 @@
-//! Gas simulators stored column-wise, and the stable counting sort by cell.
+//! Gas simulators stored column-wise, and their sort by cell.
 //!
 //! Per particle: position (24 B), velocity (24 B), tet (12 B), species (2 B), rotational energy
 //! (8 B) and `vib_stride` vibrational levels (2 B each): 70 B for a species without vibration.
-//! The sort gathers one column at a time through one reusable pool of 24 B per particle, so it
-//! adds 28 B per particle (4 B of destination index and the pool), kept between steps.
+//! The order comes from the particle core's counting sort ([`crate::particles::sort`]); the
+//! columns are gathered one at a time through one reusable pool of 24 B per particle, so the
+//! sort adds 28 B per particle (4 B of destination index and the pool), kept between steps.
 
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::locate::Tet;
-use crate::particles::sync::DisjointWrites;
+pub use crate::particles::sort::GONE;
+use crate::particles::sort::{permute, CellSort, PAR_MIN};
 use rayon::prelude::*;
-
-/// Marks a particle that left the domain (its `tet.cell`).
-pub const GONE: u32 = u32::MAX;
 
 #[derive(Clone, Debug, Default)]
 pub struct Particles {
@@ -32,8 +31,8 @@ pub struct Particles {
 /// vibrational modes, whose levels need more than 24 B).
 #[derive(Default, Debug)]
 pub struct SortScratch {
-    order: Vec<u32>,
-    counts: Vec<u32>,
+    /// The order (the particle core's counting sort).
+    cells: CellSort,
     pool: Vec<Vec3>,
     /// Addresses of the column and pool buffers this sort allocated with the huge-page advice
     /// ([`fresh_huge`]); a large buffer not in the list is moved into such one by the sort.
@@ -90,108 +89,19 @@ impl Particles {
 
     /// Drop the particles marked [`GONE`] and sort the rest by cell, keeping the order within a
     /// cell (stable); `cell_start` (length n_cells + 1) receives where each cell's particles begin.
-    /// The result depends only on the particle order before the call, never on threads.
-    ///
-    /// A stable counting sort, its passes parallel over `K` contiguous chunks of the particles:
-    /// each chunk counts its particles per cell; cell `c`'s slots start, for chunk `k`, after
-    /// the cell's particles of chunks `0..k` (a serial pass over `K x n_cells` counts); each
-    /// chunk then writes the destination of its particles. The permutation of a stable sort is
-    /// unique, so it does not depend on `K` (nor on the threads).
+    /// The result depends only on the particle order before the call, never on threads
+    /// ([`CellSort::sort`]).
     pub fn sort_by_cell(&mut self, n_cells: usize, cell_start: &mut Vec<u32>, s: &mut SortScratch) {
         let n = self.len();
-        let k_chunks = if n < PAR_MIN {
-            1
-        } else {
-            rayon::current_num_threads().clamp(1, MAX_SORT_CHUNKS)
-        };
-        let chunk = n.div_ceil(k_chunks).max(1);
-        // The counts only grow (each chunk zeroes its own in the parallel pass): no serial fill.
-        let n_counts = k_chunks * n_cells;
-        if s.counts.len() < n_counts {
-            s.counts.resize(n_counts, 0);
-        }
-        let counts = &mut s.counts[..n_counts];
-        let tet = &self.tet;
-        let count = |(k, cnt): (usize, &mut [u32])| {
-            cnt.fill(0);
-            for t in &tet[(k * chunk).min(n)..((k + 1) * chunk).min(n)] {
-                if t.cell != GONE {
-                    cnt[t.cell as usize] += 1;
-                }
-            }
-        };
-        if k_chunks == 1 {
-            count((0, &mut counts[..]));
-        } else {
-            counts
-                .par_chunks_mut(n_cells.max(1))
-                .enumerate()
-                .for_each(count);
-        }
-        // counts[k][c] becomes the first slot of chunk k's particles of cell c.
-        cell_start.resize(n_cells + 1, 0);
-        let kept = if k_chunks == 1 {
-            // SAFETY: `counts` holds `n_cells` values (one chunk), used by this thread only.
-            unsafe {
-                prefix_cells(
-                    counts.as_mut_ptr(),
-                    1,
-                    n_cells,
-                    0,
-                    &mut cell_start[..n_cells],
-                    0,
-                )
-            }
-        } else {
-            prefix_parallel(counts, k_chunks, n_cells, cell_start)
-        };
-        cell_start[n_cells] = kept;
-        let kept = kept as usize;
-        // order[k] = old index of the particle that goes to k. The buffer only grows: every
-        // slot below `kept` is written by the scatter, so it needs no fill.
-        if s.order.len() < kept {
-            s.order.resize(kept, 0);
-        }
-        let order = &mut s.order[..kept];
-        let dst = DisjointWrites::new(order);
-        let scatter = |(k, slot): (usize, &mut [u32])| -> bool {
-            let dst = &dst;
-            let i0 = (k * chunk).min(n);
-            let i1 = ((k + 1) * chunk).min(n);
-            let mut identity = true;
-            for (i, t) in tet[i0..i1].iter().enumerate() {
-                if t.cell != GONE {
-                    let j = &mut slot[t.cell as usize];
-                    identity &= *j as usize == i0 + i;
-                    // SAFETY (DisjointWrites' contract): the slots of all chunks are disjoint
-                    // and below `kept` (each is the destination of exactly one kept particle: a
-                    // counting sort), `order` is not touched otherwise during the pass, and no
-                    // slot is read.
-                    unsafe { *dst.get().add(*j as usize) = (i0 + i) as u32 };
-                    *j += 1;
-                } else {
-                    identity = false;
-                }
-            }
-            identity
-        };
-        let identity = if k_chunks == 1 {
-            scatter((0, &mut counts[..]))
-        } else {
-            counts
-                .par_chunks_mut(n_cells.max(1))
-                .enumerate()
-                .map(scatter)
-                .reduce(|| true, |a, b| a & b)
-        };
-        if identity && kept == n {
+        if s.cells.sort(&self.tet, n_cells, cell_start) {
             return;
         }
-        let order = &s.order[..kept];
+        let order = s.cells.order();
+        // The two 24 B columns by swapping with the pool.
         ensure_huge_pool(&mut s.pool, n, &mut s.advised);
-        gather_swap(&mut self.position, order, &mut s.pool);
+        permute(&mut self.position, order, &mut s.pool);
         ensure_huge_pool(&mut s.pool, n, &mut s.advised);
-        gather_swap(&mut self.velocity, order, &mut s.pool);
+        permute(&mut self.velocity, order, &mut s.pool);
         gather_narrow(self, order, &mut s.pool, &mut s.advised);
         let now = [
             self.position.as_ptr() as usize,
@@ -210,15 +120,6 @@ impl Particles {
         24 + 24 + 12 + 2 + 8 + 2 * vib_stride
     }
 }
-
-/// Below this many particles a column is gathered on the calling thread: a parallel gather of
-/// a small cloud costs more in fork-join latency (a stolen chunk waits for its thread to be
-/// scheduled, milliseconds on a loaded machine) than the copy itself (~0.1 ms per 64k x 24 B).
-const PAR_MIN: usize = 1 << 16;
-
-/// The most chunks the counting passes of the sort are split into (each holds one count per
-/// cell).
-const MAX_SORT_CHUNKS: usize = 16;
 
 /// Buffers from this size on are allocated with the transparent-huge-page advice.
 const HUGE_MIN_BYTES: usize = 4 << 20;
@@ -275,105 +176,6 @@ fn migrate_huge<T: Copy>(col: &mut Vec<T>, src: &[T], advised: &mut Vec<usize>) 
     *col = fresh_huge(cap, advised);
     col.extend_from_slice(src);
     true
-}
-
-/// Cells per block of the parallel prefix pass of the sort.
-const PREFIX_BLOCK: usize = 4096;
-
-/// The serial prefix pass of the sort over cells `c0..c0 + starts.len()`: `starts[c - c0]` is
-/// cell `c`'s first slot, counting from `first`; each `counts[k * n_cells + c]` (k <
-/// `k_chunks`) is replaced by the first slot of chunk k's particles of cell c. Returns the slot
-/// after the last of these cells.
-///
-/// # Safety
-/// `counts` points to `k_chunks * n_cells` values, and no other thread touches those of these
-/// cells during the call.
-unsafe fn prefix_cells(
-    counts: *mut u32,
-    k_chunks: usize,
-    n_cells: usize,
-    c0: usize,
-    starts: &mut [u32],
-    first: u32,
-) -> u32 {
-    let mut next = first;
-    for (j, st) in starts.iter_mut().enumerate() {
-        *st = next;
-        for k in 0..k_chunks {
-            // SAFETY: inside the array (c0 + j < n_cells, k < k_chunks), by the contract.
-            let v = unsafe { &mut *counts.add(k * n_cells + c0 + j) };
-            let m = *v;
-            *v = next;
-            next += m;
-        }
-    }
-    next
-}
-
-/// [`prefix_cells`] over all cells in parallel blocks of [`PREFIX_BLOCK`] cells: each block's
-/// total (parallel), the blocks' first slots (serial, one value per block), then each block's
-/// own pass (parallel). Integer sums: the same slots as the serial pass. Returns the total.
-fn prefix_parallel(
-    counts: &mut [u32],
-    k_chunks: usize,
-    n_cells: usize,
-    cell_start: &mut [u32],
-) -> u32 {
-    let n_blocks = n_cells.div_ceil(PREFIX_BLOCK);
-    let totals: Vec<u32> = {
-        let counts = &*counts;
-        (0..n_blocks)
-            .into_par_iter()
-            .map(|b| {
-                let (c0, c1) = (b * PREFIX_BLOCK, ((b + 1) * PREFIX_BLOCK).min(n_cells));
-                (0..k_chunks)
-                    .map(|k| {
-                        counts[k * n_cells + c0..k * n_cells + c1]
-                            .iter()
-                            .sum::<u32>()
-                    })
-                    .sum()
-            })
-            .collect()
-    };
-    let mut firsts = Vec::with_capacity(n_blocks);
-    let mut next = 0u32;
-    for t in &totals {
-        firsts.push(next);
-        next += t;
-    }
-    let cp = DisjointWrites::new(counts);
-    cell_start[..n_cells]
-        .par_chunks_mut(PREFIX_BLOCK)
-        .zip(firsts.par_iter())
-        .enumerate()
-        .for_each(|(b, (starts, &first))| {
-            let cp = &cp;
-            // SAFETY (DisjointWrites' contract, and prefix_cells'): block b reads and writes
-            // only the counts of its own cells (`k * n_cells + c` for c in its range), disjoint
-            // from every other block's; `counts` is borrowed by nothing else during the pass.
-            unsafe { prefix_cells(cp.get(), k_chunks, n_cells, b * PREFIX_BLOCK, starts, first) };
-        });
-    next
-}
-
-/// Gather a 24 B column through the pool: `col[k] = old col[order[k]]`, the pool keeping the
-/// old column.
-fn gather_swap(col: &mut Vec<Vec3>, order: &[u32], pool: &mut Vec<Vec3>) {
-    let old = &*col;
-    if order.len() < PAR_MIN {
-        pool.clear();
-        pool.extend(order.iter().map(|&i| old[i as usize]));
-    } else {
-        // After the first sort the pool is an old column at least this long: `resize` only
-        // truncates (no fill pass).
-        pool.resize(order.len(), Vec3::zeros());
-        pool.par_iter_mut()
-            .zip(order.par_iter())
-            .with_min_len(8192)
-            .for_each(|(d, &i)| *d = old[i as usize]);
-    }
-    std::mem::swap(col, pool);
 }
 
 /// Gather the tet, species and rotational-energy columns (22 B per particle) in one pass into

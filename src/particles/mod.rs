@@ -1,6 +1,9 @@
 //! The particle core shared by the gas (src/dsmc) and the solid (src/solid): what both engines
 //! need of a cloud of particles stored column-wise, written once.
 //!
+//! * [`sort`]: the one stable counting sort by cell (parallel over chunks of the particles) and
+//!   the one permutation of a column;
 //! * [`sync`]: the one parallel disjoint-write helper, with its safety contract.
 
+pub mod sort;
 pub mod sync;

@@ -890,7 +890,7 @@ impl SolidCloud {
                 self.parcels
                     .sort_by_cell(self.mesh.n_cells(), &mut self.scratch);
                 // The stencil hints follow the parcels (else nearly every tet search misses).
-                m.parcels_permuted(&self.scratch.order);
+                m.parcels_permuted(self.scratch.cells.order());
             }
         }
         self.mppic_step(ctx)
@@ -905,7 +905,7 @@ impl SolidCloud {
         let n_cells = self.mesh.n_cells();
         self.parcels.sort_by_cell(n_cells, &mut self.scratch);
         if let Some(m) = self.mppic.as_mut() {
-            m.parcels_permuted(&self.scratch.order);
+            m.parcels_permuted(self.scratch.cells.order());
         }
         let w = self.parcels.n_particle.first().copied().unwrap_or(1.0);
         let p = &mut self.parcels;

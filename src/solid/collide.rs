@@ -177,7 +177,7 @@ pub struct SortedCells<'a> {
     /// Every parcel, sorted by cell.
     pub parcels: CellParcels<'a>,
     /// Cell c holds the parcels `cell_start[c]..cell_start[c + 1]`.
-    pub cell_start: &'a [usize],
+    pub cell_start: &'a [u32],
     /// Per cell: the volume the pair count divides by (see [`collide_cell`]).
     pub volumes: &'a [f64],
     /// Per cell: (sigma c_r)max, m3/s.
@@ -204,7 +204,7 @@ impl<'a> SortedCells<'a> {
         let mut rs = sigma_cr_max;
         let mut jobs = Vec::new();
         for c in 0..cell_start.len() - 1 {
-            let len = cell_start[c + 1] - cell_start[c];
+            let len = (cell_start[c + 1] - cell_start[c]) as usize;
             let (cu, tu) = std::mem::take(&mut ru).split_at_mut(len);
             let (ct, tt) = std::mem::take(&mut rt).split_at_mut(len);
             let (cs, ts) = std::mem::take(&mut rs).split_at_mut(1);
@@ -212,7 +212,7 @@ impl<'a> SortedCells<'a> {
             rt = tt;
             rs = ts;
             if len >= 2 && keep(c) {
-                let r = cell_start[c]..cell_start[c + 1];
+                let r = cell_start[c] as usize..cell_start[c + 1] as usize;
                 let p = CellParcels {
                     u: cu,
                     temperature: ct,
@@ -244,7 +244,7 @@ impl<'a> SortedCells<'a> {
                 let mut n = collide_cell(p, c, volumes[k], smax, &mut rng);
                 if let Some(x) = &mut n.exploded {
                     x.cell = k;
-                    x.parcel += cell_start[k];
+                    x.parcel += cell_start[k] as usize;
                 }
                 n
             })

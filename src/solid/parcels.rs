@@ -3,6 +3,7 @@
 
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::locate::Tet;
+use crate::particles::sort::{permute, CellSort};
 
 /// Parcels: one entry per parcel in every column.
 #[derive(Clone, Debug, Default)]
@@ -47,7 +48,7 @@ pub struct Parcel {
     pub type_id: i64,
 }
 
-/// Reused buffers for permuting the columns (no allocation per step once grown).
+/// Reused buffers for sorting and permuting the columns (no allocation per step once grown).
 #[derive(Default, Debug, Clone)]
 pub struct Scratch {
     pub v3: Vec<Vec3>,
@@ -55,15 +56,10 @@ pub struct Scratch {
     pub f: Vec<f64>,
     pub b: Vec<bool>,
     pub i: Vec<i64>,
-    pub order: Vec<u32>,
+    /// The order of the last sort ([`CellSort::order`]).
+    pub cells: CellSort,
     /// Cell offsets after sorting: parcels of cell c are `cell_start[c]..cell_start[c+1]`.
-    pub cell_start: Vec<usize>,
-}
-
-fn permute<T: Copy>(v: &mut [T], order: &[u32], tmp: &mut Vec<T>) {
-    tmp.clear();
-    tmp.extend(order.iter().map(|&k| v[k as usize]));
-    v.copy_from_slice(tmp);
+    pub cell_start: Vec<u32>,
 }
 
 impl Parcels {
@@ -170,41 +166,25 @@ impl Parcels {
         self.type_id.truncate(n);
     }
 
-    /// Sort the parcels by cell (stable counting sort: the order within a cell is kept, so the
-    /// result does not depend on threads), filling `s.cell_start`.
+    /// Sort the parcels by cell (the particle core's stable counting sort: the order within a
+    /// cell is kept, so the result does not depend on threads), filling `s.cell_start` and
+    /// `s.cells` (the order, for what is kept per parcel elsewhere).
     pub fn sort_by_cell(&mut self, n_cells: usize, s: &mut Scratch) {
-        let n = self.len();
-        s.cell_start.clear();
-        s.cell_start.resize(n_cells + 1, 0);
-        for t in &self.tet {
-            s.cell_start[t.cell as usize + 1] += 1;
+        if s.cells.sort(&self.tet, n_cells, &mut s.cell_start) {
+            return;
         }
-        for c in 0..n_cells {
-            s.cell_start[c + 1] += s.cell_start[c];
-        }
-        s.order.clear();
-        s.order.resize(n, 0);
-        // Use the tail of cell_start as running insertion points via a copy in `i`.
-        s.i.clear();
-        s.i.extend(s.cell_start[..n_cells].iter().map(|&x| x as i64));
-        for (k, t) in self.tet.iter().enumerate() {
-            let c = t.cell as usize;
-            s.order[s.i[c] as usize] = k as u32;
-            s.i[c] += 1;
-        }
-        let order = std::mem::take(&mut s.order);
-        permute(&mut self.position, &order, &mut s.v3);
-        permute(&mut self.velocity, &order, &mut s.v3);
-        permute(&mut self.tet, &order, &mut s.tet);
-        permute(&mut self.d, &order, &mut s.f);
-        permute(&mut self.rho, &order, &mut s.f);
-        permute(&mut self.temperature, &order, &mut s.f);
-        permute(&mut self.cp, &order, &mut s.f);
-        permute(&mut self.n_particle, &order, &mut s.f);
-        permute(&mut self.age, &order, &mut s.f);
-        permute(&mut self.active, &order, &mut s.b);
-        permute(&mut self.orig_id, &order, &mut s.i);
-        permute(&mut self.type_id, &order, &mut s.i);
-        s.order = order;
+        let order = s.cells.order();
+        permute(&mut self.position, order, &mut s.v3);
+        permute(&mut self.velocity, order, &mut s.v3);
+        permute(&mut self.tet, order, &mut s.tet);
+        permute(&mut self.d, order, &mut s.f);
+        permute(&mut self.rho, order, &mut s.f);
+        permute(&mut self.temperature, order, &mut s.f);
+        permute(&mut self.cp, order, &mut s.f);
+        permute(&mut self.n_particle, order, &mut s.f);
+        permute(&mut self.age, order, &mut s.f);
+        permute(&mut self.active, order, &mut s.b);
+        permute(&mut self.orig_id, order, &mut s.i);
+        permute(&mut self.type_id, order, &mut s.i);
     }
 }

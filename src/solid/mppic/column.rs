@@ -17,6 +17,7 @@ use crate::foam::mesh_io::Vec3;
 use crate::mesh::generate::hex_box;
 use crate::mesh::locate::Tet;
 use crate::mesh::track::{Outcome, TrackError, TrackMesh};
+use crate::particles::sort::{permute, CellSort};
 use crate::rng::{stream, Purpose};
 use rand::Rng;
 use rayon::prelude::*;
@@ -50,7 +51,7 @@ pub struct Column {
     /// (`src/solid/cloud.rs`): the benchmark sets it to time what `rarefoam run` runs. Off by
     /// default (the tests compare parcels by index).
     pub sort_by_cell: bool,
-    order: Vec<u32>,
+    cells: CellSort,
     start: Vec<u32>,
     tmp_v3: Vec<Vec3>,
     tmp_tet: Vec<Tet>,
@@ -113,7 +114,7 @@ impl Column {
             step_index: 0,
             mppic,
             sort_by_cell: false,
-            order: Vec::new(),
+            cells: CellSort::default(),
             start: Vec::new(),
             tmp_v3: Vec::new(),
             tmp_tet: Vec::new(),
@@ -212,7 +213,7 @@ impl Column {
         };
         if self.sort_by_cell && m.acts() {
             self.sort(mesh);
-            m.parcels_permuted(&self.order);
+            m.parcels_permuted(self.cells.order());
         }
         let dt = self.dt;
         if m.damping.is_some() {
@@ -247,42 +248,24 @@ impl Column {
         Ok(())
     }
 
-    /// Layer-averaged volume fraction of a box mesh with `nz` layers of `nxy` cells (cells
-    /// ordered layer by layer, as `hex_box` numbers them).
-    /// Stable counting sort of the parcels by cell (the engine's `Parcels::sort_by_cell`).
+    /// Stable counting sort of the parcels by cell (the particle core's, as the engine's
+    /// `Parcels::sort_by_cell`).
     fn sort(&mut self, mesh: &TrackMesh) {
         let t0 = Instant::now();
-        let nc = mesh.n_cells();
-        let start = &mut self.start;
-        start.clear();
-        start.resize(nc + 1, 0);
-        for t in &self.tet {
-            start[t.cell as usize + 1] += 1;
+        if !self.cells.sort(&self.tet, mesh.n_cells(), &mut self.start) {
+            let order = self.cells.order();
+            permute(&mut self.position, order, &mut self.tmp_v3);
+            permute(&mut self.velocity, order, &mut self.tmp_v3);
+            permute(&mut self.tet, order, &mut self.tmp_tet);
+            permute(&mut self.d, order, &mut self.tmp_f);
+            permute(&mut self.rho, order, &mut self.tmp_f);
+            permute(&mut self.n_particle, order, &mut self.tmp_f);
         }
-        for c in 0..nc {
-            start[c + 1] += start[c];
-        }
-        self.order.resize(self.tet.len(), 0);
-        for (k, t) in self.tet.iter().enumerate() {
-            let c = t.cell as usize;
-            self.order[start[c] as usize] = k as u32;
-            start[c] += 1;
-        }
-        fn permute<T: Copy>(v: &mut Vec<T>, order: &[u32], tmp: &mut Vec<T>) {
-            tmp.clear();
-            tmp.extend(order.iter().map(|&k| v[k as usize]));
-            std::mem::swap(v, tmp);
-        }
-        let order = &self.order;
-        permute(&mut self.position, order, &mut self.tmp_v3);
-        permute(&mut self.velocity, order, &mut self.tmp_v3);
-        permute(&mut self.tet, order, &mut self.tmp_tet);
-        permute(&mut self.d, order, &mut self.tmp_f);
-        permute(&mut self.rho, order, &mut self.tmp_f);
-        permute(&mut self.n_particle, order, &mut self.tmp_f);
         self.move_time += t0.elapsed();
     }
 
+    /// Layer-averaged volume fraction of a box mesh with `nz` layers of `nxy` cells (cells
+    /// ordered layer by layer, as `hex_box` numbers them).
     pub fn layer_profile(&self, mesh: &TrackMesh, nxy: usize, nz: usize) -> Vec<f64> {
         let mut vol = vec![0.0; nz];
         let mut cellv = vec![0.0; nz];

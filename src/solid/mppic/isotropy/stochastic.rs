@@ -15,6 +15,7 @@
 //! Keywords: `stochasticCoeffs { timeScaleModel { type ...; alphaPacked ...; e ...; } }`.
 
 use crate::foam::mesh_io::Vec3;
+use crate::particles::sort::CellSort;
 use crate::particles::sync::DisjointWrites;
 use crate::rng::{stream, Purpose};
 use crate::solid::mppic::averaging::{reset, SMALL};
@@ -29,8 +30,9 @@ use rayon::prelude::*;
 pub struct Stochastic {
     pub time_scale: TimeScale,
     x: Vec<[f64; 1]>,
-    /// Parcels sorted by cell (counting sort, parcel order within a cell) and the cell starts.
-    order: Vec<u32>,
+    /// Parcels sorted by cell (the particle core's counting sort, parcel order within a cell)
+    /// and the cell starts.
+    cells: CellSort,
     start: Vec<u32>,
     /// Per slot (X, u_x, u_y, u_z, uSqr): one gather per parcel reads all five.
     x_u: Vec<[f64; 5]>,
@@ -42,7 +44,6 @@ pub struct Stochastic {
     scratch: Vec<f64>,
     /// Per parcel: the mean velocity and the rms fluctuation read at it (u_x, u_y, u_z, rms).
     mean: Vec<[f64; 4]>,
-    cursor: Vec<u32>,
     /// Parcels resampled in the last step.
     pub resampled: usize,
 }
@@ -54,13 +55,12 @@ impl Stochastic {
             x: Vec::new(),
             x_u: Vec::new(),
             sums3: Vec::new(),
-            order: Vec::new(),
+            cells: CellSort::default(),
             start: Vec::new(),
             u_tilde: Vec::new(),
             u_tilde_sqr: Vec::new(),
             scratch: Vec::new(),
             mean: Vec::new(),
-            cursor: Vec::new(),
             resampled: 0,
         }
     }
@@ -79,25 +79,7 @@ impl Stochastic {
         }
         // Parcels by cell.
         let nc = mesh.n_cells();
-        self.start.clear();
-        self.start.resize(nc + 1, 0);
-        for t in p.tet {
-            self.start[t.cell as usize + 1] += 1;
-        }
-        for c in 0..nc {
-            self.start[c + 1] += self.start[c];
-        }
-        self.order.resize(n, 0);
-        {
-            let cursor = &mut self.cursor;
-            cursor.clear();
-            cursor.extend_from_slice(&self.start[..nc]);
-            for (i, t) in p.tet.iter().enumerate() {
-                let c = t.cell as usize;
-                self.order[cursor[c] as usize] = i as u32;
-                cursor[c] += 1;
-            }
-        }
+        self.cells.sort(p.tet, nc, &mut self.start);
         // Resample.
         self.x_u.resize(self.x.len(), [0.0; 5]);
         for (((o, x), u), q) in self.x_u.iter_mut().zip(&self.x).zip(&a.au).zip(&a.u_sqr) {
@@ -106,7 +88,7 @@ impl Stochastic {
         self.mean.resize(n, [0.0; 4]);
         let ptr = DisjointWrites::new(out);
         let mptr = DisjointWrites::new(&mut self.mean);
-        let (order, start, xs) = (&self.order, &self.start, &self.x_u);
+        let (order, start, xs) = (self.cells.order(), &self.start, &self.x_u);
         let resampled: usize = (0..nc)
             .into_par_iter()
             .with_min_len(64)
