@@ -24,6 +24,7 @@
 use crate::foam::mesh_io::Vec3;
 use crate::mesh::axisym::revolution_area;
 use crate::mesh::track::TrackMesh;
+use crate::particles::radial;
 
 /// Per-cell and per-face factors of the gas in the current mesh mode.
 #[derive(Clone, Debug, Default)]
@@ -126,16 +127,13 @@ pub fn append_clones(
     for (k, list) in lists.iter().enumerate() {
         for &(i, m) in list {
             let id = k * chunk + i as usize;
-            // The clone's z mirrored about the cell's mid-plane: z is no coordinate of the
-            // axisymmetric flow (the tracker never changes it), but the collisions' sub-cells
-            // (octants about the cell centre) see it, so the clone is not its original's
-            // sub-cell partner (a clone pair collides with relative velocity 2 v_z only).
+            // The clone's z mirrored about the cell's mid-plane ([`radial::mirror`]): the
+            // collisions' sub-cells (octants about the cell centre) see it, so the clone is
+            // not its original's sub-cell partner (a clone pair collides with relative
+            // velocity 2 v_z only).
             let zc = mesh.geom.cell_centres[p.tet[id].cell as usize].z;
             for _ in 0..m {
-                let mut x = p.position[id];
-                x.z = 2.0 * zc - x.z;
-                let mut u = p.velocity[id];
-                u.z = -u.z;
+                let (x, u) = radial::mirror(p.position[id], p.velocity[id], zc);
                 p.position.push(x);
                 p.velocity.push(u);
                 p.tet.push(p.tet[id]);

@@ -19,6 +19,7 @@ use crate::foam::mesh_io::Vec3;
 use crate::mesh::geometry::{dot, tangents};
 use crate::mesh::locate::Tet;
 use crate::mesh::track::{Outcome, TrackMesh};
+use crate::particles::radial;
 use crate::rng::{stream, Purpose, Rng};
 use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
@@ -643,10 +644,8 @@ impl Mover<'_> {
                 let c_new = c.tets[i].cell;
                 if c_new != GONE && c_new as usize != c_old {
                     let ratio = self.cell_w[c_old] / self.cell_w[c_new as usize];
-                    match crate::mesh::axisym::copies(ratio, rw.gen()) {
-                        0 => c.tets[i].cell = GONE,
-                        1 => {}
-                        m => clones.push((i as u32, (m - 1) as u32)),
+                    if !radial::decide(i as u32, ratio, rw.gen(), clones) {
+                        c.tets[i].cell = GONE;
                     }
                 }
             }

@@ -25,9 +25,9 @@ use crate::context::{RunError, RunResult, StepContext, WriteContext};
 use crate::foam::case::{Case, RunTime};
 use crate::foam::mesh_io::Vec3;
 use crate::foam::FoamError;
-use crate::mesh::axisym::copies;
 use crate::mesh::locate::Tet;
 use crate::mesh::track::{Outcome, TrackError, TrackMesh};
+use crate::particles::radial;
 use crate::rng::{stream, Purpose};
 use rand::Rng as _;
 use rayon::prelude::*;
@@ -698,15 +698,16 @@ impl SolidCloud {
         Ok(())
     }
 
-    /// Radial weighting after a move (physics.md 7.2, as the gas does it: src/dsmc/axisym.rs): a
-    /// parcel that moved from a cell of weight `w_old` into one of weight `w_new` becomes
-    /// [`copies`]`(w_old / w_new, u)` parcels, so that its expected number of real grains (copies
-    /// times `nParticle w_new`) stays `nParticle w_old`: grains, momentum and energy are conserved
-    /// on average. Clones are appended in parcel order (the result does not depend on threads),
-    /// with new origIds, v_z (the azimuthal velocity) flipped and z mirrored about the cell
-    /// centre so that a clone is no exact twin; a deleted parcel is marked in `keep`. The draw of
-    /// each parcel comes from its own stream (seed, step, RadialWeighting, 4 origId + pass): a
-    /// restart needs no RNG state. Returns (clones made, parcels deleted).
+    /// Radial weighting after a move (physics.md 7.2, the gas's decision: src/particles/radial.rs):
+    /// a parcel that moved from a cell of weight `w_old` into one of weight `w_new` becomes
+    /// `copies(w_old / w_new, u)` parcels ([`radial::decide`]), so that its expected number of
+    /// real grains (copies times `nParticle w_new`) stays `nParticle w_old`: grains, momentum and
+    /// energy are conserved on average. Clones are appended in parcel order (the result does not
+    /// depend on threads), with new origIds, v_z (the azimuthal velocity) flipped and z mirrored
+    /// about the cell centre so that a clone is no exact twin ([`radial::mirror`]); a deleted
+    /// parcel is marked in `keep`. The draw of each parcel comes from its own stream (seed, step,
+    /// RadialWeighting, 4 origId + pass): a restart needs no RNG state. Returns (clones made,
+    /// parcels deleted).
     fn reweigh(&mut self, seed: u64, step: u64, pass: u64) -> (u64, u64) {
         let mesh = &*self.mesh;
         let p = &mut self.parcels;
@@ -724,13 +725,9 @@ impl SolidCloud {
             }
             let key = (p.orig_id[i] as u64).wrapping_mul(4).wrapping_add(pass);
             let u: f64 = stream(seed, step, Purpose::RadialWeighting, key).gen();
-            match copies(ratio, u) {
-                0 => {
-                    self.keep[i] = false;
-                    deleted += 1;
-                }
-                1 => {}
-                m => self.clones.push((i as u32, (m - 1) as u32)),
+            if !radial::decide(i as u32, ratio, u, &mut self.clones) {
+                self.keep[i] = false;
+                deleted += 1;
             }
         }
         let mut cloned = 0;
@@ -738,10 +735,7 @@ impl SolidCloud {
             let i = i as usize;
             let zc = mesh.geom.cell_centres[p.tet[i].cell as usize].z;
             for _ in 0..m {
-                let mut x = p.position[i];
-                x.z = 2.0 * zc - x.z;
-                let mut u = p.velocity[i];
-                u.z = -u.z;
+                let (x, u) = radial::mirror(p.position[i], p.velocity[i], zc);
                 p.push(Parcel {
                     position: x,
                     velocity: u,
