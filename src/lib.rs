@@ -11,6 +11,7 @@ pub mod function_objects;
 pub mod math;
 pub mod memory;
 pub mod mesh;
+pub mod particles;
 pub mod rng;
 pub mod run;
 pub mod scene;

@@ -15,11 +15,13 @@
 //! Keywords: `stochasticCoeffs { timeScaleModel { type ...; alphaPacked ...; e ...; } }`.
 
 use crate::foam::mesh_io::Vec3;
+use crate::particles::sort::CellSort;
+use crate::particles::sync::DisjointWrites;
 use crate::rng::{stream, Purpose};
 use crate::solid::mppic::averaging::{reset, SMALL};
 use crate::solid::mppic::damping::relaxation::fill_one_by_tau;
 use crate::solid::mppic::time_scale::TimeScale;
-use crate::solid::mppic::{velocity_average, Inputs, SyncPtr, MIN_LEN};
+use crate::solid::mppic::{velocity_average, Inputs, MIN_LEN};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
@@ -28,8 +30,9 @@ use rayon::prelude::*;
 pub struct Stochastic {
     pub time_scale: TimeScale,
     x: Vec<[f64; 1]>,
-    /// Parcels sorted by cell (counting sort, parcel order within a cell) and the cell starts.
-    order: Vec<u32>,
+    /// Parcels sorted by cell (the particle core's counting sort, parcel order within a cell)
+    /// and the cell starts.
+    cells: CellSort,
     start: Vec<u32>,
     /// Per slot (X, u_x, u_y, u_z, uSqr): one gather per parcel reads all five.
     x_u: Vec<[f64; 5]>,
@@ -41,7 +44,6 @@ pub struct Stochastic {
     scratch: Vec<f64>,
     /// Per parcel: the mean velocity and the rms fluctuation read at it (u_x, u_y, u_z, rms).
     mean: Vec<[f64; 4]>,
-    cursor: Vec<u32>,
     /// Parcels resampled in the last step.
     pub resampled: usize,
 }
@@ -53,13 +55,12 @@ impl Stochastic {
             x: Vec::new(),
             x_u: Vec::new(),
             sums3: Vec::new(),
-            order: Vec::new(),
+            cells: CellSort::default(),
             start: Vec::new(),
             u_tilde: Vec::new(),
             u_tilde_sqr: Vec::new(),
             scratch: Vec::new(),
             mean: Vec::new(),
-            cursor: Vec::new(),
             resampled: 0,
         }
     }
@@ -78,34 +79,16 @@ impl Stochastic {
         }
         // Parcels by cell.
         let nc = mesh.n_cells();
-        self.start.clear();
-        self.start.resize(nc + 1, 0);
-        for t in p.tet {
-            self.start[t.cell as usize + 1] += 1;
-        }
-        for c in 0..nc {
-            self.start[c + 1] += self.start[c];
-        }
-        self.order.resize(n, 0);
-        {
-            let cursor = &mut self.cursor;
-            cursor.clear();
-            cursor.extend_from_slice(&self.start[..nc]);
-            for (i, t) in p.tet.iter().enumerate() {
-                let c = t.cell as usize;
-                self.order[cursor[c] as usize] = i as u32;
-                cursor[c] += 1;
-            }
-        }
+        self.cells.sort(p.tet, nc, &mut self.start);
         // Resample.
         self.x_u.resize(self.x.len(), [0.0; 5]);
         for (((o, x), u), q) in self.x_u.iter_mut().zip(&self.x).zip(&a.au).zip(&a.u_sqr) {
             *o = [x[0], u[1], u[2], u[3], q[0]];
         }
         self.mean.resize(n, [0.0; 4]);
-        let ptr = SyncPtr(out.as_mut_ptr());
-        let mptr = SyncPtr(self.mean.as_mut_ptr());
-        let (order, start, xs) = (&self.order, &self.start, &self.x_u);
+        let ptr = DisjointWrites::new(out);
+        let mptr = DisjointWrites::new(&mut self.mean);
+        let (order, start, xs) = (self.cells.order(), &self.start, &self.x_u);
         let resampled: usize = (0..nc)
             .into_par_iter()
             .with_min_len(64)
@@ -126,7 +109,7 @@ impl Stochastic {
                     let x = g[0];
                     let u01: f64 = rng.gen();
                     let u_rms = g[4].max(0.0).sqrt();
-                    // SAFETY: as for `out` below (one writer per parcel index).
+                    // SAFETY (DisjointWrites' contract): as for `out` below.
                     unsafe { *mptr.get().add(i) = [g[1], g[2], g[3], u_rms] };
                     let v = if x < u01 {
                         count += 1;
@@ -139,8 +122,10 @@ impl Stochastic {
                     } else {
                         p.velocity[i]
                     };
-                    // SAFETY: every parcel index appears once in `order`, so each element of `out`
-                    // is written by one task only, and `out` outlives the parallel loop.
+                    // SAFETY (DisjointWrites' contract): every parcel index appears once in
+                    // `order`, so each element of `out` is written by one task only (each cell
+                    // is one task); `out` and `mean` outlive the loop, nothing else borrows
+                    // them during it, and no task reads them.
                     unsafe { *ptr.get().add(i) = v };
                 }
                 count
