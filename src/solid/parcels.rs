@@ -68,10 +68,17 @@ impl Parcels {
             (a, b) => a.or(b)?,
         };
         let (u, t) = (self.velocity[i], self.temperature[i]);
-        let what = if bad_u == Some(i) {
-            "velocity"
+        let (what, cause) = if bad_u == Some(i) {
+            (
+                "velocity",
+                "a force or MPPIC correction too large for the time step",
+            )
         } else {
-            "temperature"
+            (
+                "temperature",
+                "a heat input out of all proportion to the grain's heat capacity (Cp0, rho0, \
+                 the diameter, T0) or to the time step",
+            )
         };
         Some((
             format!(
@@ -79,12 +86,7 @@ impl Parcels {
                  m/s, temperature {t} K",
                 self.orig_id[i], self.tet[i].cell, u.x, u.y, u.z
             ),
-            if what == "velocity" {
-                "a force or MPPIC correction too large for the time step"
-            } else {
-                "a heat input out of all proportion to the grain's heat capacity (Cp0, rho0, \
-                 the diameter, T0) or to the time step"
-            },
+            cause,
         ))
     }
 
