@@ -1,4 +1,4 @@
-//! The configuration layer's rule for the engines (issue 14, "configuration parsed once"): every
+//! The configuration layer's rule for the engines (gas, cloud, coupling, mesh, scene): every
 //! case dictionary is parsed once in src/config/ into typed values, so an engine never sees a
 //! `foam::dict::Dict`. This test reads the source of the engine folders in [`SCANNED`] and fails
 //! for a file that names the dictionary type, except the readers of the engine's own restart
@@ -11,13 +11,27 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 /// The engine folders scanned, from the crate root.
-const SCANNED: &[&str] = &["src/dsmc"];
+const SCANNED: &[&str] = &[
+    "src/dsmc",
+    "src/solid",
+    "src/coupling",
+    "src/mesh",
+    "src/particles",
+    "src/scene",
+    "src/function_objects",
+];
 
 /// Files of the scanned folders that may read a dictionary, each with the reason.
-const ALLOWED: &[(&str, &str)] = &[(
-    "src/dsmc/io.rs",
-    "the gas's restart state: the cloudProperties rarefoam writes (particle count)",
-)];
+const ALLOWED: &[(&str, &str)] = &[
+    (
+        "src/dsmc/io.rs",
+        "the gas's restart state: the cloudProperties rarefoam writes (particle count)",
+    ),
+    (
+        "src/solid/io.rs",
+        "the cloud's restart state: the uniform/ files rarefoam writes",
+    ),
+];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
