@@ -135,6 +135,26 @@ pub struct CellGasMut<'a> {
     pub volume: f64,
 }
 
+impl<'a> CellGasMut<'a> {
+    /// The simulators `r` of the gas's columns (one cell's, sorted) with the species tables and
+    /// the cell's volume.
+    pub fn of(
+        gas: &'a mut crate::dsmc::particles::Particles,
+        r: std::ops::Range<usize>,
+        species: (&'a [f64], &'a [f64]),
+        volume: f64,
+    ) -> CellGasMut<'a> {
+        CellGasMut {
+            velocity: &mut gas.velocity[r.clone()],
+            e_rot: &mut gas.erot[r.clone()],
+            species: &gas.species[r],
+            species_mass: species.0,
+            species_zeta: species.1,
+            volume,
+        }
+    }
+}
+
 /// The sampling of deflections in one cell: the step, the cell's majorant (raised when a pair
 /// exceeds it), the grains' surface and the parcel's random stream.
 pub struct Sampling<'a> {

@@ -77,14 +77,7 @@ fn deflect_gas(c: &mut Coupling, gas: &mut Gas, cloud: &SolidCloud, ctx: &StepCo
             temperature: p.temperature[i],
             grains: p.n_particle[i] * mesh.radial_weight(cell),
         };
-        let cell_gas = CellGasMut {
-            velocity: &mut gas.p.velocity[r.clone()],
-            e_rot: &mut gas.p.erot[r.clone()],
-            species: &gas.p.species[r],
-            species_mass: &mass,
-            species_zeta: &zeta,
-            volume: vols[cell],
-        };
+        let cell_gas = CellGasMut::of(&mut gas.p, r, (&mass, &zeta), vols[cell]);
         let sampling = Sampling {
             dt: ctx.dt,
             sigma_cr_max: smax,
