@@ -21,7 +21,7 @@ use crate::config::cloud::{CouplingScheme, HeatTransfer, TransitionCorrection};
 use crate::context::{RunError, RunResult, StepContext};
 use crate::dsmc::gas::Gas;
 use crate::dsmc::models::KB;
-use crate::dsmc::species::Species;
+use crate::dsmc::species::{vhs_mean_free_path, Species};
 use crate::foam::mesh_io::Vec3;
 use crate::solid::gallis::{GasCell, Surface};
 use crate::solid::SolidCloud;
@@ -220,8 +220,7 @@ fn mean_free_path(gas: &GasCell, sp: &[Species], t_ref: Option<f64>) -> f64 {
         Some(tr) if t > 0.0 => t / tr,
         _ => 1.0,
     };
-    ratio.powf(wbar - 0.5)
-        / (std::f64::consts::SQRT_2 * std::f64::consts::PI * dbar * dbar * n_real)
+    vhs_mean_free_path(ratio, wbar, dbar, n_real)
 }
 
 /// The particle Knudsen number per cell for the output (`kn_cell`: the cell's VHS mean

@@ -16,6 +16,7 @@
 use super::gas::{Accumulators, CellSum, Gas};
 use super::models::{CellCollisionState, Species, KB};
 use super::particles::Particles;
+use super::species::vhs_mean_free_path;
 use crate::foam::case::{TimeWriter, WriteOptions};
 use crate::foam::cloud_io::{Cloud, CloudFieldData};
 use crate::foam::dict::Dict;
@@ -154,23 +155,80 @@ fn densities(g: &Gas, sums: &[CellSum], steps: f64) -> Densities {
         evib: Vec::with_capacity(n),
     };
     for (c, s) in sums.iter().enumerate() {
+        let x = CellDensities::of(real_per_volume[c], s, steps);
+        d.rho_n.push(x.rho_n);
+        d.rho_m.push(x.rho_m);
+        d.dsmc_rho_n.push(x.dsmc_rho_n);
+        d.lke.push(x.lke);
+        d.ie.push(x.ie);
+        d.idof.push(x.idof);
+        d.mom.push(x.mom);
+        d.erot.push(x.erot);
+        d.evib.push(x.evib);
+    }
+    d
+}
+
+/// One cell's sums over `steps` steps scaled to densities (`real_per_volume` = `Fn w_c / V_c`):
+/// the values of the written fields of that cell (the `probes` function object reads them too).
+#[derive(Clone, Copy, Debug)]
+pub struct CellDensities {
+    pub rho_n: f64,
+    pub rho_m: f64,
+    pub dsmc_rho_n: f64,
+    pub lke: f64,
+    pub ie: f64,
+    pub idof: f64,
+    pub mom: Vec3,
+    pub erot: f64,
+    pub evib: f64,
+}
+
+impl CellDensities {
+    pub fn of(real_per_volume: f64, s: &CellSum, steps: f64) -> CellDensities {
         let w = if steps > 0.0 {
-            real_per_volume[c] / steps
+            real_per_volume / steps
         } else {
             0.0
         };
-        d.rho_n.push(s.n * w);
-        d.rho_m.push(s.mass * w);
-        d.dsmc_rho_n
-            .push(if steps > 0.0 { s.n / steps } else { 0.0 });
-        d.lke.push(s.lke * w);
-        d.ie.push((s.erot + s.evib) * w);
-        d.idof.push(s.idof * w);
-        d.mom.push(s.mom * w);
-        d.erot.push(s.erot * w);
-        d.evib.push(s.evib * w);
+        CellDensities {
+            rho_n: s.n * w,
+            rho_m: s.mass * w,
+            dsmc_rho_n: if steps > 0.0 { s.n / steps } else { 0.0 },
+            lke: s.lke * w,
+            ie: (s.erot + s.evib) * w,
+            idof: s.idof * w,
+            mom: s.mom * w,
+            erot: s.erot * w,
+            evib: s.evib * w,
+        }
     }
-    d
+
+    /// The flow of the cell: (U, T_tr), `None` where it sampled nothing (the fields write 0).
+    pub fn flow(&self) -> Option<(Vec3, f64)> {
+        flow(self.rho_n, self.rho_m, &self.mom, self.lke)
+            .map(|(u, thermal)| (u, translational_t(self.rho_n, thermal)))
+    }
+}
+
+/// Velocity and thermal (peculiar kinetic) energy density of a cell's means, `None` where it
+/// sampled nothing.
+fn flow(rho_n: f64, rho_m: f64, mom: &Vec3, lke: f64) -> Option<(Vec3, f64)> {
+    if rho_n <= VSMALL || rho_m <= VSMALL {
+        return None;
+    }
+    let u = mom / rho_m;
+    Some((u, lke - 0.5 * rho_m * u.norm_squared()))
+}
+
+/// `T_tr = 2 E_thermal / (3 k n)`.
+fn translational_t(rho_n: f64, thermal: f64) -> f64 {
+    2.0 / (3.0 * KB * rho_n) * thermal
+}
+
+/// dsmcFields' pressure `p = n k T_tr`.
+pub fn pressure(rho_n: f64, t_tr: f64) -> f64 {
+    rho_n * KB * t_tr
 }
 
 /// Write every field, the cloud and the restart state of the gas into `w` (the `*Mean` fields
@@ -319,19 +377,17 @@ impl Derived {
         };
         for c in 0..n_cells {
             let rn = m.rho_n[c];
-            if rn <= VSMALL || m.rho_m[c] <= VSMALL {
+            let Some((u, thermal)) = flow(rn, m.rho_m[c], &m.mom[c], m.lke[c]) else {
                 continue;
-            }
-            let u = m.mom[c] / m.rho_m[c];
+            };
             d.u_mean[c] = u;
-            let thermal = m.lke[c] - 0.5 * m.rho_m[c] * u.norm_squared();
-            d.t_tr[c] = 2.0 / (3.0 * KB * rn) * thermal;
+            d.t_tr[c] = translational_t(rn, thermal);
             if m.idof[c] > VSMALL {
                 d.t_int[c] = 2.0 / KB * m.ie[c] / m.idof[c];
                 d.t_rot[c] = 2.0 / KB * m.erot[c] / m.idof[c];
             }
             d.t_all[c] = 2.0 / (KB * (3.0 * rn + m.idof[c])) * (thermal + m.ie[c]);
-            d.p[c] = rn * KB * d.t_tr[c];
+            d.p[c] = pressure(rn, d.t_tr[c]);
             // Mixture means by number for the estimates.
             let counts = &g.acc.species[c * ns..(c + 1) * ns];
             let tot: f64 = counts.iter().sum();
@@ -367,8 +423,7 @@ impl Derived {
             self.ma[c] = u.norm() / (gamma * KB * t_tr / mbar).sqrt();
             let tref = g.props.collision.t_ref.unwrap_or(t_tr);
             let ratio = t_tr / tref;
-            let lambda = ratio.powf(wbar - 0.5)
-                / (std::f64::consts::SQRT_2 * std::f64::consts::PI * dbar * dbar * rn);
+            let lambda = vhs_mean_free_path(ratio, wbar, dbar, rn);
             self.mfp[c] = lambda;
             self.mfp_dx[c] = lambda / g.cell_size[c];
             // Equilibrium VHS collision frequency (Bird 1994 eq. 4.64 form, physics.md 6.1).

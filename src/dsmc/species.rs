@@ -104,6 +104,14 @@ impl Species {
     }
 }
 
+/// The equilibrium VHS mean free path (Bird 1994 eq. 4.65): `(T/T_ref)^(omega - 1/2) / (sqrt 2
+/// pi d_ref^2 n)` for `t_ratio = T/T_ref`, of a gas of number density `n`, m (the written
+/// `meanFreePath`, and the particle Knudsen number of the coupling).
+pub fn vhs_mean_free_path(t_ratio: f64, omega: f64, d_ref: f64, n: f64) -> f64 {
+    t_ratio.powf(omega - 0.5)
+        / (std::f64::consts::SQRT_2 * std::f64::consts::PI * d_ref * d_ref * n)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -64,13 +64,12 @@ impl FunctionObjects {
         Ok((FunctionObjects { objects, precision }, warnings))
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.objects.is_empty()
-    }
-
     /// After a step of length `dt` that ended at `rt`'s time: gather what the step gave and
     /// write the rows that are due.
     pub fn after_step(&mut self, scene: &Scene, rt: &RunTime, dt: f64) -> RunResult<()> {
+        if self.objects.is_empty() {
+            return Ok(());
+        }
         let time = fmt_scalar(rt.value(), self.precision);
         for o in &mut self.objects {
             if let Kind::WallLoads(w) = &mut o.kind {
@@ -114,8 +113,8 @@ impl FunctionObjects {
 }
 
 /// A file of rows under `dir`, created with its header. An existing file of the same name (a
-/// rerun from the same start time) is kept: the new one is named `<name>_<n>`, as OpenFOAM
-/// names a second file of a function object.
+/// rerun from the same start time) is kept: the new one is named `<name>_1`, `<name>_2`, ...
+/// (OpenFOAM appends the start time instead, which a rerun from the same time repeats).
 pub(crate) fn create_file(dir: &Path, name: &str, header: &str) -> RunResult<BufWriter<File>> {
     std::fs::create_dir_all(dir).map_err(|e| FoamError::io(dir, e))?;
     let mut path: PathBuf = dir.join(name);

@@ -8,15 +8,15 @@
 //! 1e-06    1.2e+20
 //! ```
 //!
-//! A vector field writes `(x y z)` per point. The values are computed from the gas's cell sums
-//! by the same arithmetic as the fields `rarefoam run` writes (src/dsmc/io.rs), so a probe row at
-//! a write time repeats the written value of its cell.
+//! A vector field writes `(x y z)` per point. The values come from the gas's cell sums through
+//! the functions that make the written fields (`dsmc::io::CellDensities`), so a probe row at a
+//! write time repeats the written value of its cell.
 
 use super::{create_file, fmt_vector};
 use crate::config::functions::{ProbeField, ProbesConfig};
 use crate::context::RunResult;
-use crate::dsmc::gas::{CellSum, Gas};
-use crate::dsmc::models::KB;
+use crate::dsmc::gas::Gas;
+use crate::dsmc::io::{pressure, CellDensities};
 use crate::foam::error::FoamError;
 use crate::foam::format::fmt_scalar;
 use crate::foam::mesh_io::Vec3;
@@ -24,9 +24,6 @@ use crate::scene::Scene;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-
-/// OpenFOAM's VSMALL: below it a cell counts as empty (zero means), as in the written fields.
-const VSMALL: f64 = 1e-300;
 
 pub struct Probes {
     fields: Vec<ProbeField>,
@@ -117,34 +114,11 @@ impl Probes {
     }
 }
 
-/// The cell sums' densities as the written fields have them: `sum Fn w_c / (V_c steps)`.
-struct Densities {
-    rho_n: f64,
-    rho_m: f64,
-    dsmc_rho_n: f64,
-    lke: f64,
-    mom: Vec3,
-}
-
-fn densities(gas: &Gas, s: &CellSum, c: usize, steps: f64) -> Densities {
-    let w = if steps > 0.0 {
-        gas.axi.real_per_volume[c] / steps
-    } else {
-        0.0
-    };
-    Densities {
-        rho_n: s.n * w,
-        rho_m: s.mass * w,
-        dsmc_rho_n: if steps > 0.0 { s.n / steps } else { 0.0 },
-        lke: s.lke * w,
-        mom: s.mom * w,
-    }
-}
-
 fn value(field: ProbeField, gas: &Gas, c: usize) -> Value {
     use ProbeField::*;
-    let inst = || densities(gas, &gas.inst[c], c, 1.0);
-    let mean = || densities(gas, &gas.acc.cells[c], c, gas.acc.steps as f64);
+    let rpv = gas.axi.real_per_volume[c];
+    let inst = || CellDensities::of(rpv, &gas.inst[c], 1.0);
+    let mean = || CellDensities::of(rpv, &gas.acc.cells[c], gas.acc.steps as f64);
     let s = Value::Scalar;
     match field {
         RhoN => s(inst().rho_n),
@@ -157,19 +131,11 @@ fn value(field: ProbeField, gas: &Gas, c: usize) -> Value {
         DsmcRhoNMean => s(mean().dsmc_rho_n),
         LinearKEMean => s(mean().lke),
         MomentumMean => Value::Vector(mean().mom),
-        UMean => Value::Vector(derived(&mean()).map_or(Vec3::zeros(), |d| d.0)),
-        TranslationalT => s(derived(&mean()).map_or(0.0, |d| d.1)),
-        P => s(derived(&mean()).map_or(0.0, |d| d.2 * KB * d.1)),
+        UMean => Value::Vector(mean().flow().map_or(Vec3::zeros(), |f| f.0)),
+        TranslationalT => s(mean().flow().map_or(0.0, |f| f.1)),
+        P => {
+            let m = mean();
+            s(m.flow().map_or(0.0, |f| pressure(m.rho_n, f.1)))
+        }
     }
-}
-
-/// (U, T_tr, n) of the means, `None` where the cell sampled nothing (the fields write zero).
-fn derived(m: &Densities) -> Option<(Vec3, f64, f64)> {
-    let rn = m.rho_n;
-    if rn <= VSMALL || m.rho_m <= VSMALL {
-        return None;
-    }
-    let u = m.mom / m.rho_m;
-    let thermal = m.lke - 0.5 * m.rho_m * u.norm_squared();
-    Some((u, 2.0 / (3.0 * KB * rn) * thermal, rn))
 }

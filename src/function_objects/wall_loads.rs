@@ -111,7 +111,7 @@ impl WallLoads {
         for (k, &p) in self.patches.iter().enumerate() {
             if let Some(g) = &scene.gas {
                 let start = mesh.boundary.starts[p] - n_internal;
-                let end = start + patch_size(mesh, p);
+                let end = start + mesh.mesh.patches[p].n_faces;
                 let mut f = Vec3::zeros();
                 let mut q = 0.0;
                 for b in start..end {
@@ -168,15 +168,4 @@ impl WallLoads {
         self.time = 0.0;
         Ok(())
     }
-}
-
-/// Faces of patch `p`.
-fn patch_size(mesh: &crate::mesh::track::TrackMesh, p: usize) -> usize {
-    let b = &mesh.boundary;
-    let end = b
-        .starts
-        .get(p + 1)
-        .copied()
-        .unwrap_or(b.n_internal_faces + b.face_patch.len());
-    end - b.starts[p]
 }
