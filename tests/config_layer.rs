@@ -7,8 +7,11 @@
 //! To hold another engine to the rule, add its folder to `SCANNED` (and its restart readers, by
 //! path, to `ALLOWED`).
 
+#[path = "common/source.rs"]
+mod source;
+use source::{root, rust_files};
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The engine folders scanned, from the crate root.
 const SCANNED: &[&str] = &[
@@ -32,21 +35,6 @@ const ALLOWED: &[(&str, &str)] = &[
         "the cloud's restart state: the uniform/ files rarefoam writes",
     ),
 ];
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for e in fs::read_dir(dir).unwrap().flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|x| x == "rs") {
-            out.push(p);
-        }
-    }
-}
 
 /// Whether a line of code names the dictionary module or type: the word `Dict`, or the module
 /// path `dict::` (`foam::dict::..`, `foam::{dict::..}`).

@@ -5,27 +5,14 @@
 //! It also holds the configuration layer to its rules, by reading the source:
 //! - the readers in src/config/ read values only through their `Key`s (no keyword string handed
 //!   to a dictionary lookup outside src/config/key.rs), so every keyword is in the reference;
-//! - every `Key` declared is listed in a section (documented);
-//! - the physics (src/dsmc, src/solid, src/coupling, src/mesh) never imports the dictionary
-//!   type, except the readers of the engines' own restart state.
+//! - every `Key` declared is listed in a section (documented).
+//!
+//! That the engines never see a dictionary is tests/config_layer.rs.
 
+#[path = "common/source.rs"]
+mod source;
+use source::{root, rust_files};
 use std::fs;
-use std::path::{Path, PathBuf};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for e in fs::read_dir(dir).unwrap().flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|x| x == "rs") {
-            out.push(p);
-        }
-    }
-}
 
 #[test]
 fn keywords_md_is_the_generated_reference() {

@@ -3,20 +3,12 @@
 //! acyclic, so that the layers read bottom-up: formats, geometry, configuration, engines,
 //! coupling, scene, run, applications, verification, command line.
 
+#[path = "common/source.rs"]
+mod source;
+use source::rust_files;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
-use std::path::{Path, PathBuf};
-
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for e in fs::read_dir(dir).unwrap().flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|x| x == "rs") {
-            out.push(p);
-        }
-    }
-}
+use std::path::Path;
 
 /// The top-level module a file of src/ belongs to (`src/dsmc/gas.rs` -> `dsmc`).
 fn module_of(src: &Path, file: &Path) -> String {
